@@ -1,0 +1,51 @@
+# Shared CMake helpers for orcamesh targets.
+
+# orcamesh_warnings(<target>): the project's warning set, as errors nowhere (Debian's
+# headers are not always clean) but visible everywhere.
+function(orcamesh_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wconversion -Wno-sign-conversion)
+endfunction()
+
+# orcamesh_library(<name> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+# Creates orcamesh_<name> (alias orcamesh::<name>) with include/ as its public include dir.
+function(orcamesh_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(orcamesh_${name} ${ARG_SOURCES})
+  add_library(orcamesh::${name} ALIAS orcamesh_${name})
+  target_include_directories(orcamesh_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(orcamesh_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  orcamesh_warnings(orcamesh_${name})
+endfunction()
+
+# orcamesh_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s] [SERIAL])
+# A GoogleTest executable registered with CTest, one CTest entry per test case.
+# Label `core` marks DDS-free tests that the sanitizer run repeats.
+function(orcamesh_test name)
+  if(NOT ORCAMESH_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  orcamesh_warnings(${name})
+  set(props LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+endfunction()
+
+# orcamesh_benchmark(<name> SOURCES ... [DEPS ...]): a Google Benchmark executable.
+function(orcamesh_benchmark name)
+  if(NOT ORCAMESH_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main)
+  orcamesh_warnings(${name})
+endfunction()

@@ -1,0 +1,142 @@
+#include "orcamesh/config/config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace orcamesh::config {
+
+ConfigError::ConfigError(std::string source, std::string key, const std::string& reason)
+    : std::runtime_error(source + ": " + (key.empty() ? std::string() : key + ": ") + reason),
+      source_(std::move(source)),
+      key_(std::move(key)) {}
+
+Node::Node(YAML::Node node, std::string path, std::shared_ptr<State> state)
+    : node_(std::move(node)), path_(std::move(path)), state_(std::move(state)) {}
+
+Node Node::load_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path, "", "cannot open the file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "", std::string("not valid YAML: ") + e.what());
+  }
+  auto state = std::make_shared<State>();
+  state->source = path;
+  return Node(root, "", state);
+}
+
+Node Node::parse(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, "", std::string("not valid YAML: ") + e.what());
+  }
+  auto state = std::make_shared<State>();
+  state->source = source;
+  return Node(root, "", state);
+}
+
+std::string Node::key_path(std::string_view key) const {
+  if (key.empty()) return path_;
+  if (path_.empty()) return std::string(key);
+  return path_ + "." + std::string(key);
+}
+
+void Node::fail(std::string_view key, const std::string& reason) const {
+  throw ConfigError(state_->source, key_path(key), reason);
+}
+
+void Node::mark(const std::string& path) const { state_->read.insert(path); }
+
+bool Node::has(std::string_view key) const {
+  const YAML::Node& self = node_;  // const: yaml-cpp's non-const operator[] inserts the key
+  return self.IsMap() && self[std::string(key)].IsDefined();
+}
+
+std::optional<YAML::Node> Node::lookup(std::string_view key, bool required) const {
+  if (key.empty()) return node_;
+  if (!node_.IsMap()) {
+    if (required || (node_ && !node_.IsNull())) fail("", "must be a map with key '" + std::string(key) + "'");
+    return YAML::Node();
+  }
+  const YAML::Node& self = node_;  // const: yaml-cpp's non-const operator[] inserts the key
+  YAML::Node n = self[std::string(key)];
+  if (!n.IsDefined()) {
+    if (required) fail(key, "is required but missing");
+    return std::nullopt;
+  }
+  mark(key_path(key));
+  return n;
+}
+
+Node Node::child(std::string_view key) const {
+  return Node(*lookup(key, true), key_path(key), state_);
+}
+
+std::optional<Node> Node::optional_child(std::string_view key) const {
+  std::optional<YAML::Node> n = lookup(key, false);
+  if (!n) return std::nullopt;
+  return Node(*n, key_path(key), state_);
+}
+
+std::size_t Node::size() const {
+  if (!node_.IsSequence()) fail("", "must be a list");
+  return node_.size();
+}
+
+Node Node::at(std::size_t index) const {
+  if (!node_.IsSequence()) fail("", "must be a list");
+  if (index >= node_.size()) fail("", "has no element " + std::to_string(index));
+  const YAML::Node& self = node_;
+  return Node(self[index], path_ + "[" + std::to_string(index) + "]", state_);
+}
+
+std::vector<std::string> Node::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+double Node::number_in(std::string_view key, double fallback, double lo, double hi) const {
+  const double v = get_or<double>(key, fallback);
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "], got " << v;
+    fail(key, os.str());
+  }
+  return v;
+}
+
+double Node::number_in(std::string_view key, double lo, double hi) const {
+  const double v = get<double>(key);
+  return number_in(key, v, lo, hi);
+}
+
+std::string Node::describe(const YAML::Node& n) {
+  if (!n) return "nothing";
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "null";
+}
+
+void Node::check_read(const YAML::Node& node, const std::string& path) const {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (!state_->read.count(child)) throw ConfigError(state_->source, child, "unknown key");
+      check_read(kv.second, child);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_read(node[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+
+void Node::reject_unknown_keys() const { check_read(node_, path_); }
+
+}  // namespace orcamesh::config

@@ -1,0 +1,66 @@
+#include "orcamesh/config/config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace orcamesh::config {
+namespace {
+
+TEST(Config, RequiredKeyMissingNamesTheFullKeyPath) {
+  const Node root = Node::parse("camera:\n  width_px: 640\n", "cam.yaml");
+  try {
+    (void)root.child("camera").get<int>("height_px");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "camera.height_px");
+    EXPECT_NE(std::string(e.what()).find("cam.yaml: camera.height_px"), std::string::npos);
+  }
+}
+
+TEST(Config, OutOfRangeNumberIsRejectedWithItsValue) {
+  const Node root = Node::parse("rate_hz: -3\n", "s.yaml");
+  try {
+    (void)root.number_in("rate_hz", 30.0, 1.0, 1000.0);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "rate_hz");
+    EXPECT_NE(std::string(e.what()).find("got -3"), std::string::npos);
+  }
+}
+
+TEST(Config, DefaultIsUsedOnlyWhenKeyAbsent) {
+  const Node root = Node::parse("a: 2.5\n");
+  EXPECT_DOUBLE_EQ(root.get_or<double>("a", 1.0), 2.5);
+  EXPECT_DOUBLE_EQ(root.get_or<double>("b", 1.0), 1.0);
+}
+
+TEST(Config, WrongTypeIsRejected) {
+  const Node root = Node::parse("a: hello\n");
+  EXPECT_THROW((void)root.get<double>("a"), ConfigError);
+}
+
+TEST(Config, UnknownKeyInSequenceElementIsNamed) {
+  const Node root = Node::parse("drones:\n  - id: 1\n  - id: 2\n    colour: red\n");
+  const Node drones = root.child("drones");
+  for (std::size_t i = 0; i < drones.size(); ++i) (void)drones.at(i).get<int>("id");
+  try {
+    root.reject_unknown_keys();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "drones[1].colour");
+  }
+}
+
+TEST(Config, AllKeysReadPassesTheUnknownKeyCheck) {
+  const Node root = Node::parse("a: 1\nb:\n  c: 2\n");
+  (void)root.get<int>("a");
+  (void)root.child("b").get<int>("c");
+  EXPECT_NO_THROW(root.reject_unknown_keys());
+}
+
+TEST(Config, MissingFileAndBadYamlAreClearErrors) {
+  EXPECT_THROW((void)Node::load_file("/nonexistent/orcamesh.yaml"), ConfigError);
+  EXPECT_THROW((void)Node::parse("a: [1, 2\n"), ConfigError);
+}
+
+}  // namespace
+}  // namespace orcamesh::config

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything, and runs every test: the whole suite on the
+# Release build, then the DDS-free cores again under AddressSanitizer + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash deploy/install-deps.sh
+
+jobs=$(nproc)
+launcher=()
+command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DORCAMESH_SANITIZE=ON \
+      -DORCAMESH_CORES_ONLY=ON -DORCAMESH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+cmake --build build-asan -j"$jobs"
+ctest --test-dir build-asan -L core --output-on-failure -j"$jobs"

@@ -1,0 +1,7 @@
+# One thin executable per service; each lives in its own folder.
+set(orcamesh_services sim pilot detector estimator avoidance groundtruth_logger monitor)
+foreach(service IN LISTS orcamesh_services)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
+    add_subdirectory(${service})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# Whole-system tests: scenarios through real processes, checked against ground truth.
