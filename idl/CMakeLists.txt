@@ -1,1 +1,73 @@
-# Message types, generated from the IDL at build time (see the mesh-layer issue).
+# Message types, generated from the IDL at build time (never committed).
+#
+# Every .idl below is compiled by fastddsgen with ROS 2 naming (-typeros2: DDS type names like
+# "sensor_msgs::msg::dds_::Image_") and case-sensitive member names (-cs). The generated C++ lives
+# only in the build tree: ${CMAKE_CURRENT_BINARY_DIR}/gen/<package>/msg/<Type>{.h,.cxx,PubSubTypes.*}
+# and is included as  #include "sensor_msgs/msg/ImagePubSubTypes.h".
+# An IDL error makes fastddsgen exit non-zero, which fails the build.
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+set(orcamesh_idl_files
+  builtin_interfaces/msg/Time.idl
+  std_msgs/msg/Header.idl
+  geometry_msgs/msg/Vector3.idl
+  geometry_msgs/msg/Point.idl
+  geometry_msgs/msg/Quaternion.idl
+  geometry_msgs/msg/Pose.idl
+  geometry_msgs/msg/PoseWithCovariance.idl
+  geometry_msgs/msg/Twist.idl
+  geometry_msgs/msg/TwistWithCovariance.idl
+  geometry_msgs/msg/TwistStamped.idl
+  nav_msgs/msg/Odometry.idl
+  sensor_msgs/msg/Image.idl
+  sensor_msgs/msg/RegionOfInterest.idl
+  sensor_msgs/msg/CameraInfo.idl
+  orcamesh_msgs/msg/PixelPoint.idl
+  orcamesh_msgs/msg/TagDetection.idl
+  orcamesh_msgs/msg/Detections.idl
+  orcamesh_msgs/msg/RelativeState.idl
+  orcamesh_msgs/msg/RelativeStates.idl
+  orcamesh_msgs/msg/NeighbourConstraint.idl
+  orcamesh_msgs/msg/AvoidanceStatus.idl
+  orcamesh_msgs/msg/MocapBody.idl
+  orcamesh_msgs/msg/MocapFrame.idl
+  orcamesh_msgs/msg/EndpointStats.idl
+  orcamesh_msgs/msg/MeshStats.idl
+)
+
+set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(all_idl_abs "")
+foreach(idl IN LISTS orcamesh_idl_files)
+  list(APPEND all_idl_abs ${CMAKE_CURRENT_SOURCE_DIR}/${idl})
+endforeach()
+
+set(generated_sources "")
+foreach(idl IN LISTS orcamesh_idl_files)
+  get_filename_component(rel_dir ${idl} DIRECTORY)
+  get_filename_component(type ${idl} NAME_WE)
+  set(out_dir ${gen_root}/${rel_dir})
+  # fastddsgen also regenerates every included IDL next to its output; it runs in a scratch
+  # folder and only this file's four outputs are copied into place (unchanged ones untouched).
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${rel_dir}/${type})
+  set(outs ${out_dir}/${type}.h ${out_dir}/${type}.cxx
+           ${out_dir}/${type}PubSubTypes.h ${out_dir}/${type}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${outs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${out_dir}
+    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR}
+            -d ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            ${scratch}/${type}.h ${scratch}/${type}.cxx
+            ${scratch}/${type}PubSubTypes.h ${scratch}/${type}PubSubTypes.cxx ${out_dir}
+    DEPENDS ${all_idl_abs}
+    COMMENT "fastddsgen ${idl}"
+    VERBATIM)
+  list(APPEND generated_sources ${out_dir}/${type}.cxx ${out_dir}/${type}PubSubTypes.cxx)
+endforeach()
+
+add_library(orcamesh_msgs ${generated_sources})
+add_library(orcamesh::msgs ALIAS orcamesh_msgs)
+# SYSTEM: the generated headers are not held to the project's warning set.
+target_include_directories(orcamesh_msgs SYSTEM PUBLIC ${gen_root})
+target_link_libraries(orcamesh_msgs PUBLIC fastrtps fastcdr)
