@@ -1,0 +1,240 @@
+#include "orcamesh/vision/tag_detector.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
+
+#include "orcamesh/vision/tag_render.hpp"
+
+namespace orcamesh::vision {
+namespace {
+
+CameraModel ardrone_camera() { return CameraModel::from_horizontal_fov(640, 360, 92.0 * M_PI / 180.0); }
+
+TagDetectorParams default_params() {
+  TagDetectorParams p;
+  p.camera = ardrone_camera();
+  return p;
+}
+
+// Corners (top-left, top-right, bottom-right, bottom-left as printed) of an upright tag of edge
+// `size_m` whose centre is at `centre_cam` (camera frame) and whose plane is perpendicular to
+// the optical axis.
+std::array<Eigen::Vector2d, 4> fronto_parallel_corners(const CameraModel& cam, const Eigen::Vector3d& centre_cam,
+                                                       double size_m) {
+  const double h = 0.5 * size_m;
+  const Eigen::Vector3d offsets[4] = {{-h, -h, 0.0}, {h, -h, 0.0}, {h, h, 0.0}, {-h, h, 0.0}};
+  std::array<Eigen::Vector2d, 4> out;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector2d uv;
+    EXPECT_TRUE(cam.project(centre_cam + offsets[k], uv));
+    out[k] = uv;
+  }
+  return out;
+}
+
+cv::Mat grey_background(const CameraModel& cam, uint8_t level = 128) {
+  return cv::Mat(cam.height_px, cam.width_px, CV_8UC1, cv::Scalar(level));
+}
+
+// Largest distance from each expected corner to the nearest detected corner.
+double worst_corner_error(const std::array<Eigen::Vector2d, 4>& expected, const std::array<Eigen::Vector2d, 4>& got) {
+  double worst = 0.0;
+  for (const auto& e : expected) {
+    double best = 1e18;
+    for (const auto& g : got) best = std::min(best, (e - g).norm());
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+TEST(TagDetector, GivenARenderedTagAtKnownPixelsWhenDetectedThenIdCornersAndCentreMatchWithinHalfAPixel) {
+  TagDetector detector(default_params());
+  cv::Mat image = grey_background(detector.params().camera);
+  const std::array<Eigen::Vector2d, 4> corners{
+      Eigen::Vector2d(250.3, 120.7), Eigen::Vector2d(330.1, 118.2), Eigen::Vector2d(334.6, 199.9),
+      Eigen::Vector2d(247.2, 196.4)};
+  render_tag(image, "tag36h11", 7, corners);
+  const DetectionFrame frame = detector.detect(image, 12.5);
+  EXPECT_EQ(frame.status, FrameStatus::kOk);
+  EXPECT_DOUBLE_EQ(frame.stamp_s, 12.5);
+  ASSERT_EQ(frame.detections.size(), 1u);
+  const TagDetection& d = frame.detections[0];
+  EXPECT_EQ(d.tag_id, 7);
+  EXPECT_EQ(d.hamming, 0);
+  EXPECT_LT(worst_corner_error(corners, d.corners_px), 0.5);
+  // AprilTag's documented order: counter-clockwise in the image, starting bottom-left.
+  EXPECT_LT((d.corners_px[0] - corners[3]).norm(), 0.5);
+  EXPECT_LT((d.corners_px[1] - corners[2]).norm(), 0.5);
+  EXPECT_LT((d.corners_px[2] - corners[1]).norm(), 0.5);
+  EXPECT_LT((d.corners_px[3] - corners[0]).norm(), 0.5);
+  // The projective centre is the intersection of the diagonals.
+  const Eigen::Vector2d a = corners[0], b = corners[2], c = corners[1], e = corners[3];
+  const Eigen::Matrix2d m = (Eigen::Matrix2d() << b - a, -(e - c)).finished();
+  const Eigen::Vector2d t = m.inverse() * (c - a);
+  EXPECT_LT((d.centre_px - (a + t.x() * (b - a))).norm(), 0.5);
+  EXPECT_GT(d.decision_margin, 20.0);
+}
+
+class TagAtDistance : public ::testing::TestWithParam<double> {};
+
+TEST_P(TagAtDistance, GivenAFrontoParallelTagWhenDetectedThenTheRangeFromItsSizeIsWithinTwoPercent) {
+  const double depth_m = GetParam();
+  TagDetectorParams p = default_params();
+  p.default_tag_size_m = 0.2;
+  p.tag_sizes_m = {{3, 0.3}};
+  p.tag_to_drone = {{3, "drone2"}};
+  TagDetector detector(p);
+  // Off-axis, so the along-the-ray part of the model matters.
+  const Eigen::Vector3d centre(0.25 * depth_m, -0.1 * depth_m, depth_m);
+  cv::Mat image = grey_background(p.camera, 100);
+  const auto corners = fronto_parallel_corners(p.camera, centre, 0.3);
+  render_tag(image, "tag36h11", 3, corners);
+  const DetectionFrame frame = detector.detect(image, 0.0);
+  ASSERT_EQ(frame.detections.size(), 1u) << "depth " << depth_m;
+  const TagDetection& d = frame.detections[0];
+  EXPECT_EQ(d.tag_id, 3);
+  EXPECT_EQ(d.drone, "drone2");
+  EXPECT_DOUBLE_EQ(d.tag_size_m, 0.3);
+  EXPECT_LT(worst_corner_error(corners, d.corners_px), 0.5);
+  EXPECT_NEAR(d.distance_m, centre.norm(), 0.02 * centre.norm());
+  EXPECT_NEAR(d.edge_px, p.camera.fx_px * 0.3 / depth_m, 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Depths, TagAtDistance, ::testing::Values(1.0, 2.0, 3.5, 5.0));
+
+TEST(DistanceModel, TagTurnedAboutItsVerticalAxisKeepsTheUnforeshortenedEdges) {
+  const CameraModel cam = ardrone_camera();
+  // A tag at depth 3 m turned 40 deg about the camera's y axis: its vertical edges keep
+  // (about) their length, its horizontal ones shrink by cos(40 deg).
+  const double s = 0.2, z = 3.0, yaw = 40.0 * M_PI / 180.0;
+  const Eigen::Vector3d c(0.0, 0.0, z);
+  const Eigen::Vector3d ex(std::cos(yaw) * s / 2, 0.0, std::sin(yaw) * s / 2), ey(0.0, s / 2, 0.0);
+  std::array<Eigen::Vector2d, 4> corners;
+  const Eigen::Vector3d pts[4] = {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey};
+  for (int k = 0; k < 4; ++k) ASSERT_TRUE(cam.project(pts[k], corners[k]));
+  Eigen::Vector2d centre;
+  ASSERT_TRUE(cam.project(c, centre));
+  const double d = distance_from_tag_size(cam, corners, centre, s);
+  // Perspective makes the vertical edges z/(z +- ex_z) as long; their mean is within 0.3 %.
+  EXPECT_NEAR(d, z, 0.003 * z);
+}
+
+TEST(TagDetector, GivenAnEmptySceneWhenDetectedThenTheFrameIsOkWithNoDetections) {
+  TagDetector detector(default_params());
+  cv::Mat image = grey_background(detector.params().camera);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  for (int r = 0; r < image.rows; ++r)
+    for (int col = 0; col < image.cols; ++col)
+      image.at<uint8_t>(r, col) = cv::saturate_cast<uint8_t>(128.0 + noise(rng));
+  const DetectionFrame frame = detector.detect(image, 1.0);
+  EXPECT_EQ(frame.status, FrameStatus::kOk);
+  EXPECT_TRUE(frame.detections.empty());
+}
+
+TEST(TagDetector, GivenAWrongImageWhenDetectedThenTheFrameIsMarkedBadAndEmpty) {
+  TagDetector detector(default_params());
+  EXPECT_EQ(detector.detect(cv::Mat(), 0.0).status, FrameStatus::kBadImage);
+  EXPECT_EQ(detector.detect(cv::Mat(360, 640, CV_8UC3, cv::Scalar::all(0)), 0.0).status, FrameStatus::kBadImage);
+  EXPECT_EQ(detector.detect(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), 0.0).status, FrameStatus::kBadImage);
+}
+
+TEST(TagDetector, GivenARegionOfInterestViewWhenDetectedThenTheStrideIsHonouredWithoutACopy) {
+  TagDetectorParams p = default_params();
+  cv::Mat big(p.camera.height_px + 40, p.camera.width_px + 64, CV_8UC1, cv::Scalar(90));
+  cv::Mat view = big(cv::Rect(32, 20, p.camera.width_px, p.camera.height_px));
+  ASSERT_FALSE(view.isContinuous());
+  const std::array<Eigen::Vector2d, 4> corners{Eigen::Vector2d(100, 100), Eigen::Vector2d(160, 100),
+                                               Eigen::Vector2d(160, 160), Eigen::Vector2d(100, 160)};
+  render_tag(view, "tag36h11", 11, corners);
+  TagDetector detector(p);
+  const DetectionFrame frame = detector.detect(view, 0.0);
+  ASSERT_EQ(frame.detections.size(), 1u);
+  EXPECT_EQ(frame.detections[0].tag_id, 11);
+  EXPECT_LT(worst_corner_error(corners, frame.detections[0].corners_px), 0.5);
+}
+
+TEST(TagDetector, GivenTwoTagsWhenOneIsUnmappedAndUnmappedAreDroppedThenOnlyTheMappedOneIsReported) {
+  TagDetectorParams p = default_params();
+  p.tag_to_drone = {{1, "drone3"}};
+  p.drop_unmapped_tags = true;
+  TagDetector detector(p);
+  cv::Mat image = grey_background(p.camera);
+  render_tag(image, "tag36h11", 1,
+             {Eigen::Vector2d(50, 50), Eigen::Vector2d(120, 50), Eigen::Vector2d(120, 120), Eigen::Vector2d(50, 120)});
+  render_tag(image, "tag36h11", 2,
+             {Eigen::Vector2d(300, 50), Eigen::Vector2d(370, 50), Eigen::Vector2d(370, 120), Eigen::Vector2d(300, 120)});
+  const DetectionFrame frame = detector.detect(image, 0.0);
+  ASSERT_EQ(frame.detections.size(), 1u);
+  EXPECT_EQ(frame.detections[0].drone, "drone3");
+  EXPECT_EQ(frame.dropped_unmapped, 1);
+}
+
+TEST(TagDetector, GivenAnImpossibleMarginThresholdWhenATagIsSeenThenItIsDroppedAndCounted) {
+  TagDetectorParams p = default_params();
+  p.min_decision_margin = 255.0;
+  TagDetector detector(p);
+  cv::Mat image = grey_background(p.camera);
+  render_tag(image, "tag36h11", 0,
+             {Eigen::Vector2d(50, 50), Eigen::Vector2d(120, 50), Eigen::Vector2d(120, 120), Eigen::Vector2d(50, 120)});
+  const DetectionFrame frame = detector.detect(image, 0.0);
+  EXPECT_TRUE(frame.detections.empty());
+  EXPECT_EQ(frame.dropped_low_margin, 1);
+}
+
+TEST(TagDetectorParams, BadParametersThrowNamingTheField) {
+  auto expect_throw_naming = [](TagDetectorParams p, const std::string& field) {
+    try {
+      TagDetector d(std::move(p));
+      ADD_FAILURE() << "no throw for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  TagDetectorParams p = default_params();
+  p.family = "tag99h99";
+  expect_throw_naming(p, "family");
+  p = default_params();
+  p.decimate = 0.5;
+  expect_throw_naming(p, "decimate");
+  p = default_params();
+  p.threads = 0;
+  expect_throw_naming(p, "threads");
+  p = default_params();
+  p.quad_sigma = -1.0;
+  expect_throw_naming(p, "quad_sigma");
+  p = default_params();
+  p.min_decision_margin = NAN;
+  expect_throw_naming(p, "min_decision_margin");
+  p = default_params();
+  p.tag_sizes_m = {{4, 0.0}};
+  expect_throw_naming(p, "tag_sizes_m[4]");
+  p = default_params();
+  p.tag_to_drone = {{4, ""}};
+  expect_throw_naming(p, "tag_to_drone[4]");
+  p = default_params();
+  p.camera.fx_px = -1.0;
+  expect_throw_naming(p, "camera.fx_px");
+  TagDetector ok(default_params());
+  CameraModel bad = ardrone_camera();
+  bad.width_px = 0;
+  EXPECT_THROW(ok.set_camera(bad), std::invalid_argument);
+}
+
+TEST(TagRender, UnknownFamilyOrIdOutOfRangeThrows) {
+  cv::Mat image(10, 10, CV_8UC1, cv::Scalar(0));
+  const std::array<Eigen::Vector2d, 4> c{Eigen::Vector2d(1, 1), Eigen::Vector2d(8, 1), Eigen::Vector2d(8, 8),
+                                         Eigen::Vector2d(1, 8)};
+  EXPECT_THROW(render_tag(image, "nope", 0, c), std::invalid_argument);
+  EXPECT_THROW(render_tag(image, "tag36h11", tag_layout("tag36h11").code_count, c), std::invalid_argument);
+  EXPECT_EQ(tag_layout("tag36h11").total_width_cells, 10);
+  EXPECT_EQ(tag_layout("tag36h11").border_width_cells, 8);
+}
+
+}  // namespace
+}  // namespace orcamesh::vision
