@@ -258,7 +258,9 @@ std::size_t measured_count(const DroneRecord& obs, const std::string& target) {
 std::vector<Correction> corrections_for(const DroneRecord& obs, const std::string& target) {
   std::vector<Correction> out;
   for (const Correction& c : obs.corrections) {
-    if (c.target == target && std::isfinite(c.stamp_s) && c.u_mps.allFinite()) out.push_back(c);
+    if (c.target == target && std::isfinite(c.stamp_s) && c.u_mps.allFinite() && c.push_mps.allFinite()) {
+      out.push_back(c);
+    }
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const Correction& x, const Correction& y) { return x.stamp_s < y.stamp_s; });
@@ -280,7 +282,7 @@ std::optional<Vec3> held(const std::vector<Correction>& cs, double t, double max
   if (it == cs.begin()) return std::nullopt;
   const Correction& c = *(it - 1);
   if (t - c.stamp_s > max_hold) return std::nullopt;
-  return c.u_mps;
+  return c.push_mps;
 }
 
 }  // namespace
@@ -465,7 +467,9 @@ HalvingFit fit_halving(std::vector<TimedValue> mags, double floor) {
 
 std::vector<TimedValue> correction_magnitudes(const DroneRecord& observer, const std::string& target) {
   std::vector<TimedValue> out;
-  for (const Correction& c : corrections_for(observer, target)) out.push_back({c.stamp_s, c.u_mps.norm()});
+  for (const Correction& c : corrections_for(observer, target)) {
+    out.push_back({c.stamp_s, c.in_velocity_obstacle ? c.u_mps.norm() : 0.0});
+  }
   return out;
 }
 

@@ -56,6 +56,14 @@ std::optional<TruthSample> Trajectory::at(double t_s) const {
   return out;
 }
 
+Vec3 correction_push(const Vec3& plane_point_mps, const Vec3& plane_normal, const Vec3& v_preferred_mps) {
+  if (!plane_point_mps.allFinite() || !plane_normal.allFinite() || !v_preferred_mps.allFinite()) {
+    return Vec3::Zero();
+  }
+  const double depth = plane_normal.dot(plane_point_mps - v_preferred_mps);
+  return depth > 0.0 ? Vec3(depth * plane_normal) : Vec3::Zero();
+}
+
 const DroneRecord& TrialRecord::drone(const std::string& name) const {
   for (const DroneRecord& d : drones) {
     if (d.name == name) return d;

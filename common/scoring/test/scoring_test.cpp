@@ -40,8 +40,10 @@ void add_measured(DroneRecord& obs, const std::string& target, int n, double t0 
 
 void add_corrections(DroneRecord& obs, const std::string& target, double t0, double t1, const Vec3& u,
                      double dt = 1.0 / 30.0) {
-  for (double t = t0; t <= t1 + 1e-9; t += dt) obs.corrections.push_back({t, target, u});
+  for (double t = t0; t <= t1 + 1e-9; t += dt) obs.corrections.push_back({t, target, u, u, true});
 }
+
+Correction corr(double t, const std::string& target, const Vec3& u) { return {t, target, u, u, true}; }
 
 // ---------------------------------------------------------------------------------------------
 // Estimate error
@@ -260,7 +262,7 @@ TEST(Outcome, SingleSampleCoincidenceShorterThanMinimumDurationIsNotADance) {
   add_measured(t.drones[0], "drone2", 30);
   add_measured(t.drones[1], "drone1", 30);
   add_corrections(t.drones[0], "drone2", 1.0, 3.0, Vec3(0, 0.5, 0));
-  t.drones[1].corrections.push_back({1.0, "drone1", Vec3(0, 0.5, 0)});  // one sample same side
+  t.drones[1].corrections.push_back(corr(1.0, "drone1", Vec3(0, 0.5, 0)));  // one sample same side
   add_corrections(t.drones[1], "drone1", 1.0 + 1.0 / 30.0, 3.0, Vec3(0, -0.5, 0));
   OutcomeParams op;
   const PairOutcome p = score_pair(t, "drone1", "drone2", op);
@@ -289,7 +291,7 @@ TEST(Outcome, CorrectionIsHeldOnlyMaxHoldSoAStoppedDroneIsNotAvoiding) {
   add_measured(t.drones[0], "drone2", 30);
   add_measured(t.drones[1], "drone1", 30);
   add_corrections(t.drones[0], "drone2", 1.0, 3.0, Vec3(0, 0.5, 0));
-  t.drones[1].corrections.push_back({0.9, "drone1", Vec3(0, 0.5, 0)});  // last sample, then silence
+  t.drones[1].corrections.push_back(corr(0.9, "drone1", Vec3(0, 0.5, 0)));  // last sample, then silence
   const PairOutcome p = score_pair(t, "drone1", "drone2", {});
   EXPECT_EQ(p.outcome, Outcome::Smooth);
   // Held from 0.9 s to 1.05 s: drone1's samples at 1.0 and 1.0333 see it.
@@ -442,15 +444,39 @@ TEST(HalvingFit, FlatOrTooShortSeriesIsNotAFit) {
   EXPECT_THROW(fit_halving({}, 0.0), std::invalid_argument);
 }
 
+TEST(CorrectionPush, HalfSpaceMovesPreferredVelocityOnlyWhenViolated) {
+  const Vec3 n(0, 1, 0);
+  EXPECT_TRUE(correction_push(Vec3(0, 0.3, 0), n, Vec3(1, 0, 0)).isApprox(Vec3(0, 0.3, 0)));
+  EXPECT_TRUE(correction_push(Vec3(0, 0.3, 0), n, Vec3(1, 0.5, 0)).isZero());
+  EXPECT_TRUE(correction_push(Vec3(0, std::nan(""), 0), n, Vec3(1, 0, 0)).isZero());
+}
+
+TEST(Outcome, DanceRuleReadsPushNotRawUWhichFlipsOutsideTheObstacle) {
+  TrialRecord t = head_on_pair();
+  add_measured(t.drones[0], "drone2", 30);
+  add_measured(t.drones[1], "drone1", 30);
+  // Opposite sides by push (smooth); drone2's vehicle already left the obstacle, so its raw u
+  // points back into it, along drone1's push. A rule on raw u would call this a dance.
+  for (double ts = 1.0; ts <= 2.0; ts += 1.0 / 30.0) {
+    t.drones[0].corrections.push_back({ts, "drone2", Vec3(0, 0.4, 0), Vec3(0, 0.2, 0), true});
+    t.drones[1].corrections.push_back({ts, "drone1", Vec3(0, 0.1, 0), Vec3(0, -0.2, 0), false});
+  }
+  EXPECT_EQ(score_pair(t, "drone1", "drone2", {}).outcome, Outcome::Smooth);
+}
+
 TEST(HalvingFit, CorrectionMagnitudesAreSortedNormsForThatTarget) {
   DroneRecord d;
-  d.corrections.push_back({0.2, "drone2", Vec3(0, 3, 4)});
-  d.corrections.push_back({0.1, "drone2", Vec3(1, 0, 0)});
-  d.corrections.push_back({0.15, "drone3", Vec3(9, 0, 0)});
+  d.corrections.push_back(corr(0.2, "drone2", Vec3(0, 3, 4)));
+  d.corrections.push_back(corr(0.1, "drone2", Vec3(1, 0, 0)));
+  d.corrections.push_back(corr(0.15, "drone3", Vec3(9, 0, 0)));
+  Correction outside = corr(0.3, "drone2", Vec3(0, 0, 7));
+  outside.in_velocity_obstacle = false;  // u is a margin there, not a correction
+  d.corrections.push_back(outside);
   const auto m = correction_magnitudes(d, "drone2");
-  ASSERT_EQ(m.size(), 2u);
+  ASSERT_EQ(m.size(), 3u);
   EXPECT_DOUBLE_EQ(m[0].t_s, 0.1);
   EXPECT_DOUBLE_EQ(m[1].value, 5.0);
+  EXPECT_DOUBLE_EQ(m[2].value, 0.0);
 }
 
 }  // namespace

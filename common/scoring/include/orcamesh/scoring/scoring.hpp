@@ -41,9 +41,13 @@
 // u_a = -u_b, so u_a·u_b < 0 always; sensing asymmetry that puts the two sensed relative
 // velocities on opposite sides of the velocity obstacle's centre line makes both drones pick
 // the same true side, u_a·u_b > 0, and they are anew on a collision course.
-//  - u_a and u_b are each drone's ORCA correction for the other (Correction::u_mps), in its
-//    own world-aligned axes. World-aligned axes equal world axes up to the drone's heading
-//    error, which the on-board attitude keeps to a few degrees, so the sign of the dot
+//  - u_a and u_b are each drone's ORCA correction for the other, read as Correction::push_mps
+//    (series.hpp): the change the other's half-space forces on the pilot's velocity, along
+//    its outward normal. The raw u of the solver flips into the obstacle once the lagging
+//    vehicle has left it while the half-space still binds; push keeps the side. With the
+//    paper's instantaneous dynamics (v = v_pref each cycle) push = u/2, the same direction.
+//    Each is in its drone's own world-aligned axes, which equal world axes up to the drone's
+//    heading error (a few degrees from the on-board attitude), so the sign of the dot
 //    product is the sign in truth ("the same TRUE side") unless the corrections are nearly
 //    orthogonal; `min_cosine` guards that margin.
 //  - Both drones' corrections are resampled on the union of their stamps by holding each
@@ -223,7 +227,8 @@ struct HalvingFit {
 /// not be sorted; non-finite ones are dropped.
 HalvingFit fit_halving(std::vector<TimedValue> magnitudes, double floor);
 
-/// |u| of `observer`'s corrections for `target`, in stamp order.
+/// |u| of `observer`'s corrections for `target`, in stamp order; 0 where the drone was not in
+/// the velocity obstacle (u is then a margin, not a correction).
 std::vector<TimedValue> correction_magnitudes(const DroneRecord& observer, const std::string& target);
 
 }  // namespace orcamesh::scoring

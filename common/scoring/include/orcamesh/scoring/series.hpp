@@ -63,16 +63,33 @@ struct RelativeEstimate {
   bool measured = true;
 };
 
-/// One avoidance output of a drone: the ORCA correction it applied for one neighbour.
+/// One avoidance output of a drone for one neighbour (the other drone `target`).
+///
+/// Two vectors, because the paper's u changes meaning once the drone has left the velocity
+/// obstacle (orca::Constraint: u then points INTO the obstacle, the margin to its boundary),
+/// while the side the drone is choosing does not:
+///  - u_mps: the paper's u, the smallest change of the relative velocity v_self - v_target
+///    that puts it on the obstacle's boundary, as the direction in which THIS drone is pushed
+///    (it applies a share of u: half with reciprocal responsibility). Meaningful as a
+///    correction while in_velocity_obstacle; the non-cooperative halving law is about |u|.
+///  - push_mps: how far and in which direction this neighbour's ORCA half-space moves the
+///    pilot's preferred velocity, push = max(0, n · (point - v_pref)) n for the half-space
+///    { v : n · (v - point) >= 0 } (correction_push()). Zero when the pilot's velocity already
+///    satisfies it. Its direction is the outward normal, the side the drone passes on, whether
+///    or not its lagging vehicle is still inside the obstacle: the dance rule reads push.
+/// Both in the observer's world-aligned axes.
 struct Correction {
   double stamp_s = 0.0;
   std::string target;
-  /// The paper's u for this neighbour: the smallest change of the relative velocity
-  /// (v_self - v_target) that leaves the velocity obstacle, expressed as the direction in
-  /// which THIS drone is pushed (the drone applies u/2 with reciprocal responsibility).
-  /// Zero when the neighbour imposes no active correction. Observer's world-aligned axes.
   Vec3 u_mps = Vec3::Zero();
+  Vec3 push_mps = Vec3::Zero();
+  bool in_velocity_obstacle = false;
 };
+
+/// push = max(0, n · (point - v_pref)) n: the change that the half-space
+/// { v : n · (v - point) >= 0 } (n unit) forces on the preferred velocity v_pref.
+/// Zero for non-finite input.
+Vec3 correction_push(const Vec3& plane_point_mps, const Vec3& plane_normal, const Vec3& v_preferred_mps);
 
 /// One command cycle of a drone: what its pilot asked and what avoidance commanded.
 struct CommandSample {
