@@ -1,0 +1,412 @@
+#include "orcamesh/orca/orca.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace orcamesh::orca {
+
+namespace {
+
+// Relative threshold below which v_ij counts as parallel to p_rel (the head-on rule).
+constexpr double kParallelRel = 1e-9;
+// Squared lengths below this count as zero for unit-scale directions.
+constexpr double kTinySq = 1e-18;
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+}  // namespace
+
+void SolverParams::validate() const {
+  if (!finite_positive(time_step_s)) {
+    throw std::invalid_argument("SolverParams.time_step_s: must be finite and > 0, got " +
+                                std::to_string(time_step_s));
+  }
+  if (!std::isfinite(active_tolerance_mps) || active_tolerance_mps < 0.0) {
+    throw std::invalid_argument("SolverParams.active_tolerance_mps: must be finite and >= 0, got " +
+                                std::to_string(active_tolerance_mps));
+  }
+}
+
+Vec3 side_direction(const Vec3& p) {
+  const double len = p.norm();
+  if (!(len > 0.0)) {
+    return Vec3::UnitY();  // no odd choice exists for p = 0
+  }
+  const Vec3 a = p / len;
+  const Vec3 zc = Vec3::UnitZ().cross(a);
+  if (zc.squaredNorm() > 1e-12) {
+    return zc.normalized();
+  }
+  return Vec3::UnitX().cross(a).normalized();
+}
+
+namespace {
+
+// Sphere ORCA geometry in (possibly scaled) coordinates: fills branch, normal n, u.
+struct SphereGeometry {
+  Branch branch;
+  bool side_rule;
+  Vec3 n;
+  Vec3 u;
+};
+
+SphereGeometry sphere_geometry(const Vec3& p, const Vec3& v, double R, double tau, double dt) {
+  const double dist_sq = p.squaredNorm();
+  const double R_sq = R * R;
+  SphereGeometry g{Branch::kCone, false, Vec3::UnitX(), Vec3::Zero()};
+
+  if (dist_sq <= R_sq) {
+    // Colliding: leave the overlap within one step (cut-off sphere of horizon dt).
+    g.branch = Branch::kColliding;
+    const Vec3 w = v - p / dt;
+    const double w_len = w.norm();
+    if (w_len * w_len > kTinySq * std::max(1.0, v.squaredNorm())) {
+      g.n = w / w_len;
+      g.u = (R / dt - w_len) * g.n;
+    } else {
+      g.side_rule = true;
+      g.n = side_direction(p);
+      g.u = (R / dt) * g.n;
+    }
+    return g;
+  }
+
+  const Vec3 w = v - p / tau;
+  const double w_sq = w.squaredNorm();
+  const double w_dot_p = w.dot(p);
+  if (w_dot_p < 0.0 && w_dot_p * w_dot_p > R_sq * w_sq) {
+    // Nearest boundary point on the front cap of the cut-off sphere.
+    g.branch = Branch::kCutoffSphere;
+    const double w_len = std::sqrt(w_sq);
+    g.n = w / w_len;
+    g.u = (R / tau - w_len) * g.n;
+    return g;
+  }
+
+  // Nearest boundary point on the cone's side. (The degenerate w = 0, v at the cut-off centre,
+  // lands here because w·p = 0; it is R/tau from both cap and cone, and v is on the axis, so
+  // the side rule picks the direction.)
+  const double dist = std::sqrt(dist_sq);
+  const Vec3 axis = p / dist;
+  const double sin_a = R / dist;
+  const double cos_a = std::sqrt(std::max(0.0, 1.0 - sin_a * sin_a));
+  const Vec3 radial = v - v.dot(axis) * axis;
+  const double radial_len = radial.norm();
+  Vec3 radial_dir;
+  if (radial_len > kParallelRel * v.norm() && radial_len > 0.0) {
+    radial_dir = radial / radial_len;
+  } else {
+    g.side_rule = true;
+    radial_dir = side_direction(p);
+  }
+  g.branch = Branch::kCone;
+  g.n = -sin_a * axis + cos_a * radial_dir;
+  g.u = -v.dot(g.n) * g.n;
+  return g;
+}
+
+}  // namespace
+
+Constraint orca_constraint(const AgentState& self, const Neighbor& nb, double time_step_s) {
+  Constraint c;
+  c.id = nb.id;
+  const Vec3 v_ij = -nb.v_rel_mps;
+
+  const bool spheres = self.shape.radius_xy_m == self.shape.half_height_m &&
+                       nb.shape.radius_xy_m == nb.shape.half_height_m;
+  double R = 0.0;
+  double zs = 1.0;  // z scale of S
+  if (spheres) {
+    R = self.shape.radius_xy_m + nb.shape.radius_xy_m;
+  } else {
+    const Ellipsoid m = geometry::minkowski_bound(self.shape, nb.shape);
+    R = m.radius_xy_m;
+    zs = m.radius_xy_m / m.half_height_m;
+  }
+
+  Vec3 p = nb.p_rel_m;
+  Vec3 v = v_ij;
+  if (zs != 1.0) {
+    p.z() *= zs;
+    v.z() *= zs;
+  }
+  const SphereGeometry g = sphere_geometry(p, v, R, self.time_horizon_s, time_step_s);
+  c.branch = g.branch;
+  c.side_rule_used = g.side_rule;
+
+  Vec3 n = g.n;
+  Vec3 u = g.u;
+  if (zs != 1.0) {
+    n.z() *= zs;  // S n'
+    n.normalize();
+    u.z() /= zs;  // S^-1 u'
+  }
+  c.u_mps = u;
+  c.plane.normal = n;
+  c.plane.point_mps = self.velocity_mps + nb.responsibility * u;
+  // Inside the VO exactly when the correction points outward (along the outward normal).
+  c.in_velocity_obstacle = g.u.dot(g.n) > 0.0;
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Linear programs. Half-spaces are kept as (n, b): n·v >= b with |n| = 1.
+namespace {
+
+struct HalfSpace {
+  Vec3 n;
+  double b;
+};
+
+// Below these the line is taken as parallel to a plane / two planes as parallel.
+constexpr double kParallelDenSq = 1e-14;
+constexpr double kParallelCrossSq = 1e-14;
+
+enum class Goal { kClosestTo, kFurthestAlong };
+
+// On the line x(t) = p0 + t d (|d| = 1) inside the ball and half-spaces [0, count): the
+// best point for the goal. False when that set is empty.
+bool solve_on_line(const HalfSpace* hs, std::size_t count, const Vec3& p0, const Vec3& d, double r,
+                   const Vec3& target, Goal goal, Vec3& result) {
+  const double pd = p0.dot(d);
+  const double disc = pd * pd + r * r - p0.squaredNorm();
+  if (disc < 0.0) {
+    return false;  // the line misses the speed ball
+  }
+  const double root = std::sqrt(disc);
+  double t_lo = -pd - root;
+  double t_hi = -pd + root;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double den = hs[k].n.dot(d);
+    const double num = hs[k].b - hs[k].n.dot(p0);
+    if (den * den <= kParallelDenSq) {
+      if (num > 0.0) {
+        return false;  // parallel and the whole line is outside
+      }
+      continue;
+    }
+    const double t = num / den;
+    if (den > 0.0) {
+      t_lo = std::max(t_lo, t);
+    } else {
+      t_hi = std::min(t_hi, t);
+    }
+    if (t_lo > t_hi) {
+      return false;
+    }
+  }
+  double t = 0.0;
+  if (goal == Goal::kFurthestAlong) {
+    t = target.dot(d) > 0.0 ? t_hi : t_lo;
+  } else {
+    t = std::clamp(d.dot(target - p0), t_lo, t_hi);
+  }
+  result = p0 + t * d;
+  return true;
+}
+
+// On the boundary plane of half-space i, inside the ball and half-spaces [0, i).
+bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, const Vec3& target, Goal goal,
+                    Vec3& result) {
+  const Vec3& n = hs[i].n;
+  const double b = hs[i].b;
+  if (b * b > r * r) {
+    return false;  // the plane misses the speed ball
+  }
+  const Vec3 centre = b * n;
+  const double disc_r_sq = r * r - b * b;  // squared radius of the disc plane ∩ ball
+  Vec3 x;
+  if (goal == Goal::kFurthestAlong) {
+    const Vec3 along = target - target.dot(n) * n;
+    const double along_sq = along.squaredNorm();
+    x = along_sq > kTinySq ? Vec3(centre + std::sqrt(disc_r_sq / along_sq) * along) : centre;
+  } else {
+    x = target + (b - n.dot(target)) * n;
+    if (x.squaredNorm() > r * r) {
+      const Vec3 off = x - centre;
+      x = centre + std::sqrt(disc_r_sq / off.squaredNorm()) * off;
+    }
+  }
+  for (std::size_t k = 0; k < i; ++k) {
+    if (hs[k].n.dot(x) >= hs[k].b) {
+      continue;
+    }
+    // x violates k: the optimum is on the line where planes i and k meet.
+    const Vec3 c = hs[k].n.cross(n);
+    const double c_sq = c.squaredNorm();
+    if (c_sq <= kParallelCrossSq) {
+      return false;  // parallel: k excludes all of plane i
+    }
+    const Vec3 d = c / std::sqrt(c_sq);
+    const Vec3 in_plane = d.cross(n);  // in plane i, orthogonal to the line
+    const double lambda = (hs[k].b - hs[k].n.dot(centre)) / hs[k].n.dot(in_plane);
+    const Vec3 p0 = centre + lambda * in_plane;
+    if (!solve_on_line(hs, k, p0, d, r, target, goal, x)) {
+      return false;
+    }
+  }
+  result = x;
+  return true;
+}
+
+// Incremental 3-D program over hs[0, count). Returns the index of the first half-space that
+// made it infeasible (result then satisfies [0, index)), or count on success.
+std::size_t solve_3d(const HalfSpace* hs, std::size_t count, double r, const Vec3& target, Goal goal,
+                     Vec3& result) {
+  if (goal == Goal::kFurthestAlong) {
+    result = r * target;  // target is a unit direction here
+  } else if (target.squaredNorm() > r * r) {
+    result = target.normalized() * r;
+  } else {
+    result = target;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (hs[i].n.dot(result) >= hs[i].b) {
+      continue;
+    }
+    Vec3 x = result;
+    if (!solve_on_plane(hs, i, r, target, goal, x)) {
+      return i;
+    }
+    result = x;
+  }
+  return count;
+}
+
+// Minimises max_k (b_k - n_k·v) over the ball, starting from `result`, which satisfies
+// [0, begin). For each half-space i more violated than the current worst, the new optimum
+// has i as the most violated one: maximise n_i·v subject to "k no more violated than i",
+// (n_k - n_i)·v >= b_k - b_i, for every k < i.
+void solve_min_violation(const HalfSpace* hs, std::size_t count, std::size_t begin, double r,
+                         std::vector<HalfSpace>& scratch, Vec3& result) {
+  double worst = 0.0;
+  for (std::size_t i = begin; i < count; ++i) {
+    if (hs[i].b - hs[i].n.dot(result) <= worst) {
+      continue;
+    }
+    scratch.clear();
+    for (std::size_t k = 0; k < i; ++k) {
+      const Vec3 m = hs[k].n - hs[i].n;
+      const double m_len = m.norm();
+      if (m_len * m_len <= kParallelCrossSq) {
+        continue;  // same normal: their violations differ by a constant, i stays the worst
+      }
+      scratch.push_back({m / m_len, (hs[k].b - hs[i].b) / m_len});
+    }
+    Vec3 x = result;
+    if (solve_3d(scratch.data(), scratch.size(), r, hs[i].n, Goal::kFurthestAlong, x) == scratch.size()) {
+      result = x;
+    }
+    // else: floating-point failure of a program that is feasible in exact arithmetic (the
+    // current result is in its feasible set); keep the current result.
+    worst = hs[i].b - hs[i].n.dot(result);
+  }
+}
+
+struct LpScratch {
+  std::vector<HalfSpace> hs;
+  std::vector<HalfSpace> projected;
+};
+
+LpScratch& lp_scratch() {
+  thread_local LpScratch s;
+  return s;
+}
+
+LpResult solve_halfspaces(const std::vector<HalfSpace>& hs, double r, const Vec3& preferred,
+                          std::vector<HalfSpace>& projected) {
+  LpResult out;
+  const std::size_t fail = solve_3d(hs.data(), hs.size(), r, preferred, Goal::kClosestTo, out.velocity_mps);
+  out.feasible = fail == hs.size();
+  if (!out.feasible) {
+    solve_min_violation(hs.data(), hs.size(), fail, r, projected, out.velocity_mps);
+  }
+  return out;
+}
+
+}  // namespace
+
+LpResult solve_velocity(std::span<const Plane> planes, double max_speed_mps, const Vec3& preferred_mps) {
+  LpScratch& s = lp_scratch();
+  s.hs.clear();
+  for (const Plane& p : planes) {
+    s.hs.push_back({p.normal, p.normal.dot(p.point_mps)});
+  }
+  return solve_halfspaces(s.hs, max_speed_mps, preferred_mps, s.projected);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+Solver::Solver(SolverParams params) : params_(params) { params_.validate(); }
+
+Outcome Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors) const {
+  Outcome out;
+  compute(self, neighbors, out);
+  return out;
+}
+
+namespace {
+
+bool refuse(Outcome& out, std::string reason) {
+  out.status = Status::kRefused;
+  out.refusal_reason = std::move(reason);
+  out.new_velocity_mps = Vec3::Zero();
+  out.feasible = false;
+  out.largest_violation_mps = 0.0;
+  out.constraints.clear();
+  return false;
+}
+
+bool shape_ok(const Ellipsoid& e) { return finite_positive(e.radius_xy_m) && finite_positive(e.half_height_m); }
+
+bool validate_inputs(const AgentState& self, std::span<const Neighbor> neighbors, Outcome& out) {
+  if (!self.velocity_mps.allFinite()) return refuse(out, "self.velocity_mps: not finite");
+  if (!self.preferred_velocity_mps.allFinite()) return refuse(out, "self.preferred_velocity_mps: not finite");
+  if (!shape_ok(self.shape)) return refuse(out, "self.shape: semi-axes must be finite and > 0");
+  if (!std::isfinite(self.max_speed_mps) || self.max_speed_mps < 0.0) {
+    return refuse(out, "self.max_speed_mps: must be finite and >= 0");
+  }
+  if (!finite_positive(self.time_horizon_s)) return refuse(out, "self.time_horizon_s: must be finite and > 0");
+  for (std::size_t j = 0; j < neighbors.size(); ++j) {
+    const Neighbor& nb = neighbors[j];
+    const std::string where = "neighbors[" + std::to_string(j) + "].";
+    if (!nb.p_rel_m.allFinite()) return refuse(out, where + "p_rel_m: not finite");
+    if (!nb.v_rel_mps.allFinite()) return refuse(out, where + "v_rel_mps: not finite");
+    if (!shape_ok(nb.shape)) return refuse(out, where + "shape: semi-axes must be finite and > 0");
+    if (!(nb.responsibility > 0.0 && nb.responsibility <= 1.0)) {
+      return refuse(out, where + "responsibility: must be in (0, 1]");
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors, Outcome& out) const {
+  if (!validate_inputs(self, neighbors, out)) {
+    return;
+  }
+  out.refusal_reason.clear();
+  out.constraints.clear();
+  LpScratch& s = lp_scratch();
+  s.hs.clear();
+  for (const Neighbor& nb : neighbors) {
+    Constraint c = orca_constraint(self, nb, params_.time_step_s);
+    s.hs.push_back({c.plane.normal, c.plane.normal.dot(c.plane.point_mps)});
+    out.constraints.push_back(c);
+  }
+  const LpResult lp = solve_halfspaces(s.hs, self.max_speed_mps, self.preferred_velocity_mps, s.projected);
+  out.new_velocity_mps = lp.velocity_mps;
+  out.feasible = lp.feasible;
+  out.status = lp.feasible ? Status::kFeasible : Status::kInfeasible;
+  double worst = 0.0;
+  for (Constraint& c : out.constraints) {
+    c.violation_mps = c.plane.normal.dot(c.plane.point_mps - out.new_velocity_mps);
+    c.active = c.violation_mps >= -params_.active_tolerance_mps;
+    worst = std::max(worst, c.violation_mps);
+  }
+  out.largest_violation_mps = worst;
+}
+
+}  // namespace orcamesh::orca
