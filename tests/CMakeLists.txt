@@ -1,1 +1,6 @@
 # Whole-system tests: scenarios through real processes, checked against ground truth.
+foreach(dir deploy netns multihost)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,113 @@
+# One drone's control path: detector -> estimator -> avoidance (see ../../README.md, DESIGN.md).
+# Every process of this file reads and writes only rt/${DRONE}/... topics.
+#
+# Containers (one drone per host, the world elsewhere):
+#   DRONE=drone2 ORCAMESH_DISCOVERY_SERVER=10.0.0.1:11811 \
+#     docker-compose -p drone2 -f deploy/compose/drone.yaml up -d
+# Local processes, the same file (build tree instead of /usr/local/bin, deploy/ instead of
+# /etc/orcamesh):
+#   DRONE=drone2 build/common/launcher/orcamesh_launch -f deploy/compose/drone.yaml \
+#     --bin-dir build/services --map /etc/orcamesh=deploy
+#
+# Variables (all but DRONE have defaults):
+#   DRONE                      drone id, drone1 ... (required)
+#   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_DOMAIN            DDS domain id, default 0
+#   ORCAMESH_DISCOVERY         server (default) | peers | localhost
+#   ORCAMESH_DISCOVERY_SERVER  ADDR:PORT of `fastdds discovery` (world.yaml's discovery
+#                              service), default 127.0.0.1:11811
+#   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
+#   ORCAMESH_TRANSPORT         shm_udp (default) | udp
+#   ORCAMESH_DRONE_CONFIG      the drone's configuration file, default
+#                              /etc/orcamesh/config/drone.yaml
+#
+# Discovery needs no multicast across hosts: every participant is a client of the world's
+# discovery server (or, in peers mode, has the other hosts as unicast initial peers).
+#
+# Shared memory: network_mode host + ipc host. Fast DDS takes two processes with the same
+# network identity to be on one host and then moves data through /dev/shm; containers with
+# private /dev/shm (the default ipc) would pass discovery and silently lose every sample. With
+# ipc: host all containers of the host (and the world's, when it runs on the same machine)
+# share the host's /dev/shm, so SHM really carries the 30 Hz images; shm_size does not apply
+# then. Where sharing /dev/shm is not wanted, set ORCAMESH_TRANSPORT=udp: UDP only, nothing
+# in /dev/shm.
+
+x-orcamesh-service: &orcamesh-service
+  image: ${ORCAMESH_IMAGE:-orcamesh:latest}
+  build:
+    context: ../..
+    dockerfile: deploy/Dockerfile
+  network_mode: host
+  ipc: host
+  init: true
+  restart: on-failure
+  stop_signal: SIGTERM
+  stop_grace_period: 5s
+
+services:
+  detector:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_detector
+      - --config
+      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+
+  estimator:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_estimator
+      - --config
+      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [detector]
+
+  avoidance:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_avoidance
+      - --config
+      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    # The avoidance failsafe (hover while relative states are missing) covers the time the
+    # estimator is down; it starts after the estimator only so that start-up is quiet.
+    depends_on: [estimator]

@@ -1,0 +1,219 @@
+# The world: the discovery server, the simulator (the physical world and the drones' sensors
+# and flight controllers), one pilot per drone, the ground-truth logger and the monitor.
+# None of these is in a drone's control path except as the hardware stand-in it replaces
+# (camera, odometry and flight controller in sim; the human operator in pilot).
+#
+# Containers, on the world host (address 10.0.0.1, say):
+#   ORCAMESH_WORLD_ADDR=10.0.0.1 docker-compose -p world -f deploy/compose/world.yaml up -d
+#   ... --profile four  adds the pilots of drone3 and drone4
+# Local processes, the same file:
+#   build/common/launcher/orcamesh_launch -f deploy/compose/world.yaml \
+#     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run
+#
+# Variables (all have defaults):
+#   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_DOMAIN            DDS domain id, default 0
+#   ORCAMESH_WORLD_ADDR        address the discovery server listens on, default 127.0.0.1;
+#                              every drone host sets ORCAMESH_DISCOVERY_SERVER=<this>:PORT
+#   ORCAMESH_DISCOVERY_PORT    default 11811
+#   ORCAMESH_DISCOVERY         server (default) | peers | localhost (then no server is used)
+#   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
+#   ORCAMESH_TRANSPORT         shm_udp (default) | udp
+#   ORCAMESH_SCENARIO          scenario file, default /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_RUN_DIR           where the logger writes its database, default /var/lib/orcamesh
+#
+# Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
+# fastdds-tools package) is the one address every participant is given. Shared memory: as in
+# drone.yaml, network_mode host + ipc host so that SHM between the world's processes (and a
+# drone's on the same machine) really carries data; ORCAMESH_TRANSPORT=udp avoids /dev/shm.
+
+x-orcamesh-service: &orcamesh-service
+  image: ${ORCAMESH_IMAGE:-orcamesh:latest}
+  build:
+    context: ../..
+    dockerfile: deploy/Dockerfile
+  network_mode: host
+  ipc: host
+  init: true
+  restart: on-failure
+  stop_signal: SIGTERM
+  stop_grace_period: 5s
+
+services:
+  discovery:
+    <<: *orcamesh-service
+    command:
+      - fastdds
+      - discovery
+      - -i
+      - "0"
+      - -l
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}
+      - -p
+      - ${ORCAMESH_DISCOVERY_PORT:-11811}
+    restart: always
+
+  sim:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_sim
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    # After the logger, so that the logger is there for the first motion-capture frames.
+    depends_on: [discovery, groundtruth_logger]
+
+  pilot_drone1:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone1
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone2:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone2
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone3:
+    <<: *orcamesh-service
+    profiles: [four]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone3
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone4:
+    <<: *orcamesh-service
+    profiles: [four]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone4
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  groundtruth_logger:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_groundtruth_logger
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --db
+      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}/groundtruth.sqlite
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    volumes:
+      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
+    depends_on: [discovery]
+
+  monitor:
+    <<: *orcamesh-service
+    # In a container there is no terminal: a plain-text report every few seconds goes to the
+    # container's log (docker-compose logs -f monitor). For the live view, run
+    # orcamesh_monitor on a terminal with the same discovery options.
+    command:
+      - /usr/local/bin/orcamesh_monitor
+      - --plain
+      - --period
+      - "5"
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]

@@ -1,0 +1,7 @@
+# Deployment files: every compose file validated offline (docker-compose config, no engine),
+# and read by orcamesh_launch to the same services and commands.
+add_test(NAME deploy.compose_files_validate_offline_and_match_the_launcher
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:orcamesh_launch>)
+set_tests_properties(deploy.compose_files_validate_offline_and_match_the_launcher
+                     PROPERTIES LABELS "deploy" TIMEOUT 120)

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Validates every compose file of deploy/compose offline with `docker-compose config` (no
+# engine needed) and checks the properties the deployment relies on.
+# Usage: compose_config_test.sh REPO_ROOT ORCAMESH_LAUNCH
+set -uo pipefail
+root=${1:?usage: compose_config_test.sh REPO_ROOT ORCAMESH_LAUNCH}
+launcher=${2:?usage: compose_config_test.sh REPO_ROOT ORCAMESH_LAUNCH}
+compose_dir="$root/deploy/compose"
+command -v docker-compose >/dev/null || { echo "FAIL: docker-compose is not installed (deploy/install-deps.sh installs it)"; exit 1; }
+
+fails=0
+check() {
+  local what=$1
+  shift
+  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
+}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# Every file, with the variables each needs, validates.
+check "drone.yaml validates for drone1" env DRONE=drone1 docker-compose -f "$compose_dir/drone.yaml" config -q
+check "drone.yaml validates for drone4 with peers discovery and UDP only" \
+  env DRONE=drone4 ORCAMESH_DISCOVERY=peers ORCAMESH_PEERS=10.77.0.1,10.77.0.2 ORCAMESH_TRANSPORT=udp \
+  docker-compose -f "$compose_dir/drone.yaml" config -q
+check "world.yaml validates" docker-compose -f "$compose_dir/world.yaml" config -q
+check "world.yaml validates with the four-drone profile" \
+  docker-compose -f "$compose_dir/world.yaml" --profile four config -q
+for f in "$compose_dir"/*.yaml; do
+  check "$(basename "$f") validates with DRONE set" env DRONE=drone1 docker-compose -f "$f" config -q
+done
+
+# drone.yaml refuses to run without a drone id, naming the variable.
+env -u DRONE docker-compose -f "$compose_dir/drone.yaml" config -q >"$tmp/err" 2>&1
+rc=$?
+check "drone.yaml without DRONE fails (rc $rc)" [ "$rc" -ne 0 ]
+check "... and the message names DRONE" grep -q "set DRONE" "$tmp/err"
+
+# The resolved files keep the settings the deployment relies on, for every service.
+DRONE=drone2 docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/drone.yaml"
+docker-compose -f "$compose_dir/world.yaml" --profile four config >"$tmp/world.yaml"
+props=$(cat <<'PY'
+import sys, yaml
+doc = yaml.safe_load(open(sys.argv[1]))
+expect = sys.argv[2].split(",")
+services = doc["services"]
+bad = []
+if sorted(services) != sorted(expect):
+    bad.append("services %s, expected %s" % (sorted(services), sorted(expect)))
+for name, s in services.items():
+    if s.get("restart") not in ("always", "on-failure", "unless-stopped"):
+        bad.append(name + ": no restart policy")
+    if s.get("network_mode") != "host" or s.get("ipc") != "host":
+        bad.append(name + ": needs network_mode host and ipc host (SHM across containers)")
+    cmd = s.get("command") or []
+    if name != "discovery":
+        if "--discovery" not in cmd or "--domain" not in cmd:
+            bad.append(name + ": no --discovery/--domain options")
+        else:
+            mode = cmd[cmd.index("--discovery") + 1]
+            if mode not in ("server", "peers"):
+                bad.append(name + ": default discovery %s needs multicast or stays on one host" % mode)
+if bad: print("\n".join(bad))
+sys.exit(1 if bad else 0)
+PY
+)
+check "drone.yaml: detector, estimator, avoidance; restart, host network+ipc, server discovery" \
+  python3 -c "$props" "$tmp/drone.yaml" detector,estimator,avoidance
+check "world.yaml: discovery, sim, pilots, logger, monitor; restart, host network+ipc, server discovery" \
+  python3 -c "$props" "$tmp/world.yaml" \
+  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,groundtruth_logger,monitor
+check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
+
+# The launcher reads the same files to the same services and commands as docker-compose.
+cmp_services() {  # file profile-args... : same service names and argv as docker-compose config
+  local f=$1
+  shift
+  DRONE=drone2 "$launcher" -f "$f" "$@" --dry-run >"$tmp/dry" || return 1
+  DRONE=drone2 docker-compose -f "$f" "$@" config >"$tmp/dc" || return 1
+  python3 - "$tmp/dry" "$tmp/dc" <<'PY'
+import shlex, sys, yaml
+dry, dc = sys.argv[1], sys.argv[2]
+launch = {}
+name = None
+for line in open(dry):
+    if not line.startswith(" "):
+        name = line.strip().rstrip(":")
+    elif line.strip().startswith("command:"):
+        launch[name] = shlex.split(line.strip()[len("command:"):])
+compose = {n: [str(a) for a in s["command"]] for n, s in yaml.safe_load(open(dc))["services"].items()}
+if launch != compose:
+    for n in sorted(set(launch) | set(compose)):
+        if launch.get(n) != compose.get(n):
+            print("differs:", n, launch.get(n), compose.get(n))
+    sys.exit(1)
+PY
+}
+check "launcher and docker-compose agree on drone.yaml" cmp_services "$compose_dir/drone.yaml"
+check "launcher and docker-compose agree on world.yaml (profile four)" cmp_services "$compose_dir/world.yaml" --profile four
+
+[ "$fails" -eq 0 ] && echo "compose config: all passed" || echo "compose config: $fails failed"
+[ "$fails" -eq 0 ]
