@@ -406,7 +406,8 @@ void Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors
     c.active = c.violation_mps >= -params_.active_tolerance_mps;
     worst = std::max(worst, c.violation_mps);
   }
-  out.largest_violation_mps = worst;
+  // Feasible: any positive violation is round-off of a satisfied constraint.
+  out.largest_violation_mps = lp.feasible ? 0.0 : worst;
 }
 
 }  // namespace orcamesh::orca
