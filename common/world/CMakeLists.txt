@@ -1,0 +1,21 @@
+# The simulated world: quadrotor dynamics, cameras with real AprilTags, odometry, motion
+# capture, collisions, pilots and scenario files. No DDS.
+orcamesh_library(world
+  SOURCES src/scenario.cpp src/renderer.cpp src/world.cpp src/pilot.cpp
+  DEPS orcamesh::geometry orcamesh::config Eigen3::Eigen opencv_core
+  PRIVATE_DEPS opencv_imgproc apriltag::apriltag)
+
+orcamesh_test(world_test
+  SOURCES test/dynamics_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp
+          test/pilot_test.cpp
+  DEPS orcamesh::world apriltag::apriltag opencv_imgproc
+  LABELS core)
+target_compile_definitions(world_test PRIVATE
+  ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+
+orcamesh_benchmark(world_bench SOURCES bench/world_bench.cpp DEPS orcamesh::world apriltag::apriltag)
+
+# The gamepad pilot: the only SDL2 user, kept out of the world core.
+if(TARGET SDL2::SDL2)
+  add_subdirectory(gamepad)
+endif()

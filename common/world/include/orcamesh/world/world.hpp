@@ -1,0 +1,171 @@
+#pragma once
+// The simulated physical world: N quadrotors, their sensors, motion capture and collisions.
+// Deterministic for a scenario's seed and a given sequence of calls. No DDS, no wall clock:
+// time is the world's own (t = k / physics_rate_hz after k integration steps).
+//
+// Vehicle model (per drone, integrated at physics_rate_hz with semi-implicit Euler):
+//   The on-board controller (the AR.Drone's own firmware) receives a velocity command v* in
+//   world-aligned axes *with the drone's own heading estimate* (yaw_est = yaw + yaw_bias), as
+//   every other core uses, and its own velocity estimate (the downward camera's, biased):
+//     v*_h   = Rz(-yaw_est) v*_xy,   v_est_h = (1+s) Rz(-yaw) v_xy + b     (heading frame)
+//     a_des  = k_v (v*_h - v_est_h) + drag * v*_h                           (drag feed-forward)
+//     pitch* = atan(a_des_x / g),  roll* = -atan(a_des_y / g),  each clamped to +-tilt_max
+//     roll, pitch -> roll*, pitch*  first order with attitude_time_constant_s
+//     thrust T per unit mass holds the vertical-speed loop: T cos(roll) cos(pitch) = g + (vz* - vz)/tau_z
+//     a = T * R e_z - g e_z - drag * (v - w)_xy,   w = Ornstein-Uhlenbeck gust
+//   Yaw is held at its start value. The ground (z = 0) stops descent. Commands older than
+//   command_timeout_s (or none yet) mean hover: v* = 0.
+//   Collisions do not change the motion (no contact forces); they are reported.
+//
+// Sensors (samples appear when the world's time crosses their tick, stamped with that time):
+//   odometry at odometry.rate_hz per drone, motion capture at mocap.rate_hz, camera frames at
+//   camera.rate_hz (the caller renders on demand when step() reports a frame tick).
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "orcamesh/geometry/geometry.hpp"
+#include "orcamesh/world/camera.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::world {
+
+/// True state of one drone.
+struct DroneTruth {
+  Vec3 p_world_m{0.0, 0.0, 0.0};
+  Vec3 v_world_mps{0.0, 0.0, 0.0};
+  Quat q_world_body = Quat::Identity();
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double yaw_rad = 0.0;
+  Vec3 wind_world_mps{0.0, 0.0, 0.0};
+  bool hovering = true;  ///< true while the command is missing or timed out
+};
+
+/// One motion-capture frame: every drone's pose and velocity (index = drone index).
+struct MocapFrame {
+  double stamp_s = 0.0;
+  std::uint64_t seq = 0;  ///< 0 before the first frame
+  struct Body {
+    Vec3 p_world_m{0.0, 0.0, 0.0};
+    Vec3 v_world_mps{0.0, 0.0, 0.0};
+    Quat q_world_body = Quat::Identity();
+  };
+  std::vector<Body> bodies;
+};
+
+/// On-board odometry of one drone, as the AR.Drone's navdata gives it.
+struct OdometrySample {
+  double stamp_s = 0.0;
+  std::uint64_t seq = 0;  ///< 0 before the first sample
+  /// Velocity in the heading frame (x forward, y left, z up; yawed body axes, level).
+  Vec3 v_heading_mps{0.0, 0.0, 0.0};
+  /// The same velocity in world-aligned axes with the drone's own yaw estimate:
+  /// Rz(yaw_est) v_heading. This is what the estimator and avoidance use.
+  Vec3 v_world_est_mps{0.0, 0.0, 0.0};
+  /// Attitude estimate (roll/pitch noisy, yaw with a drifting bias).
+  Quat q_world_body_est = Quat::Identity();
+  double altitude_m = 0.0;
+};
+
+/// One contact episode of two drones' contact ellipsoids.
+struct CollisionEvent {
+  std::size_t a = 0;
+  std::size_t b = 0;
+  double start_s = 0.0;
+  double end_s = -1.0;             ///< < 0 while still in contact
+  /// Penetration along the centre line: |d| (1/n - 1) where n is the normalised distance of
+  /// the centre offset d in the Minkowski sum of the two ellipsoids (m).
+  double max_depth_m = 0.0;
+  double max_depth_time_s = 0.0;
+};
+
+/// What a step() crossed.
+struct StepReport {
+  int odometry_ticks = 0;  ///< new odometry samples (per drone)
+  int mocap_ticks = 0;
+  int camera_ticks = 0;    ///< camera frames due: render now (stamp = time())
+  int new_collisions = 0;
+};
+
+/// Outcome of set_command().
+enum class CommandOutcome { accepted, rejected_non_finite, rejected_bad_index };
+
+class World {
+ public:
+  /// Validates the scenario (std::invalid_argument naming the field) and places the drones
+  /// at their start poses, hovering.
+  explicit World(Scenario scenario);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  const Scenario& scenario() const { return scenario_; }
+  std::size_t size() const { return truth_.size(); }
+  const std::string& name(std::size_t i) const { return scenario_.drones.at(i).name; }
+  /// Index of a drone by name; throws std::out_of_range.
+  std::size_t index_of(const std::string& name) const { return scenario_.index_of(name); }
+  /// World time (s).
+  double time() const { return static_cast<double>(step_count_) / scenario_.physics_rate_hz; }
+
+  /// Advances truth by dt_s >= 0 (finite; else std::invalid_argument), in whole physics
+  /// steps (a remainder is carried to the next call).
+  StepReport step(double dt_s);
+
+  /// Velocity command for drone i (world-aligned axes with the drone's heading estimate),
+  /// measured at stamp_s (its age is judged against time()). Non-finite commands are counted
+  /// and dropped.
+  CommandOutcome set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps);
+  std::uint64_t rejected_commands() const { return rejected_commands_; }
+
+  /// Renders drone i's forward camera at the current time into out (CV_8UC1).
+  /// Returns the stamp (time()).
+  double render_camera(std::size_t i, cv::Mat& out_gray);
+  const CameraIntrinsics& camera_intrinsics() const;
+  /// Camera pose of drone i now (for tests and visualisation).
+  CameraPose camera_pose_of(std::size_t i) const;
+  const Renderer& renderer() const;
+
+  /// Latest odometry of drone i (seq 0 before the first tick).
+  const OdometrySample& odometry(std::size_t i) const { return odometry_.at(i); }
+  /// Latest motion-capture frame.
+  const MocapFrame& mocap() const { return mocap_; }
+  /// Truth now (index = drone index).
+  const std::vector<DroneTruth>& truth() const { return truth_; }
+  /// Every contact episode so far, in order of start.
+  const std::vector<CollisionEvent>& collisions() const { return collisions_; }
+
+ private:
+  struct Vehicle;
+  void physics_step(double h);
+  void sample_odometry();
+  void sample_mocap();
+  void check_collisions();
+
+  Scenario scenario_;
+  std::vector<DroneTruth> truth_;
+  std::vector<Vehicle> vehicles_;
+  std::vector<OdometrySample> odometry_;
+  MocapFrame mocap_;
+  std::vector<CollisionEvent> collisions_;
+  std::vector<long> open_collision_;  // per pair: index into collisions_ or -1
+  std::unique_ptr<Renderer> renderer_;
+  std::vector<std::mt19937_64> camera_rngs_;
+  std::mt19937_64 mocap_rng_;
+  std::uint64_t step_count_ = 0;
+  double pending_s_ = 0.0;
+  std::uint64_t odometry_ticks_ = 0;
+  std::uint64_t mocap_ticks_ = 0;
+  std::uint64_t camera_ticks_ = 0;
+  std::uint64_t rejected_commands_ = 0;
+};
+
+/// A seed for stream `stream` of a scenario seed (splitmix64 of both).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace orcamesh::world

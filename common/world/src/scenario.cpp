@@ -1,0 +1,412 @@
+#include "orcamesh/world/scenario.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "orcamesh/config/config.hpp"
+
+namespace orcamesh::world {
+
+namespace {
+
+void check(bool ok, const std::string& field, const std::string& reason) {
+  if (!ok) throw std::invalid_argument(field + ": " + reason);
+}
+
+void in_range(double v, double lo, double hi, const std::string& field, bool open_lo = false) {
+  std::ostringstream os;
+  os << "must be in " << (open_lo ? "(" : "[") << lo << ", " << hi << "], got " << v;
+  check(std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi, field, os.str());
+}
+
+constexpr int kTagIdMax = 586;  // tag36h11 has 587 codes
+
+}  // namespace
+
+const char* face_name(Face f) {
+  switch (f) {
+    case Face::front: return "front";
+    case Face::left: return "left";
+    case Face::back: return "back";
+    case Face::right: return "right";
+  }
+  return "?";
+}
+
+const char* pilot_type_name(PilotSpec::Type t) {
+  switch (t) {
+    case PilotSpec::Type::straight: return "straight";
+    case PilotSpec::Type::malicious: return "malicious";
+    case PilotSpec::Type::stationary: return "stationary";
+    case PilotSpec::Type::gamepad: return "gamepad";
+  }
+  return "?";
+}
+
+void DynamicsParams::validate() const {
+  in_range(tilt_max_rad, 0.0, 0.6, "dynamics.tilt_max_rad", true);
+  in_range(attitude_time_constant_s, 0.0, 1.0, "dynamics.attitude_time_constant_s", true);
+  in_range(drag_per_s, 0.0, 5.0, "dynamics.drag_per_s");
+  in_range(velocity_gain_per_s, 0.0, 20.0, "dynamics.velocity_gain_per_s", true);
+  in_range(vertical_time_constant_s, 0.0, 5.0, "dynamics.vertical_time_constant_s", true);
+  in_range(vz_max_mps, 0.0, 5.0, "dynamics.vz_max_mps", true);
+  in_range(max_speed_mps, 0.0, 10.0, "dynamics.max_speed_mps", true);
+  in_range(command_timeout_s, 0.0, 10.0, "dynamics.command_timeout_s", true);
+  in_range(gravity_mps2, 1.0, 20.0, "dynamics.gravity_mps2");
+}
+
+void GustParams::validate() const {
+  in_range(sigma_mps, 0.0, 5.0, "gusts.sigma_mps");
+  in_range(correlation_time_s, 0.0, 100.0, "gusts.correlation_time_s", true);
+}
+
+void BodyParams::validate() const {
+  in_range(contact.radius_xy_m, 0.0, 5.0, "body.contact_radius_xy_m", true);
+  in_range(contact.half_height_m, 0.0, 5.0, "body.contact_half_height_m", true);
+  in_range(tag_size_m, 0.02, 2.0, "body.tag_size_m");
+  in_range(frame_span_m, 0.0, 5.0, "body.frame_span_m");
+  in_range(frame_thickness_m, 0.0, 1.0, "body.frame_thickness_m");
+  in_range(body_albedo, 0.0, 1.0, "body.body_albedo");
+  in_range(frame_albedo, 0.0, 1.0, "body.frame_albedo");
+  in_range(tag_white_albedo, 0.0, 1.0, "body.tag_white_albedo");
+  in_range(tag_black_albedo, 0.0, 1.0, "body.tag_black_albedo");
+  check(tag_white_albedo > tag_black_albedo, "body.tag_white_albedo", "must be above tag_black_albedo");
+}
+
+void CameraParams::validate() const {
+  in_range(width_px, 16, 4096, "camera.width_px");
+  in_range(height_px, 16, 4096, "camera.height_px");
+  in_range(hfov_deg, 10.0, 170.0, "camera.hfov_deg");
+  in_range(rate_hz, 0.0, 1000.0, "camera.rate_hz", true);
+  check(position_body_m.allFinite(), "camera.position_body_m", "must be finite");
+  in_range(exposure_gain, 0.05, 10.0, "camera.exposure_gain");
+  in_range(blur_sigma_px, 0.0, 5.0, "camera.blur_sigma_px");
+  in_range(noise_sigma, 0.0, 50.0, "camera.noise_sigma");
+  in_range(exposure_time_s, 0.0, 0.1, "camera.exposure_time_s");
+  in_range(background_top, 0.0, 255.0, "camera.background_top");
+  in_range(background_horizon, 0.0, 255.0, "camera.background_horizon");
+  in_range(background_floor, 0.0, 255.0, "camera.background_floor");
+}
+
+void OdometryParams::validate() const {
+  in_range(rate_hz, 0.0, 1000.0, "odometry.rate_hz", true);
+  in_range(velocity_noise_mps, 0.0, 2.0, "odometry.velocity_noise_mps");
+  in_range(velocity_bias_sigma_mps, 0.0, 2.0, "odometry.velocity_bias_sigma_mps");
+  in_range(velocity_bias_time_s, 0.0, 1e4, "odometry.velocity_bias_time_s", true);
+  in_range(velocity_scale_sigma, 0.0, 0.5, "odometry.velocity_scale_sigma");
+  in_range(vertical_noise_mps, 0.0, 2.0, "odometry.vertical_noise_mps");
+  in_range(attitude_noise_rad, 0.0, 0.5, "odometry.attitude_noise_rad");
+  in_range(yaw_bias_sigma_rad, 0.0, 1.0, "odometry.yaw_bias_sigma_rad");
+  in_range(yaw_bias_time_s, 0.0, 1e4, "odometry.yaw_bias_time_s", true);
+  in_range(altitude_noise_m, 0.0, 1.0, "odometry.altitude_noise_m");
+}
+
+void MocapParams::validate() const {
+  in_range(rate_hz, 0.0, 1000.0, "mocap.rate_hz", true);
+  in_range(position_noise_m, 0.0, 0.1, "mocap.position_noise_m");
+  in_range(velocity_noise_mps, 0.0, 1.0, "mocap.velocity_noise_mps");
+}
+
+std::vector<TagSpec> default_tags(std::size_t index) {
+  std::vector<TagSpec> tags;
+  for (int f = 0; f < 4; ++f) tags.push_back({static_cast<int>(4 * index) + f, static_cast<Face>(f)});
+  return tags;
+}
+
+void Scenario::validate() const {
+  in_range(duration_s, 0.0, 1e5, "duration_s", true);
+  in_range(physics_rate_hz, 50.0, 10000.0, "physics_rate_hz");
+  dynamics.validate();
+  gusts.validate();
+  body.validate();
+  camera.validate();
+  odometry.validate();
+  mocap.validate();
+  check(!drones.empty(), "drones", "must name at least one drone");
+  std::set<std::string> names;
+  std::set<int> ids;
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    const DroneSpec& d = drones[i];
+    const std::string f = "drones[" + std::to_string(i) + "]";
+    check(!d.name.empty(), f + ".name", "must not be empty");
+    check(names.insert(d.name).second, f + ".name", "duplicate drone name '" + d.name + "'");
+    check(d.start_position_m.allFinite(), f + ".start.position_m", "must be finite");
+    check(std::isfinite(d.start_yaw_rad), f + ".start.yaw_deg", "must be finite");
+    in_range(d.tag_size_m, 0.02, 2.0, f + ".tag_size_m");
+    std::set<int> faces;
+    for (std::size_t k = 0; k < d.tags.size(); ++k) {
+      const std::string tf = f + ".tags[" + std::to_string(k) + "]";
+      check(d.tags[k].id >= 0 && d.tags[k].id <= kTagIdMax, tf + ".id", "must be a tag36h11 id in [0, 586]");
+      check(ids.insert(d.tags[k].id).second, tf + ".id", "tag id " + std::to_string(d.tags[k].id) + " used twice");
+      check(faces.insert(static_cast<int>(d.tags[k].face)).second, tf + ".face", "face used twice on one drone");
+    }
+    const PilotSpec& p = d.pilot;
+    const std::string pf = f + ".pilot";
+    in_range(p.speed_mps, 0.0, 5.0, pf + ".speed_mps");
+    check(p.direction.allFinite() && p.direction.norm() > 1e-9, pf + ".direction", "must be a non-zero vector");
+    check(std::isfinite(p.altitude_m), pf + ".altitude_m", "must be finite");
+    in_range(p.altitude_gain_per_s, 0.0, 5.0, pf + ".altitude_gain_per_s");
+    in_range(p.start_time_s, 0.0, 1e4, pf + ".start_time_s");
+    in_range(p.reaction_time_s, 0.0, 2.0, pf + ".reaction_time_s");
+    in_range(p.jitter_sigma_mps, 0.0, 2.0, pf + ".jitter_sigma_mps");
+    in_range(p.jitter_time_s, 0.0, 100.0, pf + ".jitter_time_s", true);
+    in_range(p.lead_time_s, 0.0, 10.0, pf + ".lead_time_s");
+    in_range(p.device_index, 0, 16, pf + ".device_index");
+    in_range(p.deadzone, 0.0, 0.9, pf + ".deadzone");
+    in_range(p.expo, 0.0, 1.0, pf + ".expo");
+    in_range(p.max_speed_mps, 0.0, 5.0, pf + ".max_speed_mps", true);
+    in_range(p.max_vz_mps, 0.0, 5.0, pf + ".max_vz_mps", true);
+    if (p.type == PilotSpec::Type::malicious) {
+      check(!p.target.empty(), pf + ".target", "a malicious pilot needs a target drone name");
+      check(p.target != d.name, pf + ".target", "must name another drone");
+    }
+  }
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    const PilotSpec& p = drones[i].pilot;
+    if (p.type == PilotSpec::Type::malicious) {
+      check(names.count(p.target) > 0, "drones[" + std::to_string(i) + "].pilot.target",
+            "unknown drone '" + p.target + "'");
+    }
+  }
+}
+
+std::size_t Scenario::index_of(const std::string& name) const {
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    if (drones[i].name == name) return i;
+  }
+  throw std::out_of_range("no drone named '" + name + "'");
+}
+
+namespace {
+
+using config::Node;
+
+Vec3 read_vec3(const Node& n, std::string_view key, const Vec3& fallback) {
+  if (!n.has(key)) return fallback;
+  const std::vector<double> v = n.get<std::vector<double>>(key);
+  if (v.size() != 3) n.fail(key, "must be a list of 3 numbers, got " + std::to_string(v.size()));
+  const Vec3 out(v[0], v[1], v[2]);
+  if (!out.allFinite()) n.fail(key, "must be finite");
+  return out;
+}
+
+double num(const Node& n, std::string_view key, double fallback, double lo, double hi) {
+  return n.number_in(key, fallback, lo, hi);
+}
+
+void read_dynamics(const Node& n, DynamicsParams& p) {
+  p.tilt_max_rad = num(n, "tilt_max_rad", p.tilt_max_rad, 1e-6, 0.6);
+  p.attitude_time_constant_s = num(n, "attitude_time_constant_s", p.attitude_time_constant_s, 1e-4, 1.0);
+  p.drag_per_s = num(n, "drag_per_s", p.drag_per_s, 0.0, 5.0);
+  p.velocity_gain_per_s = num(n, "velocity_gain_per_s", p.velocity_gain_per_s, 1e-3, 20.0);
+  p.vertical_time_constant_s = num(n, "vertical_time_constant_s", p.vertical_time_constant_s, 1e-3, 5.0);
+  p.vz_max_mps = num(n, "vz_max_mps", p.vz_max_mps, 1e-3, 5.0);
+  p.max_speed_mps = num(n, "max_speed_mps", p.max_speed_mps, 1e-3, 10.0);
+  p.command_timeout_s = num(n, "command_timeout_s", p.command_timeout_s, 1e-3, 10.0);
+  p.gravity_mps2 = num(n, "gravity_mps2", p.gravity_mps2, 1.0, 20.0);
+}
+
+void read_gusts(const Node& n, GustParams& p) {
+  p.sigma_mps = num(n, "sigma_mps", p.sigma_mps, 0.0, 5.0);
+  p.correlation_time_s = num(n, "correlation_time_s", p.correlation_time_s, 1e-3, 100.0);
+}
+
+void read_body(const Node& n, BodyParams& p) {
+  p.contact.radius_xy_m = num(n, "contact_radius_xy_m", p.contact.radius_xy_m, 1e-3, 5.0);
+  p.contact.half_height_m = num(n, "contact_half_height_m", p.contact.half_height_m, 1e-3, 5.0);
+  p.tag_size_m = num(n, "tag_size_m", p.tag_size_m, 0.02, 2.0);
+  p.frame_span_m = num(n, "frame_span_m", p.frame_span_m, 0.0, 5.0);
+  p.frame_thickness_m = num(n, "frame_thickness_m", p.frame_thickness_m, 0.0, 1.0);
+  p.body_albedo = num(n, "body_albedo", p.body_albedo, 0.0, 1.0);
+  p.frame_albedo = num(n, "frame_albedo", p.frame_albedo, 0.0, 1.0);
+  p.tag_white_albedo = num(n, "tag_white_albedo", p.tag_white_albedo, 0.0, 1.0);
+  p.tag_black_albedo = num(n, "tag_black_albedo", p.tag_black_albedo, 0.0, 1.0);
+  if (p.tag_white_albedo <= p.tag_black_albedo) n.fail("tag_white_albedo", "must be above tag_black_albedo");
+}
+
+void read_camera(const Node& n, CameraParams& p) {
+  p.width_px = static_cast<int>(num(n, "width_px", p.width_px, 16, 4096));
+  p.height_px = static_cast<int>(num(n, "height_px", p.height_px, 16, 4096));
+  if (n.has("width_px") && n.get<double>("width_px") != p.width_px) n.fail("width_px", "must be an integer");
+  if (n.has("height_px") && n.get<double>("height_px") != p.height_px) n.fail("height_px", "must be an integer");
+  p.hfov_deg = num(n, "hfov_deg", p.hfov_deg, 10.0, 170.0);
+  p.rate_hz = num(n, "rate_hz", p.rate_hz, 1e-3, 1000.0);
+  p.position_body_m = read_vec3(n, "position_body_m", p.position_body_m);
+  p.exposure_gain = num(n, "exposure_gain", p.exposure_gain, 0.05, 10.0);
+  p.blur_sigma_px = num(n, "blur_sigma_px", p.blur_sigma_px, 0.0, 5.0);
+  p.noise_sigma = num(n, "noise_sigma", p.noise_sigma, 0.0, 50.0);
+  p.exposure_time_s = num(n, "exposure_time_s", p.exposure_time_s, 0.0, 0.1);
+  p.background_top = num(n, "background_top", p.background_top, 0.0, 255.0);
+  p.background_horizon = num(n, "background_horizon", p.background_horizon, 0.0, 255.0);
+  p.background_floor = num(n, "background_floor", p.background_floor, 0.0, 255.0);
+}
+
+void read_odometry(const Node& n, OdometryParams& p) {
+  p.rate_hz = num(n, "rate_hz", p.rate_hz, 1e-3, 1000.0);
+  p.velocity_noise_mps = num(n, "velocity_noise_mps", p.velocity_noise_mps, 0.0, 2.0);
+  p.velocity_bias_sigma_mps = num(n, "velocity_bias_sigma_mps", p.velocity_bias_sigma_mps, 0.0, 2.0);
+  p.velocity_bias_time_s = num(n, "velocity_bias_time_s", p.velocity_bias_time_s, 1e-3, 1e4);
+  p.velocity_scale_sigma = num(n, "velocity_scale_sigma", p.velocity_scale_sigma, 0.0, 0.5);
+  p.vertical_noise_mps = num(n, "vertical_noise_mps", p.vertical_noise_mps, 0.0, 2.0);
+  p.attitude_noise_rad = num(n, "attitude_noise_rad", p.attitude_noise_rad, 0.0, 0.5);
+  p.yaw_bias_sigma_rad = num(n, "yaw_bias_sigma_rad", p.yaw_bias_sigma_rad, 0.0, 1.0);
+  p.yaw_bias_time_s = num(n, "yaw_bias_time_s", p.yaw_bias_time_s, 1e-3, 1e4);
+  p.altitude_noise_m = num(n, "altitude_noise_m", p.altitude_noise_m, 0.0, 1.0);
+}
+
+void read_mocap(const Node& n, MocapParams& p) {
+  p.rate_hz = num(n, "rate_hz", p.rate_hz, 1e-3, 1000.0);
+  p.position_noise_m = num(n, "position_noise_m", p.position_noise_m, 0.0, 0.1);
+  p.velocity_noise_mps = num(n, "velocity_noise_mps", p.velocity_noise_mps, 0.0, 1.0);
+}
+
+Face read_face(const Node& n) {
+  const std::string s = n.get<std::string>("face");
+  for (int f = 0; f < 4; ++f) {
+    if (s == face_name(static_cast<Face>(f))) return static_cast<Face>(f);
+  }
+  n.fail("face", "must be one of front, left, back, right (got '" + s + "')");
+}
+
+void read_pilot(const Node& n, PilotSpec& p) {
+  const std::string type = n.get_or<std::string>("type", "stationary");
+  bool known = false;
+  for (auto t : {PilotSpec::Type::straight, PilotSpec::Type::malicious, PilotSpec::Type::stationary,
+                 PilotSpec::Type::gamepad}) {
+    if (type == pilot_type_name(t)) {
+      p.type = t;
+      known = true;
+    }
+  }
+  if (!known) n.fail("type", "must be one of straight, malicious, stationary, gamepad (got '" + type + "')");
+  p.speed_mps = num(n, "speed_mps", p.speed_mps, 0.0, 5.0);
+  p.direction = read_vec3(n, "direction", p.direction);
+  if (p.direction.norm() < 1e-9) n.fail("direction", "must be a non-zero vector");
+  p.direction.normalize();
+  p.altitude_m = num(n, "altitude_m", p.altitude_m, -1.0, 100.0);
+  p.altitude_gain_per_s = num(n, "altitude_gain_per_s", p.altitude_gain_per_s, 0.0, 5.0);
+  p.start_time_s = num(n, "start_time_s", p.start_time_s, 0.0, 1e4);
+  p.reaction_time_s = num(n, "reaction_time_s", p.reaction_time_s, 0.0, 2.0);
+  p.jitter_sigma_mps = num(n, "jitter_sigma_mps", p.jitter_sigma_mps, 0.0, 2.0);
+  p.jitter_time_s = num(n, "jitter_time_s", p.jitter_time_s, 1e-3, 100.0);
+  p.target = n.get_or<std::string>("target", p.target);
+  p.lead_time_s = num(n, "lead_time_s", p.lead_time_s, 0.0, 10.0);
+  p.device_index = static_cast<int>(num(n, "device_index", p.device_index, 0, 16));
+  p.deadzone = num(n, "deadzone", p.deadzone, 0.0, 0.9);
+  p.expo = num(n, "expo", p.expo, 0.0, 1.0);
+  p.max_speed_mps = num(n, "max_speed_mps", p.max_speed_mps, 1e-3, 5.0);
+  p.max_vz_mps = num(n, "max_vz_mps", p.max_vz_mps, 1e-3, 5.0);
+  if (p.type == PilotSpec::Type::malicious && p.target.empty()) {
+    n.fail("target", "a malicious pilot needs a target drone name");
+  }
+}
+
+}  // namespace
+
+Scenario scenario_from_yaml(const Node& root) {
+  Scenario s;
+  if (!root.is_map()) root.fail("", "a scenario must be a map");
+  const double seed = root.number_in("seed", 1.0, 0.0, 9007199254740992.0);
+  if (seed != std::floor(seed)) root.fail("seed", "must be a non-negative integer");
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.duration_s = root.number_in("duration_s", s.duration_s, 1e-6, 1e5);
+  s.physics_rate_hz = root.number_in("physics_rate_hz", s.physics_rate_hz, 50.0, 10000.0);
+  if (auto n = root.optional_child("dynamics")) read_dynamics(*n, s.dynamics);
+  if (auto n = root.optional_child("gusts")) read_gusts(*n, s.gusts);
+  if (auto n = root.optional_child("body")) read_body(*n, s.body);
+  if (auto n = root.optional_child("camera")) read_camera(*n, s.camera);
+  if (auto n = root.optional_child("odometry")) read_odometry(*n, s.odometry);
+  if (auto n = root.optional_child("mocap")) read_mocap(*n, s.mocap);
+
+  const Node drones = root.child("drones");
+  const std::size_t count = drones.size();
+  if (count == 0) drones.fail("", "must name at least one drone");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Node dn = drones.at(i);
+    DroneSpec d;
+    d.name = dn.get_or<std::string>("name", "drone" + std::to_string(i + 1));
+    if (d.name.empty()) dn.fail("name", "must not be empty");
+    if (!names.insert(d.name).second) dn.fail("name", "duplicate drone name '" + d.name + "'");
+    if (auto st = dn.optional_child("start")) {
+      d.start_position_m = read_vec3(*st, "position_m", d.start_position_m);
+      d.start_yaw_rad = st->number_in("yaw_deg", 0.0, -360.0, 360.0) * M_PI / 180.0;
+    }
+    d.cooperative = dn.get_or<bool>("cooperative", true);
+    d.tag_size_m = dn.number_in("tag_size_m", s.body.tag_size_m, 0.02, 2.0);
+    if (auto tags = dn.optional_child("tags")) {
+      for (std::size_t k = 0; k < tags->size(); ++k) {
+        const Node tn = tags->at(k);
+        TagSpec t;
+        const double id = tn.number_in("id", 0.0, 586.0);
+        if (id != std::floor(id)) tn.fail("id", "must be an integer");
+        t.id = static_cast<int>(id);
+        t.face = read_face(tn);
+        d.tags.push_back(t);
+      }
+    } else {
+      d.tags = default_tags(i);
+    }
+    if (auto pn = dn.optional_child("pilot")) read_pilot(*pn, d.pilot);
+    s.drones.push_back(d);
+  }
+  root.reject_unknown_keys();
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    // Cross-field checks (duplicate tag ids, unknown targets): name the key from the message.
+    const std::string msg = e.what();
+    const auto colon = msg.find(": ");
+    throw config::ConfigError(root.source(), msg.substr(0, colon),
+                              colon == std::string::npos ? msg : msg.substr(colon + 2));
+  }
+  return s;
+}
+
+Scenario load_scenario_file(const std::string& path) { return scenario_from_yaml(config::Node::load_file(path)); }
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  return scenario_from_yaml(config::Node::parse(text, source));
+}
+
+Scenario head_on_scenario(std::uint64_t seed) {
+  Scenario s;
+  s.seed = seed;
+  s.duration_s = 20.0;
+  for (int k = 0; k < 2; ++k) {
+    DroneSpec d;
+    d.name = "drone" + std::to_string(k + 1);
+    const double sign = k == 0 ? -1.0 : 1.0;
+    d.start_position_m = Vec3(4.0 * sign, 0.0, 2.0);
+    d.start_yaw_rad = k == 0 ? 0.0 : M_PI;
+    d.tags = default_tags(static_cast<std::size_t>(k));
+    d.pilot.type = PilotSpec::Type::straight;
+    d.pilot.direction = Vec3(-sign, 0.0, 0.0);
+    d.pilot.speed_mps = 0.7;
+    d.pilot.altitude_m = 2.0;
+    s.drones.push_back(d);
+  }
+  return s;
+}
+
+Scenario circle_scenario(std::size_t n, double radius_m, std::uint64_t seed) {
+  Scenario s;
+  s.seed = seed;
+  for (std::size_t k = 0; k < n; ++k) {
+    DroneSpec d;
+    d.name = "drone" + std::to_string(k + 1);
+    const double a = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+    d.start_position_m = Vec3(radius_m * std::cos(a), radius_m * std::sin(a), 2.0);
+    d.start_yaw_rad = a + M_PI;
+    d.tags = default_tags(k);
+    d.pilot.type = PilotSpec::Type::straight;
+    d.pilot.direction = Vec3(-std::cos(a), -std::sin(a), 0.0);
+    d.pilot.altitude_m = 2.0;
+    s.drones.push_back(d);
+  }
+  return s;
+}
+
+}  // namespace orcamesh::world

@@ -1,0 +1,133 @@
+// Scenario files: the shipped ones load with the paper's defaults; every bad file fails with
+// the key and the reason.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::world {
+namespace {
+
+const std::string kDir = ORCAMESH_SCENARIO_DIR;
+
+TEST(Scenario, ShippedHeadOnHasTwoDronesFacingEachOtherWithPaperDefaults) {
+  const Scenario s = load_scenario_file(kDir + "/head_on.yaml");
+  ASSERT_EQ(s.drones.size(), 2u);
+  EXPECT_EQ(s.drones[0].name, "drone1");
+  EXPECT_EQ(s.drones[1].name, "drone2");
+  EXPECT_EQ(s.camera.width_px, 640);
+  EXPECT_EQ(s.camera.height_px, 360);
+  EXPECT_DOUBLE_EQ(s.camera.hfov_deg, 92.0);
+  EXPECT_DOUBLE_EQ(s.camera.rate_hz, 30.0);
+  EXPECT_DOUBLE_EQ(s.odometry.rate_hz, 60.0);
+  EXPECT_DOUBLE_EQ(s.mocap.rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(s.drones[0].start_position_m.z(), 2.0);
+  EXPECT_NEAR(s.drones[1].start_yaw_rad, M_PI, 1e-12);
+  EXPECT_EQ(s.drones[0].pilot.type, PilotSpec::Type::straight);
+  EXPECT_DOUBLE_EQ(s.drones[1].pilot.direction.x(), -1.0);
+  // Default tag layout: 4 per drone, id = 4 * index + face.
+  ASSERT_EQ(s.drones[1].tags.size(), 4u);
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_EQ(s.drones[1].tags[f].id, 4 + f);
+    EXPECT_EQ(static_cast<int>(s.drones[1].tags[f].face), f);
+  }
+  EXPECT_DOUBLE_EQ(s.drones[0].tag_size_m, 0.2);
+}
+
+TEST(Scenario, ShippedCrossingAndNoncooperativeLoad) {
+  const Scenario c = load_scenario_file(kDir + "/crossing_4.yaml");
+  EXPECT_EQ(c.drones.size(), 4u);
+  const Scenario n = load_scenario_file(kDir + "/noncooperative.yaml");
+  ASSERT_EQ(n.drones.size(), 2u);
+  EXPECT_FALSE(n.drones[1].cooperative);
+  EXPECT_EQ(n.drones[1].pilot.type, PilotSpec::Type::stationary);
+  EXPECT_TRUE(n.drones[0].cooperative);
+  const Scenario m = load_scenario_file(kDir + "/malicious.yaml");
+  EXPECT_EQ(m.drones[0].pilot.type, PilotSpec::Type::malicious);
+  EXPECT_EQ(m.drones[0].pilot.target, "drone2");
+}
+
+// Parses `text` and expects a ConfigError naming `key` with `reason` in its message.
+void expect_error(const std::string& text, const std::string& key, const std::string& reason) {
+  try {
+    parse_scenario(text, "bad.yaml");
+    ADD_FAILURE() << "no error for key " << key;
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+  }
+}
+
+const std::string kDrones = "drones:\n  - name: a\n  - name: b\n";
+
+TEST(Scenario, UnknownKeyIsNamed) {
+  expect_error("camera:\n  widht_px: 640\n" + kDrones, "camera.widht_px", "unknown key");
+  expect_error(kDrones + "colour: red\n", "colour", "unknown key");
+  expect_error("drones:\n  - name: a\n    pilot: {type: straight, sped_mps: 1}\n", "drones[0].pilot.sped_mps",
+               "unknown key");
+}
+
+TEST(Scenario, OutOfRangeValueIsNamedWithItsRange) {
+  expect_error("camera:\n  hfov_deg: 200\n" + kDrones, "camera.hfov_deg", "must be in [10, 170]");
+  expect_error("dynamics:\n  tilt_max_rad: -0.1\n" + kDrones, "dynamics.tilt_max_rad", "must be in");
+  expect_error("odometry:\n  rate_hz: .nan\n" + kDrones, "odometry.rate_hz", "must be in");
+  expect_error("camera:\n  width_px: 640.5\n" + kDrones, "camera.width_px", "integer");
+}
+
+TEST(Scenario, WrongTypesAndShapesAreNamed) {
+  expect_error("camera:\n  hfov_deg: wide\n" + kDrones, "camera.hfov_deg", "cannot be read as a number");
+  expect_error("drones:\n  - start: {position_m: [1, 2]}\n", "drones[0].start.position_m", "3 numbers");
+  expect_error("drones:\n  - tags: [{id: 3, face: top}]\n", "drones[0].tags[0].face", "front, left, back, right");
+  expect_error("drones:\n  - pilot: {type: kamikaze}\n", "drones[0].pilot.type", "must be one of");
+  expect_error("seed: 1\n", "drones", "required but missing");
+  expect_error("drones: []\n", "drones", "at least one drone");
+}
+
+TEST(Scenario, InconsistentDronesAreNamed) {
+  expect_error("drones:\n  - name: a\n  - name: a\n", "drones[1].name", "duplicate");
+  expect_error("drones:\n  - tags: [{id: 0, face: front}]\n  - tags: [{id: 0, face: back}]\n", "drones[1].tags[0].id",
+               "used twice");
+  expect_error("drones:\n  - tags: [{id: 0, face: front}, {id: 1, face: front}]\n", "drones[0].tags[1].face",
+               "face used twice");
+  expect_error("drones:\n  - pilot: {type: malicious}\n", "drones[0].pilot.target", "needs a target");
+  expect_error("drones:\n  - name: a\n    pilot: {type: malicious, target: zz}\n", "drones[0].pilot.target",
+               "unknown drone");
+  expect_error("drones:\n  - tags: [{id: 600, face: front}]\n", "drones[0].tags[0].id", "must be in");
+}
+
+TEST(Scenario, MissingFileAndBadYamlFail) {
+  EXPECT_THROW(load_scenario_file(kDir + "/does_not_exist.yaml"), config::ConfigError);
+  expect_error("drones: [\n", "", "not valid YAML");
+}
+
+TEST(Scenario, StructValidationNamesTheField) {
+  Scenario s = head_on_scenario();
+  s.camera.noise_sigma = -1.0;
+  try {
+    s.validate();
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.noise_sigma"), std::string::npos);
+  }
+  Scenario none;
+  EXPECT_THROW(none.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(head_on_scenario().validate());
+  EXPECT_NO_THROW(circle_scenario(8, 3.0).validate());
+}
+
+TEST(Scenario, PerDroneTagsAndSizesAreRead) {
+  const Scenario s = parse_scenario(
+      "drones:\n  - tag_size_m: 0.15\n    tags: [{id: 40, face: back}]\n  - {}\n");
+  EXPECT_DOUBLE_EQ(s.drones[0].tag_size_m, 0.15);
+  ASSERT_EQ(s.drones[0].tags.size(), 1u);
+  EXPECT_EQ(s.drones[0].tags[0].id, 40);
+  EXPECT_EQ(s.drones[0].tags[0].face, Face::back);
+  EXPECT_EQ(s.drones[1].name, "drone2");
+  EXPECT_EQ(s.drones[1].tags[0].id, 4);
+}
+
+}  // namespace
+}  // namespace orcamesh::world

@@ -1,0 +1,206 @@
+// The world as a whole: determinism for a seed, sensor rates and stamps, odometry noise,
+// motion capture, collisions with the true ellipsoid geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "orcamesh/world/pilot.hpp"
+#include "orcamesh/world/world.hpp"
+
+namespace orcamesh::world {
+namespace {
+
+struct Trace {
+  std::vector<Vec3> p;
+  std::vector<Vec3> odo;
+  std::vector<double> image_sums;
+  std::vector<std::uint8_t> last_image;
+};
+
+Trace run_head_on(std::uint64_t seed, double seconds) {
+  World w(head_on_scenario(seed));
+  std::vector<std::unique_ptr<Pilot>> pilots;
+  for (std::size_t i = 0; i < w.size(); ++i) pilots.push_back(make_scripted_pilot(w.scenario(), i));
+  Trace tr;
+  cv::Mat img;
+  const double dt = 1.0 / 60.0;
+  while (w.time() < seconds) {
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const Vec3 v = pilots[i]->preferred_velocity({w.time(), &w.mocap().bodies});
+      w.set_command(i, w.time(), v);
+    }
+    const StepReport r = w.step(dt);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      tr.p.push_back(w.truth()[i].p_world_m);
+      tr.odo.push_back(w.odometry(i).v_heading_mps);
+    }
+    if (r.camera_ticks > 0) {
+      w.render_camera(0, img);
+      tr.image_sums.push_back(cv::sum(img)[0]);
+    }
+  }
+  tr.last_image.assign(img.datastart, img.dataend);
+  return tr;
+}
+
+TEST(World, SameSeedGivesTheSameWorldBitForBit) {
+  const Trace a = run_head_on(42, 3.0);
+  const Trace b = run_head_on(42, 3.0);
+  ASSERT_EQ(a.p.size(), b.p.size());
+  for (std::size_t k = 0; k < a.p.size(); ++k) {
+    ASSERT_EQ(a.p[k], b.p[k]) << k;
+    ASSERT_EQ(a.odo[k], b.odo[k]) << k;
+  }
+  EXPECT_EQ(a.image_sums, b.image_sums);
+  EXPECT_EQ(a.last_image, b.last_image);
+}
+
+TEST(World, DifferentSeedsGiveDifferentWorlds) {
+  const Trace a = run_head_on(1, 2.0);
+  const Trace b = run_head_on(2, 2.0);
+  ASSERT_EQ(a.p.size(), b.p.size());
+  EXPECT_NE(a.p.back(), b.p.back());
+  EXPECT_NE(a.last_image, b.last_image);
+}
+
+TEST(World, SensorsTickAtTheirRatesWithExactStamps) {
+  World w(head_on_scenario(3));
+  int odo = 0, mocap = 0, cam = 0;
+  double last_odo_stamp = -1.0;
+  for (int k = 0; k < 200; ++k) {  // 2 s in 10 ms steps
+    const StepReport r = w.step(0.01);
+    odo += r.odometry_ticks;
+    mocap += r.mocap_ticks;
+    cam += r.camera_ticks;
+    if (r.odometry_ticks > 0) {
+      if (last_odo_stamp >= 0.0) {
+        EXPECT_NEAR(w.odometry(0).stamp_s - last_odo_stamp, r.odometry_ticks / 60.0, 1.0 / 600.0 + 1e-9);
+      }
+      last_odo_stamp = w.odometry(0).stamp_s;
+    }
+  }
+  EXPECT_NEAR(w.time(), 2.0, 1e-12);
+  // Ticks at n / rate for n = 0 .. rate * 2.
+  EXPECT_EQ(odo, 121);
+  EXPECT_EQ(mocap, 201);
+  EXPECT_EQ(cam, 61);
+  EXPECT_EQ(w.odometry(1).seq, 121u);
+  EXPECT_EQ(w.mocap().seq, 201u);
+  EXPECT_NEAR(w.mocap().stamp_s, 2.0, 1e-12);
+}
+
+TEST(World, FractionalStepsCarryTheRemainder) {
+  World a(head_on_scenario(3));
+  World b(head_on_scenario(3));
+  for (int k = 0; k < 700; ++k) a.step(0.001);  // smaller than a physics step
+  b.step(0.7);
+  EXPECT_NEAR(a.time(), b.time(), 1e-12);
+  EXPECT_EQ(a.truth()[0].p_world_m, b.truth()[0].p_world_m);
+}
+
+TEST(World, OdometryNoiseHasItsConfiguredSpread) {
+  Scenario s = head_on_scenario(5);
+  s.gusts.sigma_mps = 0.0;
+  s.odometry.velocity_bias_sigma_mps = 0.0;
+  s.odometry.velocity_noise_mps = 0.05;
+  World w(s);
+  double sum = 0.0, sum_sq = 0.0;
+  int n = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (w.step(1.0 / 60.0).odometry_ticks > 0) {
+      const double v = w.odometry(0).v_heading_mps.x();
+      sum += v;
+      sum_sq += v * v;
+      ++n;
+    }
+  }
+  const double mean = sum / n;
+  const double sd = std::sqrt(sum_sq / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.005);
+  EXPECT_NEAR(sd, 0.05, 0.005);
+}
+
+TEST(World, MocapWithoutNoiseIsTheTruth) {
+  World w(head_on_scenario(5));
+  w.set_command(0, 0.0, Vec3(0.5, 0.2, 0.0));
+  w.step(0.3);
+  ASSERT_GT(w.mocap().seq, 0u);
+  // The mocap frame was taken at its tick, which here is the current step.
+  EXPECT_NEAR(w.mocap().stamp_s, w.time(), 1e-12);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_EQ(w.mocap().bodies[i].p_world_m, w.truth()[i].p_world_m);
+    EXPECT_EQ(w.mocap().bodies[i].v_world_mps, w.truth()[i].v_world_mps);
+  }
+}
+
+Scenario two_quiet_drones(double gap_m) {
+  Scenario s = head_on_scenario(1);
+  s.gusts.sigma_mps = 0.0;
+  s.odometry.velocity_bias_sigma_mps = 0.0;
+  s.odometry.velocity_scale_sigma = 0.0;
+  s.odometry.yaw_bias_sigma_rad = 0.0;
+  s.drones[0].start_position_m = Vec3(-0.5 * gap_m, 0.0, 2.0);
+  s.drones[1].start_position_m = Vec3(0.5 * gap_m, 0.0, 2.0);
+  return s;
+}
+
+TEST(World, HeadOnWithoutAvoidanceCollidesWithTimeAndDepth) {
+  World w(two_quiet_drones(4.0));
+  for (int k = 0; k < 600; ++k) {
+    w.set_command(0, w.time(), Vec3(1.0, 0.0, 0.0));
+    w.set_command(1, w.time(), Vec3(-1.0, 0.0, 0.0));
+    w.step(0.01);
+  }
+  ASSERT_EQ(w.collisions().size(), 1u);
+  const CollisionEvent& e = w.collisions()[0];
+  EXPECT_EQ(e.a, 0u);
+  EXPECT_EQ(e.b, 1u);
+  // Contact begins when the centre distance falls below 2 * 0.3 m and they pass straight
+  // through each other (no contact forces): the deepest point is full overlap, 0.6 m.
+  EXPECT_GT(e.start_s, 1.0);
+  EXPECT_GT(e.end_s, e.start_s);
+  EXPECT_NEAR(e.max_depth_m, 0.6, 0.02);
+  EXPECT_GE(e.max_depth_time_s, e.start_s);
+  EXPECT_LE(e.max_depth_time_s, e.end_s);
+}
+
+TEST(World, ContactUsesTheEllipsoidNotASphere) {
+  // Stacked vertically: closer than 0.3 m (two 0.15 m half-heights) overlaps, 0.35 m does not,
+  // although both are well inside the 0.6 m horizontal reach of the pair.
+  for (double dz : {0.25, 0.35}) {
+    Scenario s = two_quiet_drones(4.0);
+    s.drones[0].start_position_m = Vec3(0, 0, 2.0);
+    s.drones[1].start_position_m = Vec3(0, 0, 2.0 + dz);
+    World w(s);
+    w.step(0.1);
+    EXPECT_EQ(w.collisions().size(), dz < 0.3 ? 1u : 0u) << dz;
+    if (!w.collisions().empty()) EXPECT_NEAR(w.collisions()[0].max_depth_m, 0.30 - dz, 1e-6);
+  }
+}
+
+TEST(World, DronesApartDoNotCollide) {
+  World w(two_quiet_drones(4.0));
+  w.step(5.0);
+  EXPECT_TRUE(w.collisions().empty());
+}
+
+TEST(World, EachCameraSeesTheOtherDroneButNotItself) {
+  World w(head_on_scenario(9));
+  w.step(0.1);
+  cv::Mat img;
+  w.render_camera(0, img);
+  Scenario alone = head_on_scenario(9);
+  alone.drones.pop_back();
+  World w1(alone);
+  w1.step(0.1);
+  cv::Mat empty;
+  w1.render_camera(0, empty);
+  ASSERT_EQ(img.size(), empty.size());
+  EXPECT_GT(cv::norm(img, empty, cv::NORM_INF), 50.0);  // drone2's tag is in view
+  const CameraIntrinsics& k = w.camera_intrinsics();
+  EXPECT_EQ(k.width_px, 640);
+  EXPECT_EQ(k.height_px, 360);
+}
+
+}  // namespace
+}  // namespace orcamesh::world
