@@ -1,0 +1,132 @@
+#include "orcamesh/observe/meter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace orcamesh::observe {
+namespace {
+
+TEST(LogHistogram, QuantilesAreWithinOneBinOfTheTruth) {
+  LogHistogram h;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(1e-3, 2e-3);  // 1..2 ms: median 1.5 ms, p99 1.99 ms
+  for (int i = 0; i < 100000; ++i) h.add(u(rng));
+  const double bin = std::pow(10.0, 1.0 / LogHistogram::kBinsPerDecade);  // 6 % wide
+  EXPECT_NEAR(*h.quantile(0.5) / 1.5e-3, 1.0, bin - 1.0);
+  EXPECT_NEAR(*h.quantile(0.99) / 1.99e-3, 1.0, bin - 1.0);
+  EXPECT_LE(*h.max(), 2e-3);
+  EXPECT_EQ(h.count(), 100000u);
+}
+
+TEST(LogHistogram, InvalidValuesAreCountedNotBinned) {
+  LogHistogram h;
+  h.add(-1.0);
+  h.add(std::nan(""));
+  h.add(INFINITY);
+  EXPECT_EQ(h.count(), 0u);
+  EXPECT_EQ(h.invalid(), 3u);
+  EXPECT_FALSE(h.quantile(0.5));
+}
+
+TEST(TopicMeter, ThirtyHertzStreamGivesThirtyHertzAndOnePeriodGap) {
+  TopicMeter m;
+  for (int i = 0; i < 301; ++i) {
+    const double t = 100.0 + i / 30.0;
+    m.add(t + 0.002, t + 0.0005, t);  // 1.5 ms transport, 2 ms age
+  }
+  const MeterSnapshot s = m.snapshot(110.0);
+  EXPECT_EQ(s.samples, 301u);
+  ASSERT_TRUE(s.mean_rate_hz);
+  EXPECT_NEAR(*s.mean_rate_hz, 30.0, 1e-9);
+  EXPECT_NEAR(*s.max_gap_s, 1.0 / 30.0, 1e-9);
+  // The 2 s window before t = 110.0 holds samples at 108.0+ (excl.) .. 110.0: 60 of them.
+  EXPECT_NEAR(s.window_rate_hz, 30.0, 0.5 + 1e-9);
+  EXPECT_NEAR(*s.latency_median_s / 1.5e-3, 1.0, 0.06);
+  EXPECT_NEAR(*s.age_median_s / 2e-3, 1.0, 0.06);
+  EXPECT_EQ(s.bad_stamps, 0u);
+}
+
+TEST(TopicMeter, StalledStreamShowsItsGapAndAnEmptyWindow) {
+  TopicMeter m;
+  m.add(1.0, 1.0, NAN);
+  m.add(1.1, 1.1, NAN);
+  m.add(4.1, 4.1, NAN);
+  const MeterSnapshot s = m.snapshot(10.0);
+  EXPECT_NEAR(*s.max_gap_s, 3.0, 1e-12);
+  EXPECT_EQ(s.window_rate_hz, 0.0);
+  EXPECT_FALSE(s.age_median_s);  // no header stamps given
+}
+
+TEST(TopicMeter, FewerThanTwoSamplesHaveNoRate) {
+  TopicMeter m;
+  EXPECT_FALSE(m.snapshot(0.0).mean_rate_hz);
+  m.add(1.0, 1.0, 1.0);
+  EXPECT_FALSE(m.snapshot(1.0).mean_rate_hz);
+  m.reset();
+  EXPECT_EQ(m.snapshot(1.0).samples, 0u);
+}
+
+TEST(TopicMeter, SourceStampsFromTheFutureAreBadStamps) {
+  TopicMeter m;
+  m.add(1.0, 2.0, 1.5);
+  EXPECT_EQ(m.snapshot(1.0).bad_stamps, 2u);
+}
+
+TEST(MeterParams, OutOfRangeIsRejected) {
+  MeterParams p;
+  p.window_s = 0.0;
+  EXPECT_THROW(TopicMeter{p}, std::invalid_argument);
+  p = MeterParams{};
+  p.window_capacity = 3;
+  EXPECT_THROW(TopicMeter{p}, std::invalid_argument);
+}
+
+TEST(RateExpectation, ParsesAndMatchesRelativeOrFullNames) {
+  const RateExpectation e = parse_rate_expectation("camera/image=30");
+  EXPECT_EQ(e.pattern, "camera/image");
+  EXPECT_DOUBLE_EQ(e.rate_hz, 30.0);
+  EXPECT_TRUE(matches(e, "rt/drone1/camera/image"));
+  EXPECT_TRUE(matches(e, "rt/drone4/camera/image"));
+  EXPECT_FALSE(matches(e, "rt/drone1/camera/image_raw"));
+  EXPECT_TRUE(matches(parse_rate_expectation("rt/world/mocap=100"), "rt/world/mocap"));
+  EXPECT_FALSE(matches(parse_rate_expectation("rt/world/mocap=100"), "rt/drone1/mocap"));
+  EXPECT_THROW((void)parse_rate_expectation("odometry"), std::invalid_argument);
+  EXPECT_THROW((void)parse_rate_expectation("odometry=fast"), std::invalid_argument);
+  EXPECT_THROW((void)parse_rate_expectation("odometry=-1"), std::invalid_argument);
+}
+
+MeterSnapshot at_rate(double hz) {
+  MeterSnapshot s;
+  s.samples = 100;
+  s.mean_rate_hz = hz;
+  return s;
+}
+
+TEST(CheckRates, WithinToleranceOnEveryMatchingTopic) {
+  const std::vector<std::pair<std::string, MeterSnapshot>> topics = {
+      {"rt/drone1/odometry", at_rate(59.0)}, {"rt/drone2/odometry", at_rate(52.0)}, {"rt/world/mocap", at_rate(100.0)}};
+  const auto v = check_rates(topics, {parse_rate_expectation("odometry=60")}, 0.1);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_TRUE(v[0].ok);   // 59 within 6 of 60
+  EXPECT_FALSE(v[1].ok);  // 52 is 13 % low
+}
+
+TEST(CheckRates, AbsentExpectedTopicFails) {
+  const auto v = check_rates({}, {parse_rate_expectation("camera/image=30")}, 0.1);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_FALSE(v[0].ok);
+  EXPECT_EQ(v[0].topic, "");
+}
+
+TEST(CheckRates, TopicWithTooFewSamplesFails) {
+  MeterSnapshot one;
+  one.samples = 1;
+  const auto v = check_rates({{"rt/drone1/odometry", one}}, {parse_rate_expectation("odometry=60")}, 0.1);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_FALSE(v[0].ok);
+}
+
+}  // namespace
+}  // namespace orcamesh::observe
