@@ -1,0 +1,43 @@
+# The mesh layer: the only code of the project that includes Fast DDS.
+orcamesh_library(mesh
+  SOURCES
+    src/config.cpp
+    src/discovery.cpp
+    src/participant.cpp
+    src/shutdown.cpp
+    src/time.cpp
+    src/topics.cpp
+    src/validate.cpp
+  DEPS orcamesh::config orcamesh::msgs fastrtps fastcdr CLI11::CLI11 Threads::Threads)
+# Last-resort place of deploy/qos/orcamesh_qos.xml (see find_qos_file in src/participant.cpp).
+target_compile_definitions(orcamesh_mesh PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(ORCAMESH_BUILD_TESTS)
+  # A small peer process the tests drive over real DDS (writes or reads every message type).
+  add_executable(mesh_test_peer test/mesh_test_peer.cpp test/sample_messages.cpp)
+  target_include_directories(mesh_test_peer PRIVATE test)
+  target_link_libraries(mesh_test_peer PRIVATE orcamesh::mesh)
+  orcamesh_warnings(mesh_test_peer)
+
+  # Pure checks of the library's value code (no DDS traffic).
+  orcamesh_test(mesh_unit_test
+    SOURCES test/mesh_unit_test.cpp test/sample_messages.cpp
+    DEPS orcamesh::mesh LABELS mesh)
+  target_include_directories(mesh_unit_test PRIVATE test)
+
+  # Real DDS between real processes.
+  orcamesh_test(mesh_dds_test
+    SOURCES test/mesh_dds_test.cpp test/sample_messages.cpp
+    DEPS orcamesh::mesh LABELS mesh SERIAL TIMEOUT 120)
+  target_include_directories(mesh_dds_test PRIVATE test)
+  target_compile_definitions(mesh_dds_test PRIVATE
+    MESH_TEST_PEER="$<TARGET_FILE:mesh_test_peer>")
+  add_dependencies(mesh_dds_test mesh_test_peer)
+endif()
+
+if(ORCAMESH_BUILD_BENCHMARKS)
+  # Two-process latency bench: the library vs a plain Fast DDS pair with the same QoS.
+  add_executable(mesh_latency_bench bench/mesh_latency_bench.cpp)
+  target_link_libraries(mesh_latency_bench PRIVATE orcamesh::mesh)
+  orcamesh_warnings(mesh_latency_bench)
+endif()
