@@ -1,0 +1,1 @@
+int mesh_placeholder_sample_messages();
