@@ -30,7 +30,7 @@ camera:
   height_px: 360
   hfov_deg: 92
   rate_hz: 30
-  noise_sigma: 1.0
+  noise_sigma: 0.5
   blur_sigma_px: 0.6
   exposure_time_s: 0.004
 

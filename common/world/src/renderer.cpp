@@ -437,12 +437,11 @@ int Renderer::render(const CameraPose& pose, const std::vector<RenderTarget>& ta
   for (int y = 0; y < k.height_px; ++y) {
     const Vec3 d_world = pose.R_world_cam * Vec3(0.0, (y - k.cy_px) / k.fy_px, 1.0);
     const double elev = std::atan2(d_world.z(), std::hypot(d_world.x(), d_world.y()));
-    double value;
-    if (elev >= 0.0) {
-      value = cam.background_horizon + (cam.background_top - cam.background_horizon) * std::min(1.0, elev / 0.8);
-    } else {
-      value = cam.background_floor + (cam.background_horizon - cam.background_floor) * std::exp(elev / 0.1);
-    }
+    // Linear in elevation, gentle enough (about 0.1 grey level per row) that the detector's
+    // adaptive threshold sees no texture in the background.
+    const double ramp = std::clamp(elev / 1.0, -1.0, 1.0);
+    const double value = ramp >= 0.0 ? cam.background_horizon + (cam.background_top - cam.background_horizon) * ramp
+                                     : cam.background_horizon + (cam.background_horizon - cam.background_floor) * ramp;
     std::memset(out.ptr<std::uint8_t>(y), static_cast<int>(std::clamp(value, 0.0, 255.0) + 0.5), k.width_px);
   }
 

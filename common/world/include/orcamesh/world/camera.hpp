@@ -4,7 +4,8 @@
 //
 // Rendering model (per frame):
 //  1. Background: one grey level per image row from the elevation of that row's central ray
-//     (lighter above the horizon, darker floor below; the camera's roll is ignored here).
+//     (lighter above the horizon, darker floor below, a gentle linear ramp so that it is no
+//     work for a detector; the camera's roll is ignored here).
 //  2. Each other drone in view, far to near (painter's order; drones do not interpenetrate
 //     unless they collide): its tag cube (edge = 1.25 * tag size, so that each side face is a
 //     tag panel: a white margin of one cell around the 8x8-cell black-bordered tag) on top of

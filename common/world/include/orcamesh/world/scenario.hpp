@@ -102,15 +102,18 @@ struct CameraParams {
   double exposure_gain = 1.25;
   /// Optical blur: Gaussian sigma (px), [0, 5]; 0 disables.
   double blur_sigma_px = 0.6;
-  /// Additive Gaussian sensor noise (grey levels), [0, 50]. Default 1.0: the AR.Drone's
-  /// H.264 stream smooths flat areas; higher values make AprilTag detection much slower.
-  double noise_sigma = 1.0;
+  /// Additive Gaussian sensor noise (grey levels), [0, 50]. Default 0.5: the AR.Drone's
+  /// H.264 stream smooths flat areas. Measured here: at sigma 1.0 AprilTag (decimate 1)
+  /// needs about 10x longer per frame than at 0.5, because every 4x4 tile of a flat area
+  /// then passes its min_white_black_diff test.
+  double noise_sigma = 0.5;
   /// Exposure time for motion blur (s), [0, 0.1]; 0 disables.
   double exposure_time_s = 0.004;
-  /// Background grey levels: above the horizon (top of view) and below (floor).
-  double background_top = 175.0;      ///< [0, 255]
+  /// Background grey levels: 1 rad above the horizon, at the horizon, 1 rad below it
+  /// (linear in elevation in between; the camera's roll is ignored).
+  double background_top = 165.0;      ///< [0, 255]
   double background_horizon = 150.0;  ///< [0, 255]
-  double background_floor = 95.0;     ///< [0, 255]
+  double background_floor = 120.0;    ///< [0, 255]
   void validate() const;
 };
 
