@@ -36,7 +36,9 @@
 //   silently dropped). Here r^ is replaced by a fixed side direction
 //     s(p) = normalize(z × p)            when p is not vertical (|z × p^| > 1e-6),
 //     s(p) = normalize(x × p)            otherwise,
-//   the same s is used when w = 0 in the other two branches (v_ij exactly at a sphere centre).
+//   v_ij exactly at the cut-off centre (w = 0) is on the axis too and is handled by the same
+//   rule in the cone branch (it is R/tau from the cap and the cone alike); in the colliding
+//   branch, w = 0 gives n = s(p), u = (R/dt) s(p).
 //   s is odd, s(-p) = -s(p), so the two agents of a symmetric encounter (p and -p, v_ij and
 //   -v_ij) get u_i = -u_j: both swerve to their own left as seen facing each other (z up), and
 //   the reciprocal guarantee holds. u has the same length as in the neighbouring non-degenerate
