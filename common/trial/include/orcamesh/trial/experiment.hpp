@@ -1,0 +1,73 @@
+#pragma once
+// An experiment: a batch of seeded trials of one scenario, and how they are scored.
+//
+// Experiment file (YAML, strict: unknown keys fail naming the key), e.g.
+// deploy/scenarios/experiments/table1_head_on.yaml:
+//
+//   experiment:
+//     name: table1_head_on        # names the output files
+//     kind: head_on               # head_on | noncooperative | error_vs_distance (report shape)
+//     scenario: ../head_on.yaml   # world scenario file (common/world format), relative to here
+//     trials: 108                 # >= 1
+//     first_seed: 1               # trial k (0-based) runs with seed first_seed + k
+//     start_offset_sigma_m: [0.0, 0.1, 0.05]  # per-trial random start offset of every drone
+//                                 # (world x, y, z; Gaussian sigma, m, each in [0, 5]): the
+//                                 # operators never line up exactly
+//     speed_sigma_mps: 0.05       # per-trial random change of every straight/malicious pilot's
+//                                 # cruise speed (Gaussian sigma, m/s, [0, 2]); kept >= 0.1 m/s
+//     duration_s: 14              # optional: overrides the scenario's duration (0, 1e4]
+//     stop_after_pass_s: 1.5      # optional: end a trial this long after every pair's closest
+//                                 # approach once they are > 3 m apart (0: full duration)
+//   pipeline: {...}               # optional: trial::PipelineConfig keys (pipeline.hpp)
+//   scoring:
+//     outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
+//               min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
+//     error_bins: {min_distance_m: 0.0, bin_width_m: 0.5, bin_count: 16, include_coasting: false}
+//
+// Seeds: the variation of trial k is drawn from a generator seeded with its own seed only, and
+// the scenario's seed becomes that seed, so a trial is reproducible alone and a batch gives the
+// same table whatever the number of threads.
+
+#include <cstdint>
+#include <string>
+
+#include "orcamesh/scoring/scoring.hpp"
+#include "orcamesh/trial/pipeline_config.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::config {
+class Node;
+}
+
+namespace orcamesh::trial {
+
+enum class ExperimentKind { HeadOn, NonCooperative, ErrorVsDistance };
+const char* to_string(ExperimentKind k);
+
+struct ExperimentSpec {
+  std::string name = "experiment";
+  ExperimentKind kind = ExperimentKind::HeadOn;
+  std::string scenario_path;  ///< as resolved (absolute or relative to the working directory)
+  world::Scenario scenario;   ///< the base scenario, loaded
+  std::size_t trials = 1;
+  std::uint64_t first_seed = 1;
+  world::Vec3 start_offset_sigma_m = world::Vec3::Zero();
+  double speed_sigma_mps = 0.0;
+  double stop_after_pass_s = 0.0;
+  PipelineConfig pipeline;
+  scoring::OutcomeParams outcome;
+  scoring::ErrorBinParams error_bins;
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// Reads an experiment file; the scenario path is taken relative to the file's folder.
+/// Throws config::ConfigError naming the key for any bad value or unknown key.
+ExperimentSpec load_experiment_file(const std::string& path);
+ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string& base_dir);
+
+/// The scenario of trial k: the base scenario with seed first_seed + k and that seed's
+/// start offsets and pilot speeds. Throws std::out_of_range when k >= trials.
+world::Scenario trial_scenario(const ExperimentSpec& spec, std::size_t k);
+
+}  // namespace orcamesh::trial

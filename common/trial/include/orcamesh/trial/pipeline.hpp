@@ -1,0 +1,108 @@
+#pragma once
+// One drone's control path, as the paper's block diagram and the mesh's three services:
+//
+//   camera image --detector--> detections --estimator--> relative states --avoidance--> command
+//                                  odometry ----^  ^---- command (v_i*)      ^-- preferred velocity
+//
+// DronePipeline owns one instance of each core (vision::TagDetector,
+// estimation::RelativeEstimator, the avoidance step) and calls them in the order the mesh's
+// data flows; the service shells call the same core functions, one core per process:
+//   detector service   : TagDetector::detect(image, stamp)           == on_image, first half
+//   estimator service  : RelativeEstimator::add_detections / add_odometry / add_command
+//   avoidance service  : avoid() on each relative-states update        == on_image, second half
+// Thread-compatible: one pipeline per drone per trial; pipelines share nothing.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "orcamesh/estimation/relative_estimator.hpp"
+#include "orcamesh/orca/orca.hpp"
+#include "orcamesh/trial/pipeline_config.hpp"
+#include "orcamesh/vision/tag_detector.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::trial {
+
+/// Every core's parameters for one drone.
+struct PipelineParams {
+  std::string drone;
+  vision::TagDetectorParams detector;
+  estimation::EstimatorParams estimator;
+  orca::SolverParams solver;
+  geometry::Ellipsoid orca_shape{0.5, 0.35};  ///< own and (assumed) every other drone's
+  double time_horizon_s = 3.0;
+  double max_speed_mps = 1.5;
+  double responsibility = 0.5;
+  /// A relative state older than this (coasting) still constrains (DESIGN: a drone out of view
+  /// but still tracked constrains); the estimator drops it after drop_after_s.
+  void validate() const;
+};
+
+/// The parameters of drone `index` of `scenario`: camera intrinsics and mount, tag ids and
+/// sizes of every drone, the vehicle's velocity gain, from the scenario; the rest from config.
+PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t index, const PipelineConfig& config);
+
+/// What the avoidance decided for one neighbour (what the status topic carries).
+struct NeighbourDecision {
+  std::string drone;
+  orca::Constraint constraint;  ///< u, plane, branch, active, in_velocity_obstacle
+  geometry::Vec3 push_mps = geometry::Vec3::Zero();  ///< scoring::correction_push of the plane
+};
+
+/// One avoidance step (the avoidance service's cmd_velocity + status).
+struct AvoidanceDecision {
+  double stamp_s = 0.0;
+  geometry::Vec3 v_preferred_mps = geometry::Vec3::Zero();
+  geometry::Vec3 v_command_mps = geometry::Vec3::Zero();
+  bool hover_failsafe = false;  ///< no preferred velocity yet: hover commanded
+  orca::Status status = orca::Status::kFeasible;
+  std::vector<NeighbourDecision> neighbours;
+};
+
+/// Result of one input sample through the rest of the path (the estimator publishes relative
+/// states at every update, and the avoidance service decides on every relative-states sample).
+struct PipelineUpdate {
+  std::optional<vision::DetectionFrame> detections;  ///< for camera frames
+  estimation::FrameOutcome frame_outcome;            ///< for camera frames
+  estimation::Outcome odometry_outcome = estimation::Outcome::kApplied;  ///< for odometry
+  estimation::Snapshot estimate;
+  /// Per track of `estimate`: true when this sample's detections updated it.
+  std::vector<bool> measured;
+  /// Present when the estimator has started (the avoidance service runs on its output).
+  std::optional<AvoidanceDecision> decision;
+};
+
+class DronePipeline {
+ public:
+  explicit DronePipeline(PipelineParams params);
+
+  /// Camera frame: detect, estimate, avoid. The returned decision's command is what the
+  /// drone flies (also fed back to the estimator as v_i*).
+  PipelineUpdate on_image(const cv::Mat& grey, double stamp_s);
+  /// On-board odometry (velocity in world-aligned axes with the drone's yaw estimate):
+  /// estimate, avoid.
+  PipelineUpdate on_odometry(const estimation::OdometrySample& s);
+  /// The pilot's preferred velocity.
+  void on_preferred(const geometry::Vec3& v_world_mps, double stamp_s);
+
+  /// The avoidance step alone, from an estimate (the avoidance service's function).
+  AvoidanceDecision avoid(const estimation::Snapshot& estimate, double stamp_s) const;
+
+  const PipelineParams& params() const { return params_; }
+  const estimation::RelativeEstimator& estimator() const { return estimator_; }
+
+ private:
+  PipelineParams params_;
+  vision::TagDetector detector_;
+  estimation::RelativeEstimator estimator_;
+  orca::Solver solver_;
+  std::optional<geometry::Vec3> preferred_;
+  std::vector<std::pair<std::string, std::uint64_t>> updates_;  // per drone: last seen update count
+  PipelineUpdate finish(PipelineUpdate u, double stamp_s);
+};
+
+}  // namespace orcamesh::trial

@@ -1,0 +1,51 @@
+#pragma once
+// The per-drone control-path settings an experiment may change (YAML section `pipeline:`),
+// with documented defaults. Everything else of the cores' Params comes from the scenario
+// (camera intrinsics, camera mount, tag ids and sizes, vehicle lag), see make_pipeline_params.
+
+#include <string>
+
+#include "orcamesh/geometry/geometry.hpp"
+
+namespace orcamesh::config {
+class Node;
+}
+
+namespace orcamesh::trial {
+
+struct PipelineConfig {
+  // Detector (vision::TagDetectorParams)
+  double detector_decimate = 1.0;        ///< [1, 8]; 1 keeps small (far) tags
+  double detector_quad_sigma = 0.0;      ///< [0, 5]
+  double detector_min_margin = 20.0;     ///< [0, 255]
+
+  // Estimator (estimation::EstimatorParams; defaults there unless set here)
+  double pixel_sigma_px = 2.0;           ///< (0, 100]
+  double distance_sigma_abs_m = 0.05;    ///< [0, 10]
+  double distance_sigma_rel = 0.05;      ///< [0, 1]
+  double other_accel_psd = 1.0;          ///< (0, 100], the paper's M
+  double coast_after_s = 0.2;            ///< > 0
+  double drop_after_s = 3.0;             ///< > coast_after_s
+
+  // Avoidance (ORCA)
+  /// ORCA ellipsoid of each drone, larger than the contact ellipsoid: the paper's "slightly
+  /// larger bounding radius" that absorbs the vehicles' lag. Radius (0, 5], half height (0, 5].
+  geometry::Ellipsoid orca_shape{0.5, 0.35};
+  double time_horizon_s = 3.0;           ///< ORCA tau, (0, 60]
+  double max_speed_mps = 1.5;            ///< speed ball, (0, 10]
+  double responsibility = 0.5;           ///< share of the avoidance, (0, 1]: 0.5 reciprocal
+
+  /// Control-path latency: image stamp -> command at the vehicle (s), [0, 0.5]. The mesh's
+  /// detector + estimator + avoidance + transport take a few ms (issue 5's latency target).
+  double latency_s = 0.01;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// Reads the `pipeline:` section: keys as the fields above, except orca_shape, which is
+/// `orca_radius_m` and `orca_half_height_m` (every key optional; unknown keys are left for the caller's
+/// reject_unknown_keys()). Throws config::ConfigError naming the key.
+PipelineConfig pipeline_config_from_yaml(const config::Node& node);
+
+}  // namespace orcamesh::trial

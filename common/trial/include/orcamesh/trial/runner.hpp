@@ -1,0 +1,68 @@
+#pragma once
+// One trial, in process, on simulated time: the world (dynamics, cameras, odometry, motion
+// capture, pilots) and one DronePipeline per drone (detector, estimator, avoidance cores),
+// wired as the mesh wires the services, with no DDS. Faster than real time; deterministic for
+// the scenario (its seed) and the pipeline configuration.
+//
+// Event order within one physics step of the world (the mesh's data flow, at zero transport
+// delay, plus the configured control-path latency):
+//   1. world.step(1 / physics_rate_hz): dynamics; sensor ticks due at the new time.
+//   2. motion capture tick  -> truth recorded (never shown to a drone).
+//   3. odometry tick        -> DronePipeline::on_odometry (estimator and avoidance).
+//   4. pilot tick (preferred_rate_hz) -> each pilot's preferred velocity
+//                           -> DronePipeline::on_preferred.
+//   5. camera tick          -> world.render_camera -> DronePipeline::on_image (detector ->
+//                              estimator -> avoidance) -> the command is handed to the world
+//                              latency_s later (world.set_command), stamped with the image's
+//                              stamp (the mesh stamps cmd_velocity with its data's time).
+// A non-cooperative drone (DroneSpec::cooperative == false) runs no pipeline: its pilot's
+// velocity goes to the vehicle unchanged, and it never sees (tracks) anybody.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "orcamesh/scoring/scoring.hpp"
+#include "orcamesh/trial/pipeline.hpp"
+#include "orcamesh/world/scenario.hpp"
+#include "orcamesh/world/world.hpp"
+
+namespace orcamesh::trial {
+
+struct TrialOptions {
+  PipelineConfig pipeline;
+  scoring::OutcomeParams outcome;  ///< for TrialResult::pairs
+  /// Rate of the pilots' preferred velocity (Hz), (0, 1000]; the mesh's pilot publishes at
+  /// >= 10 Hz, the runner uses the camera rate by default.
+  double preferred_rate_hz = 30.0;
+  /// Stop early once every pair is past its closest approach by this many seconds and farther
+  /// apart than stop_distance_m (0: run the scenario's full duration).
+  double stop_after_pass_s = 0.0;
+  double stop_distance_m = 3.0;
+  void validate() const;
+};
+
+struct TrialStats {
+  std::uint64_t frames = 0;        ///< images rendered and detected
+  std::uint64_t detections = 0;    ///< tags detected (all drones)
+  std::uint64_t commands = 0;      ///< commands handed to the world
+  std::uint64_t physics_steps = 0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;             ///< steady_clock, for reporting only
+};
+
+struct TrialResult {
+  std::size_t index = 0;
+  std::uint64_t seed = 0;
+  scoring::TrialRecord record;
+  std::vector<scoring::PairOutcome> pairs;
+  std::vector<world::CollisionEvent> world_collisions;  ///< the simulator's own contact report
+  TrialStats stats;
+  std::string error;  ///< non-empty when the trial threw (record is then partial)
+};
+
+/// Runs one trial of `scenario` (its seed drives the world; the pipeline has no randomness).
+/// Throws std::invalid_argument for a bad scenario or options.
+TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& options);
+
+}  // namespace orcamesh::trial

@@ -1,0 +1,59 @@
+#include "orcamesh/trial/pipeline_config.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "orcamesh/config/config.hpp"
+
+namespace orcamesh::trial {
+namespace {
+
+void check(bool ok, const char* field, const char* why) {
+  if (!ok) throw std::invalid_argument(std::string("PipelineConfig.") + field + ": " + why);
+}
+
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+}  // namespace
+
+void PipelineConfig::validate() const {
+  check(in(detector_decimate, 1.0, 8.0), "detector_decimate", "must be in [1, 8]");
+  check(in(detector_quad_sigma, 0.0, 5.0), "detector_quad_sigma", "must be in [0, 5]");
+  check(in(detector_min_margin, 0.0, 255.0), "detector_min_margin", "must be in [0, 255]");
+  check(in(pixel_sigma_px, 1e-9, 100.0), "pixel_sigma_px", "must be in (0, 100]");
+  check(in(distance_sigma_abs_m, 0.0, 10.0), "distance_sigma_abs_m", "must be in [0, 10]");
+  check(in(distance_sigma_rel, 0.0, 1.0), "distance_sigma_rel", "must be in [0, 1]");
+  check(in(other_accel_psd, 1e-9, 100.0), "other_accel_psd", "must be in (0, 100]");
+  check(in(coast_after_s, 1e-9, 1e4), "coast_after_s", "must be > 0");
+  check(in(drop_after_s, 1e-9, 1e4) && drop_after_s > coast_after_s, "drop_after_s", "must be > coast_after_s");
+  check(in(orca_shape.radius_xy_m, 1e-9, 5.0), "orca_shape.radius_xy_m", "must be in (0, 5]");
+  check(in(orca_shape.half_height_m, 1e-9, 5.0), "orca_shape.half_height_m", "must be in (0, 5]");
+  check(in(time_horizon_s, 1e-9, 60.0), "time_horizon_s", "must be in (0, 60]");
+  check(in(max_speed_mps, 1e-9, 10.0), "max_speed_mps", "must be in (0, 10]");
+  check(in(responsibility, 1e-9, 1.0), "responsibility", "must be in (0, 1]");
+  check(in(latency_s, 0.0, 0.5), "latency_s", "must be in [0, 0.5]");
+}
+
+PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
+  PipelineConfig c;
+  c.detector_decimate = n.number_in("detector_decimate", c.detector_decimate, 1.0, 8.0);
+  c.detector_quad_sigma = n.number_in("detector_quad_sigma", c.detector_quad_sigma, 0.0, 5.0);
+  c.detector_min_margin = n.number_in("detector_min_margin", c.detector_min_margin, 0.0, 255.0);
+  c.pixel_sigma_px = n.number_in("pixel_sigma_px", c.pixel_sigma_px, 1e-6, 100.0);
+  c.distance_sigma_abs_m = n.number_in("distance_sigma_abs_m", c.distance_sigma_abs_m, 0.0, 10.0);
+  c.distance_sigma_rel = n.number_in("distance_sigma_rel", c.distance_sigma_rel, 0.0, 1.0);
+  c.other_accel_psd = n.number_in("other_accel_psd", c.other_accel_psd, 1e-6, 100.0);
+  c.coast_after_s = n.number_in("coast_after_s", c.coast_after_s, 1e-3, 1e4);
+  c.drop_after_s = n.number_in("drop_after_s", c.drop_after_s, 1e-3, 1e4);
+  if (c.drop_after_s <= c.coast_after_s) n.fail("drop_after_s", "must be > coast_after_s");
+  c.orca_shape.radius_xy_m = n.number_in("orca_radius_m", c.orca_shape.radius_xy_m, 1e-3, 5.0);
+  c.orca_shape.half_height_m = n.number_in("orca_half_height_m", c.orca_shape.half_height_m, 1e-3, 5.0);
+  c.time_horizon_s = n.number_in("time_horizon_s", c.time_horizon_s, 1e-3, 60.0);
+  c.max_speed_mps = n.number_in("max_speed_mps", c.max_speed_mps, 1e-3, 10.0);
+  c.responsibility = n.number_in("responsibility", c.responsibility, 1e-3, 1.0);
+  c.latency_s = n.number_in("latency_s", c.latency_s, 0.0, 0.5);
+  return c;
+}
+
+}  // namespace orcamesh::trial

@@ -1,0 +1,175 @@
+#include "orcamesh/trial/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "orcamesh/world/pilot.hpp"
+
+namespace orcamesh::trial {
+
+using geometry::Vec3;
+
+void TrialOptions::validate() const {
+  pipeline.validate();
+  outcome.validate();
+  if (!std::isfinite(preferred_rate_hz) || preferred_rate_hz <= 0.0 || preferred_rate_hz > 1000.0) {
+    throw std::invalid_argument("TrialOptions.preferred_rate_hz: must be in (0, 1000]");
+  }
+  if (!std::isfinite(stop_after_pass_s) || stop_after_pass_s < 0.0) {
+    throw std::invalid_argument("TrialOptions.stop_after_pass_s: must be finite and >= 0");
+  }
+  if (!std::isfinite(stop_distance_m) || stop_distance_m < 0.0) {
+    throw std::invalid_argument("TrialOptions.stop_distance_m: must be finite and >= 0");
+  }
+}
+
+namespace {
+
+struct PendingCommand {
+  double apply_s;
+  double stamp_s;
+  Vec3 v_mps;
+};
+
+// Records what the mesh's logger would record of one pipeline update, and queues its command.
+void take(const PipelineUpdate& u, double latency_s, scoring::DroneRecord& rec, std::deque<PendingCommand>& pending,
+          TrialStats& stats) {
+  if (u.detections) {
+    ++stats.frames;
+    stats.detections += u.detections->detections.size();
+  }
+  for (std::size_t k = 0; k < u.estimate.tracks.size(); ++k) {
+    const estimation::RelativeState& t = u.estimate.tracks[k];
+    rec.estimates.push_back({u.estimate.stamp_s, t.drone, t.p_rel_world_m, t.v_rel_world_mps, u.measured[k]});
+  }
+  if (!u.decision) return;
+  const AvoidanceDecision& d = *u.decision;
+  rec.commands.push_back({d.stamp_s, d.v_preferred_mps, d.v_command_mps});
+  for (const NeighbourDecision& n : d.neighbours) {
+    rec.corrections.push_back({d.stamp_s, n.drone, n.constraint.u_mps, n.push_mps, n.constraint.in_velocity_obstacle});
+  }
+  pending.push_back({d.stamp_s + latency_s, d.stamp_s, d.v_command_mps});
+  ++stats.commands;
+}
+
+}  // namespace
+
+TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& options) {
+  options.validate();
+  const auto wall0 = std::chrono::steady_clock::now();
+  TrialResult result;
+  result.seed = scenario.seed;
+  world::World w(scenario);
+  const std::size_t n = w.size();
+
+  std::vector<std::unique_ptr<world::Pilot>> pilots;
+  std::vector<std::unique_ptr<DronePipeline>> pipes(n);
+  std::vector<std::deque<PendingCommand>> pending(n);
+  std::vector<std::vector<scoring::TruthSample>> truth(n);
+  result.record.seed = scenario.seed;
+  result.record.drones.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pilots.push_back(world::make_scripted_pilot(scenario, i));
+    if (scenario.drones[i].cooperative) {
+      pipes[i] = std::make_unique<DronePipeline>(make_pipeline_params(scenario, i, options.pipeline));
+    }
+    result.record.drones[i].name = scenario.drones[i].name;
+    result.record.drones[i].shape = scenario.body.contact;
+  }
+
+  const double h = 1.0 / scenario.physics_rate_hz;
+  const double pilot_period = 1.0 / options.preferred_rate_hz;
+  double next_pilot_s = 0.0;
+  const double latency = options.pipeline.latency_s;
+  cv::Mat image;
+  // Early stop bookkeeping per pair (i < j): closest distance and when.
+  std::vector<double> closest(n * n, std::numeric_limits<double>::infinity());
+  std::vector<double> closest_t(n * n, 0.0);
+
+  while (w.time() < scenario.duration_s - 0.5 * h) {
+    const world::StepReport rep = w.step(h);
+    ++result.stats.physics_steps;
+    const double t = w.time();
+
+    if (rep.mocap_ticks > 0) {
+      const world::MocapFrame& m = w.mocap();
+      for (std::size_t i = 0; i < n && i < m.bodies.size(); ++i) {
+        truth[i].push_back({m.stamp_s, m.bodies[i].p_world_m, m.bodies[i].v_world_mps});
+      }
+      if (options.stop_after_pass_s > 0.0 && n >= 2) {
+        bool all_past = true;
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t j = i + 1; j < n; ++j) {
+            const double d = (m.bodies[j].p_world_m - m.bodies[i].p_world_m).norm();
+            if (d < closest[i * n + j]) {
+              closest[i * n + j] = d;
+              closest_t[i * n + j] = t;
+            }
+            if (!(t - closest_t[i * n + j] > options.stop_after_pass_s && d > options.stop_distance_m &&
+                  d > closest[i * n + j] + 0.5)) {
+              all_past = false;
+            }
+          }
+        }
+        if (all_past) break;
+      }
+    }
+
+    if (rep.odometry_ticks > 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!pipes[i]) continue;
+        const world::OdometrySample& o = w.odometry(i);
+        estimation::OdometrySample s;
+        s.stamp_s = o.stamp_s;
+        s.v_world_mps = o.v_world_est_mps;
+        s.q_world_body = o.q_world_body_est;
+        take(pipes[i]->on_odometry(s), latency, result.record.drones[i], pending[i], result.stats);
+      }
+    }
+
+    if (t + 1e-12 >= next_pilot_s) {
+      next_pilot_s += pilot_period;
+      world::PilotView view;
+      view.t_s = t;
+      view.bodies = &w.mocap().bodies;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 v = pilots[i]->preferred_velocity(view);
+        if (pipes[i]) {
+          pipes[i]->on_preferred(v, t);
+        } else {
+          // Non-cooperative: the pilot's velocity goes to the vehicle unchanged.
+          w.set_command(i, t, v);
+          result.record.drones[i].commands.push_back({t, v, v});
+        }
+      }
+    }
+
+    if (rep.camera_ticks > 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!pipes[i]) continue;
+        const double stamp = w.render_camera(i, image);
+        take(pipes[i]->on_image(image, stamp), latency, result.record.drones[i], pending[i], result.stats);
+      }
+    }
+
+    for (std::size_t i = 0; i < n; ++i) {
+      while (!pending[i].empty() && pending[i].front().apply_s <= t + 1e-12) {
+        w.set_command(i, pending[i].front().stamp_s, pending[i].front().v_mps);
+        pending[i].pop_front();
+      }
+    }
+  }
+
+  for (std::size_t i = 0; i < n; ++i) result.record.drones[i].truth = scoring::Trajectory(std::move(truth[i]));
+  result.world_collisions = w.collisions();
+  result.stats.simulated_s = w.time();
+  if (n >= 2) result.pairs = scoring::score_trial(result.record, options.outcome);
+  result.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace orcamesh::trial

@@ -1,0 +1,172 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/trial/batch.hpp"
+#include "orcamesh/trial/report.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::trial {
+namespace {
+
+const std::string kExperiments = std::string(ORCAMESH_SCENARIO_DIR) + "/experiments";
+
+// A short head-on encounter (3 m each side, 0.7 m/s): the pass is about 4 s in.
+world::Scenario short_head_on(std::uint64_t seed) {
+  world::Scenario s = world::head_on_scenario(seed);
+  s.drones[0].start_position_m.x() = -3.0;
+  s.drones[1].start_position_m.x() = 3.0;
+  s.drones[1].start_position_m.y() = 0.05;
+  s.duration_s = 9.0;
+  return s;
+}
+
+TrialOptions fast_options() {
+  TrialOptions o;
+  o.pipeline.detector_decimate = 2.0;  // the Table I batch's setting
+  o.stop_after_pass_s = 1.0;
+  return o;
+}
+
+TEST(PipelineConfig, DefaultsAreValidAndBadFieldsThrowNamingThem) {
+  EXPECT_NO_THROW(PipelineConfig{}.validate());
+  PipelineConfig c;
+  c.drop_after_s = c.coast_after_s;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("drop_after_s"), std::string::npos);
+  }
+  c = {};
+  c.responsibility = 0.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(PipelineConfig, YamlReadsKeysAndLeavesUnknownOnesForRejection) {
+  const config::Node n = config::Node::parse("detector_decimate: 2\norca_radius_m: 0.7\nbogus: 1\n");
+  const PipelineConfig c = pipeline_config_from_yaml(n);
+  EXPECT_DOUBLE_EQ(c.detector_decimate, 2.0);
+  EXPECT_DOUBLE_EQ(c.orca_shape.radius_xy_m, 0.7);
+  EXPECT_THROW(n.reject_unknown_keys(), config::ConfigError);
+  EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("latency_s: 3\n")), config::ConfigError);
+}
+
+TEST(Experiment, ShippedExperimentFilesLoadWithThePapersSetUp) {
+  const ExperimentSpec t1 = load_experiment_file(kExperiments + "/table1_head_on.yaml");
+  EXPECT_EQ(t1.trials, 108u);
+  EXPECT_EQ(t1.kind, ExperimentKind::HeadOn);
+  ASSERT_EQ(t1.scenario.drones.size(), 2u);
+  EXPECT_NEAR(t1.scenario.drones[0].start_position_m.z(), 2.0, 1e-12);  // about 2 m up
+  EXPECT_NEAR(std::abs(t1.scenario.drones[0].pilot.direction.x()), 1.0, 1e-12);  // along x
+  const ExperimentSpec nc = load_experiment_file(kExperiments + "/noncooperative.yaml");
+  EXPECT_EQ(nc.kind, ExperimentKind::NonCooperative);
+  EXPECT_FALSE(nc.scenario.drones[1].cooperative);
+  EXPECT_EQ(nc.scenario.drones[1].pilot.type, world::PilotSpec::Type::stationary);
+  EXPECT_EQ(load_experiment_file(kExperiments + "/error_vs_distance.yaml").kind, ExperimentKind::ErrorVsDistance);
+  EXPECT_NO_THROW(load_experiment_file(kExperiments + "/ci_head_on_small.yaml"));
+}
+
+TEST(Experiment, UnknownKeyOrBadKindFailsNamingTheKey) {
+  const std::string base = "experiment:\n  name: x\n  scenario: head_on.scenario.yaml\n  trials: 2\n";
+  try {
+    experiment_from_yaml(config::Node::parse(base + "  trails: 3\n"), kExperiments);
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("experiment.trails"), std::string::npos);
+  }
+  EXPECT_THROW(experiment_from_yaml(config::Node::parse(base + "  kind: dance\n"), kExperiments), config::ConfigError);
+  EXPECT_THROW(experiment_from_yaml(config::Node::parse(base + "scoring:\n  outcome: {test: sideways}\n"), kExperiments),
+               config::ConfigError);
+}
+
+TEST(Experiment, TrialScenarioIsSeededByItsOwnSeedOnly) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/table1_head_on.yaml");
+  const world::Scenario a = trial_scenario(spec, 5), b = trial_scenario(spec, 5), c = trial_scenario(spec, 6);
+  EXPECT_EQ(a.seed, spec.first_seed + 5);
+  EXPECT_EQ(a.drones[0].start_position_m, b.drones[0].start_position_m);
+  EXPECT_NE(a.drones[0].start_position_m, c.drones[0].start_position_m);
+  EXPECT_NE(a.drones[0].start_position_m, spec.scenario.drones[0].start_position_m);
+  EXPECT_THROW(trial_scenario(spec, spec.trials), std::out_of_range);
+}
+
+TEST(Runner, HeadOnPairPassesWithoutCollisionAndBothTrackEachOther) {
+  const TrialResult r = run_trial(short_head_on(7), fast_options());
+  ASSERT_TRUE(r.error.empty());
+  ASSERT_EQ(r.pairs.size(), 1u);
+  const scoring::PairOutcome& p = r.pairs[0];
+  EXPECT_FALSE(p.separation.collision);
+  EXPECT_TRUE(r.world_collisions.empty());
+  EXPECT_TRUE(p.a_tracked_b);
+  EXPECT_TRUE(p.b_tracked_a);
+  EXPECT_TRUE(p.avoided);  // on a collision course, both corrected
+  EXPECT_TRUE(p.outcome == scoring::Outcome::Smooth || p.outcome == scoring::Outcome::ReciprocalDance);
+  // They did pass: drone1 ends beyond drone2's start side of the meeting point.
+  const auto& d1 = r.record.drone("drone1").truth.samples().back();
+  const auto& d2 = r.record.drone("drone2").truth.samples().back();
+  EXPECT_GT(d1.p_world_m.x(), d2.p_world_m.x());
+  // Motion capture at 100 Hz, frames at 30 Hz per drone.
+  const double t = r.stats.simulated_s;
+  EXPECT_NEAR(static_cast<double>(r.record.drone("drone1").truth.samples().size()), 100.0 * t, 2.0);
+  EXPECT_NEAR(static_cast<double>(r.stats.frames), 2 * 30.0 * t, 3.0);
+}
+
+TEST(Runner, NonCooperativeDroneNeverTracksAndTheOtherAvoidsAlone) {
+  world::Scenario s = short_head_on(3);
+  s.drones[1].cooperative = false;
+  s.drones[1].pilot.type = world::PilotSpec::Type::stationary;
+  s.drones[1].start_position_m.x() = 1.0;
+  const TrialResult r = run_trial(s, fast_options());
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_EQ(r.pairs[0].outcome, scoring::Outcome::OneNonCooperative);
+  EXPECT_TRUE(r.record.drone("drone2").estimates.empty());
+  EXPECT_TRUE(r.pairs[0].a_tracked_b);
+  EXPECT_FALSE(r.pairs[0].separation.collision);
+  const scoring::HalvingFit f = convergence_fit(r, "drone1", "drone2", 0.02);
+  EXPECT_GT(f.used, 0u);
+}
+
+TEST(Batch, SameSeedsGiveTheSameTableWhateverTheThreadCount) {
+  ExperimentSpec spec = load_experiment_file(kExperiments + "/ci_head_on_small.yaml");
+  spec.pipeline.detector_decimate = 2.0;
+  spec.scenario.drones[0].start_position_m.x() = -3.0;
+  spec.scenario.drones[1].start_position_m.x() = 3.0;
+  spec.stop_after_pass_s = 1.0;
+  BatchOptions one;
+  one.threads = 1;
+  one.limit = 2;
+  BatchOptions two = one;
+  two.threads = 2;
+  const BatchResult a = run_batch(spec, one);
+  const BatchResult b = run_batch(spec, two);
+  ASSERT_EQ(a.pairs.size(), 2u);
+  ASSERT_EQ(b.pairs.size(), 2u);
+  EXPECT_EQ(a.failed, 0u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a.pairs[k].outcome, b.pairs[k].outcome);
+    EXPECT_EQ(a.pairs[k].separation.min_center_distance_m, b.pairs[k].separation.min_center_distance_m);
+    EXPECT_EQ(a.pairs[k].a_measured, b.pairs[k].a_measured);
+    EXPECT_EQ(a.trials[k].record.drones[0].estimates.size(), b.trials[k].record.drones[0].estimates.size());
+  }
+  // Outcome counts sum to the pairs; no collision in this encounter.
+  std::size_t sum = 0;
+  for (std::size_t c : a.table.count) sum += c;
+  EXPECT_EQ(sum, a.table.total);
+  EXPECT_EQ(a.table.total_collisions(), 0u);
+  EXPECT_EQ(table1_markdown(a), table1_markdown(b));
+
+  // The report files are written.
+  const std::string dir = (std::filesystem::temp_directory_path() / "orcamesh_trial_test_report").string();
+  const auto files = write_report(a, dir);
+  EXPECT_GE(files.size(), 3u);
+  for (const std::string& f : files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace orcamesh::trial
