@@ -1,0 +1,144 @@
+#pragma once
+// The middleware-free core of the avoidance service: one drone's safe velocity command.
+//
+// Inputs (world-aligned axes, z up; every sample carries its measurement stamp, double s):
+//   - own velocity v_i (odometry),
+//   - the pilot's preferred velocity,
+//   - the estimator's relative states: per tracked drone j, p_rel = p_j - p_i,
+//     v_rel = v_j - v_i, their 6x6 covariance, a coasting flag and the track age.
+// update(now_s) returns the command and a status. Time is the caller's (sample stamps and
+// now_s); the wall clock is never read, so the mesh and the simulated trial runner behave
+// alike.
+//
+// Failsafes (pure logic, checked in this order; the first that applies sets the mode):
+//   1. no preferred velocity yet, or the latest is older than preferred_deadline_s
+//        -> kHoverNoPreferred: command zero velocity (hover);
+//   2. no own velocity yet, or older than odometry_deadline_s
+//        -> kHoverNoOdometry: hover (ORCA needs v_i);
+//   3. no relative states yet, or the latest set is older than relative_deadline_s
+//        -> kHoverStaleRelative: hover (the drone cannot tell whether anybody is near);
+//   4. the ORCA solver refused its input (cannot happen after the checks below; kept as a
+//      guard) -> kHoverSolverRefused: hover.
+//   Otherwise kAvoiding: the ORCA velocity for every track, coasting tracks included (a
+//   coasting track is a drone the camera lost a moment ago; it still constrains).
+// Bad input: a sample with a non-finite stamp or vector, or an absurd magnitude
+// (|v| > max_abs_velocity_mps, |p_rel| > max_abs_position_m), a non-finite or negative age or
+// covariance diagonal, is counted and dropped (whole sample for odometry / preferred, one track
+// for relative states); a sample older than the latest accepted one of its kind is counted and
+// dropped (out of order). Nothing non-finite reaches the solver; the command is always finite.
+// "Older than the deadline" is |now_s - stamp| > deadline: a stamp far in the future (a broken
+// clock) is stale too.
+// Relative positions are predicted to now_s with their own v_rel (p_rel + v_rel·(now - stamp)).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "orcamesh/geometry/geometry.hpp"
+#include "orcamesh/orca/orca.hpp"
+
+namespace orcamesh::avoidance {
+
+using geometry::Ellipsoid;
+using geometry::Vec3;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+/// Parameters (defaults: Parrot AR.Drone 2.0-like), validated at construction.
+struct Params {
+  Ellipsoid shape{0.45, 0.9};           ///< own ORCA ellipsoid, m (radius_xy, half_height), > 0
+  Ellipsoid other_shape{0.45, 0.9};     ///< assumed for every other drone, m, > 0
+  double max_speed_mps = 2.0;           ///< speed ball, (0, 50]
+  double time_horizon_s = 3.0;          ///< tau, (0, 60]
+  double time_step_s = 1.0 / 30.0;      ///< control period: overlaps resolved within it, (0, 1]
+  double responsibility = 0.5;          ///< share of each avoidance taken, (0, 1]
+  double preferred_deadline_s = 0.3;    ///< pilot is >= 10 Hz; older -> hover, (0, 10]
+  double odometry_deadline_s = 0.2;     ///< odometry is 60 Hz; older -> hover, (0, 10]
+  double relative_deadline_s = 0.3;     ///< camera 30 Hz; older -> hover, (0, 10]
+  double max_abs_velocity_mps = 20.0;   ///< larger velocities are absurd (dropped), > 0
+  double max_abs_position_m = 500.0;    ///< larger relative positions are absurd, > 0
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+struct VelocitySample {
+  double stamp_s = 0.0;
+  Vec3 v_world_mps = Vec3::Zero();
+};
+
+struct RelativeTrack {
+  std::string drone;                     ///< the other drone's name
+  Vec3 p_rel_world_m = Vec3::Zero();     ///< p_j - p_i
+  Vec3 v_rel_world_mps = Vec3::Zero();   ///< v_j - v_i
+  Mat6 covariance = Mat6::Identity();    ///< of (p_rel, v_rel)
+  bool coasting = false;                 ///< predicted only, no recent detection
+  double age_s = 0.0;                    ///< since the last detection, >= 0
+};
+
+struct RelativeStates {
+  double stamp_s = 0.0;  ///< time the states refer to
+  std::vector<RelativeTrack> tracks;
+};
+
+enum class Mode { kAvoiding, kHoverNoPreferred, kHoverNoOdometry, kHoverStaleRelative, kHoverSolverRefused };
+
+/// Per neighbour, what ORCA did (for the status topic and the dance criterion u_i·u_j > 0).
+struct NeighborStatus {
+  std::string drone;
+  bool coasting = false;
+  orca::Constraint constraint;  ///< plane, u (correction of v_i - v_j), active, violation
+};
+
+struct Decision {
+  double stamp_s = 0.0;                 ///< now_s of update()
+  Mode mode = Mode::kHoverNoPreferred;
+  Vec3 cmd_velocity_mps = Vec3::Zero();  ///< always finite; zero in every hover mode
+  Vec3 preferred_velocity_mps = Vec3::Zero();  ///< what the pilot asked (zero if none)
+  bool feasible = false;                ///< ORCA found a velocity meeting every constraint
+  double largest_violation_mps = 0.0;   ///< when infeasible
+  std::vector<NeighborStatus> neighbors;  ///< empty in hover modes
+};
+
+struct Counters {
+  std::uint64_t odometry_accepted = 0, preferred_accepted = 0, relative_accepted = 0;
+  std::uint64_t dropped_bad_odometry = 0, dropped_bad_preferred = 0, dropped_bad_relative = 0;
+  std::uint64_t dropped_bad_tracks = 0;       ///< single tracks dropped from accepted sets
+  std::uint64_t dropped_out_of_order = 0;     ///< any kind
+  std::uint64_t updates = 0, hovers = 0, infeasible = 0;
+};
+
+class AvoidanceCore {
+ public:
+  explicit AvoidanceCore(Params params = {});
+  const Params& params() const { return params_; }
+
+  /// Each returns true when the sample was accepted (else it was counted and dropped).
+  bool on_odometry(const VelocitySample& own);
+  bool on_preferred(const VelocitySample& preferred);
+  bool on_relative_states(const RelativeStates& states);
+
+  /// The command for time now_s (finite; see the failsafes above).
+  Decision update(double now_s);
+
+  const Counters& counters() const { return counters_; }
+
+ private:
+  bool velocity_ok(const VelocitySample& s) const;
+  bool track_ok(const RelativeTrack& t) const;
+
+  Params params_;
+  orca::Solver solver_;
+  std::optional<VelocitySample> own_;
+  std::optional<VelocitySample> preferred_;
+  std::optional<RelativeStates> relative_;
+  Counters counters_;
+  std::vector<orca::Neighbor> scratch_;
+  orca::Outcome outcome_;
+};
+
+const char* to_string(Mode mode);
+
+}  // namespace orcamesh::avoidance

@@ -1,0 +1,217 @@
+// The avoidance core: failsafes driven by sample stamps, bad input, and the ORCA command.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/avoidance/avoidance.hpp"
+
+namespace orcamesh::avoidance {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+RelativeTrack track(const std::string& name, const Vec3& p, const Vec3& v, bool coasting = false) {
+  RelativeTrack t;
+  t.drone = name;
+  t.p_rel_world_m = p;
+  t.v_rel_world_mps = v;
+  t.coasting = coasting;
+  return t;
+}
+
+// A core fed fresh samples at t = 10 s: own velocity (1,0,0), preferred (1,0,0).
+AvoidanceCore fed_core(std::vector<RelativeTrack> tracks = {}, Params params = {}) {
+  AvoidanceCore core(params);
+  EXPECT_TRUE(core.on_odometry({10.0, Vec3(1, 0, 0)}));
+  EXPECT_TRUE(core.on_preferred({10.0, Vec3(1, 0, 0)}));
+  EXPECT_TRUE(core.on_relative_states({10.0, std::move(tracks)}));
+  return core;
+}
+
+TEST(AvoidanceCore, GivenNoSamplesWhenUpdatedThenHoversForLackOfPreferredVelocity) {
+  AvoidanceCore core;
+  const Decision d = core.update(0.0);
+  EXPECT_EQ(d.mode, Mode::kHoverNoPreferred);
+  EXPECT_EQ(d.cmd_velocity_mps, Vec3::Zero());
+  EXPECT_EQ(core.counters().hovers, 1u);
+}
+
+TEST(AvoidanceCore, GivenFreshSamplesAndNobodyNearWhenUpdatedThenCommandsPreferredClampedToMaxSpeed) {
+  AvoidanceCore core = fed_core();
+  ASSERT_TRUE(core.on_preferred({10.01, Vec3(3, 4, 0)}));  // 5 m/s asked, 2 m/s allowed
+  const Decision d = core.update(10.02);
+  EXPECT_EQ(d.mode, Mode::kAvoiding);
+  EXPECT_TRUE(d.feasible);
+  EXPECT_NEAR((d.cmd_velocity_mps - Vec3(1.2, 1.6, 0)).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(d.neighbors.empty());
+}
+
+TEST(AvoidanceCore, GivenPreferredOlderThanDeadlineWhenUpdatedThenHovers) {
+  AvoidanceCore core = fed_core();
+  const double deadline = core.params().preferred_deadline_s;
+  ASSERT_TRUE(core.on_odometry({10.0 + deadline + 0.1, Vec3(1, 0, 0)}));
+  ASSERT_TRUE(core.on_relative_states({10.0 + deadline + 0.1, {}}));
+  EXPECT_EQ(core.update(10.0 + deadline - 1e-9).mode, Mode::kAvoiding);  // just inside
+  const Decision d = core.update(10.0 + deadline + 1e-6);
+  EXPECT_EQ(d.mode, Mode::kHoverNoPreferred);
+  EXPECT_EQ(d.cmd_velocity_mps, Vec3::Zero());
+}
+
+TEST(AvoidanceCore, GivenOdometryOlderThanDeadlineWhenUpdatedThenHovers) {
+  AvoidanceCore core = fed_core();
+  const double late = 10.0 + core.params().odometry_deadline_s + 0.01;
+  ASSERT_TRUE(core.on_preferred({late, Vec3(1, 0, 0)}));
+  ASSERT_TRUE(core.on_relative_states({late, {}}));
+  const Decision d = core.update(late);
+  EXPECT_EQ(d.mode, Mode::kHoverNoOdometry);
+  EXPECT_EQ(d.cmd_velocity_mps, Vec3::Zero());
+}
+
+TEST(AvoidanceCore, GivenRelativeStatesOlderThanDeadlineOrNeverWhenUpdatedThenHovers) {
+  AvoidanceCore never;
+  ASSERT_TRUE(never.on_odometry({1.0, Vec3::Zero()}));
+  ASSERT_TRUE(never.on_preferred({1.0, Vec3(1, 0, 0)}));
+  EXPECT_EQ(never.update(1.0).mode, Mode::kHoverStaleRelative);
+
+  AvoidanceCore core = fed_core();
+  const double late = 10.0 + core.params().relative_deadline_s + 0.01;
+  ASSERT_TRUE(core.on_preferred({late, Vec3(1, 0, 0)}));
+  ASSERT_TRUE(core.on_odometry({late, Vec3(1, 0, 0)}));
+  const Decision d = core.update(late);
+  EXPECT_EQ(d.mode, Mode::kHoverStaleRelative);
+  EXPECT_EQ(d.cmd_velocity_mps, Vec3::Zero());
+}
+
+TEST(AvoidanceCore, GivenSampleStampedFarInTheFutureWhenUpdatedThenTreatedAsStale) {
+  AvoidanceCore core = fed_core();
+  ASSERT_TRUE(core.on_preferred({100.0, Vec3(1, 0, 0)}));
+  EXPECT_EQ(core.update(10.0).mode, Mode::kHoverNoPreferred);
+}
+
+TEST(AvoidanceCore, GivenDroneApproachingHeadOnWhenUpdatedThenCommandEqualsOrcaOnPredictedState) {
+  // Drone j 3 m ahead, closing at 2 m/s (v_rel = v_j - v_i = (-2,0,0)); states 20 ms old.
+  AvoidanceCore core = fed_core({track("drone2", Vec3(3, 0, 0.1), Vec3(-2, 0, 0))});
+  const Decision d = core.update(10.02);
+  ASSERT_EQ(d.mode, Mode::kAvoiding);
+  ASSERT_EQ(d.neighbors.size(), 1u);
+  EXPECT_EQ(d.neighbors[0].drone, "drone2");
+  EXPECT_TRUE(d.neighbors[0].constraint.in_velocity_obstacle);
+  EXPECT_GT((d.cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.1);  // it does avoid
+
+  const Params p;
+  orca::Solver solver(orca::SolverParams{p.time_step_s, 1e-9});
+  orca::AgentState self;
+  self.velocity_mps = Vec3(1, 0, 0);
+  self.preferred_velocity_mps = Vec3(1, 0, 0);
+  self.shape = p.shape;
+  self.max_speed_mps = p.max_speed_mps;
+  self.time_horizon_s = p.time_horizon_s;
+  orca::Neighbor nb;
+  nb.p_rel_m = Vec3(3, 0, 0.1) + Vec3(-2, 0, 0) * 0.02;  // predicted to now
+  nb.v_rel_mps = Vec3(-2, 0, 0);
+  nb.shape = p.other_shape;
+  const orca::Outcome expected = solver.compute(self, std::span<const orca::Neighbor>(&nb, 1));
+  EXPECT_NEAR((d.cmd_velocity_mps - expected.new_velocity_mps).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((d.neighbors[0].constraint.u_mps - expected.constraints[0].u_mps).norm(), 0.0, 1e-12);
+}
+
+TEST(AvoidanceCore, GivenCoastingTrackWhenUpdatedThenItStillConstrainsTheCommand) {
+  AvoidanceCore tracked = fed_core({track("drone2", Vec3(3, 0.2, 0), Vec3(-2, 0, 0), false)});
+  AvoidanceCore coasting = fed_core({track("drone2", Vec3(3, 0.2, 0), Vec3(-2, 0, 0), true)});
+  const Decision a = tracked.update(10.0);
+  const Decision b = coasting.update(10.0);
+  ASSERT_EQ(b.neighbors.size(), 1u);
+  EXPECT_TRUE(b.neighbors[0].coasting);
+  EXPECT_EQ(a.cmd_velocity_mps, b.cmd_velocity_mps);
+  EXPECT_GT((b.cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.1);
+}
+
+TEST(AvoidanceCore, GivenNaNOrAbsurdTracksWhenReceivedThenCountedDroppedAndOthersKept) {
+  std::vector<RelativeTrack> tracks = {
+      track("good", Vec3(3, 0.2, 0), Vec3(-2, 0, 0)),
+      track("nan_p", Vec3(kNan, 0, 0), Vec3(-2, 0, 0)),
+      track("far", Vec3(1e4, 0, 0), Vec3(0, 0, 0)),
+      track("fast", Vec3(5, 0, 0), Vec3(-100, 0, 0)),
+  };
+  tracks.push_back(track("bad_cov", Vec3(4, 0, 0), Vec3(0, 0, 0)));
+  tracks.back().covariance(0, 0) = kNan;
+  tracks.push_back(track("bad_age", Vec3(4, 0, 0), Vec3(0, 0, 0)));
+  tracks.back().age_s = -1.0;
+  AvoidanceCore core = fed_core(tracks);
+  EXPECT_EQ(core.counters().dropped_bad_tracks, 5u);
+  const Decision d = core.update(10.0);
+  ASSERT_EQ(d.neighbors.size(), 1u);
+  EXPECT_EQ(d.neighbors[0].drone, "good");
+  EXPECT_TRUE(d.cmd_velocity_mps.allFinite());
+}
+
+TEST(AvoidanceCore, GivenNaNOrAbsurdVelocitySamplesWhenReceivedThenDroppedAndPreviousKept) {
+  AvoidanceCore core = fed_core();
+  EXPECT_FALSE(core.on_preferred({10.01, Vec3(kNan, 0, 0)}));
+  EXPECT_FALSE(core.on_preferred({kNan, Vec3(1, 0, 0)}));
+  EXPECT_FALSE(core.on_odometry({10.01, Vec3(0, 0, 1e3)}));
+  EXPECT_FALSE(core.on_relative_states({kNan, {}}));
+  EXPECT_EQ(core.counters().dropped_bad_preferred, 2u);
+  EXPECT_EQ(core.counters().dropped_bad_odometry, 1u);
+  EXPECT_EQ(core.counters().dropped_bad_relative, 1u);
+  const Decision d = core.update(10.02);
+  EXPECT_EQ(d.mode, Mode::kAvoiding);
+  EXPECT_NEAR((d.cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+  // Once the last good preferred velocity ages out, the drone hovers.
+  EXPECT_EQ(core.update(10.0 + core.params().preferred_deadline_s + 0.01).mode, Mode::kHoverNoPreferred);
+}
+
+TEST(AvoidanceCore, GivenOutOfOrderSamplesWhenReceivedThenDroppedAndCounted) {
+  AvoidanceCore core = fed_core();
+  EXPECT_FALSE(core.on_preferred({9.9, Vec3(0, 1, 0)}));
+  EXPECT_FALSE(core.on_odometry({9.9, Vec3(0, 1, 0)}));
+  EXPECT_FALSE(core.on_relative_states({9.9, {}}));
+  EXPECT_EQ(core.counters().dropped_out_of_order, 3u);
+  EXPECT_NEAR((core.update(10.0).cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(AvoidanceCore, GivenSurroundedByConvergingDronesWhenUpdatedThenInfeasibleReportedAndCommandFinite) {
+  std::vector<RelativeTrack> tracks;
+  const Vec3 dirs[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int k = 0; k < 6; ++k) {
+    tracks.push_back(track("d" + std::to_string(k), 1.5 * dirs[k], -3.0 * dirs[k] - Vec3(1, 0, 0)));
+  }
+  AvoidanceCore core = fed_core(tracks);
+  const Decision d = core.update(10.0);
+  EXPECT_EQ(d.mode, Mode::kAvoiding);
+  EXPECT_FALSE(d.feasible);
+  EXPECT_GT(d.largest_violation_mps, 0.0);
+  EXPECT_TRUE(d.cmd_velocity_mps.allFinite());
+  EXPECT_LE(d.cmd_velocity_mps.norm(), core.params().max_speed_mps + 1e-12);
+  EXPECT_EQ(core.counters().infeasible, 1u);
+}
+
+TEST(AvoidanceParams, GivenInvalidFieldWhenConstructedThenThrowsNamingIt) {
+  Params p;
+  p.relative_deadline_s = 0.0;
+  try {
+    AvoidanceCore core(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("relative_deadline_s"), std::string::npos) << e.what();
+  }
+  Params q;
+  q.shape.half_height_m = kNan;
+  EXPECT_THROW(AvoidanceCore{q}, std::invalid_argument);
+  Params r;
+  r.max_speed_mps = -1.0;
+  EXPECT_THROW(AvoidanceCore{r}, std::invalid_argument);
+}
+
+TEST(AvoidanceParams, GivenDefaultsThenMatchTheDocumentedDrone) {
+  const Params p;
+  EXPECT_DOUBLE_EQ(p.shape.radius_xy_m, 0.45);
+  EXPECT_DOUBLE_EQ(p.shape.half_height_m, 0.9);
+  EXPECT_DOUBLE_EQ(p.max_speed_mps, 2.0);
+  EXPECT_DOUBLE_EQ(p.time_horizon_s, 3.0);
+  EXPECT_DOUBLE_EQ(p.time_step_s, 1.0 / 30.0);
+}
+
+}  // namespace
+}  // namespace orcamesh::avoidance
