@@ -15,6 +15,10 @@ target_compile_definitions(world_test PRIVATE
 
 orcamesh_benchmark(world_bench SOURCES bench/world_bench.cpp DEPS orcamesh::world apriltag::apriltag)
 
+add_executable(world_snapshot tools/world_snapshot.cpp)
+target_link_libraries(world_snapshot PRIVATE orcamesh::world CLI11::CLI11 opencv_imgcodecs)
+orcamesh_warnings(world_snapshot)
+
 # The gamepad pilot: the only SDL2 user, kept out of the world core.
 if(TARGET SDL2::SDL2)
   add_subdirectory(gamepad)

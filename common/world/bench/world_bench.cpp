@@ -28,9 +28,9 @@ void BM_RenderHeadOn(benchmark::State& state) {
     w.render_camera(0, img);
     benchmark::DoNotOptimize(img.data);
   }
-  state.SetLabel("drone2 at " + std::to_string(state.range(0) / 10.0).substr(0, 3) + " m");
+  state.SetLabel("drone2 at " + std::to_string(static_cast<double>(state.range(0)) / 10.0).substr(0, 3) + " m");
 }
-BENCHMARK(BM_RenderHeadOn)->Arg(10)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderHeadOn)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
 
 // 8 drones on a 3 m circle: drone1 sees the others spread across its view.
 void BM_RenderCircle8(benchmark::State& state) {

@@ -182,8 +182,11 @@ void World::physics_step(double h) {
     const Eigen::Vector2d a_des = d.velocity_gain_per_s * (cmd_h - vel_h_est) + d.drag_per_s * cmd_h;
     v.pitch_set = std::clamp(std::atan(a_des.x() / g), -d.tilt_max_rad, d.tilt_max_rad);
     v.roll_set = std::clamp(-std::atan(a_des.y() / g), -d.tilt_max_rad, d.tilt_max_rad);
-    s.roll_rad += (v.roll_set - s.roll_rad) * att_alpha;
-    s.pitch_rad += (v.pitch_set - s.pitch_rad) * att_alpha;
+    const double d_roll = (v.roll_set - s.roll_rad) * att_alpha;
+    const double d_pitch = (v.pitch_set - s.pitch_rad) * att_alpha;
+    s.roll_rad += d_roll;
+    s.pitch_rad += d_pitch;
+    s.omega_body_radps = Vec3(d_roll / h, d_pitch / h, 0.0);
     s.q_world_body = geometry::quaternion_from_rpy(s.roll_rad, s.pitch_rad, s.yaw_rad);
 
     // Thrust from the vertical-speed loop, then Newton.
@@ -217,12 +220,15 @@ void World::sample_odometry() {
     const double roll = s.roll_rad + o.attitude_noise_rad * n(v.odometry_rng);
     const double pitch = s.pitch_rad + o.attitude_noise_rad * n(v.odometry_rng);
     const double yaw = s.yaw_rad + v.yaw_bias + o.attitude_noise_rad * n(v.odometry_rng);
+    const double dt = out.seq == 0 ? 0.0 : t - out.stamp_s;
     out.stamp_s = t;
     ++out.seq;
     out.v_heading_mps = Vec3(vh.x(), vh.y(), vz);
     const Eigen::Vector2d vw = rot2(yaw, vh);
     out.v_world_est_mps = Vec3(vw.x(), vw.y(), vz);
     out.q_world_body_est = geometry::quaternion_from_rpy(roll, pitch, yaw);
+    out.v_body_mps = out.q_world_body_est.conjugate() * out.v_world_est_mps;
+    out.p_odom_m += out.v_world_est_mps * dt;
     out.altitude_m = s.p_world_m.z() + o.altitude_noise_m * n(v.odometry_rng);
   }
 }
@@ -237,6 +243,7 @@ void World::sample_mocap() {
     b.p_world_m = truth_[i].p_world_m;
     b.v_world_mps = truth_[i].v_world_mps;
     b.q_world_body = truth_[i].q_world_body;
+    b.omega_body_radps = truth_[i].omega_body_radps;
     if (m.position_noise_m > 0.0) b.p_world_m += m.position_noise_m * Vec3(n(mocap_rng_), n(mocap_rng_), n(mocap_rng_));
     if (m.velocity_noise_mps > 0.0) {
       b.v_world_mps += m.velocity_noise_mps * Vec3(n(mocap_rng_), n(mocap_rng_), n(mocap_rng_));

@@ -120,6 +120,24 @@ TEST(World, OdometryNoiseHasItsConfiguredSpread) {
   EXPECT_NEAR(sd, 0.05, 0.005);
 }
 
+TEST(World, OdometryBodyVelocityAndDeadReckoningAreConsistent) {
+  World w(head_on_scenario(6));
+  Vec3 integrated = Vec3::Zero();
+  double last = -1.0;
+  for (int k = 0; k < 120; ++k) {
+    w.set_command(0, w.time(), Vec3(0.6, 0.1, 0.0));
+    if (w.step(1.0 / 60.0).odometry_ticks > 0) {
+      const OdometrySample& o = w.odometry(0);
+      EXPECT_LT((o.q_world_body_est * o.v_body_mps - o.v_world_est_mps).norm(), 1e-12);
+      // Ticks inside one step() are not all seen here: start from the first one observed.
+      integrated = last >= 0.0 ? Vec3(integrated + o.v_world_est_mps * (o.stamp_s - last)) : o.p_odom_m;
+      last = o.stamp_s;
+      EXPECT_LT((o.p_odom_m - integrated).norm(), 1e-9);
+    }
+  }
+  EXPECT_GT(w.odometry(0).p_odom_m.x(), 0.3);
+}
+
 TEST(World, MocapWithoutNoiseIsTheTruth) {
   World w(head_on_scenario(5));
   w.set_command(0, 0.0, Vec3(0.5, 0.2, 0.0));
@@ -174,7 +192,9 @@ TEST(World, ContactUsesTheEllipsoidNotASphere) {
     World w(s);
     w.step(0.1);
     EXPECT_EQ(w.collisions().size(), dz < 0.3 ? 1u : 0u) << dz;
-    if (!w.collisions().empty()) EXPECT_NEAR(w.collisions()[0].max_depth_m, 0.30 - dz, 1e-6);
+    if (!w.collisions().empty()) {
+      EXPECT_NEAR(w.collisions()[0].max_depth_m, 0.30 - dz, 1e-6);
+    }
   }
 }
 

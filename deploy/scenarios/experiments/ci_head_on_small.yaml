@@ -8,4 +8,3 @@ experiment:
   start_offset_sigma_m: [0.1, 0.1, 0.05]
   speed_sigma_mps: 0.05
   stop_after_pass_s: 1.5
-pipeline: {detector_decimate: 2}

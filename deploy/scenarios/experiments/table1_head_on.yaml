@@ -12,9 +12,6 @@ experiment:
   start_offset_sigma_m: [0.1, 0.1, 0.05]
   speed_sigma_mps: 0.05
   stop_after_pass_s: 1.5
-# Decimation 2 halves the detector's cost (the 108-trial batch stays under 5 minutes on two
-# cores); it detects tags from about 5 m instead of 6-7 m, still seconds before the encounter.
-pipeline: {detector_decimate: 2}
 scoring:
   outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
             min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}

@@ -43,6 +43,9 @@ struct DroneTruth {
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
   double yaw_rad = 0.0;
+  /// Body rates (rad/s, body axes) from the roll/pitch rates of the last physics step (the
+  /// small-angle relation; yaw is held).
+  Vec3 omega_body_radps{0.0, 0.0, 0.0};
   Vec3 wind_world_mps{0.0, 0.0, 0.0};
   bool hovering = true;  ///< true while the command is missing or timed out
 };
@@ -55,6 +58,7 @@ struct MocapFrame {
     Vec3 p_world_m{0.0, 0.0, 0.0};
     Vec3 v_world_mps{0.0, 0.0, 0.0};
     Quat q_world_body = Quat::Identity();
+    Vec3 omega_body_radps{0.0, 0.0, 0.0};
   };
   std::vector<Body> bodies;
 };
@@ -68,8 +72,14 @@ struct OdometrySample {
   /// The same velocity in world-aligned axes with the drone's own yaw estimate:
   /// Rz(yaw_est) v_heading. This is what the estimator and avoidance use.
   Vec3 v_world_est_mps{0.0, 0.0, 0.0};
+  /// The same velocity in body axes (x forward, y left, z up): R(q_world_body_est)^T
+  /// v_world_est, as nav_msgs/Odometry's twist (child frame) carries it.
+  Vec3 v_body_mps{0.0, 0.0, 0.0};
   /// Attitude estimate (roll/pitch noisy, yaw with a drifting bias).
   Quat q_world_body_est = Quat::Identity();
+  /// Dead-reckoned position: v_world_est integrated from the first sample (origin = where
+  /// odometry started). Drifts; never use it for avoidance.
+  Vec3 p_odom_m{0.0, 0.0, 0.0};
   double altitude_m = 0.0;
 };
 
