@@ -299,6 +299,16 @@ ParticipantImpl::ParticipantImpl(const MeshConfig& c, const std::string& name)
                                             fdds::StatusMask::none());
   if (participant == nullptr) throw MeshError("DDS refused the participant '" + full_name + "'");
   own_prefix = participant->guid().guidPrefix;
+  {
+    DiscoveryEvent self;
+    self.kind = DiscoveryEvent::Kind::participant_added;
+    self.participant.guid_prefix = stream_text(own_prefix);
+    self.participant.name = full_name;
+    self.participant.host = host;
+    self.participant.drone = config.drone;
+    self.participant.local = true;  // locators: see Participant::local_locators()
+    observer.apply(self);
+  }
   publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher == nullptr || subscriber == nullptr) {
@@ -712,13 +722,60 @@ std::vector<EndpointStats> Participant::stats() const {
   return out;
 }
 
+namespace {
+// Fast DDS 2.9 neither reports a participant to its own listener nor exposes its effective
+// locators through the DDS API. A short-lived probe participant with the same discovery
+// settings receives the participant's announcement, which carries exactly its locator lists.
+class LocatorProbe : public fdds::DomainParticipantListener {
+ public:
+  explicit LocatorProbe(frtps::GuidPrefix_t target) : target_(target) {}
+  void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.info.m_guid.guidPrefix != target_) return;
+    if (info.status != frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    Participant::Locators l;
+    l.metatraffic_unicast = locator_texts(info.info.metatraffic_locators.unicast);
+    l.metatraffic_multicast = locator_texts(info.info.metatraffic_locators.multicast);
+    l.default_unicast = locator_texts(info.info.default_locators.unicast);
+    l.default_multicast = locator_texts(info.info.default_locators.multicast);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      result = std::move(l);
+    }
+    cv.notify_all();
+  }
+  frtps::GuidPrefix_t target_;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::optional<Participant::Locators> result;
+};
+}  // namespace
+
 Participant::Locators Participant::local_locators(std::chrono::milliseconds timeout) const {
-  std::unique_lock<std::mutex> lock(impl_->locators_mutex);
-  if (!impl_->locators_cv.wait_for(lock, timeout, [&] { return impl_->own_locators.has_value(); })) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->locators_mutex);
+    if (impl_->own_locators) return *impl_->own_locators;
+  }
+  LocatorProbe probe(impl_->own_prefix);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  auto qos = detail::make_participant_qos(impl_->config, impl_->full_name + "_locator_probe", impl_->host);
+  fdds::DomainParticipant* dp = factory->create_participant(static_cast<fdds::DomainId_t>(impl_->config.domain_id),
+                                                            qos, &probe, fdds::StatusMask::none());
+  if (dp == nullptr) throw MeshError("participant '" + impl_->full_name + "': DDS refused the locator probe");
+  std::optional<Participant::Locators> found;
+  {
+    std::unique_lock<std::mutex> lock(probe.mutex);
+    probe.cv.wait_for(lock, timeout, [&] { return probe.result.has_value(); });
+    found = probe.result;
+  }
+  dp->set_listener(nullptr);
+  factory->delete_participant(dp);
+  if (!found) {
     throw MeshError("participant '" + impl_->full_name + "': own locators not known after " +
                     std::to_string(timeout.count()) + " ms");
   }
-  return *impl_->own_locators;
+  std::lock_guard<std::mutex> lock(impl_->locators_mutex);
+  impl_->own_locators = found;
+  return *found;
 }
 
 std::shared_ptr<detail::WriterCore> Participant::create_writer(std::string_view topic, std::string_view ns,

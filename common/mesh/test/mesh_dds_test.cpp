@@ -1,1 +1,337 @@
-int mesh_placeholder_mesh_dds_test();
+// Mesh layer over real DDS between real processes (label `mesh`, not `core`).
+// Every test uses its own domain id and drone name, so concurrent runs do not talk.
+
+#include <gtest/gtest.h>
+#include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "child_process.hpp"
+#include "orcamesh/mesh/mesh.hpp"
+#include "sample_messages.hpp"
+
+namespace mesh = orcamesh::mesh;
+using orcamesh::mesh::testing::ChildProcess;
+using orcamesh::mesh::testing::run_shell;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kPeer = MESH_TEST_PEER;
+
+// A domain id and drone name of our own for each test (pid-based, varied per test).
+int test_domain() {
+  static int counter = 0;
+  return 100 + static_cast<int>((::getpid() * 7 + counter++) % 120);
+}
+std::string test_drone() { return "mt" + std::to_string(::getpid()); }
+
+std::vector<std::string> peer_args(const std::string& mode, int domain, const std::string& drone,
+                                   std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {kPeer, "--mode", mode, "--domain", std::to_string(domain), "--drone", drone};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+struct TopicLine {
+  int valid = -1, rejected = -1, received = -1, marked = -1;
+};
+// Parses the read-mode summary "topic <t> valid <n> rejected <r> received <c> marked <m> ...".
+std::map<std::string, TopicLine> parse_summary(const std::string& out) {
+  std::map<std::string, TopicLine> m;
+  std::regex re(R"(topic (\S+) valid (\d+) rejected (\d+) received (\d+) marked (\d+))");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it) {
+    m[(*it)[1]] = TopicLine{std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4]), std::stoi((*it)[5])};
+  }
+  return m;
+}
+
+double since(Clock::time_point t0, Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); }
+
+}  // namespace
+
+TEST(MeshDds, LocalhostMode_TwoProcessesExchangeEveryMessageType) {
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  ChildProcess reader(peer_args("read", domain, drone, {"--duration-s", "15", "--min-samples", "3"}));
+  ChildProcess writer(peer_args("write", domain, drone, {"--duration-s", "20", "--rate-hz", "20"}));
+  const auto rc = reader.wait(20s);
+  ASSERT_TRUE(rc.has_value()) << "reader did not finish:\n" << reader.output();
+  EXPECT_EQ(*rc, 0) << reader.output();
+  const auto summary = parse_summary(reader.output());
+  for (const auto& topic : mesh::testing::exchanged_topics()) {
+    ASSERT_TRUE(summary.count(topic)) << topic << " missing in\n" << reader.output();
+    EXPECT_GE(summary.at(topic).valid, 3) << topic;
+    EXPECT_EQ(summary.at(topic).rejected, 0) << topic;
+  }
+  writer.signal(SIGTERM);
+  const auto wrc = writer.wait(10s);
+  ASSERT_TRUE(wrc.has_value()) << "writer ignored SIGTERM";
+  EXPECT_EQ(*wrc, 0) << "writer did not exit cleanly on SIGTERM:\n" << writer.output();
+}
+
+namespace {
+// Asserts from the participant's own announced locator lists: every UDP locator on loopback,
+// every other one shared memory, no multicast at all. Returns the number of UDP locators.
+void expect_loopback_only(mesh::TransportMode transport, int* udp_metatraffic, int* udp_default) {
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.transport = transport;
+  cfg.stats_period_s = 0;
+  mesh::Participant p(cfg, "locator_check");
+  const auto l = p.local_locators();
+  EXPECT_FALSE(l.metatraffic_unicast.empty());
+  EXPECT_FALSE(l.default_unicast.empty());
+  EXPECT_TRUE(l.metatraffic_multicast.empty()) << l.metatraffic_multicast.front();
+  EXPECT_TRUE(l.default_multicast.empty()) << l.default_multicast.front();
+  auto check = [](const std::vector<std::string>& list, int* udp) {
+    for (const auto& loc : list) {
+      if (loc.rfind("UDPv4:", 0) == 0) {
+        ++*udp;
+        EXPECT_EQ(loc.rfind("UDPv4:[127.", 0), 0u) << "non-loopback UDP locator " << loc;
+      } else {
+        EXPECT_EQ(loc.rfind("SHM:", 0), 0u) << "locator of an unexpected transport " << loc;
+      }
+    }
+  };
+  *udp_metatraffic = 0;
+  *udp_default = 0;
+  check(l.metatraffic_unicast, udp_metatraffic);
+  check(l.default_unicast, udp_default);
+}
+}  // namespace
+
+TEST(MeshDds, LocalhostModeShmUdp_ParticipantLocatorsAreLoopbackOrShmAndNoMulticast) {
+  int meta = 0, user = 0;
+  expect_loopback_only(mesh::TransportMode::shm_udp, &meta, &user);
+  EXPECT_GE(meta, 1) << "discovery should run over UDP on loopback";
+}
+
+TEST(MeshDds, LocalhostModeUdp_ParticipantLocatorsAreLoopbackAndNoMulticast) {
+  int meta = 0, user = 0;
+  expect_loopback_only(mesh::TransportMode::udp, &meta, &user);
+  EXPECT_GE(meta, 1);
+  EXPECT_GE(user, 1) << "user data should run over UDP on loopback";
+}
+
+namespace {
+// The test process's own reader on cmd_velocity, recording arrival and event times.
+struct EventRecorder {
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<Clock::time_point> samples, deadline_events, liveliness_lost_events;
+  void sample() { std::lock_guard l(m); samples.push_back(Clock::now()); cv.notify_all(); }
+  void deadline() { std::lock_guard l(m); deadline_events.push_back(Clock::now()); cv.notify_all(); }
+  void liveliness(const mesh::LivelinessChanged& c) {
+    std::lock_guard l(m);
+    if (c.not_alive_change > 0 || c.alive_change < 0) liveliness_lost_events.push_back(Clock::now());
+    cv.notify_all();
+  }
+  template <class Pred>
+  bool wait(std::chrono::milliseconds t, Pred pred) {
+    std::unique_lock l(m);
+    return cv.wait_for(l, t, [&] { return pred(); });
+  }
+};
+
+mesh::Reader<geometry_msgs::msg::TwistStampedPubSubType> recording_reader(mesh::Participant& p, EventRecorder& rec,
+                                                                          double deadline_s, double lease_s) {
+  mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+  h.on_sample = [&rec](const geometry_msgs::msg::TwistStamped&, const mesh::SampleMeta&) { rec.sample(); };
+  h.events.on_deadline_missed = [&rec](const mesh::DeadlineMissed&) { rec.deadline(); };
+  h.events.on_liveliness_changed = [&rec](const mesh::LivelinessChanged& c) { rec.liveliness(c); };
+  mesh::EndpointOptions options;
+  options.deadline_s = deadline_s;
+  options.liveliness_lease_s = lease_s;
+  return p.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity, mesh::QosKind::control,
+                                                                   std::move(h), options);
+}
+}  // namespace
+
+TEST(MeshDds, WriterStopsWriting_ReaderDeadlineEventWithinTwoDeadlinePeriods) {
+  constexpr double kDeadline = 0.2;  // control reader default
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.stats_period_s = 0;
+  mesh::Participant p(cfg, "deadline_check");
+  EventRecorder rec;
+  auto reader = recording_reader(p, rec, kDeadline, 0.5);
+  ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone,
+                                {"--topics", "cmd_velocity", "--rate-hz", "50", "--write-for-s", "1.5", "--duration-s", "6"}));
+  ASSERT_TRUE(writer.wait_for_line("STOPPED_WRITING", 10s)) << writer.output();
+  // Wait for the first deadline event after the last sample.
+  const bool got = rec.wait(3s, [&] {
+    return !rec.samples.empty() && !rec.deadline_events.empty() && rec.deadline_events.back() > rec.samples.back();
+  });
+  ASSERT_TRUE(got) << "no deadline event after the writer stopped (samples " << rec.samples.size() << ")";
+  std::lock_guard l(rec.m);
+  ASSERT_GE(rec.samples.size(), 20u) << "the writer's stream should have reached the reader first";
+  const auto last = rec.samples.back();
+  Clock::time_point first_after{};
+  int misses_while_flowing = 0;
+  for (auto t : rec.deadline_events) {
+    if (t > last && first_after == Clock::time_point{}) first_after = t;
+    if (t > rec.samples.front() + 100ms && t < last) ++misses_while_flowing;
+  }
+  EXPECT_EQ(misses_while_flowing, 0) << "deadline missed while samples arrived at 50 Hz";
+  EXPECT_LE(since(last, first_after), 2 * kDeadline) << "deadline event too late";
+  EXPECT_GT(since(last, first_after), 0.0);
+}
+
+TEST(MeshDds, WriterKilled_ReaderLivelinessEventWithinLeasePlus100ms) {
+  constexpr double kLease = 0.5;
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.stats_period_s = 0;
+  mesh::Participant p(cfg, "liveliness_check");
+  EventRecorder rec;
+  auto reader = recording_reader(p, rec, 10.0, kLease);
+  Clock::time_point killed;
+  {
+    ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone,
+                                  {"--topics", "cmd_velocity", "--rate-hz", "50", "--duration-s", "20"}));
+    ASSERT_TRUE(rec.wait(10s, [&] { return rec.samples.size() >= 10; })) << writer.output();
+    {
+      std::lock_guard l(rec.m);
+      rec.liveliness_lost_events.clear();
+    }
+    killed = Clock::now();
+    writer.signal(SIGKILL);
+    ASSERT_TRUE(rec.wait(3s, [&] { return !rec.liveliness_lost_events.empty(); }))
+        << "no liveliness event after SIGKILL of the writer";
+  }
+  std::lock_guard l(rec.m);
+  EXPECT_LE(since(killed, rec.liveliness_lost_events.front()), kLease + 0.1);
+  EXPECT_GE(reader.stats().liveliness_losses, 1u);
+  // A killed process leaves its segments behind; remove the unused ones.
+  run_shell("fastdds shm clean >/dev/null 2>&1");
+}
+
+TEST(MeshDds, MalformedSamples_CountedAndNeverDelivered) {
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  ChildProcess reader(peer_args("read", domain, drone, {"--duration-s", "15", "--min-samples", "6"}));
+  ChildProcess writer(peer_args("write", domain, drone, {"--duration-s", "20", "--rate-hz", "20", "--malformed-every", "2"}));
+  const auto rc = reader.wait(20s);
+  ASSERT_TRUE(rc.has_value()) << reader.output();
+  EXPECT_NE(*rc, 3) << "a malformed sample reached the service:\n" << reader.output();
+  EXPECT_EQ(*rc, 0) << reader.output();
+  const auto summary = parse_summary(reader.output());
+  for (const auto& topic : mesh::testing::exchanged_topics()) {
+    ASSERT_TRUE(summary.count(topic)) << topic;
+    const auto& s = summary.at(topic);
+    EXPECT_EQ(s.marked, 0) << topic;
+    EXPECT_GE(s.rejected, 1) << topic << ": malformed samples not counted";
+    EXPECT_EQ(s.received, s.valid + s.rejected) << topic;
+  }
+}
+
+namespace {
+// Two network namespaces joined by a veth pair, removed on destruction (also on failure).
+class VethPair {
+ public:
+  VethPair() {
+    const std::string id = std::to_string(::getpid() % 100000);
+    ns_a_ = "om_a_" + id;
+    ns_b_ = "om_b_" + id;
+    const std::string va = "omva" + id, vb = "omvb" + id;
+    const int octet = 1 + ::getpid() % 250;
+    addr_a_ = "10.231." + std::to_string(octet) + ".1";
+    addr_b_ = "10.231." + std::to_string(octet) + ".2";
+    cleanup();
+    std::string out;
+    if (run_shell("ip netns add " + ns_a_ + " 2>&1", &out) != 0) {
+      error_ = "cannot create network namespaces (needs root / CAP_SYS_ADMIN): " + out;
+      return;
+    }
+    made_ = true;
+    const std::string cmd = "set -e; ip netns add " + ns_b_ + "; ip link add " + va + " type veth peer name " + vb +
+                            "; ip link set " + va + " netns " + ns_a_ + "; ip link set " + vb + " netns " + ns_b_ +
+                            "; ip -n " + ns_a_ + " addr add " + addr_a_ + "/30 dev " + va + "; ip -n " + ns_b_ +
+                            " addr add " + addr_b_ + "/30 dev " + vb + "; ip -n " + ns_a_ + " link set " + va +
+                            " up; ip -n " + ns_b_ + " link set " + vb + " up; ip -n " + ns_a_ +
+                            " link set lo up; ip -n " + ns_b_ + " link set lo up";
+    if (run_shell(cmd + " 2>&1", &out) != 0) error_ = "veth setup failed: " + out;
+  }
+  ~VethPair() { cleanup(); }
+  void cleanup() {
+    run_shell("ip netns del " + ns_a_ + " 2>/dev/null; ip netns del " + ns_b_ + " 2>/dev/null; true");
+  }
+  bool ok() const { return made_ && error_.empty(); }
+  const std::string& error() const { return error_; }
+  std::vector<std::string> in_a(std::vector<std::string> argv) const { return wrap(ns_a_, std::move(argv)); }
+  std::vector<std::string> in_b(std::vector<std::string> argv) const { return wrap(ns_b_, std::move(argv)); }
+  const std::string& addr_a() const { return addr_a_; }
+  const std::string& addr_b() const { return addr_b_; }
+
+ private:
+  static std::vector<std::string> wrap(const std::string& ns, std::vector<std::string> argv) {
+    std::vector<std::string> out = {"ip", "netns", "exec", ns};
+    out.insert(out.end(), argv.begin(), argv.end());
+    return out;
+  }
+  std::string ns_a_, ns_b_, addr_a_, addr_b_, error_;
+  bool made_ = false;
+};
+}  // namespace
+
+TEST(MeshDds, PeersMode_TwoNetworkNamespacesOverVeth_ExchangeEveryMessageType) {
+  VethPair net;
+  if (!net.ok()) GTEST_SKIP() << "network namespaces unavailable: " << net.error();
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  ChildProcess reader(net.in_a(peer_args("read", domain, drone,
+                                         {"--duration-s", "20", "--min-samples", "3", "--discovery", "peers", "--peers",
+                                          net.addr_b(), "--transport", "udp"})));
+  ChildProcess writer(net.in_b(peer_args("write", domain, drone,
+                                         {"--duration-s", "25", "--rate-hz", "20", "--discovery", "peers", "--peers",
+                                          net.addr_a(), "--transport", "udp", "--image-width", "640", "--image-height",
+                                          "360"})));
+  const auto rc = reader.wait(25s);
+  ASSERT_TRUE(rc.has_value()) << reader.output();
+  EXPECT_EQ(*rc, 0) << reader.output() << "\nwriter:\n" << writer.output();
+  const auto summary = parse_summary(reader.output());
+  for (const auto& topic : mesh::testing::exchanged_topics()) {
+    ASSERT_TRUE(summary.count(topic)) << topic << " missing in\n" << reader.output();
+    EXPECT_GE(summary.at(topic).valid, 3) << topic;
+  }
+  writer.signal(SIGTERM);
+  const auto wrc = writer.wait(10s);
+  ASSERT_TRUE(wrc.has_value());
+  EXPECT_EQ(*wrc, 0) << writer.output();
+}
+
+TEST(MeshDds, CleanExitOnSigterm_LeavesNoSharedMemorySegments) {
+  // Both peers run in a private mount namespace with its own empty /dev/shm, so other
+  // processes of the machine cannot disturb the count; it lists /dev/shm after both exited.
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  const std::string args = " --domain " + std::to_string(domain) + " --drone " + drone;
+  const std::string script =
+      "mount -t tmpfs orcamesh_test_shm /dev/shm || exit 77; " + kPeer + " --mode read --duration-s 15 --min-samples 3" +
+      args + " > /dev/null & R=$!; " + kPeer + " --mode write --duration-s 20" + args +
+      " > /dev/null & W=$!; wait $R; RC=$?; echo during: $(ls /dev/shm | wc -l); kill -TERM $W; wait $W; WRC=$?; "
+      "echo reader_rc: $RC; echo writer_rc: $WRC; echo left: $(ls /dev/shm | wc -l); ls /dev/shm";
+  std::string out;
+  const int rc = run_shell("unshare --mount --propagation private /bin/sh -c '" + script + "' 2>&1", &out);
+  if (rc == 77 || out.find("unshare failed") != std::string::npos || out.find("Operation not permitted") != std::string::npos) {
+    GTEST_SKIP() << "private mount namespace unavailable: " << out;
+  }
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("reader_rc: 0"), std::string::npos) << out;
+  EXPECT_NE(out.find("writer_rc: 0"), std::string::npos) << out;
+  EXPECT_EQ(out.find("during: 0"), std::string::npos) << "SHM was not used at all, the check would be empty:\n" << out;
+  EXPECT_NE(out.find("left: 0"), std::string::npos) << "segments left behind:\n" << out;
+}

@@ -19,7 +19,8 @@ struct DiscoveredParticipant {
   std::string drone;        ///< property "orcamesh.drone" or ""
   std::vector<std::string> metatraffic_locators;  ///< "UDPv4:[127.0.0.1]:7412", ...
   std::vector<std::string> default_locators;      ///< user-data locators
-  bool local = false;       ///< this is the observing participant itself
+  bool local = false;       ///< the observing participant itself (its locators are empty
+                            ///< here: see Participant::local_locators())
 };
 
 struct DiscoveredEndpoint {

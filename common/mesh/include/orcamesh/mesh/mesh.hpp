@@ -22,9 +22,10 @@
 //     mesh::ReaderHandlers<Twist> handlers;
 //     handlers.on_sample = [&](const Twist& t, const mesh::SampleMeta&) { preferred.put(t); };
 //     handlers.events.on_deadline_missed = [&](const mesh::DeadlineMissed&) { pilot_lost = true; };
+//     mesh::EndpointOptions options;                // (designated initializers warn on GCC 12)
+//     options.deadline_s = 0.2;                      // >= the writers' 0.1 s, see EndpointOptions
 //     auto reader = participant.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(
-//         mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(handlers),
-//         {.deadline_s = 0.2});
+//         mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(handlers), options);
 //     auto writer = participant.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(
 //         mesh::topics::cmd_velocity, mesh::QosKind::control);
 //
