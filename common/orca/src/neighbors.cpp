@@ -60,13 +60,18 @@ std::size_t NeighborIndex::build_node(std::size_t begin, std::size_t end) {
 
 namespace {
 
-double box_dist_sq(const Vec3& q, const Vec3& lo, const Vec3& hi) {
-  const Vec3 below = (lo - q).cwiseMax(0.0);
-  const Vec3 above = (q - hi).cwiseMax(0.0);
-  return below.squaredNorm() + above.squaredNorm();
+inline double box_dist_sq(const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  double d = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double below = lo[a] - q[a];
+    const double above = q[a] - hi[a];
+    const double e = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
+    d += e * e;
+  }
+  return d;
 }
 
-bool closer(const NeighborHit& a, const NeighborHit& b) {
+inline bool closer(const NeighborHit& a, const NeighborHit& b) {
   return a.dist_sq_m2 < b.dist_sq_m2 || (a.dist_sq_m2 == b.dist_sq_m2 && a.index < b.index);
 }
 

@@ -370,12 +370,22 @@ bool validate_inputs(const AgentState& self, std::span<const Neighbor> neighbors
   if (!finite_positive(self.time_horizon_s)) return refuse(out, "self.time_horizon_s: must be finite and > 0");
   for (std::size_t j = 0; j < neighbors.size(); ++j) {
     const Neighbor& nb = neighbors[j];
-    const std::string where = "neighbors[" + std::to_string(j) + "].";
-    if (!nb.p_rel_m.allFinite()) return refuse(out, where + "p_rel_m: not finite");
-    if (!nb.v_rel_mps.allFinite()) return refuse(out, where + "v_rel_mps: not finite");
-    if (!shape_ok(nb.shape)) return refuse(out, where + "shape: semi-axes must be finite and > 0");
-    if (!(nb.responsibility > 0.0 && nb.responsibility <= 1.0)) {
-      return refuse(out, where + "responsibility: must be in (0, 1]");
+    const char* bad = nullptr;
+    if (!nb.p_rel_m.allFinite()) {
+      bad = "p_rel_m: not finite";
+    } else if (!nb.v_rel_mps.allFinite()) {
+      bad = "v_rel_mps: not finite";
+    } else if (!shape_ok(nb.shape)) {
+      bad = "shape: semi-axes must be finite and > 0";
+    } else if (!(nb.responsibility > 0.0 && nb.responsibility <= 1.0)) {
+      bad = "responsibility: must be in (0, 1]";
+    }
+    if (bad != nullptr) {
+      std::string reason = "neighbors[";
+      reason += std::to_string(j);
+      reason += "].";
+      reason += bad;
+      return refuse(out, std::move(reason));
     }
   }
   return true;
