@@ -1,0 +1,17 @@
+# orcamesh_monitor: the mesh's topic tool (thin shell over orcamesh::observe and the mesh layer).
+add_executable(orcamesh_monitor monitor.cpp)
+target_link_libraries(orcamesh_monitor PRIVATE orcamesh::mesh orcamesh::observe CLI11::CLI11 nlohmann_json::nlohmann_json)
+orcamesh_warnings(orcamesh_monitor)
+install(TARGETS orcamesh_monitor RUNTIME DESTINATION bin)
+
+if(ORCAMESH_BUILD_TESTS)
+  # The isolation check and the counting over real DDS on loopback, against real processes.
+  add_executable(monitor_test_peer test/monitor_test_peer.cpp)
+  target_link_libraries(monitor_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  orcamesh_warnings(monitor_test_peer)
+  add_test(NAME monitor.isolation_check_passes_on_own_topics_and_names_a_cross_drone_pair
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/monitor_dds_test.sh
+                   $<TARGET_FILE:orcamesh_monitor> $<TARGET_FILE:monitor_test_peer>)
+  set_tests_properties(monitor.isolation_check_passes_on_own_topics_and_names_a_cross_drone_pair
+                       PROPERTIES LABELS "mesh" TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# orcamesh_monitor over real DDS on loopback (localhost discovery) against real processes:
+#  1. a clean two-drone mesh: the isolation check passes, the report lists who reads whom,
+#     and the measured rates are the peers' rates within 10 %;
+#  2. a rogue reader of drone2 on drone1's topic: the check exits 3 naming the pair.
+# Usage: monitor_dds_test.sh ORCAMESH_MONITOR MONITOR_TEST_PEER
+set -uo pipefail
+monitor=${1:?}
+peer=${2:?}
+domain=$((150 + $$ % 70))
+tmp=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fails=0
+check() {
+  local what=$1
+  shift
+  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
+}
+start() { "$peer" --domain "$domain" "$@" >>"$tmp/peers.log" 2>&1 & pids+=($!); }
+
+start --drone drone1 --name avoidance --write cmd_velocity --read preferred_velocity --rate 50
+start --drone drone1 --name pilot --write preferred_velocity --rate 20
+start --drone drone2 --name avoidance --write cmd_velocity --read preferred_velocity --rate 50
+
+"$monitor" --domain "$domain" --once --warmup 2 --duration 4 --check-isolation --json "$tmp/report.json" \
+  --expect cmd_velocity=50 --expect preferred_velocity=20 >"$tmp/out.txt" 2>&1
+rc=$?
+cat "$tmp/out.txt"
+check "clean mesh: monitor exits 0 (isolation and rates ok), rc $rc" [ "$rc" -eq 0 ]
+check "report says isolation ok over 2 control-path participants" python3 - "$tmp/report.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+iso = j["isolation"]
+assert iso["ok"] and iso["control_participants"] == 2, iso
+t = {x["topic"]: x for x in j["topics"]}
+pv = t["rt/drone1/preferred_velocity"]
+assert pv["writers"] == ["drone1/pilot"] and "drone1/avoidance" in pv["readers"], pv
+assert "drone2/avoidance" not in pv["readers"], pv
+assert t["rt/drone2/cmd_velocity"]["writers"] == ["drone2/avoidance"], t["rt/drone2/cmd_velocity"]
+for name in ("rt/drone1/cmd_velocity", "rt/drone2/cmd_velocity"):
+    assert abs(t[name]["rate_hz"] - 50) <= 5, (name, t[name]["rate_hz"])
+    assert t[name]["latency_ms"]["median"] is not None and t[name]["latency_ms"]["median"] < 1000
+    assert t[name]["writers_alive"] == 1, t[name]
+hosts = {p["name"]: p["host"] for p in j["participants"]}
+assert hosts["drone1/pilot"], hosts
+PY
+
+# Nothing of drone2 may read drone1: a rogue estimator of drone2 subscribes to drone1's commands.
+start --drone drone2 --name estimator --read cmd_velocity --read-ns drone1 --rate 10
+"$monitor" --domain "$domain" --check-isolation --duration 3 --no-subscribe >"$tmp/iso.txt" 2>&1
+rc=$?
+cat "$tmp/iso.txt"
+check "rogue cross-drone reader: check exits 3 (rc $rc)" [ "$rc" -eq 3 ]
+check "... naming reader, topic and writer" \
+  grep -q "drone2/estimator.* reads rt/drone1/cmd_velocity from drone1/avoidance" "$tmp/iso.txt"
+
+# With no control-path participant at all there is nothing to prove: not a pass.
+"$monitor" --domain "$((domain + 1))" --check-isolation --duration 2 --no-subscribe >"$tmp/empty.txt" 2>&1
+rc=$?
+check "empty mesh: check exits 3 with 'nothing to check' (rc $rc)" bash -c "[ $rc -eq 3 ] && grep -q 'NOTHING TO CHECK' '$tmp/empty.txt'"
+
+[ "$fails" -eq 0 ] && echo "monitor dds test: all passed" || echo "monitor dds test: $fails failed"
+[ "$fails" -eq 0 ]
