@@ -335,3 +335,84 @@ TEST(MeshDds, CleanExitOnSigterm_LeavesNoSharedMemorySegments) {
   EXPECT_EQ(out.find("during: 0"), std::string::npos) << "SHM was not used at all, the check would be empty:\n" << out;
   EXPECT_NE(out.find("left: 0"), std::string::npos) << "segments left behind:\n" << out;
 }
+
+TEST(MeshDds, DiscoveryObserver_SeesPeerProcessWithNameHostAndItsWritersTopicsAndTypes) {
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.stats_period_s = 0;
+  mesh::Participant p(cfg, "observer");
+  ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone, {"--duration-s", "20", "--topics", "odometry,mocap"}));
+  const std::string odom = "rt/" + cfg.drone + "/odometry";
+  mesh::DiscoveryGraph g;
+  bool found = false;
+  for (int i = 0; i < 100 && !found; ++i) {
+    g = p.discovery().snapshot();
+    int seen = 0;
+    for (const auto& e : g.endpoints) {
+      if (e.is_writer && e.topic == odom && e.type == "nav_msgs::msg::dds_::Odometry_") ++seen;
+      if (e.is_writer && e.topic == "rt/world/mocap" && e.type == "orcamesh_msgs::msg::dds_::MocapFrame_" && e.reliable) ++seen;
+    }
+    found = seen == 2;
+    if (!found) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(found) << "writers of the peer not discovered";
+  bool peer_seen = false;
+  for (const auto& q : g.participants) {
+    if (q.name == cfg.drone + "/test_writer") {
+      peer_seen = true;
+      EXPECT_FALSE(q.local);
+      EXPECT_EQ(q.drone, cfg.drone);
+      char host[256] = {};
+      ::gethostname(host, sizeof(host) - 1);
+      EXPECT_EQ(q.host, host);
+      EXPECT_FALSE(q.metatraffic_locators.empty());
+    }
+  }
+  EXPECT_TRUE(peer_seen);
+  writer.signal(SIGTERM);
+  ASSERT_TRUE(writer.wait(10s).has_value());
+  // A clean exit is announced: the participant and its endpoints leave the graph.
+  bool gone = false;
+  for (int i = 0; i < 100 && !gone; ++i) {
+    gone = true;
+    for (const auto& e : p.discovery().snapshot().endpoints) gone = gone && e.topic != odom;
+    if (!gone) std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(gone) << "endpoints of a participant that left are still listed";
+}
+
+TEST(MeshDds, MeshStats_PublishedPeriodicallyWithEndpointCounters) {
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.stats_period_s = 0.2;
+  mesh::Participant reporting(cfg, "reporting");
+  auto w = reporting.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+  for (int i = 1; i <= 5; ++i) w.write(mesh::testing::twist(i));
+  auto cfg2 = cfg;
+  cfg2.stats_period_s = 0;
+  mesh::Participant monitor(cfg2, "monitor");
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<orcamesh_msgs::msg::MeshStats> last;
+  mesh::ReaderHandlers<orcamesh_msgs::msg::MeshStats> h;
+  h.on_sample = [&](const orcamesh_msgs::msg::MeshStats& s, const mesh::SampleMeta&) {
+    if (s.participant() != cfg.drone + "/reporting") return;
+    std::lock_guard l(m);
+    last = s;
+    cv.notify_all();
+  };
+  auto r = monitor.make_reader<orcamesh_msgs::msg::MeshStatsPubSubType>(mesh::topics::mesh_stats, mesh::QosKind::status, h);
+  std::unique_lock l(m);
+  ASSERT_TRUE(cv.wait_for(l, 5s, [&] { return last.has_value(); })) << "no mesh stats received";
+  bool cmd_found = false;
+  for (const auto& e : last->endpoints()) {
+    if (e.topic() == "rt/" + cfg.drone + "/cmd_velocity") {
+      cmd_found = true;
+      EXPECT_TRUE(e.is_writer());
+      EXPECT_EQ(e.sent(), 5u);
+    }
+  }
+  EXPECT_TRUE(cmd_found);
+}

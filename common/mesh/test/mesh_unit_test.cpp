@@ -1,1 +1,394 @@
-int mesh_placeholder_mesh_unit_test();
+// The mesh library's value code: topic names, configuration (YAML + command line), time
+// stamps, validation of every message type, hand-over helpers, shutdown signal, and the
+// errors a Participant raises. No traffic between processes (that is mesh_dds_test).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "orcamesh/mesh/mesh.hpp"
+#include "sample_messages.hpp"
+
+namespace mesh = orcamesh::mesh;
+namespace t = orcamesh::mesh::testing;
+using namespace std::chrono_literals;
+
+namespace {
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::filesystem::path temp_file(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::temp_directory_path() / ("orcamesh_mesh_unit_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+}  // namespace
+
+// ---- topics ------------------------------------------------------------------------------------
+TEST(Topics, ValidNamespaceAndTopic_GiveRosStyleName) {
+  EXPECT_EQ(mesh::topics::name("drone1", mesh::topics::camera_image), "rt/drone1/camera/image");
+  EXPECT_EQ(mesh::topics::name(mesh::topics::world, mesh::topics::mocap), "rt/world/mocap");
+}
+
+TEST(Topics, InvalidNamespaceOrTopic_Throw) {
+  EXPECT_THROW(mesh::topics::name("Drone1", "odometry"), std::invalid_argument);
+  EXPECT_THROW(mesh::topics::name("1drone", "odometry"), std::invalid_argument);
+  EXPECT_THROW(mesh::topics::name("drone1", "/odometry"), std::invalid_argument);
+  EXPECT_THROW(mesh::topics::name("drone1", "camera//image"), std::invalid_argument);
+  EXPECT_THROW(mesh::topics::name("drone1", ""), std::invalid_argument);
+}
+
+TEST(Topics, Split_InvertsNameAndRejectsForeignTopics) {
+  std::string ns, topic;
+  ASSERT_TRUE(mesh::topics::split("rt/drone2/avoidance/status", ns, topic));
+  EXPECT_EQ(ns, "drone2");
+  EXPECT_EQ(topic, "avoidance/status");
+  EXPECT_FALSE(mesh::topics::split("rq/drone2/x", ns, topic));
+  EXPECT_FALSE(mesh::topics::split("rt/drone2", ns, topic));
+}
+
+// ---- configuration -------------------------------------------------------------------------
+TEST(MeshConfig, Defaults_AreLocalhostShmUdpAndValid) {
+  mesh::MeshConfig c;
+  EXPECT_EQ(c.discovery, mesh::DiscoveryMode::localhost);
+  EXPECT_EQ(c.transport, mesh::TransportMode::shm_udp);
+  EXPECT_NO_THROW(c.validate());
+  // 640x360 mono8 = 230400 bytes: the defaults hold many frames.
+  EXPECT_GE(c.shm_segment_bytes, 10u * 230400u);
+  EXPECT_GE(c.socket_buffer_bytes, 10u * 230400u);
+}
+
+TEST(MeshConfig, PeersModeWithoutPeers_ThrowsNamingPeers) {
+  mesh::MeshConfig c;
+  c.discovery = mesh::DiscoveryMode::peers;
+  try {
+    c.validate();
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh.peers"), std::string::npos) << e.what();
+  }
+  c.peers = {"10.0.0.2", "10.0.0.3:7410"};
+  EXPECT_NO_THROW(c.validate());
+  c.peers = {"10.0.0.300"};
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(MeshConfig, ServerModeNeedsAddressWithPort) {
+  mesh::MeshConfig c;
+  c.discovery = mesh::DiscoveryMode::server;
+  c.discovery_server = "127.0.0.1";
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.discovery_server = "127.0.0.1:11811;10.1.1.1:11812";
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(MeshConfig, OutOfRangeNumbers_Throw) {
+  mesh::MeshConfig c;
+  c.domain_id = 233;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.shm_segment_bytes = 1000;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.stats_period_s = kNaN;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(MeshConfigYaml, FullSection_IsReadAndRelativeQosFileResolvedAgainstTheFile) {
+  const auto path = temp_file("full.yaml",
+                              "mesh:\n  domain_id: 7\n  drone: drone2\n  discovery: peers\n  peers: [10.0.0.2, "
+                              "'10.0.0.3:7410']\n  transport: udp\n  interfaces: [10.0.0.1]\n  qos_file: qos.xml\n"
+                              "  socket_buffer_bytes: 8388608\n  stats_period_s: 0.5\n");
+  const auto root = orcamesh::config::Node::load_file(path.string());
+  const auto c = mesh::mesh_config_from_yaml(root.child("mesh"));
+  EXPECT_EQ(c.domain_id, 7);
+  EXPECT_EQ(c.drone, "drone2");
+  EXPECT_EQ(c.discovery, mesh::DiscoveryMode::peers);
+  ASSERT_EQ(c.peers.size(), 2u);
+  EXPECT_EQ(c.peers[1], "10.0.0.3:7410");
+  EXPECT_EQ(c.transport, mesh::TransportMode::udp);
+  EXPECT_EQ(c.interfaces, std::vector<std::string>{"10.0.0.1"});
+  EXPECT_EQ(c.qos_file, (path.parent_path() / "qos.xml").string());
+  EXPECT_EQ(c.socket_buffer_bytes, 8388608u);
+  EXPECT_DOUBLE_EQ(c.stats_period_s, 0.5);
+}
+
+TEST(MeshConfigYaml, UnknownKey_ThrowsNamingIt) {
+  const auto root = orcamesh::config::Node::parse("mesh:\n  domian_id: 3\n", "typo.yaml");
+  try {
+    mesh::mesh_config_from_yaml(root.child("mesh"));
+    FAIL() << "no exception";
+  } catch (const orcamesh::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("domian_id"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshConfigYaml, BadDiscoveryMode_ThrowsNamingTheKey) {
+  const auto root = orcamesh::config::Node::parse("mesh:\n  discovery: multicast\n", "bad.yaml");
+  try {
+    mesh::mesh_config_from_yaml(root.child("mesh"));
+    FAIL() << "no exception";
+  } catch (const orcamesh::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh.discovery"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshOptions, CommandLineOverridesTheFile) {
+  const auto path = temp_file("cli.yaml", "mesh:\n  domain_id: 7\n  drone: drone2\n  transport: udp\nservice:\n  x: 1\n");
+  CLI::App app{"test"};
+  mesh::MeshOptions options;
+  options.add_to(app);
+  std::vector<std::string> args = {"prog", "--config", path.string(), "--domain", "9", "--discovery", "peers",
+                                   "--peers", "10.0.0.2,10.0.0.3"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  const auto c = options.resolve();
+  EXPECT_EQ(c.domain_id, 9);                          // command line
+  EXPECT_EQ(c.drone, "drone2");                       // file
+  EXPECT_EQ(c.transport, mesh::TransportMode::udp);   // file
+  EXPECT_EQ(c.discovery, mesh::DiscoveryMode::peers); // command line
+  EXPECT_EQ(c.peers, (std::vector<std::string>{"10.0.0.2", "10.0.0.3"}));
+  ASSERT_TRUE(options.config_file().has_value());
+  EXPECT_EQ(options.config_file()->child("service").get<int>("x"), 1);
+  EXPECT_NO_THROW(options.config_file()->reject_unknown_keys());
+}
+
+TEST(MeshOptions, NoOptions_GiveDefaults) {
+  CLI::App app{"test"};
+  mesh::MeshOptions options;
+  options.add_to(app);
+  std::vector<std::string> args = {"prog"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  const auto c = options.resolve();
+  EXPECT_EQ(c.discovery, mesh::DiscoveryMode::localhost);
+  EXPECT_FALSE(options.config_file().has_value());
+}
+
+// ---- time ------------------------------------------------------------------------------------
+TEST(Time, SecondsRoundTripToTheNanosecond) {
+  const auto t1 = mesh::from_seconds(12.25);
+  EXPECT_EQ(t1.sec(), 12);
+  EXPECT_EQ(t1.nanosec(), 250000000u);
+  EXPECT_DOUBLE_EQ(mesh::to_seconds(t1), 12.25);
+  const auto t2 = mesh::from_seconds(3.9999999999);  // rounds up across the second
+  EXPECT_EQ(t2.sec(), 4);
+  EXPECT_EQ(t2.nanosec(), 0u);
+}
+
+TEST(Time, NonFiniteOrNegative_Throws) {
+  EXPECT_THROW(mesh::from_seconds(kNaN), std::invalid_argument);
+  EXPECT_THROW(mesh::from_seconds(-1.0), std::invalid_argument);
+  EXPECT_THROW(mesh::from_seconds(std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
+
+// ---- validation --------------------------------------------------------------------------------
+class Validation : public ::testing::Test {
+ protected:
+  mesh::ValidationContext ctx{"drone1"};
+};
+
+TEST_F(Validation, WellFormedSamplesOfEveryType_Pass) {
+  EXPECT_EQ(mesh::check(t::image("drone1", 1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::camera_info("drone1", 1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::odometry("drone1", 1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::detections("drone1", 1, 0), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::detections("drone1", 1, 3), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::relative_states("drone1", 1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::twist(1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::avoidance_status("drone1", 1), ctx), std::nullopt);
+  EXPECT_EQ(mesh::check(t::mocap(1), mesh::ValidationContext{"world"}), std::nullopt);
+}
+
+TEST_F(Validation, ImageWithWrongSizeEncodingOrFrame_Rejected) {
+  auto m = t::image("drone1", 1);
+  m.data().pop_back();
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::image("drone1", 1);
+  m.step(m.width() - 1);
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::image("drone1", 1);
+  m.encoding("yuv422_weird");
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::image("drone2", 1);  // another drone's frame on drone1's topic
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+}
+
+TEST_F(Validation, CameraInfoWithNanOrWrongDistortionCount_Rejected) {
+  auto m = t::camera_info("drone1", 1);
+  m.k()[2] = kNaN;
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::camera_info("drone1", 1);
+  m.d().pop_back();
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+}
+
+TEST_F(Validation, OdometryWithNanNonUnitQuaternionOrUnknownFrame_Rejected) {
+  auto m = t::odometry("drone1", 1);
+  m.twist().twist().linear().x(kNaN);
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::odometry("drone1", 1);
+  m.pose().pose().orientation().w(0.5);
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::odometry("drone1", 1);
+  m.child_frame_id("drone1/base_footprint");
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::odometry("drone1", 1);
+  m.header().stamp().nanosec(1000000000u);
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+}
+
+TEST_F(Validation, TwistWithInfinityOrNonWorldFrame_Rejected) {
+  auto m = t::twist(1);
+  m.twist().linear().z(std::numeric_limits<double>::infinity());
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+  m = t::twist(1);
+  m.header().frame_id("drone1/base_link");
+  EXPECT_NE(mesh::check(m, ctx), std::nullopt);
+}
+
+TEST_F(Validation, DetectionsRelativeStatesStatusMocapDefects_Rejected) {
+  auto d = t::detections("drone1", 1, 2);
+  d.detections()[1].distance_m(0.0);
+  EXPECT_NE(mesh::check(d, ctx), std::nullopt);
+  d = t::detections("drone1", 1, 1);
+  d.drone("drone2");
+  EXPECT_NE(mesh::check(d, ctx), std::nullopt);
+  auto r = t::relative_states("drone1", 1);
+  r.states()[0].covariance()[14] = -0.1;  // a diagonal element
+  EXPECT_NE(mesh::check(r, ctx), std::nullopt);
+  r = t::relative_states("drone1", 1);
+  r.states()[0].age_s(-1.0);
+  EXPECT_NE(mesh::check(r, ctx), std::nullopt);
+  auto s = t::avoidance_status("drone1", 1);
+  s.mode(42);
+  EXPECT_NE(mesh::check(s, ctx), std::nullopt);
+  s = t::avoidance_status("drone1", 1);
+  s.neighbours()[0].plane_normal().y(2.0);
+  EXPECT_NE(mesh::check(s, ctx), std::nullopt);
+  auto m = t::mocap(1);
+  m.bodies()[1].name("Drone 2");
+  EXPECT_NE(mesh::check(m, mesh::ValidationContext{"world"}), std::nullopt);
+}
+
+// ---- hand-over -------------------------------------------------------------------------------
+TEST(Latest, KeepsOnlyTheNewestAndCountsOverwrites) {
+  mesh::Latest<int> slot;
+  slot.put(1);
+  slot.put(2);
+  EXPECT_EQ(slot.overwritten(), 1u);
+  EXPECT_EQ(slot.try_take(), 2);
+  EXPECT_EQ(slot.try_take(), std::nullopt);
+}
+
+TEST(Latest, CloseWakesAWaiter) {
+  mesh::Latest<int> slot;
+  std::thread closer([&] {
+    std::this_thread::sleep_for(20ms);
+    slot.close();
+  });
+  EXPECT_EQ(slot.wait_take(10s), std::nullopt);  // returns on close, not after 10 s
+  closer.join();
+}
+
+TEST(BoundedQueue, FullQueueDropsTheOldest) {
+  mesh::BoundedQueue<int> q(2);
+  q.put(1);
+  q.put(2);
+  q.put(3);
+  EXPECT_EQ(q.dropped(), 1u);
+  EXPECT_EQ(q.wait_take(0ms), 2);
+  EXPECT_EQ(q.wait_take(0ms), 3);
+  EXPECT_EQ(q.wait_take(0ms), std::nullopt);
+  EXPECT_THROW(mesh::BoundedQueue<int>(0), std::invalid_argument);
+}
+
+// ---- shutdown ------------------------------------------------------------------------------------
+TEST(ShutdownSignal, SigtermSetsTheFlagAndWakesTheWaiter) {
+  auto& s = mesh::ShutdownSignal::install();
+  EXPECT_EQ(&s, &mesh::ShutdownSignal::install());
+  ASSERT_FALSE(s.requested());
+  std::raise(SIGTERM);
+  EXPECT_TRUE(s.wait_for(10s));
+  EXPECT_TRUE(s.requested());
+  EXPECT_EQ(s.signal_number(), SIGTERM);
+}
+
+// ---- participant errors ----------------------------------------------------------------------
+namespace {
+mesh::MeshConfig unit_config() {
+  mesh::MeshConfig c;
+  c.domain_id = 100 + ::getpid() % 120;
+  c.drone = "mu" + std::to_string(::getpid());
+  c.stats_period_s = 0;
+  return c;
+}
+}  // namespace
+
+TEST(Participant, InvalidConfigOrName_ThrowsInvalidArgument) {
+  auto c = unit_config();
+  c.drone = "Bad Name";
+  EXPECT_THROW(mesh::Participant(c, "x"), std::invalid_argument);
+  EXPECT_THROW(mesh::Participant(unit_config(), "Bad Name"), std::invalid_argument);
+}
+
+TEST(Participant, MissingQosFile_ThrowsMeshErrorNamingIt) {
+  auto c = unit_config();
+  c.qos_file = "/nonexistent/orcamesh_qos.xml";
+  try {
+    mesh::Participant p(c, "x");
+    FAIL() << "no exception";
+  } catch (const mesh::MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/orcamesh_qos.xml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Participant, SameTopicWithAnotherType_ThrowsMeshError) {
+  mesh::Participant p(unit_config(), "types");
+  auto w = p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>("odometry", mesh::QosKind::sensor);
+  EXPECT_THROW(p.make_writer<nav_msgs::msg::OdometryPubSubType>("odometry", mesh::QosKind::sensor), mesh::MeshError);
+  // The same type again shares the topic.
+  EXPECT_NO_THROW(p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>("odometry", mesh::QosKind::sensor));
+}
+
+TEST(Participant, UnknownProfileOrBadOverride_Throw) {
+  mesh::Participant p(unit_config(), "profiles");
+  mesh::EndpointOptions o;
+  o.profile = "no_such_profile";
+  EXPECT_THROW(p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>("cmd_velocity", mesh::QosKind::control, {}, o),
+               mesh::MeshError);
+  mesh::EndpointOptions d;
+  d.deadline_s = -1.0;
+  EXPECT_THROW(p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>("cmd_velocity", mesh::QosKind::control, {}, d),
+               std::invalid_argument);
+}
+
+TEST(Participant, StatsListEveryLiveEndpointAndDiscoveryKnowsItself) {
+  mesh::Participant p(unit_config(), "stats");
+  {
+    auto w = p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>("cmd_velocity", mesh::QosKind::control);
+    mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+    auto r = p.make_reader<geometry_msgs::msg::TwistStampedPubSubType>("preferred_velocity", mesh::QosKind::control, h);
+    ASSERT_TRUE(w.write(t::twist(1)));
+    const auto stats = p.stats();
+    ASSERT_EQ(stats.size(), 2u);
+    EXPECT_EQ(w.stats().sent, 1u);
+    EXPECT_EQ(w.stats().type, "geometry_msgs::msg::dds_::TwistStamped_");
+    EXPECT_EQ(r.topic(), "rt/" + p.config().drone + "/preferred_velocity");
+  }
+  EXPECT_TRUE(p.stats().empty()) << "destroyed endpoints must leave the list";
+  const auto graph = p.discovery().snapshot();
+  ASSERT_FALSE(graph.participants.empty());
+  EXPECT_TRUE(graph.participants[0].local);
+  EXPECT_EQ(graph.participants[0].name, p.config().drone + "/stats");
+}
