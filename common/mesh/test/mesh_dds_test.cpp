@@ -416,3 +416,50 @@ TEST(MeshDds, MeshStats_PublishedPeriodicallyWithEndpointCounters) {
   }
   EXPECT_TRUE(cmd_found);
 }
+
+TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
+  // The discovery server tool uses Fast DDS defaults beyond its listening address, so the whole
+  // test runs inside a network namespace of its own with only loopback up.
+  const std::string ns = "om_s_" + std::to_string(::getpid() % 100000);
+  std::string out;
+  run_shell("ip netns del " + ns + " 2>/dev/null; true");
+  if (run_shell("ip netns add " + ns + " 2>&1 && ip -n " + ns + " link set lo up 2>&1", &out) != 0) {
+    run_shell("ip netns del " + ns + " 2>/dev/null; true");
+    GTEST_SKIP() << "network namespaces unavailable (needs root / CAP_SYS_ADMIN): " << out;
+  }
+  struct NsGuard {
+    std::string name;
+    ~NsGuard() { run_shell("ip netns del " + name + " 2>/dev/null; true"); }
+  } guard{ns};
+  auto in_ns = [&](std::vector<std::string> argv) {
+    std::vector<std::string> a = {"ip", "netns", "exec", ns};
+    a.insert(a.end(), argv.begin(), argv.end());
+    return a;
+  };
+  const int port = 12000 + ::getpid() % 5000;
+  const std::string server_addr = "127.0.0.1:" + std::to_string(port);
+  {
+    ChildProcess server(in_ns({"fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}));
+    const int domain = test_domain();
+    const std::string drone = test_drone();
+    const std::vector<std::string> mode = {"--discovery", "server", "--discovery-server", server_addr};
+    auto rargs = peer_args("read", domain, drone, {"--duration-s", "15", "--min-samples", "3"});
+    rargs.insert(rargs.end(), mode.begin(), mode.end());
+    auto wargs = peer_args("write", domain, drone, {"--duration-s", "20"});
+    wargs.insert(wargs.end(), mode.begin(), mode.end());
+    ChildProcess reader(in_ns(rargs));
+    ChildProcess writer(in_ns(wargs));
+    const auto rc = reader.wait(20s);
+    ASSERT_TRUE(rc.has_value()) << reader.output();
+    EXPECT_EQ(*rc, 0) << reader.output() << "\nwriter:\n" << writer.output() << "\nserver:\n" << server.output();
+    const auto summary = parse_summary(reader.output());
+    for (const auto& topic : mesh::testing::exchanged_topics()) {
+      ASSERT_TRUE(summary.count(topic)) << topic;
+      EXPECT_GE(summary.at(topic).valid, 3) << topic;
+    }
+    writer.signal(SIGTERM);
+    EXPECT_TRUE(writer.wait(10s).has_value());
+    server.signal(SIGINT);
+    server.wait(5s);
+  }
+}
