@@ -5,3 +5,8 @@ orcamesh_library(vision
 orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cpp test/params_yaml_test.cpp
   DEPS orcamesh::vision opencv_imgproc LABELS core)
 orcamesh_benchmark(vision_bench SOURCES bench/tag_detector_bench.cpp DEPS orcamesh::vision apriltag::apriltag)
+# The same comparison on the simulator's rendered frames (common/world).
+if(TARGET orcamesh::world)
+  orcamesh_benchmark(vision_sim_bench SOURCES bench/sim_frames_bench.cpp
+    DEPS orcamesh::vision orcamesh::world apriltag::apriltag)
+endif()

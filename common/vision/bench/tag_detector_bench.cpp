@@ -11,6 +11,8 @@
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 #include <benchmark/benchmark.h>
+
+#include "frame_timing.hpp"
 #include <opencv2/imgproc.hpp>
 
 #include "orcamesh/vision/tag_detector.hpp"
@@ -67,15 +69,21 @@ void BM_BareApriltag(benchmark::State& state) {
   td->nthreads = 1;
   td->refine_edges = true;
   td->decode_sharpening = 0.25;
-  std::size_t i = 0, found = 0;
+  std::size_t found = 0;
+  orcamesh::vision::bench::FrameTimes times;
   for (auto _ : state) {
-    const cv::Mat& m = frames()[i++ % frames().size()];
-    image_u8_t im{m.cols, m.rows, static_cast<int32_t>(m.step[0]), const_cast<uint8_t*>(m.ptr<uint8_t>(0))};
-    zarray_t* dets = apriltag_detector_detect(td, &im);
-    found += static_cast<std::size_t>(zarray_size(dets));
-    apriltag_detections_destroy(dets);
+    for (const cv::Mat& m : frames()) {
+      times.time([&] {
+        image_u8_t im{m.cols, m.rows, static_cast<int32_t>(m.step[0]), const_cast<uint8_t*>(m.ptr<uint8_t>(0))};
+        zarray_t* dets = apriltag_detector_detect(td, &im);
+        found += static_cast<std::size_t>(zarray_size(dets));
+        apriltag_detections_destroy(dets);
+      });
+    }
   }
-  state.counters["tags_per_frame"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+  state.counters["tags_per_frame"] =
+      static_cast<double>(found) / static_cast<double>(state.iterations() * frames().size());
+  times.report(state, frames().size());
   apriltag_detector_destroy(td);
   tag36h11_destroy(fam);
 }
@@ -87,15 +95,21 @@ void BM_TagDetectorCore(benchmark::State& state) {
   p.min_decision_margin = 0.0;  // keep every detection, as the bare loop does
   for (int id = 0; id < 40; ++id) p.tag_to_drone[id] = "drone" + std::to_string(id / 2 + 2);
   orcamesh::vision::TagDetector detector(p);
-  std::size_t i = 0, found = 0;
+  std::size_t found = 0;
   double stamp = 0.0;
+  orcamesh::vision::bench::FrameTimes times;
   for (auto _ : state) {
-    const cv::Mat& m = frames()[i++ % frames().size()];
-    const auto out = detector.detect(m, stamp += 1.0 / 30.0);
-    found += out.detections.size();
-    benchmark::DoNotOptimize(out);
+    for (const cv::Mat& m : frames()) {
+      times.time([&] {
+        const auto out = detector.detect(m, stamp += 1.0 / 30.0);
+        found += out.detections.size();
+        benchmark::DoNotOptimize(out);
+      });
+    }
   }
-  state.counters["tags_per_frame"] = static_cast<double>(found) / static_cast<double>(state.iterations());
+  state.counters["tags_per_frame"] =
+      static_cast<double>(found) / static_cast<double>(state.iterations() * frames().size());
+  times.report(state, frames().size());
 }
 
 }  // namespace

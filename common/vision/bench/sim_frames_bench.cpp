@@ -1,0 +1,104 @@
+// Per-frame time of the TagDetector core against the bare apriltag_detector_detect() on the
+// simulator's own rendered frames (common/world: the paper's head-on pair, drone1's forward
+// camera, 640x360, with the renderer's blur and sensor noise), 8 m down to ~1.5 m apart.
+//
+//   build-*/common/vision/vision_sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <vector>
+
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+#include <benchmark/benchmark.h>
+
+#include "frame_timing.hpp"
+
+#include "orcamesh/vision/tag_detector.hpp"
+#include "orcamesh/world/world.hpp"
+
+namespace {
+
+struct SimFrames {
+  std::vector<cv::Mat> frames;
+  orcamesh::vision::CameraModel camera;
+};
+
+const SimFrames& sim_frames() {
+  static const SimFrames f = [] {
+    SimFrames out;
+    orcamesh::world::World world(orcamesh::world::head_on_scenario(7));
+    const auto& k = world.camera_intrinsics();
+    out.camera = {k.fx_px, k.fy_px, k.cx_px, k.cy_px, k.width_px, k.height_px};
+    const std::size_t d1 = world.index_of("drone1"), d2 = world.index_of("drone2");
+    while (world.time() < 9.0) {
+      world.set_command(d1, world.time(), {0.7, 0.0, 0.0});
+      world.set_command(d2, world.time(), {-0.7, 0.0, 0.0});
+      const auto report = world.step(1.0 / 60.0);
+      if (report.camera_ticks > 0) {
+        cv::Mat grey;
+        world.render_camera(d1, grey);
+        out.frames.push_back(grey.clone());
+      }
+    }
+    return out;
+  }();
+  return f;
+}
+
+void BM_BareApriltagSimFrames(benchmark::State& state) {
+  const SimFrames& f = sim_frames();
+  apriltag_family_t* fam = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  apriltag_detector_add_family_bits(td, fam, 2);
+  td->quad_decimate = static_cast<float>(state.range(0));
+  td->quad_sigma = 0.0f;
+  td->nthreads = 1;
+  td->refine_edges = true;
+  td->decode_sharpening = 0.25;
+  std::size_t found = 0;
+  orcamesh::vision::bench::FrameTimes times;
+  for (auto _ : state) {
+    for (const cv::Mat& m : f.frames) {
+      times.time([&] {
+        image_u8_t im{m.cols, m.rows, static_cast<int32_t>(m.step[0]), const_cast<uint8_t*>(m.ptr<uint8_t>(0))};
+        zarray_t* dets = apriltag_detector_detect(td, &im);
+        found += static_cast<std::size_t>(zarray_size(dets));
+        apriltag_detections_destroy(dets);
+      });
+    }
+  }
+  state.counters["tags_per_frame"] =
+      static_cast<double>(found) / static_cast<double>(state.iterations() * f.frames.size());
+  times.report(state, f.frames.size());
+  apriltag_detector_destroy(td);
+  tag36h11_destroy(fam);
+}
+
+void BM_TagDetectorCoreSimFrames(benchmark::State& state) {
+  const SimFrames& f = sim_frames();
+  orcamesh::vision::TagDetectorParams p;
+  p.camera = f.camera;
+  p.decimate = static_cast<double>(state.range(0));
+  p.min_decision_margin = 0.0;  // keep every detection, as the bare loop does
+  p.default_tag_size_m = 0.2;
+  for (int id = 0; id < 16; ++id) p.tag_to_drone[id] = "drone" + std::to_string(id / 4 + 1);
+  orcamesh::vision::TagDetector detector(p);
+  std::size_t found = 0;
+  double stamp = 0.0;
+  orcamesh::vision::bench::FrameTimes times;
+  for (auto _ : state) {
+    for (const cv::Mat& m : f.frames) {
+      times.time([&] {
+        const auto out = detector.detect(m, stamp += 1.0 / 30.0);
+        found += out.detections.size();
+        benchmark::DoNotOptimize(out);
+      });
+    }
+  }
+  state.counters["tags_per_frame"] =
+      static_cast<double>(found) / static_cast<double>(state.iterations() * f.frames.size());
+  times.report(state, f.frames.size());
+}
+
+}  // namespace
+
+BENCHMARK(BM_BareApriltagSimFrames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TagDetectorCoreSimFrames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
