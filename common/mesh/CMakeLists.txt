@@ -24,6 +24,7 @@ if(ORCAMESH_BUILD_TESTS)
     SOURCES test/mesh_unit_test.cpp test/sample_messages.cpp
     DEPS orcamesh::mesh LABELS mesh)
   target_include_directories(mesh_unit_test PRIVATE test)
+  target_compile_definitions(mesh_unit_test PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # Real DDS between real processes.
   orcamesh_test(mesh_dds_test

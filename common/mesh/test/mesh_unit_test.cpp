@@ -392,3 +392,16 @@ TEST(Participant, StatsListEveryLiveEndpointAndDiscoveryKnowsItself) {
   EXPECT_TRUE(graph.participants[0].local);
   EXPECT_EQ(graph.participants[0].name, p.config().drone + "/stats");
 }
+
+TEST(DeployMeshExamples, EveryExampleFileIsAValidMeshSection) {
+  const std::filesystem::path dir = std::filesystem::path(ORCAMESH_SOURCE_DIR) / "deploy/mesh";
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++n;
+    const auto root = orcamesh::config::Node::load_file(entry.path().string());
+    EXPECT_NO_THROW(mesh::mesh_config_from_yaml(root.child("mesh"))) << entry.path();
+    EXPECT_NO_THROW(root.reject_unknown_keys()) << entry.path();
+  }
+  EXPECT_GE(n, 3);
+}
