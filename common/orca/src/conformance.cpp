@@ -94,7 +94,9 @@ std::vector<ConformanceCase> read_conformance_csv(std::istream& in) {
       r.fail("n_neighbors", "must be an integer in [0, 10]");
     }
     for (int j = 1; j <= static_cast<int>(n); ++j) {
-      const std::string p = "n" + std::to_string(j) + "_";
+      std::string p = "n";
+      p += std::to_string(j);
+      p += '_';
       SimAgent o;
       o.position_m = Vec3(r.number(p + "px"), r.number(p + "py"), r.number(p + "pz"));
       o.velocity_mps = Vec3(r.number(p + "vx"), r.number(p + "vy"), r.number(p + "vz"));

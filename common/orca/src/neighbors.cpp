@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace orcamesh::orca {
 
@@ -11,31 +12,33 @@ using geometry::Vec3;
 
 void NeighborIndex::build(std::span<const Vec3> points) {
   const std::size_t n = points.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max()) {
+    throw std::length_error("NeighborIndex: too many points");
+  }
   // Build over an index permutation of the caller's points, then lay the points out in tree
-  // order so that leaves are contiguous in memory.
-  original_.resize(n);
-  std::iota(original_.begin(), original_.end(), std::size_t{0});
-  points_.assign(points.begin(), points.end());
+  // order so that a leaf is contiguous in memory.
+  build_points_.assign(points.begin(), points.end());
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), std::size_t{0});
   nodes_.clear();
   nodes_.reserve(n == 0 ? 0 : 4 * (n / kLeafSize + 1));
   if (n > 0) {
-    build_node(0, n);
+    build_node(0, static_cast<std::uint32_t>(n));
   }
+  points_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    points_[i] = points[original_[i]];
+    points_[i] = {build_points_[order_[i]], order_[i]};
   }
 }
 
-std::size_t NeighborIndex::build_node(std::size_t begin, std::size_t end) {
-  // While building, points_ is still in the caller's order and original_[begin, end) holds
-  // the indices of this node's points.
-  const std::size_t id = nodes_.size();
+std::uint32_t NeighborIndex::build_node(std::uint32_t begin, std::uint32_t end) {
+  const auto id = static_cast<std::uint32_t>(nodes_.size());
   nodes_.push_back({});
-  Vec3 lo = points_[original_[begin]];
+  Vec3 lo = build_points_[order_[begin]];
   Vec3 hi = lo;
-  for (std::size_t i = begin + 1; i < end; ++i) {
-    lo = lo.cwiseMin(points_[original_[i]]);
-    hi = hi.cwiseMax(points_[original_[i]]);
+  for (std::uint32_t i = begin + 1; i < end; ++i) {
+    lo = lo.cwiseMin(build_points_[order_[i]]);
+    hi = hi.cwiseMax(build_points_[order_[i]]);
   }
   nodes_[id].lo = lo;
   nodes_[id].hi = hi;
@@ -46,13 +49,11 @@ std::size_t NeighborIndex::build_node(std::size_t begin, std::size_t end) {
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
-  const std::size_t mid = begin + (end - begin) / 2;
-  const auto first = original_.begin() + static_cast<std::ptrdiff_t>(begin);
-  std::nth_element(first, original_.begin() + static_cast<std::ptrdiff_t>(mid),
-                   original_.begin() + static_cast<std::ptrdiff_t>(end),
-                   [&](std::size_t a, std::size_t b) { return points_[a][axis] < points_[b][axis]; });
-  const std::size_t left = build_node(begin, mid);
-  const std::size_t right = build_node(mid, end);
+  const std::uint32_t mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](std::size_t a, std::size_t b) { return build_points_[a][axis] < build_points_[b][axis]; });
+  const std::uint32_t left = build_node(begin, mid);
+  const std::uint32_t right = build_node(mid, end);
   nodes_[id].left = left;
   nodes_[id].right = right;
   return id;
@@ -83,50 +84,51 @@ void NeighborIndex::k_nearest(const Vec3& query, std::size_t k, double range_sq_
   if (k == 0 || nodes_.empty()) {
     return;
   }
-  double range_sq = range_sq_m2;
-  query_node(0, query, k, range_sq, exclude, out);
+  Query q{query, k, exclude, range_sq_m2, false};
+  query_node(0, q, out);
 }
 
-void NeighborIndex::query_node(std::size_t node, const Vec3& q, std::size_t k, double& range_sq,
-                               std::size_t exclude, std::vector<NeighborHit>& out) const {
+void NeighborIndex::query_node(std::uint32_t node, Query& query, std::vector<NeighborHit>& out) const {
   const Node& nd = nodes_[node];
   if (nd.end - nd.begin <= kLeafSize) {
-    for (std::size_t i = nd.begin; i < nd.end; ++i) {
-      if (original_[i] == exclude) {
+    for (std::uint32_t i = nd.begin; i < nd.end; ++i) {
+      const Point& pt = points_[i];
+      const double d = (pt.p - query.q).squaredNorm();
+      if (d > query.limit_sq || (!query.full && d == query.limit_sq) || pt.index == query.exclude) {
         continue;
       }
-      const NeighborHit hit{(points_[i] - q).squaredNorm(), original_[i]};
-      if (!(hit.dist_sq_m2 < range_sq)) {
-        continue;
-      }
-      // Sorted insertion into at most k hits; once full, the range shrinks to the k-th.
-      if (out.size() < k) {
+      const NeighborHit hit{d, pt.index};
+      // Sorted insertion into at most k hits; once full, the bound is the k-th distance.
+      if (!query.full) {
         out.push_back(hit);
-      } else if (!closer(hit, out.back())) {
-        continue;
-      } else {
+      } else if (closer(hit, out.back())) {
         out.back() = hit;
+      } else {
+        continue;
       }
       for (std::size_t j = out.size() - 1; j > 0 && closer(out[j], out[j - 1]); --j) {
         std::swap(out[j], out[j - 1]);
       }
-      if (out.size() == k) {
-        // Keep equal-distance points with a lower index reachable: shrink to just above.
-        range_sq = std::nextafter(out.back().dist_sq_m2, std::numeric_limits<double>::infinity());
+      if (out.size() == query.k) {
+        query.full = true;
+        query.limit_sq = out.back().dist_sq_m2;
       }
     }
     return;
   }
-  const double dl = box_dist_sq(q, nodes_[nd.left].lo, nodes_[nd.left].hi);
-  const double dr = box_dist_sq(q, nodes_[nd.right].lo, nodes_[nd.right].hi);
-  const std::size_t first = dl <= dr ? nd.left : nd.right;
-  const std::size_t second = dl <= dr ? nd.right : nd.left;
-  const double d_first = std::min(dl, dr);
-  const double d_second = std::max(dl, dr);
-  if (d_first < range_sq) {
-    query_node(first, q, k, range_sq, exclude, out);
-    if (d_second < range_sq) {
-      query_node(second, q, k, range_sq, exclude, out);
+  const Node& l = nodes_[nd.left];
+  const Node& r = nodes_[nd.right];
+  const double dl = box_dist_sq(query.q, l.lo, l.hi);
+  const double dr = box_dist_sq(query.q, r.lo, r.hi);
+  const bool left_first = dl <= dr;
+  const double d_first = left_first ? dl : dr;
+  const double d_second = left_first ? dr : dl;
+  // Nodes at exactly the bound are visited once full (an equal distance can win on index).
+  auto reachable = [&](double d) { return d < query.limit_sq || (query.full && d == query.limit_sq); };
+  if (reachable(d_first)) {
+    query_node(left_first ? nd.left : nd.right, query, out);
+    if (reachable(d_second)) {
+      query_node(left_first ? nd.right : nd.left, query, out);
     }
   }
 }

@@ -466,7 +466,9 @@ TEST(OrcaInvariants, GivenRandomSituationsWhenSolvedThenFiniteInSpeedBallFeasibl
     for (const Constraint& c : out.constraints) {
       ASSERT_TRUE(c.plane.normal.allFinite() && c.plane.point_mps.allFinite() && c.u_mps.allFinite());
       EXPECT_NEAR(c.plane.normal.norm(), 1.0, 1e-12);
-      if (out.feasible) EXPECT_LE(c.violation_mps, scale) << "case " << k;
+      if (out.feasible) {
+        EXPECT_LE(c.violation_mps, scale) << "case " << k;
+      }
     }
     // Optimality, checked against random candidates in the speed ball.
     for (int s = 0; s < 50; ++s) {

@@ -2,6 +2,7 @@
 // k-nearest-neighbour search among agent centres (a k-d tree rebuilt every step).
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -34,20 +35,31 @@ class NeighborIndex {
                  std::vector<NeighborHit>& out) const;
 
  private:
-  struct Node {
+  struct Node {  // 64 bytes: one cache line
     geometry::Vec3 lo = geometry::Vec3::Zero();
     geometry::Vec3 hi = geometry::Vec3::Zero();
-    std::size_t begin = 0;
-    std::size_t end = 0;
-    std::size_t left = 0;  // children indices; a leaf when end - begin <= kLeafSize
-    std::size_t right = 0;
+    std::uint32_t begin = 0;
+    std::uint32_t end = 0;
+    std::uint32_t left = 0;  // children indices; a leaf when end - begin <= kLeafSize
+    std::uint32_t right = 0;
   };
-  std::size_t build_node(std::size_t begin, std::size_t end);
-  void query_node(std::size_t node, const geometry::Vec3& q, std::size_t k, double& range_sq,
-                  std::size_t exclude, std::vector<NeighborHit>& out) const;
+  struct Point {
+    geometry::Vec3 p;
+    std::size_t index;  // caller's index
+  };
+  struct Query {
+    geometry::Vec3 q;
+    std::size_t k;
+    std::size_t exclude;
+    double limit_sq;  // strict bound until k hits, then the k-th distance (ties by index)
+    bool full;
+  };
+  std::uint32_t build_node(std::uint32_t begin, std::uint32_t end);
+  void query_node(std::uint32_t node, Query& query, std::vector<NeighborHit>& out) const;
 
-  std::vector<geometry::Vec3> points_;   // in tree order
-  std::vector<std::size_t> original_;    // tree order -> caller's index
+  std::vector<geometry::Vec3> build_points_;  // caller's order, during build
+  std::vector<std::size_t> order_;            // tree order -> caller's index, during build
+  std::vector<Point> points_;                 // in tree order
   std::vector<Node> nodes_;
 };
 
