@@ -1,2 +1,11 @@
 orcamesh_library(scoring SOURCES src/series.cpp src/scoring.cpp DEPS orcamesh::geometry)
 orcamesh_test(scoring_test SOURCES test/series_test.cpp test/scoring_test.cpp DEPS orcamesh::scoring LABELS core)
+
+# The ground-truth log (SQLite): written by services/groundtruth_logger, read back for scoring.
+if(NOT TARGET SQLite::SQLite3)
+  find_package(SQLite3 QUIET)
+endif()
+if(TARGET SQLite::SQLite3)
+  orcamesh_library(scoring_db SOURCES src/logdb.cpp DEPS orcamesh::scoring PRIVATE_DEPS SQLite::SQLite3 Threads::Threads)
+  orcamesh_test(scoring_db_test SOURCES test/logdb_test.cpp DEPS orcamesh::scoring_db LABELS core)
+endif()
