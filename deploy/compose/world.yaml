@@ -53,6 +53,34 @@ services:
       - ${ORCAMESH_DISCOVERY_PORT:-11811}
     restart: always
 
+  groundtruth_logger:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_groundtruth_logger
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --db
+      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}/groundtruth.sqlite
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    volumes:
+      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
+    # Listed before the simulator: with no other order between them, both docker-compose and
+    # orcamesh_launch start it first, so the first motion-capture frames are recorded.
+    depends_on: [discovery]
+
   sim:
     <<: *orcamesh-service
     command:
@@ -73,8 +101,7 @@ services:
       - ${ORCAMESH_TRANSPORT:-shm_udp}
       - --qos-file
       - /etc/orcamesh/qos/orcamesh_qos.xml
-    # After the logger, so that the logger is there for the first motion-capture frames.
-    depends_on: [discovery, groundtruth_logger]
+    depends_on: [discovery]
 
   pilot_drone1:
     <<: *orcamesh-service
@@ -164,32 +191,6 @@ services:
       - ${ORCAMESH_TRANSPORT:-shm_udp}
       - --qos-file
       - /etc/orcamesh/qos/orcamesh_qos.xml
-    depends_on: [discovery]
-
-  groundtruth_logger:
-    <<: *orcamesh-service
-    command:
-      - /usr/local/bin/orcamesh_groundtruth_logger
-      - --scenario
-      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --db
-      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}/groundtruth.sqlite
-      - --drone
-      - world
-      - --domain
-      - ${ORCAMESH_DOMAIN:-0}
-      - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
-      - --discovery-server
-      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
-      - --peers
-      - ${ORCAMESH_PEERS:-127.0.0.1}
-      - --transport
-      - ${ORCAMESH_TRANSPORT:-shm_udp}
-      - --qos-file
-      - /etc/orcamesh/qos/orcamesh_qos.xml
-    volumes:
-      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
     depends_on: [discovery]
 
   monitor:

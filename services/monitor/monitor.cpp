@@ -169,7 +169,19 @@ class Monitor {
     j["observer"] = participant_.name();
     for (const auto& p : g.participants) {
       if (p.local) continue;
+      // Host names are shared by network namespaces of one machine: the unicast addresses
+      // tell the hosts apart.
+      std::set<std::string> addresses;
+      for (const std::string& l : p.locators) {
+        const auto open = l.find('[');
+        const auto close = l.find(']');
+        if (l.rfind("UDPv4", 0) == 0 && open != std::string::npos && close > open) {
+          const std::string a = l.substr(open + 1, close - open - 1);
+          if (a != "0.0.0.0" && a.rfind("239.", 0) != 0) addresses.insert(a);
+        }
+      }
       j["participants"].push_back({{"name", p.name}, {"host", p.host}, {"namespace", p.drone},
+                                   {"addresses", std::vector<std::string>(addresses.begin(), addresses.end())},
                                    {"guid_prefix", p.guid_prefix}, {"locators", p.locators}});
     }
     if (!j.contains("participants")) j["participants"] = json::array();
@@ -331,8 +343,13 @@ std::string short_type(const std::string& type) {
 void print_report(const json& j, std::ostream& os) {
   os << "participants: " << j["participants"].size() << "   (measured " << fmt(j["measured_s"]) << " s)\n";
   for (const auto& p : j["participants"])
-    os << "  " << std::left << std::setw(28) << p["name"].get<std::string>() << " host "
-       << std::setw(16) << p["host"].get<std::string>() << " ns " << p["namespace"].get<std::string>() << "\n";
+  {
+    std::string addresses;
+    for (const auto& a : p["addresses"]) addresses += (addresses.empty() ? "" : ",") + a.get<std::string>();
+    os << "  " << std::left << std::setw(28) << p["name"].get<std::string>() << " host " << std::setw(12)
+       << p["host"].get<std::string>() << " ns " << std::setw(8) << p["namespace"].get<std::string>() << " at "
+       << addresses << "\n";
+  }
   os << "topics: " << j["topics"].size() << "\n";
   os << "  " << std::left << std::setw(32) << "topic" << std::setw(28) << "type" << std::right << std::setw(8)
      << "rate" << std::setw(8) << "win" << std::setw(9) << "lat50" << std::setw(9) << "lat99" << std::setw(9) << "age50"

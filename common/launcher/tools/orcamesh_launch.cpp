@@ -69,10 +69,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   app.add_option("-f,--file", compose_path, "compose file")->required()->check(CLI::ExistingFile);
   app.add_option("--env-file", env_file, "variables file (default: .env beside the compose file, if any)");
-  app.add_option("-e,--env", set_vars, "VAR=VALUE for interpolation (overrides the environment)");
-  app.add_option("--profile", profiles, "enable services of this compose profile (repeatable)");
-  app.add_option("--bin-dir", bin_dirs, "local folder holding the image's executables (repeatable)");
-  app.add_option("--map", maps, "FROM=TO path prefix rewrite for arguments (repeatable)");
+  // One value per occurrence (repeat the option), so that service names after it stay services.
+  app.add_option("-e,--env", set_vars, "VAR=VALUE for interpolation (overrides the environment)")->allow_extra_args(false);
+  app.add_option("--profile", profiles, "enable services of this compose profile (repeatable)")->allow_extra_args(false);
+  app.add_option("--bin-dir", bin_dirs, "local folder holding the image's executables (repeatable)")->allow_extra_args(false);
+  app.add_option("--map", maps, "FROM=TO path prefix rewrite for arguments (repeatable)")->allow_extra_args(false);
   app.add_option("--image-bin-dir", image_bin_dir, "where the image installs executables")->capture_default_str();
   app.add_option("--netns", netns, "run every service inside the network namespace NAME (ip netns)");
   app.add_option("--log-dir", log_dir, "one log file per service, <dir>/<service>.log")->capture_default_str();
