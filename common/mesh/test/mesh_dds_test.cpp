@@ -43,14 +43,15 @@ std::vector<std::string> peer_args(const std::string& mode, int domain, const st
 }
 
 struct TopicLine {
-  int valid = -1, rejected = -1, received = -1, marked = -1;
+  int valid = -1, rejected = -1, received = -1, marked = -1, lost = -1;
 };
 // Parses the read-mode summary "topic <t> valid <n> rejected <r> received <c> marked <m> ...".
 std::map<std::string, TopicLine> parse_summary(const std::string& out) {
   std::map<std::string, TopicLine> m;
-  std::regex re(R"(topic (\S+) valid (\d+) rejected (\d+) received (\d+) marked (\d+))");
+  std::regex re(R"(topic (\S+) valid (\d+) rejected (\d+) received (\d+) marked (\d+) lost (\d+))");
   for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it) {
-    m[(*it)[1]] = TopicLine{std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4]), std::stoi((*it)[5])};
+    m[(*it)[1]] = TopicLine{std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4]), std::stoi((*it)[5]),
+                            std::stoi((*it)[6])};
   }
   return m;
 }
@@ -311,6 +312,31 @@ TEST(MeshDds, PeersMode_TwoNetworkNamespacesOverVeth_ExchangeEveryMessageType) {
   const auto wrc = writer.wait(10s);
   ASSERT_TRUE(wrc.has_value());
   EXPECT_EQ(*wrc, 0) << writer.output();
+}
+
+TEST(MeshDds, PeersModeUdp_Images640x360At30Hz_NoSampleLost) {
+  // With the default 4 MiB socket buffers no image is lost over UDP (with 64 KiB buffers about
+  // half of them are: the reader's lost count is what this test watches).
+  VethPair net;
+  if (!net.ok()) GTEST_SKIP() << "network namespaces unavailable: " << net.error();
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  const std::vector<std::string> common = {"--topics", "camera/image", "--discovery", "peers", "--transport", "udp"};
+  auto rargs = peer_args("read", domain, drone, {"--duration-s", "15", "--min-samples", "90", "--peers", net.addr_b()});
+  rargs.insert(rargs.end(), common.begin(), common.end());
+  auto wargs = peer_args("write", domain, drone,
+                         {"--duration-s", "25", "--rate-hz", "30", "--image-width", "640", "--image-height", "360",
+                          "--peers", net.addr_a()});
+  wargs.insert(wargs.end(), common.begin(), common.end());
+  ChildProcess reader(net.in_a(rargs));
+  ChildProcess writer(net.in_b(wargs));
+  const auto rc = reader.wait(20s);
+  ASSERT_TRUE(rc.has_value()) << reader.output();
+  EXPECT_EQ(*rc, 0) << reader.output();
+  const auto summary = parse_summary(reader.output());
+  ASSERT_TRUE(summary.count("camera/image")) << reader.output();
+  EXPECT_GE(summary.at("camera/image").valid, 90);
+  EXPECT_EQ(summary.at("camera/image").lost, 0) << reader.output();
 }
 
 TEST(MeshDds, CleanExitOnSigterm_LeavesNoSharedMemorySegments) {

@@ -6,7 +6,7 @@
 //   mesh_test_peer --mode read  [--duration-s 10] [--min-samples 3] [--topics a,b] [mesh options]
 //
 // Malformed samples (every K-th, K > 0) carry header.stamp.nanosec == 123 as a marker.
-// read mode prints "topic <t> valid <n> rejected <r> received <c> marked <m>" per topic and
+// read mode prints "topic <t> valid <n> rejected <r> received <c> marked <m> lost <l>" per topic and
 // exits 0 when every topic got >= min-samples valid samples, 2 on timeout, 3 when a marked
 // (malformed) sample was delivered. SIGINT/SIGTERM end either mode cleanly with exit 0
 // (read mode: with the usual code).
@@ -193,7 +193,7 @@ int run_reader(mesh::Participant& p, const std::vector<std::string>& topics, dou
     const auto s = stats[name]();
     marked += tally.marked.load();
     std::cout << "topic " << name << " valid " << tally.valid.load() << " rejected " << s.rejected << " received "
-              << s.received << " marked " << tally.marked.load() << " last_rejection '" << s.last_rejection << "'"
+              << s.received << " marked " << tally.marked.load() << " lost " << s.samples_lost << " last_rejection '" << s.last_rejection << "'"
               << std::endl;
   }
   if (marked > 0) return 3;
