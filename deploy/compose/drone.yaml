@@ -18,8 +18,9 @@
 #                              service), default 127.0.0.1:11811
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_DRONE_CONFIG      the drone's configuration file, default
-#                              /etc/orcamesh/config/drone.yaml
+#   ORCAMESH_SCENARIO          scenario (or experiment) file the drone's parameters come from
+#                              (camera, tags, filter, ORCA ellipsoid, deadlines), the same file
+#                              the world runs; default /etc/orcamesh/scenarios/head_on.yaml
 #
 # Discovery needs no multicast across hosts: every participant is a client of the world's
 # discovery server (or, in peers mode, has the other hosts as unicast initial peers).
@@ -49,8 +50,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_detector
-      - --config
-      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -70,8 +71,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_estimator
-      - --config
-      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -92,8 +93,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_avoidance
-      - --config
-      - ${ORCAMESH_DRONE_CONFIG:-/etc/orcamesh/config/drone.yaml}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain

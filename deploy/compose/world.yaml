@@ -20,7 +20,7 @@
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
 #   ORCAMESH_SCENARIO          scenario file, default /etc/orcamesh/scenarios/head_on.yaml
-#   ORCAMESH_RUN_DIR           where the logger writes its database, default /var/lib/orcamesh
+#   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
 #
 # Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
 # fastdds-tools package) is the one address every participant is given. Shared memory: as in
@@ -59,8 +59,6 @@ services:
       - /usr/local/bin/orcamesh_groundtruth_logger
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --db
-      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}/groundtruth.sqlite
       - --drone
       - world
       - --domain
@@ -75,6 +73,9 @@ services:
       - ${ORCAMESH_TRANSPORT:-shm_udp}
       - --qos-file
       - /etc/orcamesh/qos/orcamesh_qos.xml
+    # One database per run, groundtruth_<utc>.db in the run folder (the logger refuses to
+    # overwrite one, so a restart starts a new file instead of failing).
+    working_dir: ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
     volumes:
       - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
     # Listed before the simulator: with no other order between them, both docker-compose and

@@ -9,3 +9,13 @@ endfunction()
 
 orcamesh_multihost_test(multihost.world_host_streams_reach_another_host_at_nominal_rates_without_multicast
                         world_over_bridge_test.sh 150)
+
+# Whole flights (need every service of the world and of the drones).
+orcamesh_multihost_test(multihost.two_drones_head_on_no_collision_isolated_topics_at_nominal_rates
+                        flight_test.sh 180 head_on)
+orcamesh_multihost_test(multihost.four_drones_crossing_no_collision_isolated_topics_at_nominal_rates
+                        flight_test.sh 180 crossing_4)
+orcamesh_multihost_test(multihost.estimator_killed_mid_flight_failsafe_holds_restart_brings_it_back
+                        flight_test.sh 180 kill_estimator)
+orcamesh_multihost_test(multihost.ten_percent_loss_on_one_host_link_still_no_collision
+                        flight_test.sh 180 loss)

@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Whole flights on a multi-host mesh: the world on host 1, each drone's detector, estimator and
+# avoidance on its own host (network namespaces on a private bridge), every service started from
+# deploy/compose/*.yaml through orcamesh_launch, discovery by unicast peers (no multicast).
+#
+# Usage: flight_test.sh BUILD_DIR MODE
+#   head_on         two drones head-on: no collision in ground truth (the sim's own collision
+#                   check on the true ellipsoids), the isolation check passes, every topic at its
+#                   nominal rate within 10 % in the monitor's report, no service restarted
+#   crossing_4      four drones crossing (deploy/scenarios/crossing_4.yaml, profile four): same
+#   kill_estimator  head-on; drone1's estimator is killed (SIGKILL) before the encounter: the
+#                   avoidance turns to its stale-relative-state failsafe, the restart policy
+#                   brings the estimator back (restarted once), and still no collision
+#   loss            head-on with 10 % random packet loss on drone2's host link: no collision,
+#                   isolation holds
+# Exit 0 pass, 1 fail, 77 skipped (namespaces cannot be made here; the reason is printed).
+set -uo pipefail
+source "$(dirname "$0")/mesh_hosts.sh"
+build=${1:?usage: flight_test.sh BUILD_DIR MODE}
+mode=${2:?usage: flight_test.sh BUILD_DIR MODE}
+
+drones=2
+scenario=head_on.yaml
+profile=()
+case "$mode" in
+  head_on | kill_estimator | loss) ;;
+  crossing_4) drones=4 scenario=crossing_4.yaml profile=(--profile four) ;;
+  *) echo "unknown mode $mode"; exit 1 ;;
+esac
+for exe in detector/orcamesh_detector estimator/orcamesh_estimator avoidance/orcamesh_avoidance sim/orcamesh_sim \
+           pilot/orcamesh_pilot monitor/orcamesh_monitor; do
+  [ -x "$build/services/$exe" ] || { echo "FAIL: $build/services/$exe is not built"; exit 1; }
+done
+MH_BOUND_S=90
+mh_init "$build" "$drones"
+
+fails=0
+check() {
+  local what=$1
+  shift
+  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
+}
+
+scen="/etc/orcamesh/scenarios/$scenario"
+for ((k = 1; k <= drones; k++)); do mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen"; done
+[ "$mode" = loss ] && netns_loss 3 10
+
+world_services=(discovery sim monitor)
+for ((k = 1; k <= drones; k++)); do world_services+=("pilot_drone$k"); done
+[ -x "$build/services/groundtruth_logger/orcamesh_groundtruth_logger" ] && world_services+=(groundtruth_logger)
+mh_start_world -e "ORCAMESH_SCENARIO=$scen" "${profile[@]}" "${world_services[@]}"
+
+if [ "$mode" = kill_estimator ]; then
+  # The drones start flying 1 s into the scenario and meet about 4 s later: kill at 3 s.
+  sleep 3
+  victim=$(mh_service_pid drone1 estimator)
+  if [ -n "$victim" ]; then
+    mh_log "killing drone1's estimator (pid $victim) with SIGKILL"
+    kill -KILL "$victim"
+  else
+    echo "FAIL: drone1's estimator pid not found in its launcher log"
+    fails=$((fails + 1))
+  fi
+fi
+
+# The monitor watches from the world host while the drones fly.
+expect=(--expect camera/image=30 --expect odometry=60 --expect rt/world/mocap=100 --expect preferred_velocity=20
+        --expect detections=30)
+[ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")
+monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
+[ "$mode" = head_on ] || [ "$mode" = crossing_4 ] && monitor_args+=("${expect[@]}")
+mh_monitor 1 "${monitor_args[@]}" >"$MH_RUN/monitor.txt" 2>&1
+rc=$?
+grep -v "^      " "$MH_RUN/monitor.txt"
+if [ "$mode" = head_on ] || [ "$mode" = crossing_4 ]; then
+  check "isolation holds and every topic runs at its nominal rate +-10 % (monitor rc $rc)" [ "$rc" -eq 0 ]
+else
+  check "isolation holds (monitor rc $rc)" [ "$rc" -eq 0 ]
+fi
+check "the isolation check saw every drone's control path" python3 - "$MH_RUN/report.json" "$drones" <<'PY'
+import json, sys
+iso = json.load(open(sys.argv[1]))["isolation"]
+assert iso["ok"] and iso["control_participants"] == 3 * int(sys.argv[2]), iso
+PY
+
+mh_wait_world 60
+rc=$?
+check "the world ends by itself when the scenario ends (launcher rc $rc)" [ "$rc" -eq 0 ]
+check "the sim ran the whole scenario" grep -q "sim_time_s=" "$MH_RUN/world/sim.log"
+check "no collision in ground truth (sim: $(grep -o 'collisions=[0-9]*' "$MH_RUN/world/sim.log"))" \
+  grep -q "collisions=0 " "$MH_RUN/world/sim.log"
+
+mh_stop_all
+case "$mode" in
+  kill_estimator)
+    check "drone1's estimator was restarted once by its restart policy" \
+      [ "$(mh_status drone1 estimator restarts)" = 1 ]
+    check "drone1's avoidance noticed the missing relative states (failsafe)" \
+      grep -q "relative_states deadline missed\|stale" "$MH_RUN/drone1/avoidance.log"
+    ;;
+  *)
+    for ((k = 1; k <= drones; k++)); do
+      for s in detector estimator avoidance; do
+        check "drone$k/$s ran once, never restarted" [ "$(mh_status "drone$k" "$s" starts)" = 1 ]
+      done
+    done
+    ;;
+esac
+[ "$fails" -eq 0 ] || mh_dump
+check "no namespace of the test is left" netns_none_left
+check "no launcher or service of the test is left" mh_no_process_left
+
+[ "$fails" -eq 0 ] && echo "flight $mode: all passed" || echo "flight $mode: $fails failed"
+[ "$fails" -eq 0 ]
