@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <sched.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -293,7 +294,8 @@ void Supervisor::start(std::size_t i) {
 void Supervisor::reap() {
   for (;;) {
     int st = 0;
-    const pid_t pid = ::waitpid(-1, &st, WNOHANG);
+    struct rusage ru {};
+    const pid_t pid = ::wait4(-1, &st, WNOHANG, &ru);
     if (pid <= 0) return;
     std::size_t i = 0;
     while (i < children_.size() && children_[i].pid != pid) ++i;
@@ -313,6 +315,10 @@ void Supervisor::reap() {
     r.running = false;
     r.last_exit = status;
     const double ran = now_s() - c.started_at_s;
+    r.cpu_s += static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+               static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+    r.wall_s += ran;
+    r.max_rss_kib = std::max(r.max_rss_kib, static_cast<long>(ru.ru_maxrss));
     const std::optional<double> delay = c.tracker.on_exit(status, ran, stop_requested_.load() || stopping_);
     r.restarts = c.tracker.restarts();
     if (delay) {
@@ -473,7 +479,8 @@ std::string Supervisor::records_json() const {
     } else {
       os << ",\"last_exit\":null";
     }
-    os << ",\"last_error\":\"" << json_escape(r.last_error) << "\"}";
+    os << ",\"last_error\":\"" << json_escape(r.last_error) << "\",\"cpu_s\":" << r.cpu_s << ",\"wall_s\":" << r.wall_s
+       << ",\"cpu_fraction\":" << (r.wall_s > 0 ? r.cpu_s / r.wall_s : 0.0) << ",\"max_rss_kib\":" << r.max_rss_kib << "}";
   }
   os << "]}";
   return os.str();

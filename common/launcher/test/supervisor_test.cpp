@@ -206,6 +206,18 @@ TEST_F(SupervisorTest, RecordsJsonNamesEveryService) {
   EXPECT_NE(json.find("\"code\":2"), std::string::npos);
 }
 
+TEST_F(SupervisorTest, CpuTimeAndMemoryOfAFinishedRunAreRecorded) {
+  // A busy loop of about 0.3 s of CPU: at least 0.1 s must be accounted, never more than ran.
+  Supervisor s({sh("busy", "i=0; end=$(( $(date +%s%N) + 300000000 )); while [ $(date +%s%N) -lt $end ]; do i=$((i+1)); done")},
+               quiet());
+  EXPECT_EQ(s.run(), 0);
+  const ServiceRecord& r = s.records()[0];
+  EXPECT_GT(r.cpu_s, 0.1);
+  EXPECT_LE(r.cpu_s, r.wall_s * 1.05 + 0.05);
+  EXPECT_GT(r.max_rss_kib, 0);
+  EXPECT_NE(s.records_json().find("\"max_rss_kib\":"), std::string::npos);
+}
+
 TEST(SupervisorSpecs, DependencyNotStartedBeforeIsRejected) {
   ProcessSpec a;
   a.name = "a";

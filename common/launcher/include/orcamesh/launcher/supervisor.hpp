@@ -48,6 +48,11 @@ struct ServiceRecord {
   bool start_failed = false;           ///< exec failed (bad path, netns missing, ...)
   std::optional<ExitStatus> last_exit;  ///< of the latest run
   std::string last_error;
+  /// CPU time (user + system) of every finished run, s, and the largest resident set of any
+  /// run, KiB (from wait4's rusage: the service's own process, not its children).
+  double cpu_s = 0.0;
+  double wall_s = 0.0;  ///< running time of every finished run, s
+  long max_rss_kib = 0;
 };
 
 struct SupervisorOptions {

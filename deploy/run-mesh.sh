@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Runs the whole mesh on this machine as local processes, from the same compose files that
+# are deployed as containers: deploy/compose/world.yaml once and deploy/compose/drone.yaml per
+# drone of the scenario, each through orcamesh_launch. Everything stays on loopback
+# (ORCAMESH_DISCOVERY=localhost). Ends when the scenario ends; prints the monitor's report
+# taken during the flight, the simulator's ground truth and the logger's database.
+#
+#   deploy/run-mesh.sh [BUILD_DIR] [SCENARIO]      default: build, head_on
+#   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...).
+# Logs: run/<utc>/{world,droneN}/<service>.log
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "${1:-$root/build}" && pwd)
+scenario=${2:-head_on}
+scenario_file="$root/deploy/scenarios/${scenario%.yaml}.yaml"
+[ -f "$scenario_file" ] || { echo "run-mesh: no scenario $scenario_file" >&2; exit 2; }
+launch="$build/common/launcher/orcamesh_launch"
+run="$root/run/$(date -u +%Y%m%dT%H%M%SZ)"
+mkdir -p "$run/db"
+
+drones=$(python3 -c 'import sys, yaml; print(" ".join(d["name"] for d in yaml.safe_load(open(sys.argv[1]))["drones"]))' "$scenario_file")
+common=(--bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
+        -e ORCAMESH_DISCOVERY=localhost -e "ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/$(basename "$scenario_file")"
+        --duration 600)
+pids=()
+stop() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+}
+trap stop EXIT INT TERM
+
+for d in $drones; do
+  mkdir -p "$run/$d"
+  DRONE=$d "$launch" -f "$root/deploy/compose/drone.yaml" --label "$d" --log-dir "$run/$d" "${common[@]}" \
+    2>"$run/$d/launcher.log" &
+  pids+=($!)
+done
+world=(discovery groundtruth_logger sim)
+for d in $drones; do world+=("pilot_$d"); done
+mkdir -p "$run/world"
+"$launch" -f "$root/deploy/compose/world.yaml" --label world --log-dir "$run/world" --exit-code-from sim \
+  "${common[@]}" "${world[@]}" 2>"$run/world/launcher.log" &
+world_pid=$!
+
+echo "run-mesh: $scenario with drones: $drones; logs in $run"
+"$build/services/monitor/orcamesh_monitor" --discovery localhost --once --warmup 4 --duration 8 \
+  --check-isolation --json "$run/monitor.json" || true
+wait "$world_pid" || true
+stop
+echo "run-mesh: ground truth from the simulator:"
+grep -h "^collision\|^sim_time_s" "$run/world/sim.log" || true
+ls "$run"/db/*.db 2>/dev/null | sed 's/^/run-mesh: logger database: /' || true
