@@ -11,7 +11,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   libsdl2-dev
-  iproute2 iputils-ping procps psmisc
+  iproute2 iputils-ping procps psmisc nftables
   docker-compose
   python3 python3-matplotlib python3-numpy python3-yaml
 )
