@@ -1,7 +1,7 @@
 // Latency of the mesh library vs a plain Fast DDS pair with the same QoS, between two processes
 // on this host (localhost mode: shared memory + UDP on loopback), in the same run.
 //
-//   mesh_latency_bench [--samples 300] [--rate-hz 30] [--domain 201]
+//   mesh_latency_bench [--rounds 2] [--samples 200] [--rate-hz 30] [--domain 201]
 //
 // For each message (a small TwistStamped on the control QoS; a 640x360 mono8 Image on the
 // sensor QoS) and each implementation (library; plain Fast DDS with the same participant
@@ -26,6 +26,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <sys/wait.h>
+#include <sched.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -34,6 +35,8 @@
 #include <atomic>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <sstream>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -98,11 +101,12 @@ void print_result(Latencies& l) {
   auto v = l.us;
   std::sort(v.begin(), v.end());
   if (v.empty()) {
-    std::printf("RESULT n 0 median_us nan p99_us nan\n");
+    std::printf("LAT\nRESULT n 0\n");
     return;
   }
-  auto pct = [&](double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))]; };
-  std::printf("RESULT n %zu median_us %.1f p99_us %.1f\n", v.size(), pct(0.5), pct(0.99));
+  std::printf("LAT");
+  for (double x : v) std::printf(" %.1f", x);
+  std::printf("\nRESULT n %zu\n", v.size());
   std::fflush(stdout);
 }
 
@@ -288,9 +292,12 @@ std::string read_line(FILE* f) {
 int main(int argc, char** argv) {
   CLI::App app{"mesh latency bench: library vs plain Fast DDS, two processes, same QoS"};
   std::string role = "parent", impl = "lib", msg = "small";
-  int samples = 300, domain = 201;
+  int samples = 200, rounds = 2, domain = 201;
   double rate_hz = 30.0;
-  app.add_option("--samples", samples, "measured samples per case (after 30 warm-up ones)");
+  app.add_option("--samples", samples, "measured samples per case and round (after 30 warm-up ones)");
+  app.add_option("--rounds", rounds, "rounds; lib and plain alternate which goes first");
+  bool rt = false;
+  app.add_flag("--rt", rt, "run both processes SCHED_FIFO (root): less noise from other load on the machine");
   app.add_option("--rate-hz", rate_hz, "send rate");
   app.add_option("--domain", domain, "DDS domain id for the bench");
   app.add_option("--role", role, "internal: parent | reader | writer");
@@ -322,42 +329,72 @@ int main(int argc, char** argv) {
                  : lib_writer<IM>(domain, rel, kind, samples, rate_hz, [] { return make_image("bench"); });
   }
 
+  if (rt) {
+    sched_param sp{};
+    sp.sched_priority = 10;
+    if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      std::perror("mesh_latency_bench: --rt: sched_setscheduler");
+      rt = false;
+    }
+  }
   char self[4096] = {};
   const ssize_t len = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
   if (len <= 0) return 1;
-  std::printf("mesh_latency_bench: %d samples at %.0f Hz per case, localhost mode (SHM + UDP loopback), QoS %s\n",
-              samples, rate_hz, qos_file.c_str());
-  std::printf("%-34s %8s %12s %12s\n", "case", "n", "median_us", "p99_us");
-  for (const std::string m : {"small", "image"}) {
-    for (const std::string i : {"lib", "plain"}) {
-      std::vector<std::string> base = {self, "--samples", std::to_string(samples), "--rate-hz", std::to_string(rate_hz),
-                                       "--domain", std::to_string(domain), "--impl", i, "--msg", m};
-      auto rargs = base;
-      rargs.insert(rargs.end(), {"--role", "reader"});
-      auto wargs = base;
-      wargs.insert(wargs.end(), {"--role", "writer"});
-      Child r = spawn(rargs);
-      std::string line;
-      while ((line = read_line(r.out)).rfind("READY", 0) != 0 && !line.empty()) {
+  std::printf("mesh_latency_bench: %d rounds x %d samples at %.0f Hz per case, localhost mode (SHM + UDP loopback), %s, QoS %s\n",
+              rounds, samples, rate_hz, rt ? "SCHED_FIFO 10" : "normal scheduling", qos_file.c_str());
+  std::map<std::string, std::vector<double>> all;
+  const std::vector<std::string> msgs = {"small", "image"};
+  for (int round = 0; round < rounds; ++round) {
+    for (const std::string& m : msgs) {
+      // Alternate the order between rounds so neither implementation always runs first.
+      std::vector<std::string> impls = {"lib", "plain"};
+      if (round % 2 == 1) std::swap(impls[0], impls[1]);
+      for (const std::string& i : impls) {
+        std::vector<std::string> base = {self, "--samples", std::to_string(samples), "--rate-hz",
+                                         std::to_string(rate_hz), "--domain", std::to_string(domain), "--impl", i,
+                                         "--msg", m};
+        auto rargs = base;
+        rargs.insert(rargs.end(), {"--role", "reader"});
+        auto wargs = base;
+        wargs.insert(wargs.end(), {"--role", "writer"});
+        Child r = spawn(rargs);
+        std::string line;
+        while ((line = read_line(r.out)).rfind("READY", 0) != 0 && !line.empty()) {
+        }
+        Child w = spawn(wargs);
+        auto& v = all[m + " " + i];
+        while (!(line = read_line(r.out)).empty()) {
+          if (line.rfind("LAT", 0) != 0) continue;
+          std::istringstream ss(line.substr(3));
+          double x = 0;
+          while (ss >> x) v.push_back(x);
+        }
+        int st = 0;
+        ::waitpid(r.pid, &st, 0);
+        ::waitpid(w.pid, &st, 0);
+        std::fclose(r.out);
+        std::fclose(w.out);
       }
-      Child w = spawn(wargs);
-      std::string result;
-      while (!(line = read_line(r.out)).empty()) {
-        if (line.rfind("RESULT", 0) == 0) result = line;
-      }
-      int st = 0;
-      ::waitpid(r.pid, &st, 0);
-      ::waitpid(w.pid, &st, 0);
-      std::fclose(r.out);
-      std::fclose(w.out);
-      std::size_t n = 0;
-      double med = 0, p99 = 0;
-      std::sscanf(result.c_str(), "RESULT n %zu median_us %lf p99_us %lf", &n, &med, &p99);
-      const std::string name = (m == "small" ? "TwistStamped (control)" : "Image 640x360 mono8 (sensor)") +
-                               std::string(i == "lib" ? " lib" : " plain");
-      std::printf("%-34s %8zu %12.1f %12.1f\n", name.c_str(), n, med, p99);
-      std::fflush(stdout);
     }
   }
+  auto pct = [](std::vector<double> v, double p) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
+  };
+  std::printf("%-34s %8s %12s %12s\n", "case", "n", "median_us", "p99_us");
+  for (const std::string& m : msgs) {
+    for (const std::string i : {"lib", "plain"}) {
+      const auto& v = all[m + " " + i];
+      const std::string name = (m == "small" ? "TwistStamped (control)" : "Image 640x360 mono8 (sensor)") +
+                               std::string(i == "lib" ? " lib" : " plain");
+      std::printf("%-34s %8zu %12.1f %12.1f\n", name.c_str(), v.size(), pct(v, 0.5), pct(v, 0.99));
+    }
+    const auto& l = all[m + " lib"];
+    const auto& p = all[m + " plain"];
+    std::printf("%-34s %8s %+11.1f%% %+11.1f%%\n", (m + ": library vs plain").c_str(), "",
+                100.0 * (pct(l, 0.5) / pct(p, 0.5) - 1.0), 100.0 * (pct(l, 0.99) / pct(p, 0.99) - 1.0));
+  }
+  std::fflush(stdout);
   return 0;
 }
