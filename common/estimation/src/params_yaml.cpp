@@ -46,6 +46,7 @@ EstimatorParams estimator_params_from_yaml(const config::Node& root, EstimatorPa
     p.coast_after_s = e->number_in("coast_after_s", p.coast_after_s, 1e-9, 1e6);
     p.drop_after_s = e->number_in("drop_after_s", p.drop_after_s, 1e-9, 1e6);
     p.max_sample_lag_s = e->number_in("max_sample_lag_s", p.max_sample_lag_s, 0.0, 5.0);
+    p.max_time_jump_s = e->number_in("max_time_jump_s", p.max_time_jump_s, 1e-9, 1e9);
     p.attitude_buffer_s = e->number_in("attitude_buffer_s", p.attitude_buffer_s, 0.0, 1e3);
     p.max_tracks = integer_in(*e, "max_tracks", p.max_tracks, 1, 64);
   }

@@ -51,6 +51,7 @@ void EstimatorParams::validate() const {
   require(pos(coast_after_s, 1e6), "coast_after_s", "must be > 0");
   require(std::isfinite(drop_after_s) && drop_after_s > coast_after_s, "drop_after_s", "must be > coast_after_s");
   require(in(max_sample_lag_s, 0.0, 5.0), "max_sample_lag_s", "must be in [0, 5]");
+  require(pos(max_time_jump_s, 1e9), "max_time_jump_s", "must be > 0");
   require(std::isfinite(attitude_buffer_s) && attitude_buffer_s >= max_sample_lag_s, "attitude_buffer_s",
           "must be >= max_sample_lag_s");
   require(max_tracks >= 1 && max_tracks <= 64, "max_tracks", "must be in [1, 64]");
@@ -109,19 +110,29 @@ RelativeEstimator::RelativeEstimator(EstimatorParams params) : params_(std::move
   p_ = Eigen::MatrixXd::Identity(3, 3) * s * s;
 }
 
-bool RelativeEstimator::move_to(double stamp_s) {
+Outcome RelativeEstimator::move_to(double stamp_s) {
   if (!started_) {
     started_ = true;
     t_s_ = stamp_s;
-    return true;
+    return Outcome::kApplied;
+  }
+  if (stamp_s > t_s_ + params_.max_time_jump_s && ++time_jump_rejections_ < params_.reinit_after_rejections) {
+    ++counters_.rejected_time_jump;
+    return Outcome::kRejectedTimeJump;
   }
   if (stamp_s > t_s_) {
+    time_jump_rejections_ = 0;
     predict(stamp_s - t_s_);
     t_s_ = stamp_s;
     drop_old_tracks();
-    return true;
+    return Outcome::kApplied;
   }
-  return stamp_s >= t_s_ - params_.max_sample_lag_s;
+  if (stamp_s >= t_s_ - params_.max_sample_lag_s) {
+    time_jump_rejections_ = 0;
+    return Outcome::kApplied;
+  }
+  ++counters_.rejected_stale;
+  return Outcome::kRejectedStale;
 }
 
 Vec3 RelativeEstimator::command_now() const {
@@ -255,10 +266,7 @@ Outcome RelativeEstimator::add_odometry(const OdometrySample& s) {
     return Outcome::kRejectedNonFinite;
   }
   const bool first = !started_ || counters_.odometry_applied + counters_.rejected_gate_odometry == 0;
-  if (!move_to(s.stamp_s)) {
-    ++counters_.rejected_stale;
-    return Outcome::kRejectedStale;
-  }
+  if (const Outcome o = move_to(s.stamp_s); o != Outcome::kApplied) return o;
   const Attitude att{s.stamp_s, s.q_world_body.normalized()};
   const auto pos_it = std::upper_bound(attitudes_.begin(), attitudes_.end(), s.stamp_s,
                                        [](double t, const Attitude& a) { return t < a.stamp_s; });
@@ -304,10 +312,11 @@ Outcome RelativeEstimator::add_command(const CommandSample& s) {
     ++counters_.rejected_non_finite;
     return Outcome::kRejectedNonFinite;
   }
-  if ((command_ && s.stamp_s < command_->stamp_s) || !move_to(s.stamp_s)) {
+  if (command_ && s.stamp_s < command_->stamp_s) {
     ++counters_.rejected_stale;
     return Outcome::kRejectedStale;
   }
+  if (const Outcome o = move_to(s.stamp_s); o != Outcome::kApplied) return o;
   command_ = s;
   ++counters_.commands_applied;
   return Outcome::kApplied;
@@ -318,11 +327,7 @@ Outcome RelativeEstimator::advance_to(double stamp_s) {
     ++counters_.rejected_non_finite;
     return Outcome::kRejectedNonFinite;
   }
-  if (!move_to(stamp_s)) {
-    ++counters_.rejected_stale;
-    return Outcome::kRejectedStale;
-  }
-  return Outcome::kApplied;
+  return move_to(stamp_s);
 }
 
 FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& frame) {
@@ -338,10 +343,9 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
     out.frame = Outcome::kIgnored;
     return out;
   }
-  if (!move_to(frame.stamp_s)) {
-    ++counters_.rejected_stale;
-    out.frame = Outcome::kRejectedStale;
-    out.detections.assign(frame.detections.size(), Outcome::kRejectedStale);
+  if (const Outcome o = move_to(frame.stamp_s); o != Outcome::kApplied) {
+    out.frame = o;
+    out.detections.assign(frame.detections.size(), o);
     return out;
   }
   ++counters_.frames_applied;

@@ -421,6 +421,25 @@ TEST(RelativeEstimator, GivenNonFiniteOrMalformedInputsThenTheyAreRejectedCounte
   EXPECT_TRUE(est.snapshot().tracks.empty());
 }
 
+TEST(RelativeEstimator, GivenOneSampleFarInTheFutureThenItIsRefusedAndLaterSamplesStillApply) {
+  EstimatorParams params = test_params();
+  params.max_time_jump_s = 5.0;
+  params.reinit_after_rejections = 3;
+  RelativeEstimator est(params);
+  ASSERT_EQ(est.add_odometry({10.0, Vec3::Zero(), Quat::Identity()}), Outcome::kApplied);
+  // GIVEN one sample stamped an hour ahead (a bad clock)
+  EXPECT_EQ(est.add_odometry({3610.0, Vec3::Zero(), Quat::Identity()}), Outcome::kRejectedTimeJump);
+  // THEN the filter stays put and the next normal samples apply
+  EXPECT_DOUBLE_EQ(*est.time_s(), 10.0);
+  EXPECT_EQ(est.add_odometry({10.02, Vec3::Zero(), Quat::Identity()}), Outcome::kApplied);
+  EXPECT_EQ(est.counters().rejected_time_jump, 1u);
+  // AND a jump confirmed by reinit_after_rejections samples in a row is taken as real.
+  EXPECT_EQ(est.add_odometry({100.0, Vec3::Zero(), Quat::Identity()}), Outcome::kRejectedTimeJump);
+  EXPECT_EQ(est.add_odometry({100.02, Vec3::Zero(), Quat::Identity()}), Outcome::kRejectedTimeJump);
+  EXPECT_EQ(est.add_odometry({100.04, Vec3::Zero(), Quat::Identity()}), Outcome::kApplied);
+  EXPECT_DOUBLE_EQ(*est.time_s(), 100.04);
+}
+
 TEST(RelativeEstimator, GivenSamplesOlderThanTheLagLimitThenTheyAreRejectedAsStale) {
   EstimatorParams params = test_params();
   params.max_sample_lag_s = 0.1;

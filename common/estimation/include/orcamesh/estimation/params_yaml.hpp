@@ -24,6 +24,7 @@
 //     coast_after_s: 0.2
 //     drop_after_s: 3.0
 //     max_sample_lag_s: 0.1
+//     max_time_jump_s: 10.0
 //     attitude_buffer_s: 1.0
 //     max_tracks: 16
 

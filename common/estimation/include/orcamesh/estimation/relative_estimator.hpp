@@ -73,7 +73,12 @@
 // state to its stamp. A sample older by at most max_sample_lag_s is used without rewinding:
 // a detection through the lag tau above, odometry velocity as a measurement of the current
 // v_i (error <= k tau |v_i* - v_i|), its attitude stored at its own stamp, a command from the
-// current time on. Older samples are rejected as stale (counted). Non-finite values,
+// current time on. Older samples are rejected as stale (counted). A sample more than
+// max_time_jump_s newer than the filter time is rejected (counted) so that one wrong stamp
+// cannot push the filter into the future and lock every later sample out as stale; after
+// reinit_after_rejections such samples in a row the jump is taken as real (e.g. a replay
+// restarted): the filter moves there, which drops every track older than drop_after_s.
+// Non-finite values,
 // non-unit quaternions, ranges <= 0 and negative or non-finite stamps are rejected (counted).
 
 #include <cstdint>
@@ -122,6 +127,7 @@ struct EstimatorParams {
   double coast_after_s = 0.2;     ///< s without an accepted detection before coasting, > 0
   double drop_after_s = 3.0;      ///< s without an accepted detection before dropping, > coast
   double max_sample_lag_s = 0.1;  ///< samples older than filter time - this are stale, [0, 5]
+  double max_time_jump_s = 10.0;  ///< larger forward stamp jumps are refused (above), s, > 0
   double attitude_buffer_s = 1.0; ///< attitude history kept, s, >= max_sample_lag_s
   int max_tracks = 16;            ///< births beyond this are refused (counted), in [1, 64]
 
@@ -146,6 +152,7 @@ enum class Outcome {
   kApplied,           ///< used by the filter
   kRejectedNonFinite, ///< NaN/inf or malformed (non-unit quaternion, range <= 0, bad stamp)
   kRejectedStale,     ///< older than filter time - max_sample_lag_s
+  kRejectedTimeJump,  ///< newer than filter time + max_time_jump_s (see Time above)
   kRejectedGate,      ///< failed the Mahalanobis gate
   kNoAttitude,        ///< detection with no attitude at its stamp yet
   kIgnored,           ///< own drone, unmapped tag (empty drone name), behind the camera
@@ -180,7 +187,7 @@ struct Snapshot {
 
 struct Counters {
   std::uint64_t odometry_applied = 0, commands_applied = 0, frames_applied = 0, detections_applied = 0;
-  std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_gate_detection = 0,
+  std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_time_jump = 0, rejected_gate_detection = 0,
                 rejected_gate_odometry = 0, no_attitude = 0, ignored = 0, refused_track_limit = 0;
   std::uint64_t tracks_born = 0, tracks_dropped = 0, tracks_reinitialised = 0;
   /// Sums of the normalised innovation squared (y^T S^-1 y) of accepted updates: divided by the
@@ -235,8 +242,9 @@ class RelativeEstimator {
     Quat q_world_body;
   };
 
-  // Moves the filter to stamp_s (predicting when newer); false when stale.
-  bool move_to(double stamp_s);
+  // Moves the filter to stamp_s (predicting when newer); kApplied, kRejectedStale or
+  // kRejectedTimeJump (counted here).
+  Outcome move_to(double stamp_s);
   void predict(double dt);
   void drop_old_tracks();
   Vec3 command_now() const;
@@ -259,6 +267,7 @@ class RelativeEstimator {
   std::deque<Attitude> attitudes_;
   std::optional<CommandSample> command_;
   int odometry_rejections_ = 0;
+  int time_jump_rejections_ = 0;
   Counters counters_;
 };
 
