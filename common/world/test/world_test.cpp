@@ -74,18 +74,18 @@ TEST(World, SensorsTickAtTheirRatesWithExactStamps) {
     cam += r.camera_ticks;
     if (r.odometry_ticks > 0) {
       if (last_odo_stamp >= 0.0) {
-        EXPECT_NEAR(w.odometry(0).stamp_s - last_odo_stamp, r.odometry_ticks / 60.0, 1.0 / 600.0 + 1e-9);
+        EXPECT_NEAR(w.odometry(0).stamp_s - last_odo_stamp, r.odometry_ticks / 60.0, 1e-9);
       }
       last_odo_stamp = w.odometry(0).stamp_s;
     }
   }
   EXPECT_NEAR(w.time(), 2.0, 1e-12);
-  // Ticks at n / rate for n = 0 .. rate * 2.
-  EXPECT_EQ(odo, 121);
-  EXPECT_EQ(mocap, 201);
-  EXPECT_EQ(cam, 61);
-  EXPECT_EQ(w.odometry(1).seq, 121u);
-  EXPECT_EQ(w.mocap().seq, 201u);
+  // Ticks at n / rate for n = 1 .. rate * 2.
+  EXPECT_EQ(odo, 120);
+  EXPECT_EQ(mocap, 200);
+  EXPECT_EQ(cam, 60);
+  EXPECT_EQ(w.odometry(1).seq, 120u);
+  EXPECT_EQ(w.mocap().seq, 200u);
   EXPECT_NEAR(w.mocap().stamp_s, 2.0, 1e-12);
 }
 

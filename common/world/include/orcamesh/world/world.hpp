@@ -17,7 +17,8 @@
 //   command_timeout_s (or none yet) mean hover: v* = 0.
 //   Collisions do not change the motion (no contact forces); they are reported.
 //
-// Sensors (samples appear when the world's time crosses their tick, stamped with that time):
+// Sensors (sample n >= 1 appears at the physics step that reaches n / rate, stamped with that
+// step's time; with the default rates every tick falls exactly on a physics step):
 //   odometry at odometry.rate_hz per drone, motion capture at mocap.rate_hz, camera frames at
 //   camera.rate_hz (the caller renders on demand when step() reports a frame tick).
 
@@ -169,9 +170,10 @@ class World {
   std::mt19937_64 mocap_rng_;
   std::uint64_t step_count_ = 0;
   double pending_s_ = 0.0;
-  std::uint64_t odometry_ticks_ = 0;
-  std::uint64_t mocap_ticks_ = 0;
-  std::uint64_t camera_ticks_ = 0;
+  // Index of the next tick of each sensor: tick n is due at n / rate, n >= 1.
+  std::uint64_t odometry_ticks_ = 1;
+  std::uint64_t mocap_ticks_ = 1;
+  std::uint64_t camera_ticks_ = 1;
   std::uint64_t rejected_commands_ = 0;
 };
 

@@ -1,0 +1,18 @@
+# orcamesh_sim: the simulated world on the mesh (thin shell over orcamesh::world).
+add_executable(orcamesh_sim sim_main.cpp)
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::mesh CLI11::CLI11)
+orcamesh_warnings(orcamesh_sim)
+install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
+
+if(ORCAMESH_BUILD_TESTS)
+  # The sim against a drone-side peer over real DDS on loopback.
+  add_executable(sim_test_peer test/sim_test_peer.cpp)
+  target_link_libraries(sim_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  orcamesh_warnings(sim_test_peer)
+  add_test(NAME sim.peer_gets_images_odometry_mocap_at_their_rates_commands_move_the_drone_pilot_publishes
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_dds_test.sh
+                   $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:sim_test_peer>
+                   ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml $<TARGET_FILE:orcamesh_pilot>)
+  set_tests_properties(sim.peer_gets_images_odometry_mocap_at_their_rates_commands_move_the_drone_pilot_publishes
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,260 @@
+// orcamesh_sim: the physical world of the mesh (thin shell over orcamesh::world).
+//
+// Steps the world of a scenario in real time (or at --rate-factor times real time) and gives
+// each drone only what its own sensors would give:
+//   writes rt/<drone>/camera/image        sensor_msgs/Image (mono8, 640x360)   30 Hz  sensor
+//          rt/<drone>/camera/camera_info  sensor_msgs/CameraInfo (with each image)   status
+//          rt/<drone>/odometry            nav_msgs/Odometry (on-board estimate) 60 Hz sensor
+//          rt/world/mocap                 orcamesh_msgs/MocapFrame (truth)     100 Hz control
+//   reads  rt/<drone>/cmd_velocity        geometry_msgs/TwistStamped                  control
+// A drone whose cmd_velocity misses its deadline (--cmd-deadline, default the scenario's
+// dynamics.command_timeout_s) hovers at once; the world also hovers a vehicle whose newest
+// command is older than command_timeout_s in its own time.
+//
+// Time: every published stamp is epoch + world time, where epoch is the wall clock at start;
+// with --rate-factor 1 the stamps are wall time. Commands are mapped back with the same epoch,
+// so services that stamp their output with their input's stamp work at any rate factor.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/world/world.hpp"
+
+namespace mesh = orcamesh::mesh;
+namespace world = orcamesh::world;
+
+namespace {
+
+using ImageT = sensor_msgs::msg::ImagePubSubType;
+using InfoT = sensor_msgs::msg::CameraInfoPubSubType;
+using OdomT = nav_msgs::msg::OdometryPubSubType;
+using MocapT = orcamesh_msgs::msg::MocapFramePubSubType;
+using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
+
+struct Command {
+  double stamp_s = 0.0;
+  world::Vec3 v{0.0, 0.0, 0.0};
+};
+
+void set_vec(geometry_msgs::msg::Vector3& out, const world::Vec3& v) {
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+}
+
+void set_pose(geometry_msgs::msg::Pose& out, const world::Vec3& p, const world::Quat& q) {
+  out.position().x(p.x());
+  out.position().y(p.y());
+  out.position().z(p.z());
+  out.orientation().w(q.w());
+  out.orientation().x(q.x());
+  out.orientation().y(q.y());
+  out.orientation().z(q.z());
+}
+
+sensor_msgs::msg::CameraInfo camera_info(const world::CameraIntrinsics& k, const std::string& frame) {
+  sensor_msgs::msg::CameraInfo info;
+  info.header().frame_id(frame);
+  info.height(static_cast<uint32_t>(k.height_px));
+  info.width(static_cast<uint32_t>(k.width_px));
+  info.distortion_model("");  // ideal pinhole, d empty
+  info.k() = {k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0};
+  info.r() = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  info.p() = {k.fx_px, 0.0, k.cx_px, 0.0, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
+  return info;
+}
+
+nav_msgs::msg::Odometry odometry_msg(const world::OdometrySample& o, const std::string& drone, double stamp_s,
+                                     const world::OdometryParams& p, const world::Vec3& omega_body) {
+  nav_msgs::msg::Odometry m;
+  m.header().stamp(mesh::from_seconds(stamp_s));
+  m.header().frame_id(drone + "/odom");
+  m.child_frame_id(drone + "/base_link");
+  set_pose(m.pose().pose(), o.p_odom_m, o.q_world_body_est);
+  m.pose().covariance().fill(0.0);
+  m.pose().covariance()[0] = -1.0;  // dead-reckoned position: unknown, drifts
+  set_vec(m.twist().twist().linear(), o.v_body_mps);
+  set_vec(m.twist().twist().angular(), omega_body);
+  auto& c = m.twist().covariance();
+  c.fill(0.0);
+  const double sv = p.velocity_noise_mps * p.velocity_noise_mps + p.velocity_bias_sigma_mps * p.velocity_bias_sigma_mps;
+  c[0] = sv;
+  c[7] = sv;
+  c[14] = p.vertical_noise_mps * p.vertical_noise_mps;
+  c[21] = c[28] = c[35] = 1e-4;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "orcamesh_sim: the simulated physical world (quadrotors, cameras with AprilTags, odometry, motion capture)\n"
+      "Per drone <d> of the scenario it writes rt/<d>/camera/image (30 Hz, sensor), rt/<d>/camera/camera_info "
+      "(status), rt/<d>/odometry (60 Hz, sensor) and reads rt/<d>/cmd_velocity (control, deadline => hover); "
+      "it writes rt/world/mocap (100 Hz, control). The participant is always in namespace 'world'."};
+  std::string scenario_path;
+  double rate_factor = 1.0;
+  double duration_s = -1.0;
+  double cmd_deadline_s = -1.0;
+  app.add_option("--scenario", scenario_path, "scenario YAML file (see deploy/scenarios/)")->required();
+  app.add_option("--rate-factor", rate_factor, "simulated seconds per wall second (1 = real time)")
+      ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--duration", duration_s, "stop after this simulated time, s (default: the scenario's; 0: run until "
+                                           "SIGINT/SIGTERM)");
+  app.add_option("--cmd-deadline", cmd_deadline_s, "cmd_velocity deadline, s (>= 0.1; default: the scenario's "
+                                                   "dynamics.command_timeout_s)");
+  mesh::MeshOptions mesh_options;
+  mesh_options.add_to(app);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    auto& stop = mesh::ShutdownSignal::install();
+    world::World w(world::load_scenario_file(scenario_path));
+    const world::Scenario& sc = w.scenario();
+    if (duration_s < 0.0) duration_s = sc.duration_s;
+    if (cmd_deadline_s < 0.0) cmd_deadline_s = std::max(0.1, sc.dynamics.command_timeout_s);
+    if (cmd_deadline_s < 0.1) throw std::invalid_argument("--cmd-deadline: must be >= 0.1 s (writers offer 0.1 s)");
+
+    mesh::MeshConfig cfg = mesh_options.resolve();
+    cfg.drone = std::string(mesh::topics::world);
+    mesh::Participant participant(cfg, "sim");
+
+    const std::size_t n = w.size();
+    std::vector<mesh::Writer<ImageT>> image_writers;
+    std::vector<mesh::Writer<InfoT>> info_writers;
+    std::vector<mesh::Writer<OdomT>> odom_writers;
+    std::vector<mesh::Reader<TwistT>> cmd_readers;
+    std::vector<std::unique_ptr<mesh::Latest<Command>>> commands;
+    std::vector<std::unique_ptr<std::atomic<bool>>> hover_now;
+    std::vector<sensor_msgs::msg::CameraInfo> infos;
+    std::vector<sensor_msgs::msg::Image> images(n);
+    const double epoch_s = mesh::wall_now_s();
+
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string& d = w.name(i);
+      image_writers.push_back(participant.make_writer<ImageT>(mesh::topics::camera_image, mesh::QosKind::sensor, {}, {}, d));
+      info_writers.push_back(participant.make_writer<InfoT>(mesh::topics::camera_info, mesh::QosKind::status, {}, {}, d));
+      odom_writers.push_back(participant.make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor, {}, {}, d));
+      commands.push_back(std::make_unique<mesh::Latest<Command>>());
+      hover_now.push_back(std::make_unique<std::atomic<bool>>(false));
+      infos.push_back(camera_info(w.camera_intrinsics(), d + "/camera_optical"));
+      images[i].header().frame_id(d + "/camera_optical");
+      images[i].encoding("mono8");
+      images[i].is_bigendian(0);
+      mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+      mesh::Latest<Command>* slot = commands.back().get();
+      std::atomic<bool>* hover = hover_now.back().get();
+      h.on_sample = [slot, epoch_s](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+        Command c;
+        c.stamp_s = mesh::to_seconds(t.header().stamp()) - epoch_s;
+        c.v = world::Vec3(t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z());
+        slot->put(c);
+      };
+      h.events.on_deadline_missed = [hover](const mesh::DeadlineMissed&) { hover->store(true); };
+      mesh::EndpointOptions opt;
+      opt.deadline_s = cmd_deadline_s;
+      cmd_readers.push_back(
+          participant.make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h), opt, d));
+    }
+    auto mocap_writer = participant.make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {},
+                                                        mesh::topics::world);
+    orcamesh_msgs::msg::MocapFrame mocap_msg;
+    mocap_msg.header().frame_id("world");
+    mocap_msg.source("sim");
+    mocap_msg.bodies().resize(n);
+    for (std::size_t i = 0; i < n; ++i) mocap_msg.bodies()[i].name(w.name(i));
+
+    std::fprintf(stderr, "orcamesh_sim: %zu drones from %s, rate factor %.2f, %s\n", n, scenario_path.c_str(),
+                 rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
+                                                : "until stopped");
+
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    const double h = 1.0 / sc.physics_rate_hz;
+    std::uint64_t slips = 0, deadline_hovers = 0;
+    std::size_t collisions_reported = 0;
+    cv::Mat frame;
+    while (!stop.requested() && (duration_s <= 0.0 || w.time() + 0.5 * h < duration_s)) {
+      // Real-time pacing: the world may not run ahead of (wall elapsed) * rate factor.
+      const double wall_elapsed = std::chrono::duration<double>(clock::now() - t0).count();
+      const double target = wall_elapsed * rate_factor;
+      if (w.time() + h > target) {
+        const auto wake = t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>((w.time() + h) / rate_factor));
+        std::this_thread::sleep_until(wake);
+        continue;
+      }
+      if (target - w.time() > 0.25) {  // fell behind (machine too busy): do not try to catch up
+        ++slips;
+        t0 = clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.time() / rate_factor));
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::optional<Command> c = commands[i]->try_take()) {
+          w.set_command(i, c->stamp_s, c->v);  // a refused one is counted by the world
+        }
+        if (hover_now[i]->exchange(false)) {
+          w.set_command(i, w.time(), world::Vec3::Zero());
+          ++deadline_hovers;
+        }
+      }
+      const world::StepReport r = w.step(h);
+      const double stamp = epoch_s + w.time();
+      if (r.odometry_ticks > 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          odom_writers[i].write(odometry_msg(w.odometry(i), w.name(i), epoch_s + w.odometry(i).stamp_s, sc.odometry,
+                                             w.truth()[i].omega_body_radps));
+        }
+      }
+      if (r.mocap_ticks > 0) {
+        const world::MocapFrame& m = w.mocap();
+        mocap_msg.header().stamp(mesh::from_seconds(epoch_s + m.stamp_s));
+        for (std::size_t i = 0; i < n; ++i) {
+          auto& b = mocap_msg.bodies()[i];
+          set_pose(b.pose_world_body(), m.bodies[i].p_world_m, m.bodies[i].q_world_body);
+          set_vec(b.v_world(), m.bodies[i].v_world_mps);
+          set_vec(b.omega_body(), m.bodies[i].omega_body_radps);
+        }
+        mocap_writer.write(mocap_msg);
+      }
+      if (r.camera_ticks > 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          w.render_camera(i, frame);
+          sensor_msgs::msg::Image& img = images[i];
+          img.header().stamp(mesh::from_seconds(stamp));
+          img.height(static_cast<uint32_t>(frame.rows));
+          img.width(static_cast<uint32_t>(frame.cols));
+          img.step(static_cast<uint32_t>(frame.cols));
+          img.data().assign(frame.datastart, frame.dataend);
+          image_writers[i].write(img);
+          infos[i].header().stamp(mesh::from_seconds(stamp));
+          info_writers[i].write(infos[i]);
+        }
+      }
+      for (; collisions_reported < w.collisions().size(); ++collisions_reported) {
+        const world::CollisionEvent& e = w.collisions()[collisions_reported];
+        std::fprintf(stderr, "orcamesh_sim: COLLISION %s-%s at t=%.3f s\n", w.name(e.a).c_str(), w.name(e.b).c_str(),
+                     e.start_s);
+      }
+    }
+    for (const world::CollisionEvent& e : w.collisions()) {
+      std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
+                  w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
+    }
+    std::printf("sim_time_s=%.3f collisions=%zu slips=%llu rejected_commands=%llu deadline_hovers=%llu\n", w.time(),
+                w.collisions().size(), static_cast<unsigned long long>(slips),
+                static_cast<unsigned long long>(w.rejected_commands()),
+                static_cast<unsigned long long>(deadline_hovers));
+    for (auto& c : commands) c->close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orcamesh_sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

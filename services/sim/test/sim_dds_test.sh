@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# orcamesh_sim over real DDS on loopback (the mesh's localhost mode): a drone-side peer gets
+# drone1's images, camera info and odometry and the world's mocap at their rates (from the
+# samples' own stamps), its cmd_velocity moves drone1, drone1's orcamesh_pilot (watching
+# rt/world/mocap) publishes the scenario's preferred velocity, and SIGINT stops both cleanly.
+set -euo pipefail
+sim=$1
+peer=$2
+scenario=$3
+pilot=$4
+domain=$(( 100 + RANDOM % 100 ))
+out=$(mktemp -d)
+trap 'kill -9 ${sim_pid:-0} ${pilot_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
+
+"$sim" --scenario "$scenario" --duration 0 --domain "$domain" >"$out/sim.out" 2>"$out/sim.err" &
+sim_pid=$!
+"$pilot" --scenario "$scenario" --drone drone1 --rate 20 --domain "$domain" >"$out/pilot.out" 2>"$out/pilot.err" &
+pilot_pid=$!
+"$peer" --seconds 4 --domain "$domain" >"$out/peer.out" 2>"$out/peer.err"
+kill -INT "$sim_pid" "$pilot_pid"
+sim_rc=0
+wait "$sim_pid" || sim_rc=$?
+pilot_rc=0
+wait "$pilot_pid" || pilot_rc=$?
+cat "$out/peer.out"
+cat "$out/sim.out"
+fail=0
+check() { # name min max value
+  if awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
+    echo "ok   $1 = $4 in [$2, $3]"
+  else
+    echo "FAIL $1 = $4 not in [$2, $3]"; fail=1
+  fi
+}
+field() { grep "^$1 " "$out/peer.out" | sed -n "s/.*$2=\([^ ]*\).*/\1/p"; }
+check "sim exit code" 0 0 "$sim_rc"
+check "pilot exit code" 0 0 "$pilot_rc"
+check "image rate (Hz, stamps)" 28.5 31.5 "$(field image rate_hz)"
+check "image count" 60 100000 "$(field image count)"
+check "image stamp gaps off the 1/30 s grid (s)" 0 0.002 "$(field image worst_gap_error_s)"
+check "camera_info rate (Hz)" 28.5 31.5 "$(field camera_info rate_hz)"
+check "odometry rate (Hz, stamps)" 57 63 "$(field odometry rate_hz)"
+check "odometry stamp gaps off the 1/60 s grid (s)" 0 0.002 "$(field odometry worst_gap_error_s)"
+check "mocap rate (Hz, stamps)" 95 105 "$(field mocap rate_hz)"
+check "mocap stamp gaps off the 1/100 s grid (s)" 0 0.002 "$(field mocap worst_gap_error_s)"
+dx=$(sed -n 's/.*drone1_dx=\([^ ]*\).*/\1/p' "$out/peer.out")
+check "drone1 moved forward under cmd_velocity (m)" 0.5 3.0 "$dx"
+check "preferred_velocity rate (Hz, stamps)" 15 25 "$(field preferred_velocity rate_hz)"
+# head_on.yaml: drone1's operator pushes +x at 0.7 m/s (jitter 0.05 m/s) once started.
+check "preferred vx of drone1's pilot (m/s)" 0.45 0.95 "$(sed -n 's/^preferred_vx=\([^ ]*\).*/\1/p' "$out/peer.out")"
+grep -q "image_size=640x360" "$out/peer.out" && echo "ok   image 640x360" || { echo "FAIL image size"; fail=1; }
+exit $fail
