@@ -3,7 +3,8 @@ orcamesh_library(vision
   DEPS Eigen3::Eigen opencv_core orcamesh::config
   PRIVATE_DEPS apriltag::apriltag opencv_imgproc opencv_videoio)
 orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cpp test/params_yaml_test.cpp
-  DEPS orcamesh::vision opencv_imgproc LABELS core)
+  test/frame_source_test.cpp
+  DEPS orcamesh::vision opencv_imgproc opencv_videoio LABELS core)
 orcamesh_benchmark(vision_bench SOURCES bench/tag_detector_bench.cpp DEPS orcamesh::vision apriltag::apriltag)
 # The same comparison on the simulator's rendered frames (common/world).
 if(TARGET orcamesh::world)
