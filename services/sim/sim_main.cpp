@@ -7,6 +7,8 @@
 //          rt/<drone>/odometry            nav_msgs/Odometry (on-board estimate) 60 Hz sensor
 //          rt/world/mocap                 orcamesh_msgs/MocapFrame (truth)     100 Hz control
 //   reads  rt/<drone>/cmd_velocity        geometry_msgs/TwistStamped                  control
+// A non-cooperative drone (scenario `cooperative: false`) runs no avoidance: its operator flies
+// it directly, so for it the sim reads rt/<drone>/preferred_velocity in place of cmd_velocity.
 // A drone whose cmd_velocity misses its deadline (--cmd-deadline, default the scenario's
 // dynamics.command_timeout_s) hovers at once; the world also hovers a vehicle whose newest
 // command is older than command_timeout_s in its own time.
@@ -99,7 +101,9 @@ int main(int argc, char** argv) {
       "orcamesh_sim: the simulated physical world (quadrotors, cameras with AprilTags, odometry, motion capture)\n"
       "Per drone <d> of the scenario it writes rt/<d>/camera/image (30 Hz, sensor), rt/<d>/camera/camera_info "
       "(status), rt/<d>/odometry (60 Hz, sensor) and reads rt/<d>/cmd_velocity (control, deadline => hover); "
-      "it writes rt/world/mocap (100 Hz, control). The participant is always in namespace 'world'."};
+      "it writes rt/world/mocap (100 Hz, control). A drone with 'cooperative: false' in the scenario is flown "
+      "directly by its pilot: for it rt/<d>/preferred_velocity is read instead of cmd_velocity. The participant is "
+      "always in namespace 'world'."};
   std::string scenario_path;
   double rate_factor = 1.0;
   double duration_s = -1.0;
@@ -161,8 +165,9 @@ int main(int argc, char** argv) {
       h.events.on_deadline_missed = [hover](const mesh::DeadlineMissed&) { hover->store(true); };
       mesh::EndpointOptions opt;
       opt.deadline_s = cmd_deadline_s;
-      cmd_readers.push_back(
-          participant.make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h), opt, d));
+      const std::string_view cmd_topic =
+          sc.drones[i].cooperative ? mesh::topics::cmd_velocity : mesh::topics::preferred_velocity;
+      cmd_readers.push_back(participant.make_reader<TwistT>(cmd_topic, mesh::QosKind::control, std::move(h), opt, d));
     }
     auto mocap_writer = participant.make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {},
                                                         mesh::topics::world);

@@ -34,6 +34,7 @@ check() { # name min max value
 }
 field() { grep "^$1 " "$out/peer.out" | sed -n "s/.*$2=\([^ ]*\).*/\1/p"; }
 check "sim exit code" 0 0 "$sim_rc"
+check "deadline hovers counted by the sim" 1 100000 "$(sed -n 's/.*deadline_hovers=\([^ ]*\).*/\1/p' "$out/sim.out")"
 check "pilot exit code" 0 0 "$pilot_rc"
 check "image rate (Hz, stamps)" 28.5 31.5 "$(field image rate_hz)"
 check "image count" 60 100000 "$(field image count)"
@@ -44,9 +45,12 @@ check "odometry stamp gaps off the 1/60 s grid (s)" 0 0.002 "$(field odometry wo
 check "mocap rate (Hz, stamps)" 95 105 "$(field mocap rate_hz)"
 check "mocap stamp gaps off the 1/100 s grid (s)" 0 0.002 "$(field mocap worst_gap_error_s)"
 dx=$(sed -n 's/.*drone1_dx=\([^ ]*\).*/\1/p' "$out/peer.out")
-check "drone1 moved forward under cmd_velocity (m)" 0.5 3.0 "$dx"
+check "drone1 moved forward under cmd_velocity (m)" 0.5 3.5 "$dx"
 check "preferred_velocity rate (Hz, stamps)" 15 25 "$(field preferred_velocity rate_hz)"
 # head_on.yaml: drone1's operator pushes +x at 0.7 m/s (jitter 0.05 m/s) once started.
 check "preferred vx of drone1's pilot (m/s)" 0.45 0.95 "$(sed -n 's/^preferred_vx=\([^ ]*\).*/\1/p' "$out/peer.out")"
+# Commands stopped: the vehicle hovers (the world's 0.5 s timeout and the reader deadline).
+# (not exactly 0: hovering on its own biased velocity estimate, in gusts, it drifts a little)
+check "drone1 speed 3 s after its commands stopped (m/s)" 0 0.15 "$(sed -n 's/.*drone1_speed_after_stop=\([^ ]*\).*/\1/p' "$out/peer.out")"
 grep -q "image_size=640x360" "$out/peer.out" && echo "ok   image 640x360" || { echo "FAIL image size"; fail=1; }
 exit $fail

@@ -120,6 +120,21 @@ int main(int argc, char** argv) {
     cmd.write(t);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  // Stop commanding: after the command deadline / timeout the vehicle must hover. Judged on
+  // the mocap truth 2 s later (its own clock), not on wall-clock timing of events.
+  std::atomic<double> drone1_speed{NAN};
+  {
+    mesh::ReaderHandlers<orcamesh_msgs::msg::MocapFrame> hs;
+    hs.on_sample = [&](const orcamesh_msgs::msg::MocapFrame& m, const mesh::SampleMeta&) {
+      for (const auto& b : m.bodies()) {
+        if (b.name() == "drone1") drone1_speed = std::hypot(b.v_world().x(), b.v_world().y());
+      }
+    };
+    auto rs = participant.make_reader<orcamesh_msgs::msg::MocapFramePubSubType>(
+        mesh::topics::mocap, mesh::QosKind::control, std::move(hs), {}, mesh::topics::world);
+    std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+    std::printf("drone1_speed_after_stop=%.3f\n", drone1_speed.load());
+  }
   images.report("image", 30.0);
   infos.report("camera_info", 30.0);
   odom.report("odometry", 60.0);
