@@ -1,0 +1,39 @@
+#include "orcamesh/trial/drone_setup.hpp"
+
+#include <stdexcept>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/trial/experiment.hpp"
+
+namespace orcamesh::trial {
+
+DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial) {
+  DroneSetup setup;
+  setup.source = path;
+  setup.trial = trial;
+  const config::Node root = config::Node::load_file(path);
+  if (root.has("experiment")) {
+    const ExperimentSpec spec = load_experiment_file(path);
+    if (trial >= spec.trials) {
+      throw std::invalid_argument(path + ": trial " + std::to_string(trial) + " out of range (the experiment has " +
+                                  std::to_string(spec.trials) + " trials)");
+    }
+    setup.from_experiment = true;
+    setup.scenario = trial_scenario(spec, trial);
+    setup.pipeline = spec.pipeline;
+  } else {
+    if (trial != 0) {
+      throw std::invalid_argument(path + ": a scenario file has a single trial, got trial " + std::to_string(trial));
+    }
+    setup.scenario = world::load_scenario_file(path);
+  }
+  try {
+    setup.drone_index = setup.scenario.index_of(drone);
+  } catch (const std::out_of_range&) {
+    throw std::invalid_argument(path + ": no drone named '" + drone + "' in the scenario");
+  }
+  setup.params = make_pipeline_params(setup.scenario, setup.drone_index, setup.pipeline);
+  return setup;
+}
+
+}  // namespace orcamesh::trial
