@@ -90,6 +90,14 @@ check "the sim ran the whole scenario" grep -q "sim_time_s=" "$MH_RUN/world/sim.
 check "no collision in ground truth (sim: $(grep -o 'collisions=[0-9]*' "$MH_RUN/world/sim.log"))" \
   grep -q "collisions=0 " "$MH_RUN/world/sim.log"
 
+db=$(mh_db)
+if [ -n "$db" ]; then
+  truth_args=("$db")
+  [ "$mode" = kill_estimator ] && truth_args+=(--hover-stale drone1)
+  check "the logger's motion capture shows no contact between any two drones" \
+    python3 "$(dirname "$0")/truth_check.py" "${truth_args[@]}"
+fi
+
 mh_stop_all
 case "$mode" in
   kill_estimator)
@@ -110,5 +118,6 @@ esac
 check "no namespace of the test is left" netns_none_left
 check "no launcher or service of the test is left" mh_no_process_left
 
+mh_finish "$fails"
 [ "$fails" -eq 0 ] && echo "flight $mode: all passed" || echo "flight $mode: $fails failed"
 [ "$fails" -eq 0 ]

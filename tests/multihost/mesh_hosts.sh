@@ -154,6 +154,15 @@ mh_no_process_left() {
   [ "$left" -eq 0 ]
 }
 
+# mh_db: the ground-truth logger's database of this run ("" when there is none).
+mh_db() { ls "$MH_RUN"/run/groundtruth_*.db 2>/dev/null | head -n1; }
+
+# mh_finish FAILS: removes the run folder after a passing test, keeps it (and says where)
+# after a failing one.
+mh_finish() {
+  if [ "$1" -eq 0 ]; then rm -rf "$MH_RUN"; else mh_log "logs kept in $MH_RUN"; fi
+}
+
 # mh_dump: the logs, for a failing test.
 mh_dump() {
   local f

@@ -41,11 +41,15 @@ mh_wait_world 40
 rc=$?
 check "the world ends by itself when the scenario ends (launcher rc $rc)" [ "$rc" -eq 0 ]
 check "the sim ran the whole scenario" grep -q "sim_time_s=" "$MH_RUN/world/sim.log"
+if [ -x "$build/services/groundtruth_logger/orcamesh_groundtruth_logger" ]; then
+  check "the ground-truth logger on host 1 recorded the motion capture" python3 "$(dirname "$0")/truth_check.py" "$(mh_db)"
+fi
 [ "$fails" -eq 0 ] || mh_dump
 
 mh_stop_all
 check "no namespace of the test is left" netns_none_left
 check "no launcher or service of the test is left" mh_no_process_left
 
+mh_finish "$fails"
 [ "$fails" -eq 0 ] && echo "world over bridge: all passed" || echo "world over bridge: $fails failed"
 [ "$fails" -eq 0 ]
