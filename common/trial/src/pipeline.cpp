@@ -15,17 +15,7 @@ void PipelineParams::validate() const {
   if (drone.empty()) throw std::invalid_argument("PipelineParams.drone: must not be empty");
   detector.validate();
   estimator.validate();
-  solver.validate();
-  orca_shape.validate();
-  if (!std::isfinite(time_horizon_s) || time_horizon_s <= 0.0) {
-    throw std::invalid_argument("PipelineParams.time_horizon_s: must be finite and > 0");
-  }
-  if (!std::isfinite(max_speed_mps) || max_speed_mps <= 0.0) {
-    throw std::invalid_argument("PipelineParams.max_speed_mps: must be finite and > 0");
-  }
-  if (!std::isfinite(responsibility) || responsibility <= 0.0 || responsibility > 1.0) {
-    throw std::invalid_argument("PipelineParams.responsibility: must be in (0, 1]");
-  }
+  avoidance.validate();
 }
 
 PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t index, const PipelineConfig& config) {
@@ -82,67 +72,42 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   e.coast_after_s = config.coast_after_s;
   e.drop_after_s = config.drop_after_s;
 
-  p.solver.time_step_s = 1.0 / scenario.camera.rate_hz;
-  p.orca_shape = config.orca_shape;
-  p.time_horizon_s = config.time_horizon_s;
-  p.max_speed_mps = config.max_speed_mps;
-  p.responsibility = config.responsibility;
+  avoidance::Params& a = p.avoidance;
+  a.shape = config.orca_shape;
+  a.other_shape = config.orca_shape;
+  a.max_speed_mps = config.max_speed_mps;
+  a.time_horizon_s = config.time_horizon_s;
+  a.time_step_s = 1.0 / scenario.camera.rate_hz;
+  a.responsibility = config.responsibility;
   p.validate();
   return p;
+}
+
+avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate) {
+  avoidance::RelativeStates r;
+  r.stamp_s = estimate.stamp_s;
+  r.tracks.reserve(estimate.tracks.size());
+  for (const estimation::RelativeState& t : estimate.tracks) {
+    avoidance::RelativeTrack a;
+    a.drone = t.drone;
+    a.p_rel_world_m = t.p_rel_world_m;
+    a.v_rel_world_mps = t.v_rel_world_mps;
+    a.covariance = t.covariance;
+    a.coasting = t.status == estimation::TrackStatus::kCoasting;
+    a.age_s = t.age_s;
+    r.tracks.push_back(std::move(a));
+  }
+  return r;
 }
 
 DronePipeline::DronePipeline(PipelineParams params)
     : params_((params.validate(), std::move(params))),
       detector_(params_.detector),
       estimator_(params_.estimator),
-      solver_(params_.solver) {}
+      avoidance_(params_.avoidance) {}
 
-void DronePipeline::on_preferred(const Vec3& v_world_mps, double /*stamp_s*/) {
-  if (!v_world_mps.allFinite()) return;  // counted by the shell that received it
-  preferred_ = v_world_mps;
-}
-
-AvoidanceDecision DronePipeline::avoid(const estimation::Snapshot& estimate, double stamp_s) const {
-  AvoidanceDecision d;
-  d.stamp_s = stamp_s;
-  if (!preferred_) {
-    d.hover_failsafe = true;  // no pilot yet: hover
-    return d;
-  }
-  d.v_preferred_mps = *preferred_;
-  orca::AgentState self;
-  self.velocity_mps = estimate.v_own_world_mps;
-  self.preferred_velocity_mps = *preferred_;
-  self.shape = params_.orca_shape;
-  self.max_speed_mps = params_.max_speed_mps;
-  self.time_horizon_s = params_.time_horizon_s;
-  std::vector<orca::Neighbor> nbrs;
-  nbrs.reserve(estimate.tracks.size());
-  for (std::size_t k = 0; k < estimate.tracks.size(); ++k) {
-    const estimation::RelativeState& t = estimate.tracks[k];
-    orca::Neighbor n;
-    n.p_rel_m = t.p_rel_world_m;
-    n.v_rel_mps = t.v_rel_world_mps;
-    n.shape = params_.orca_shape;
-    n.responsibility = params_.responsibility;
-    n.id = k;
-    nbrs.push_back(n);
-  }
-  const orca::Outcome out = solver_.compute(self, nbrs);
-  d.status = out.status;
-  if (out.status == orca::Status::kRefused) {
-    d.hover_failsafe = true;
-    return d;
-  }
-  d.v_command_mps = out.new_velocity_mps;
-  for (const orca::Constraint& c : out.constraints) {
-    NeighbourDecision nd;
-    nd.drone = estimate.tracks.at(c.id).drone;
-    nd.constraint = c;
-    nd.push_mps = scoring::correction_push(c.plane.point_mps, c.plane.normal, *preferred_);
-    d.neighbours.push_back(std::move(nd));
-  }
-  return d;
+void DronePipeline::on_preferred(const Vec3& v_world_mps, double stamp_s) {
+  avoidance_.on_preferred({stamp_s, v_world_mps});  // bad samples are counted by the core
 }
 
 PipelineUpdate DronePipeline::finish(PipelineUpdate u, double stamp_s) {
@@ -162,10 +127,25 @@ PipelineUpdate DronePipeline::finish(PipelineUpdate u, double stamp_s) {
       u.measured[k] = t.updates > 0;
     }
   }
-  if (!estimator_.time_s()) return u;  // nothing estimated yet: the avoidance has no input
-  AvoidanceDecision d = avoid(u.estimate, stamp_s);
-  estimator_.add_command({stamp_s, d.v_command_mps});
-  u.decision = std::move(d);
+  if (!estimator_.time_s()) return u;  // the estimator publishes nothing before its first sample
+  avoidance_.on_relative_states(to_relative_states(u.estimate));
+  const avoidance::Decision d = avoidance_.update(stamp_s);
+  estimator_.add_command({stamp_s, d.cmd_velocity_mps});
+  AvoidanceDecision out;
+  out.stamp_s = d.stamp_s;
+  out.mode = d.mode;
+  out.v_preferred_mps = d.preferred_velocity_mps;
+  out.v_command_mps = d.cmd_velocity_mps;
+  out.feasible = d.feasible;
+  for (const avoidance::NeighborStatus& n : d.neighbors) {
+    NeighbourDecision nd;
+    nd.drone = n.drone;
+    nd.constraint = n.constraint;
+    nd.push_mps = scoring::correction_push(n.constraint.plane.point_mps, n.constraint.plane.normal,
+                                           d.preferred_velocity_mps);
+    out.neighbours.push_back(std::move(nd));
+  }
+  u.decision = std::move(out);
   return u;
 }
 
@@ -179,6 +159,7 @@ PipelineUpdate DronePipeline::on_image(const cv::Mat& grey, double stamp_s) {
 PipelineUpdate DronePipeline::on_odometry(const estimation::OdometrySample& s) {
   PipelineUpdate u;
   u.odometry_outcome = estimator_.add_odometry(s);
+  avoidance_.on_odometry({s.stamp_s, s.v_world_mps});
   return finish(std::move(u), s.stamp_s);
 }
 

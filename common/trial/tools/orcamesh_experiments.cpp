@@ -68,6 +68,53 @@ std::string figure_block(const trial::BatchResult& b, const fs::path& exp_dir, c
   return os.str();
 }
 
+// Copies OUT/results.md into README's experiments block: headings one level down, relative
+// links rebased from OUT to the README's folder.
+bool update_readme(const std::string& readme, const fs::path& out, const std::string& out_arg) {
+  std::ifstream rin(out / "results.md");
+  if (!rin) {
+    std::cerr << "orcamesh_experiments: no " << (out / "results.md").string() << "\n";
+    return false;
+  }
+  std::stringstream rs;
+  rs << rin.rdbuf();
+  std::ifstream in(readme);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const auto b = text.find(kBegin), e = text.find(kEnd);
+  if (b == std::string::npos || e == std::string::npos || e < b) {
+    std::cerr << "orcamesh_experiments: " << readme << " has no experiments block (" << kBegin << " ... " << kEnd
+              << ")\n";
+    return false;
+  }
+  const std::string rel = fs::relative(fs::absolute(out), fs::absolute(readme).parent_path()).generic_string();
+  std::ostringstream block;
+  block << kBegin << "\n\n_Written by `orcamesh_experiments --out " << out_arg << " --readme " << readme
+        << "` from its last run; do not edit by hand._\n\n";
+  std::istringstream lines(rs.str());
+  bool first = true;
+  for (std::string line; std::getline(lines, line);) {
+    if (first && line.rfind("# ", 0) == 0) {  // the file's own title
+      first = false;
+      continue;
+    }
+    first = false;
+    if (!line.empty() && line[0] == '#') line = "#" + line;
+    std::string fixed;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      fixed += line[i];
+      if (line[i] == '(' && i > 0 && line[i - 1] == ']' && line.compare(i + 1, 4, "http") != 0) fixed += rel + "/";
+    }
+    block << fixed << "\n";
+  }
+  block << kEnd;
+  text.replace(b, e + std::string(kEnd).size() - b, block.str());
+  std::ofstream w(readme);
+  w << text;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,7 +133,18 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress bar");
   app.add_option("--readme", readme, "replace the experiments block of this README with the results");
   app.add_option("--python", python, "python3 with matplotlib");
+  bool readme_only = false;
+  app.add_flag("--readme-only", readme_only, "run nothing: copy OUT/results.md into --readme");
   CLI11_PARSE(app, argc, argv);
+  if (readme_only) {
+    if (readme.empty()) {
+      std::cerr << "orcamesh_experiments: --readme-only needs --readme\n";
+      return 2;
+    }
+    if (!update_readme(readme, fs::path(out_dir), out_dir)) return 1;
+    std::cout << "updated " << readme << "\n";
+    return 0;
+  }
 
   const fs::path src(ORCAMESH_SOURCE_DIR);
   if (files.empty()) {
@@ -144,35 +202,7 @@ int main(int argc, char** argv) {
   std::cout << "wrote " << (out / "results.md").string() << "\n";
 
   if (!readme.empty()) {
-    std::ifstream in(readme);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
-    const auto b = text.find(kBegin), e = text.find(kEnd);
-    if (b == std::string::npos || e == std::string::npos || e < b) {
-      std::cerr << "orcamesh_experiments: " << readme << " has no experiments block (" << kBegin << " ... " << kEnd
-                << ")\n";
-      return 1;
-    }
-    std::ostringstream block;
-    block << kBegin << "\n\n";
-    block << "Latest results (`orcamesh_experiments --out " << out_dir << " --readme " << readme << "`):\n\n";
-    const fs::path readme_dir = fs::absolute(readme).parent_path();
-    for (const auto& [bt, dir] : done) {
-      std::string s = trial::summary_markdown(bt);
-      // Demote headings one level inside the README.
-      std::string demoted;
-      std::istringstream lines(s);
-      for (std::string line; std::getline(lines, line);) {
-        if (!line.empty() && line[0] == '#') line = "#" + line;
-        demoted += line + "\n";
-      }
-      block << demoted << figure_block(bt, fs::absolute(dir), readme_dir);
-    }
-    block << kEnd;
-    text.replace(b, e + std::string(kEnd).size() - b, block.str());
-    std::ofstream w(readme);
-    w << text;
+    if (!update_readme(readme, out, out_dir)) return 1;
     std::cout << "updated " << readme << "\n";
   }
   return status;

@@ -5,11 +5,16 @@
 //                                  odometry ----^  ^---- command (v_i*)      ^-- preferred velocity
 //
 // DronePipeline owns one instance of each core (vision::TagDetector,
-// estimation::RelativeEstimator, the avoidance step) and calls them in the order the mesh's
-// data flows; the service shells call the same core functions, one core per process:
-//   detector service   : TagDetector::detect(image, stamp)           == on_image, first half
-//   estimator service  : RelativeEstimator::add_detections / add_odometry / add_command
-//   avoidance service  : avoid() on each relative-states update        == on_image, second half
+// estimation::RelativeEstimator, avoidance::AvoidanceCore) and calls them in the order the
+// mesh's data flows; the service shells call the same core functions, one core per process:
+//   detector service   : TagDetector::detect(image, stamp)                       (on_image)
+//   estimator service  : RelativeEstimator::add_detections / add_odometry / add_command,
+//                        snapshot() published as relative states at every update
+//   avoidance service  : AvoidanceCore::on_odometry / on_preferred / on_relative_states,
+//                        update(stamp) on every relative-states sample -> cmd_velocity, status
+//   flight controller  : the command, fed back to the estimator (add_command) as v_i*
+// The only code of its own is the conversion estimation::Snapshot -> avoidance::RelativeStates
+// (to_relative_states, what the relative_states topic carries) and the status' push.
 // Thread-compatible: one pipeline per drone per trial; pipelines share nothing.
 
 #include <cstdint>
@@ -19,6 +24,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "orcamesh/avoidance/avoidance.hpp"
 #include "orcamesh/estimation/relative_estimator.hpp"
 #include "orcamesh/orca/orca.hpp"
 #include "orcamesh/trial/pipeline_config.hpp"
@@ -32,13 +38,7 @@ struct PipelineParams {
   std::string drone;
   vision::TagDetectorParams detector;
   estimation::EstimatorParams estimator;
-  orca::SolverParams solver;
-  geometry::Ellipsoid orca_shape{0.5, 0.35};  ///< own and (assumed) every other drone's
-  double time_horizon_s = 3.0;
-  double max_speed_mps = 1.5;
-  double responsibility = 0.5;
-  /// A relative state older than this (coasting) still constrains (DESIGN: a drone out of view
-  /// but still tracked constrains); the estimator drops it after drop_after_s.
+  avoidance::Params avoidance;
   void validate() const;
 };
 
@@ -56,12 +56,15 @@ struct NeighbourDecision {
 /// One avoidance step (the avoidance service's cmd_velocity + status).
 struct AvoidanceDecision {
   double stamp_s = 0.0;
+  avoidance::Mode mode = avoidance::Mode::kHoverNoPreferred;
   geometry::Vec3 v_preferred_mps = geometry::Vec3::Zero();
   geometry::Vec3 v_command_mps = geometry::Vec3::Zero();
-  bool hover_failsafe = false;  ///< no preferred velocity yet: hover commanded
-  orca::Status status = orca::Status::kFeasible;
+  bool feasible = false;
   std::vector<NeighbourDecision> neighbours;
 };
+
+/// The estimator's snapshot as the relative_states topic carries it to the avoidance.
+avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate);
 
 /// Result of one input sample through the rest of the path (the estimator publishes relative
 /// states at every update, and the avoidance service decides on every relative-states sample).
@@ -89,18 +92,15 @@ class DronePipeline {
   /// The pilot's preferred velocity.
   void on_preferred(const geometry::Vec3& v_world_mps, double stamp_s);
 
-  /// The avoidance step alone, from an estimate (the avoidance service's function).
-  AvoidanceDecision avoid(const estimation::Snapshot& estimate, double stamp_s) const;
-
   const PipelineParams& params() const { return params_; }
   const estimation::RelativeEstimator& estimator() const { return estimator_; }
+  const avoidance::AvoidanceCore& avoidance() const { return avoidance_; }
 
  private:
   PipelineParams params_;
   vision::TagDetector detector_;
   estimation::RelativeEstimator estimator_;
-  orca::Solver solver_;
-  std::optional<geometry::Vec3> preferred_;
+  avoidance::AvoidanceCore avoidance_;
   std::vector<std::pair<std::string, std::uint64_t>> updates_;  // per drone: last seen update count
   PipelineUpdate finish(PipelineUpdate u, double stamp_s);
 };

@@ -27,12 +27,13 @@ struct PipelineConfig {
   double coast_after_s = 0.2;            ///< > 0
   double drop_after_s = 3.0;             ///< > coast_after_s
 
-  // Avoidance (ORCA)
+  // Avoidance (avoidance::Params; the defaults are that core's)
   /// ORCA ellipsoid of each drone, larger than the contact ellipsoid: the paper's "slightly
-  /// larger bounding radius" that absorbs the vehicles' lag. Radius (0, 5], half height (0, 5].
-  geometry::Ellipsoid orca_shape{0.5, 0.35};
+  /// larger bounding radius" that absorbs the vehicles' lag, elongated along z against flying
+  /// in another's downwash. Radius (0, 5], half height (0, 5].
+  geometry::Ellipsoid orca_shape{0.45, 0.9};
   double time_horizon_s = 3.0;           ///< ORCA tau, (0, 60]
-  double max_speed_mps = 1.5;            ///< speed ball, (0, 10]
+  double max_speed_mps = 2.0;            ///< speed ball, (0, 10]
   double responsibility = 0.5;           ///< share of the avoidance, (0, 1]: 0.5 reciprocal
 
   /// Control-path latency: image stamp -> command at the vehicle (s), [0, 0.5]. The mesh's
