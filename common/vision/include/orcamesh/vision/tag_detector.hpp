@@ -81,8 +81,8 @@ struct TagDetection {
   int tag_id = -1;
   std::string drone;  ///< from tag_to_drone; empty when the id is not mapped
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  ///< projective centre, OpenCV pixels
-  /// Corners in OpenCV pixels, AprilTag's order: counter-clockwise around the tag as seen in the
-  /// image with v down... i.e. for an upright tag: bottom-left, bottom-right, top-right, top-left.
+  /// Corners of the black square in OpenCV pixels, in AprilTag's order (p[0..3]); for a tag seen
+  /// upright: bottom-left, bottom-right, top-right, top-left (tested).
   std::array<Eigen::Vector2d, 4> corners_px{};
   double decision_margin = 0.0;  ///< AprilTag's decoding quality (grey levels)
   int hamming = 0;               ///< bits corrected
