@@ -5,3 +5,16 @@ set_target_properties(avoidance_service PROPERTIES OUTPUT_NAME orcamesh_avoidanc
 target_link_libraries(avoidance_service PRIVATE orcamesh::avoidance orcamesh::trial orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(avoidance_service)
 install(TARGETS avoidance_service RUNTIME DESTINATION bin)
+
+orcamesh_test(avoidance_dds_test
+  SOURCES test/avoidance_dds_test.cpp
+  DEPS orcamesh::mesh
+  LABELS mesh
+  TIMEOUT 120)
+if(TARGET avoidance_dds_test)
+  add_dependencies(avoidance_dds_test avoidance_service)
+  target_compile_definitions(avoidance_dds_test PRIVATE
+    ORCAMESH_AVOIDANCE_EXE="$<TARGET_FILE:avoidance_service>"
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml"
+    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
+endif()

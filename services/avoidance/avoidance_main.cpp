@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
                  setup.params.avoidance.max_speed_mps);
 
     SampleClock clock;
+    bool odometry_missing = false, preferred_missing = false, relative_missing = false;  // log once per episode
     auto last_decision = std::chrono::steady_clock::now();
     avoidance::Mode last_mode = avoidance::Mode::kHoverNoPreferred;
     const auto wait = std::chrono::duration<double>(period_s * 0.5);
@@ -178,13 +179,19 @@ int main(int argc, char** argv) {
       if (std::optional<Input> in = inbox.wait_take(wait)) {
         if (auto* odom = std::get_if<avoidance::VelocitySample>(&*in)) {
           if (core.on_odometry(*odom)) clock.saw(odom->stamp_s);
+          odometry_missing = false;
         } else if (auto* pref = std::get_if<std::pair<int, avoidance::VelocitySample>>(&*in)) {
           if (core.on_preferred(pref->second)) clock.saw(pref->second.stamp_s);
+          preferred_missing = false;
         } else if (auto* rel = std::get_if<avoidance::RelativeStates>(&*in)) {
           if (core.on_relative_states(*rel)) clock.saw(rel->stamp_s);
+          relative_missing = false;
           decide = true;
         } else if (auto* miss = std::get_if<Missed>(&*in)) {
-          spdlog::warn("avoidance[{}]: {} deadline missed", cfg.drone, miss->topic);
+          const std::string topic = miss->topic;
+          bool& missing = topic == "odometry" ? odometry_missing : topic == "preferred_velocity" ? preferred_missing : relative_missing;
+          if (!missing) spdlog::warn("avoidance[{}]: {} deadline missed (the core hovers once it is stale)", cfg.drone, topic);
+          missing = true;
           decide = true;
         }
       }

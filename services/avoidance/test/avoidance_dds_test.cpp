@@ -1,0 +1,266 @@
+// orcamesh_avoidance over real DDS (localhost mode, a private domain): a peer plays the pilot,
+// the flight controller's odometry and the estimator, and reads what the service commands.
+// Each failsafe of avoidance_main.cpp is checked from the commands' own stamps.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/mesh/mesh.hpp"
+
+extern char** environ;
+
+namespace mesh = orcamesh::mesh;
+
+namespace {
+
+using OdomT = nav_msgs::msg::OdometryPubSubType;
+using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
+using RelT = orcamesh_msgs::msg::RelativeStatesPubSubType;
+using StatusT = orcamesh_msgs::msg::AvoidanceStatusPubSubType;
+
+struct Cmd {
+  double stamp_s;
+  double x, y, z;
+};
+
+/// What the peer publishes each 1/30 s.
+struct Script {
+  std::atomic<bool> pilot{true};
+  std::atomic<bool> estimator{true};
+  std::atomic<bool> neighbour{false};    // one drone 3 m ahead, closing head-on at 1.4 m/s
+  std::atomic<bool> coasting{false};     // ... reported as coasting (out of view)
+  std::atomic<bool> nan_preferred{false};
+  std::atomic<bool> nan_relative{false};
+};
+
+class AvoidanceOverDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = 150 + static_cast<int>(getpid() % 80);
+    const std::string domain = std::to_string(domain_);
+    std::vector<std::string> args = {ORCAMESH_AVOIDANCE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone", "drone1",
+                                     "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ASSERT_EQ(posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+
+    mesh::MeshConfig cfg;
+    cfg.domain_id = domain_;
+    cfg.drone = "drone1";
+    cfg.qos_file = ORCAMESH_QOS_FILE;
+    cfg.stats_period_s = 0.0;
+    peer_.emplace(cfg, "avoidance_test_peer");
+    odom_ = peer_->make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
+    pref_ = peer_->make_writer<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control);
+    rel_ = peer_->make_writer<RelT>(mesh::topics::relative_states, mesh::QosKind::control);
+    mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+    h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      cmds_.push_back({mesh::to_seconds(t.header().stamp()), t.twist().linear().x(), t.twist().linear().y(),
+                       t.twist().linear().z()});
+    };
+    cmd_ = peer_->make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h));
+    mesh::ReaderHandlers<orcamesh_msgs::msg::AvoidanceStatus> sh;
+    sh.on_sample = [this](const orcamesh_msgs::msg::AvoidanceStatus& s, const mesh::SampleMeta&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_status_ = s;
+    };
+    status_ = peer_->make_reader<StatusT>(mesh::topics::avoidance_status, mesh::QosKind::status, std::move(sh));
+    publisher_ = std::thread([this] { publish_loop(); });
+  }
+
+  void TearDown() override {
+    running_ = false;
+    if (publisher_.joinable()) publisher_.join();
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the service must exit cleanly on SIGTERM";
+    }
+  }
+
+  void publish_loop() {
+    auto next = std::chrono::steady_clock::now();
+    while (running_) {
+      const double now = mesh::wall_now_s();
+      nav_msgs::msg::Odometry o;
+      o.header().stamp(mesh::from_seconds(now));
+      o.header().frame_id("drone1/odom");
+      o.child_frame_id("drone1/base_link");
+      o.pose().pose().orientation().w(1.0);
+      o.twist().twist().linear().x(0.7);
+      odom_.write(o);
+      if (script_.pilot) {
+        geometry_msgs::msg::TwistStamped p;
+        p.header().stamp(mesh::from_seconds(now));
+        p.header().frame_id("world");
+        p.twist().linear().x(script_.nan_preferred ? std::nan("") : 0.7);
+        pref_.write(p);
+        last_pref_stamp_ = now;
+      }
+      if (script_.estimator) {
+        orcamesh_msgs::msg::RelativeStates r;
+        r.header().stamp(mesh::from_seconds(now));
+        r.header().frame_id("world");
+        r.drone("drone1");
+        if (script_.neighbour) {
+          orcamesh_msgs::msg::RelativeState s;
+          s.other_drone("drone2");
+          s.other_tag_id(4);
+          s.p_rel_world().x(script_.nan_relative ? std::nan("") : 3.0);
+          s.p_rel_world().y(0.02);
+          s.v_rel_world().x(-1.4);
+          std::array<double, 36> cov{};
+          for (int k = 0; k < 6; ++k) cov[static_cast<std::size_t>(7 * k)] = 0.01;
+          s.covariance(cov);
+          s.tracked(!script_.coasting);
+          s.age_s(script_.coasting ? 0.5 : 0.0);
+          r.states().push_back(s);
+        }
+        rel_.write(r);
+        last_rel_stamp_ = now;
+      }
+      next += std::chrono::microseconds(33333);
+      std::this_thread::sleep_until(next);
+    }
+  }
+
+  /// Commands stamped after `t0`.
+  std::vector<Cmd> commands_since(double t0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Cmd> out;
+    for (const Cmd& c : cmds_)
+      if (c.stamp_s > t0) out.push_back(c);
+    return out;
+  }
+  /// Waits (bounded) until at least n commands stamped after t0 arrived.
+  std::vector<Cmd> wait_commands(double t0, std::size_t n, double max_wait_s = 10.0) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_wait_s);
+    while (std::chrono::steady_clock::now() < until) {
+      auto c = commands_since(t0);
+      if (c.size() >= n) return c;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return commands_since(t0);
+  }
+
+  int domain_ = 0;
+  pid_t pid_ = -1;
+  std::optional<mesh::Participant> peer_;
+  mesh::Writer<OdomT> odom_;
+  mesh::Writer<TwistT> pref_;
+  mesh::Writer<RelT> rel_;
+  mesh::Reader<TwistT> cmd_;
+  mesh::Reader<StatusT> status_;
+  Script script_;
+  std::atomic<bool> running_{true};
+  std::atomic<double> last_pref_stamp_{0.0};
+  std::atomic<double> last_rel_stamp_{0.0};
+  std::thread publisher_;
+  std::mutex mutex_;
+  std::vector<Cmd> cmds_;
+  std::optional<orcamesh_msgs::msg::AvoidanceStatus> last_status_;
+};
+
+bool is_hover(const Cmd& c) { return c.x == 0.0 && c.y == 0.0 && c.z == 0.0; }
+
+TEST_F(AvoidanceOverDds, GivenNobodyNearWhenPilotPushesThenCommandIsThePilotsVelocity) {
+  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  ASSERT_GE(cmds.size(), 10u) << "no commands from the service";
+  for (const Cmd& c : cmds) {
+    EXPECT_NEAR(c.x, 0.7, 1e-9);
+    EXPECT_NEAR(c.y, 0.0, 1e-9);
+    EXPECT_NEAR(c.z, 0.0, 1e-9);
+  }
+}
+
+TEST_F(AvoidanceOverDds, GivenHeadOnNeighbourThenCommandTurnsAsideAndStatusReportsU) {
+  script_.neighbour = true;
+  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  ASSERT_GE(cmds.size(), 10u);
+  for (const Cmd& c : cmds) {
+    EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+    EXPECT_GT(std::hypot(c.x - 0.7, c.y, c.z), 0.05) << "ORCA must change a colliding velocity";
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  ASSERT_TRUE(last_status_.has_value());
+  ASSERT_EQ(last_status_->neighbours().size(), 1u);
+  const auto& u = last_status_->neighbours()[0].u();
+  EXPECT_GT(std::hypot(u.x(), u.y(), u.z()), 0.01);
+  EXPECT_EQ(last_status_->mode(), orcamesh_msgs::msg::AvoidanceStatus_Constants::MODE_NORMAL);
+}
+
+TEST_F(AvoidanceOverDds, GivenCoastingNeighbourThenItStillConstrains) {
+  script_.neighbour = true;
+  script_.coasting = true;
+  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  ASSERT_GE(cmds.size(), 10u);
+  for (const Cmd& c : cmds) EXPECT_GT(std::hypot(c.x - 0.7, c.y, c.z), 0.05);
+}
+
+TEST_F(AvoidanceOverDds, GivenPilotStopsThenHoverWithinTwoDeadlinePeriodsOfTheLastSample) {
+  (void)wait_commands(mesh::wall_now_s() + 1.0, 5);
+  script_.pilot = false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double last_pref = last_pref_stamp_;
+  const auto cmds = wait_commands(last_pref + 1.5, 3);
+  ASSERT_FALSE(cmds.empty());
+  EXPECT_TRUE(is_hover(cmds.back())) << "still flying 1.5 s after the pilot went silent";
+  // The first hover command is stamped within the core's deadline (0.3 s) plus two DDS
+  // deadline periods (2 x 0.2 s) of the last preferred sample.
+  std::optional<double> first_hover;
+  for (const Cmd& c : commands_since(last_pref))
+    if (is_hover(c)) {
+      first_hover = c.stamp_s;
+      break;
+    }
+  ASSERT_TRUE(first_hover.has_value());
+  EXPECT_LE(*first_hover - last_pref, 0.3 + 2 * 0.2);
+}
+
+TEST_F(AvoidanceOverDds, GivenEstimatorStopsThenHoverNotBlindFlight) {
+  script_.neighbour = true;
+  (void)wait_commands(mesh::wall_now_s() + 1.0, 5);
+  script_.estimator = false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double last_rel = last_rel_stamp_;
+  const auto cmds = wait_commands(last_rel + 1.5, 3);
+  ASSERT_FALSE(cmds.empty()) << "the service must keep commanding (hover) without relative states";
+  EXPECT_TRUE(is_hover(cmds.back()));
+  std::optional<double> first_hover;
+  for (const Cmd& c : commands_since(last_rel))
+    if (is_hover(c)) {
+      first_hover = c.stamp_s;
+      break;
+    }
+  ASSERT_TRUE(first_hover.has_value());
+  EXPECT_LE(*first_hover - last_rel, 0.3 + 2 * 0.2);
+}
+
+TEST_F(AvoidanceOverDds, GivenNanInputsThenTheyAreDroppedAndNoCommandIsNan) {
+  script_.neighbour = true;
+  script_.nan_relative = true;
+  script_.nan_preferred = true;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto cmds = commands_since(0.0);
+  for (const Cmd& c : cmds) EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
+  // Every preferred sample was NaN: the core never had a pilot, so every command is a hover.
+  for (const Cmd& c : cmds) EXPECT_TRUE(is_hover(c));
+  EXPECT_GT(rel_.stats().sent, 30u);
+}
+
+}  // namespace
