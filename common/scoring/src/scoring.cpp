@@ -10,6 +10,10 @@
 namespace orcamesh::scoring {
 namespace {
 
+// Durations are differences of sample stamps (1/30 s is not exact in binary): a run of exactly
+// the minimum duration must count.
+constexpr double kStampTolerance_s = 1e-9;
+
 [[noreturn]] void bad(const char* where, const char* field, const std::string& why) {
   throw std::invalid_argument(std::string(where) + "." + field + ": " + why);
 }
@@ -377,7 +381,8 @@ PairOutcome score_pair(const TrialRecord& trial, const std::string& a_name, cons
     out.outcome = Outcome::BothNonCooperative;
   } else if (!out.a_tracked_b || !out.b_tracked_a) {
     out.outcome = Outcome::OneNonCooperative;
-  } else if (out.longest_same_side_s >= params.min_dance_duration_s && out.longest_same_side_s > 0.0) {
+  } else if (out.longest_same_side_s > 0.0 &&
+             out.longest_same_side_s >= params.min_dance_duration_s - kStampTolerance_s) {
     out.outcome = Outcome::ReciprocalDance;
   } else {
     out.outcome = Outcome::Smooth;

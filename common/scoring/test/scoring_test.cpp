@@ -274,6 +274,21 @@ TEST(Outcome, SingleSampleCoincidenceShorterThanMinimumDurationIsNotADance) {
   EXPECT_EQ(score_pair(t, "drone1", "drone2", op).outcome, Outcome::ReciprocalDance);
 }
 
+TEST(Outcome, RunOfExactlyTheMinimumDurationInThirtiethsOfASecondIsADance) {
+  TrialRecord t = head_on_pair();
+  add_measured(t.drones[0], "drone2", 30);
+  add_measured(t.drones[1], "drone1", 30);
+  // Same side on frames k = 30..35 (k/30 s), opposite from k = 36: the run lasts 6/30 s, which
+  // is 0.2 s up to rounding of the stamps.
+  for (int k = 30; k <= 60; ++k) {
+    t.drones[0].corrections.push_back(corr(k / 30.0, "drone2", Vec3(0, 0.5, 0)));
+    t.drones[1].corrections.push_back(corr(k / 30.0, "drone1", Vec3(0, k < 36 ? 0.5 : -0.5, 0)));
+  }
+  const PairOutcome p = score_pair(t, "drone1", "drone2", {});
+  EXPECT_NEAR(p.longest_same_side_s, 0.2, 1e-9);
+  EXPECT_EQ(p.outcome, Outcome::ReciprocalDance);
+}
+
 TEST(Outcome, CorrectionsBelowActiveThresholdAreNoiseNotAvoidance) {
   TrialRecord t = head_on_pair();
   add_measured(t.drones[0], "drone2", 30);

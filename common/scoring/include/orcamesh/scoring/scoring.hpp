@@ -62,7 +62,8 @@
 //  - Dance when a run of consecutive same-side times lasts at least `min_dance_duration_s`
 //    (default 0.2 s, six camera frames: a single-sample coincidence is noise, not a dance).
 //    The run's duration is from its first sample to the first sample after it (or its last
-//    sample at the end of the series).
+//    sample at the end of the series); durations within 1e-9 s of the minimum count (stamps
+//    such as k/30 s are not exact in binary).
 //  - Otherwise the pair is Smooth (both tracked, no dance). `avoided` says whether both ever
 //    avoided at the same time (a pair that never needed to manoeuvre is still Smooth).
 // Collision is reported beside the outcome, not as an outcome: the paper's Table I counts
