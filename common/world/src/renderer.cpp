@@ -359,6 +359,24 @@ cv::Rect draw_face(const DrawContext& ctx, const PlanarFace& f, const Mat3& r_ca
   const double h00 = hi(0, 0), h01 = hi(0, 1), h02 = hi(0, 2);
   const double h10 = hi(1, 0), h11 = hi(1, 1), h12 = hi(1, 2);
   const double h20 = hi(2, 0), h21 = hi(2, 1), h22 = hi(2, 2);
+  // Largest |grad u|, |grad v| over the corners bounds them along the edges (1/depth is
+  // linear there); margin 0.5 px plus a safety factor for pixels near but not on an edge.
+  double edge_u = 1.0, edge_v = 1.0;  // without all corners in front: always the exact test
+  if (all_front) {
+    double gu_max = 0.0, gv_max = 0.0;
+    for (const Vec3& cc : corners) {
+      const double px = k.fx_px * cc.x() / cc.z() + k.cx_px;
+      const double py = k.fy_px * cc.y() / cc.z() + k.cy_px;
+      const Eigen::Vector3d q = hi * Eigen::Vector3d(px, py, 1.0);
+      const double iw = 1.0 / q.z();
+      const double uu = q.x() * iw;
+      const double vv = q.y() * iw;
+      gu_max = std::max(gu_max, std::hypot(hi(0, 0) - uu * hi(2, 0), hi(0, 1) - uu * hi(2, 1)) * iw);
+      gv_max = std::max(gv_max, std::hypot(hi(1, 0) - vv * hi(2, 0), hi(1, 1) - vv * hi(2, 1)) * iw);
+    }
+    edge_u = 0.75 * gu_max;
+    edge_v = 0.75 * gv_max;
+  }
   int dx0 = x1 + 1, dy0 = y1 + 1, dx1 = -1, dy1 = -1;
   for (int y = y0; y <= y1; ++y) {
     std::uint8_t* row = img.ptr<std::uint8_t>(y);
@@ -371,14 +389,21 @@ cv::Rect draw_face(const DrawContext& ctx, const PlanarFace& f, const Mat3& r_ca
       const double uu = a * iw;
       const double vv = b * iw;
       if (uu < -0.3 || uu > 1.3 || vv < -0.3 || vv > 1.3) continue;
-      // Signed distance (px) to the outline from |grad u|, |grad v| (homography Jacobian).
-      const double gu = std::sqrt((h00 - uu * h20) * (h00 - uu * h20) + (h01 - uu * h21) * (h01 - uu * h21)) * iw;
-      const double gv = std::sqrt((h10 - vv * h20) * (h10 - vv * h20) + (h11 - vv * h21) * (h11 - vv * h21)) * iw;
-      const double cov_u = std::clamp(0.5 + std::min(uu, 1.0 - uu) / gu, 0.0, 1.0);
-      if (cov_u <= 0.0) continue;
-      const double cov_v = std::clamp(0.5 + std::min(vv, 1.0 - vv) / gv, 0.0, 1.0);
-      const double cov = cov_u * cov_v;
-      if (cov <= 0.0) continue;
+      // Signed distance (px) to the outline from |grad u|, |grad v| (homography Jacobian);
+      // pixels farther than half a pixel (bounded by the corners' gradients) from every edge
+      // are fully covered and skip it.
+      const double du = std::min(uu, 1.0 - uu);
+      const double dv = std::min(vv, 1.0 - vv);
+      double cov = 1.0;
+      if (du < edge_u || dv < edge_v) {
+        const double gu = std::sqrt((h00 - uu * h20) * (h00 - uu * h20) + (h01 - uu * h21) * (h01 - uu * h21)) * iw;
+        const double gv = std::sqrt((h10 - vv * h20) * (h10 - vv * h20) + (h11 - vv * h21) * (h11 - vv * h21)) * iw;
+        const double cov_u = std::clamp(0.5 + du / gu, 0.0, 1.0);
+        if (cov_u <= 0.0) continue;
+        const double cov_v = std::clamp(0.5 + dv / gv, 0.0, 1.0);
+        cov = cov_u * cov_v;
+        if (cov <= 0.0) continue;
+      }
       double value = flat_value;
       if (tex) {
         const int size = tex->size;
