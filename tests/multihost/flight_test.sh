@@ -114,6 +114,7 @@ case "$mode" in
     done
     ;;
 esac
+python3 "$(dirname "$0")/resources.py" "$MH_RUN"
 [ "$fails" -eq 0 ] || mh_dump
 check "no namespace of the test is left" netns_none_left
 check "no launcher or service of the test is left" mh_no_process_left

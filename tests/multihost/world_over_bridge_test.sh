@@ -44,6 +44,8 @@ check "the sim ran the whole scenario" grep -q "sim_time_s=" "$MH_RUN/world/sim.
 if [ -x "$build/services/groundtruth_logger/orcamesh_groundtruth_logger" ]; then
   check "the ground-truth logger on host 1 recorded the motion capture" python3 "$(dirname "$0")/truth_check.py" "$(mh_db)"
 fi
+mh_stop_all
+python3 "$(dirname "$0")/resources.py" "$MH_RUN"
 [ "$fails" -eq 0 ] || mh_dump
 
 mh_stop_all
