@@ -117,6 +117,28 @@ TEST(Dynamics, NonFiniteCommandsAreCountedAndDropped) {
   EXPECT_THROW(w.step(NAN), std::invalid_argument);
 }
 
+TEST(Dynamics, GustsPushAHoveringDronePartlyAgainstItsVelocityLoop) {
+  // Steady state under a constant wind w: v = drag * w / (k_v + drag) ~ 0.29 w. With an OU
+  // gust the velocity wanders with a fraction of the gust's spread; without gusts it is still.
+  Scenario s = quiet_single();
+  s.gusts.sigma_mps = 0.3;
+  World w(s);
+  double sum_sq = 0.0;
+  int n = 0;
+  for (int k = 0; k < 6000; ++k) {  // 60 s
+    w.step(0.01);
+    if (k > 500) {
+      sum_sq += w.truth()[0].v_world_mps.squaredNorm();
+      ++n;
+    }
+  }
+  const double rms = std::sqrt(sum_sq / n);  // over both horizontal axes
+  EXPECT_GT(rms, 0.05 * 0.3);
+  EXPECT_LT(rms, 0.6 * 0.3 * std::sqrt(2.0));
+  EXPECT_GT((w.truth()[0].p_world_m - Vec3(0, 0, 2)).norm(), 0.01);  // it drifted
+  EXPECT_NEAR(w.truth()[0].p_world_m.z(), 2.0, 0.02);               // but held altitude
+}
+
 TEST(Dynamics, YawBiasOfTheHeadingEstimateRotatesTheFlownDirection) {
   // The controller reads commands in world-aligned axes with its *own* yaw estimate; with a
   // heading error the vehicle flies off the commanded direction by that error (as a real one).
