@@ -8,9 +8,10 @@
 //    at 30 Hz, downward-camera velocity at 60 Hz, flights about 2 m above the ground, head-on
 //    along the world x axis, human operators with joysticks, one tag per drone sized for
 //    distance-from-size.
-//  - AR.Drone 2.0 data sheet / SDK: front camera streamed at 640x360 (H.264), about 92 deg
-//    diagonal-ish field of view (the paper's figure is used as horizontal FOV here);
-//    euler_angle_max default 0.21 rad (12 deg); control_vz_max default 0.7 m/s.
+//  - AR.Drone 2.0 (project design and issue; Parrot's data and SDK): front camera streamed at
+//    640x360 (H.264) with about 92 deg field of view, taken here as the horizontal FOV (the
+//    paper gives no figure); SDK defaults euler_angle_max 0.21 rad (12 deg) and
+//    control_vz_max 0.7 m/s.
 //  - Closed-loop identification of the AR.Drone (Engel, Sturm, Cremers, "Camera-Based
 //    Navigation of a Low-Cost Quadrocopter", IROS 2012; constants of their tum_ardrone
 //    prediction model): attitude follows its set point with a rate of about 10 1/s
@@ -94,7 +95,7 @@ struct BodyParams {
 struct CameraParams {
   int width_px = 640;                 ///< [16, 4096]
   int height_px = 360;                ///< [16, 4096]
-  double hfov_deg = 92.0;             ///< horizontal field of view (deg), [10, 170]
+  double hfov_deg = 92.0;             ///< horizontal field of view (deg), [10, 170]; AR.Drone 2.0
   double rate_hz = 30.0;              ///< (0, 1000]
   /// Camera position in the body frame (m): at the nose, just ahead of the tag cube.
   Vec3 position_body_m{0.16, 0.0, 0.0};
