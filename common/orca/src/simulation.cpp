@@ -15,16 +15,85 @@ std::size_t Simulation::add_agent(const SimAgent& agent) {
 }
 
 void Simulation::build_index() {
-  positions_.resize(agents_.size());
-  for (std::size_t i = 0; i < agents_.size(); ++i) {
+  const std::size_t n = agents_.size();
+  if (positions_.size() == n && warm_kth_m_.size() == n) {
+    double max_sq = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      max_sq = std::max(max_sq, (agents_[i].position_m - positions_[i]).squaredNorm());
+    }
+    displacement_sum_m_ += std::sqrt(max_sq);
+  } else {
+    // Agents were added: no earlier search says anything.
+    warm_kth_m_.assign(n, std::numeric_limits<double>::infinity());
+    warm_at_m_.assign(n, 0.0);
+    candidates_.assign(n, {});
+    candidates_at_m_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    displacement_sum_m_ = 0.0;
+  }
+  positions_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     positions_[i] = agents_[i].position_m;
   }
   index_.build(positions_);
 }
 
-void Simulation::neighbors_of(std::size_t i, std::vector<NeighborHit>& out) const {
+void Simulation::neighbors_of(std::size_t i, std::vector<NeighborHit>& out) {
   const SimAgent& a = agents_[i];
-  index_.k_nearest(a.position_m, a.max_neighbors, a.neighbor_dist_m * a.neighbor_dist_m, i, out);
+  const std::size_t k = a.max_neighbors;
+  const double range_sq = a.neighbor_dist_m * a.neighbor_dist_m;
+  const Vec3& p = positions_[i];
+  out.clear();
+  if (k == 0) {
+    return;
+  }
+  auto remember = [&]() {
+    warm_kth_m_[i] = out.size() == k ? std::sqrt(out.back().dist_sq_m2) : std::numeric_limits<double>::infinity();
+    warm_at_m_[i] = displacement_sum_m_;
+  };
+
+  // Sparse shortcut: scan the complete list made within range + skin.
+  const double skin = 0.2 * a.neighbor_dist_m;
+  if (2.0 * (displacement_sum_m_ - candidates_at_m_[i]) <= skin) {  // false for NaN
+    for (const std::size_t j : candidates_[i]) {
+      const NeighborHit hit{(positions_[j] - p).squaredNorm(), j};
+      if (hit.dist_sq_m2 < range_sq) out.push_back(hit);
+    }
+    std::sort(out.begin(), out.end(), [](const NeighborHit& x, const NeighborHit& y) {
+      return x.dist_sq_m2 < y.dist_sq_m2 || (x.dist_sq_m2 == y.dist_sq_m2 && x.index < y.index);
+    });
+    if (out.size() > k) out.resize(k);
+    remember();
+    return;
+  }
+
+  // Dense shortcut: the bound from the previous query.
+  const double bound = warm_kth_m_[i] + 2.0 * (displacement_sum_m_ - warm_at_m_[i]);
+  if (bound * bound < range_sq) {
+    index_.k_nearest(p, k, bound * bound, i, out);
+    if (out.size() == k) {
+      remember();
+      return;
+    }
+  }
+
+  // Full search, over range + skin with room for 3k: when fewer than 3k turn up, the list is
+  // complete and serves the following steps.
+  const std::size_t cap = 3 * k;
+  const double wide = a.neighbor_dist_m + skin;
+  index_.k_nearest(p, cap, wide * wide, i, search_);
+  if (search_.size() < cap) {
+    candidates_[i].clear();
+    for (const NeighborHit& h : search_) candidates_[i].push_back(h.index);
+    candidates_at_m_[i] = displacement_sum_m_;
+    out.clear();  // the bounded search above may have left fewer than k
+    for (const NeighborHit& h : search_) {
+      if (h.dist_sq_m2 < range_sq && out.size() < k) out.push_back(h);
+    }
+  } else {
+    candidates_at_m_[i] = std::numeric_limits<double>::quiet_NaN();
+    index_.k_nearest(p, k, range_sq, i, out);
+  }
+  remember();
 }
 
 void Simulation::compute(std::size_t i, Outcome& out) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/orca/neighbors.hpp"
+#include "orcamesh/orca/simulation.hpp"
 
 namespace orcamesh::orca {
 namespace {
@@ -70,6 +71,56 @@ TEST(NeighborIndex, GivenRangeWhenPointExactlyAtRangeThenExcluded) {
   index.k_nearest(Vec3(0, 0, 0), 10, 4.0, 0, hits);  // distance 2 == range: excluded (strict)
   ASSERT_EQ(hits.size(), 1u);
   EXPECT_EQ(hits[0].index, 2u);
+}
+
+}  // namespace
+}  // namespace orcamesh::orca
+
+namespace orcamesh::orca {
+namespace {
+
+using geometry::Vec3;
+
+// The simulation's shortcuts (candidate lists, warm bounds) must give exactly the brute-force
+// k nearest within range, also when agents move (steps) or jump (teleported between steps).
+TEST(SimulationNeighbors, GivenMovingAndJumpingAgentsWhenQueriedEachStepThenEqualBruteForce) {
+  SphereScenario sc;
+  sc.agents = 150;
+  std::vector<Vec3> goals;
+  Simulation sim = sc.make(goals);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<NeighborHit> hits;
+  int compared = 0;
+  for (int step = 0; step < 700; ++step) {
+    if (step % 37 == 0) {  // a jump no step would make
+      auto& a = sim.agents()[static_cast<std::size_t>(step) % sim.agents().size()];
+      a.position_m += Vec3(10 * u(rng), 10 * u(rng), 10 * u(rng));
+    }
+    sim.build_index();
+    const auto& agents = sim.agents();
+    for (std::size_t i = 0; i < agents.size(); i += (step % 10 == 0 ? 1 : 7)) {
+      sim.neighbors_of(i, hits);
+      std::vector<NeighborHit> expected;
+      for (std::size_t j = 0; j < agents.size(); ++j) {
+        const double d = (agents[j].position_m - agents[i].position_m).squaredNorm();
+        if (j != i && d < agents[i].neighbor_dist_m * agents[i].neighbor_dist_m) expected.push_back({d, j});
+      }
+      std::sort(expected.begin(), expected.end(), [](const NeighborHit& a, const NeighborHit& b) {
+        return a.dist_sq_m2 < b.dist_sq_m2 || (a.dist_sq_m2 == b.dist_sq_m2 && a.index < b.index);
+      });
+      if (expected.size() > agents[i].max_neighbors) expected.resize(agents[i].max_neighbors);
+      ASSERT_EQ(hits.size(), expected.size()) << "step " << step << " agent " << i;
+      for (std::size_t m = 0; m < hits.size(); ++m) {
+        ASSERT_EQ(hits[m].index, expected[m].index) << "step " << step << " agent " << i << " m " << m << " d "
+                                                     << hits[m].dist_sq_m2 << " vs " << expected[m].dist_sq_m2;
+      }
+      ++compared;
+    }
+    SphereScenario::set_preferred(sim, goals);
+    sim.step();
+  }
+  EXPECT_GT(compared, 10000);
 }
 
 }  // namespace

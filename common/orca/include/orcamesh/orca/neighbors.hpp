@@ -22,7 +22,7 @@ struct NeighborHit {
 /// leaves of at most kLeafSize points). Build O(n log n), query O(log n + k) on spread data.
 class NeighborIndex {
  public:
-  static constexpr std::size_t kLeafSize = 8;
+  static constexpr std::size_t kLeafSize = 16;
 
   /// Rebuilds over `points` (copied). Points must be finite.
   void build(std::span<const geometry::Vec3> points);

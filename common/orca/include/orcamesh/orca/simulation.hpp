@@ -32,8 +32,17 @@ class Simulation {
 
   /// Rebuilds the neighbour index from the current positions.
   void build_index();
-  /// Neighbours of agent i from the last build_index(), nearest first.
-  void neighbors_of(std::size_t i, std::vector<NeighborHit>& out) const;
+  /// Neighbours of agent i from the last build_index(), nearest first: the max_neighbors
+  /// nearest whose centre distance is below neighbor_dist_m (positions as indexed). Exact.
+  /// Two shortcuts keep it cheap and never change the answer (D = the sum over rebuilds of the
+  /// largest displacement of any agent, so no pair's distance changed by more than 2·ΔD):
+  ///  - sparse: when i's last full search found every agent within range + skin (skin =
+  ///    0.2·range), and 2·ΔD <= skin since, every agent now in range is on that list, which is
+  ///    scanned instead of the tree;
+  ///  - dense: the k agents nearest at i's last query are within (k-th distance + 2·ΔD), so the
+  ///    tree is searched within that bound first; a bounded search that finds k is exact, and
+  ///    one that finds fewer falls back to the full range.
+  void neighbors_of(std::size_t i, std::vector<NeighborHit>& out);
   /// Agent i's ORCA outcome from the last build_index() and the current velocities.
   void compute(std::size_t i, Outcome& out);
 
@@ -46,7 +55,13 @@ class Simulation {
   Solver solver_;
   std::vector<SimAgent> agents_;
   NeighborIndex index_;
-  std::vector<Vec3> positions_;
+  std::vector<Vec3> positions_;       // at the last build_index()
+  std::vector<double> warm_kth_m_;    // per agent: k-th neighbour distance at its last query, or +inf
+  std::vector<double> warm_at_m_;     // per agent: displacement_sum_m_ at that query
+  std::vector<std::vector<std::size_t>> candidates_;  // per agent: complete list within range + skin
+  std::vector<double> candidates_at_m_;  // displacement_sum_m_ when made; NaN when none
+  double displacement_sum_m_ = 0.0;   // sum over rebuilds of the largest displacement
+  std::vector<NeighborHit> search_;
   std::vector<Vec3> new_velocities_;
   std::vector<NeighborHit> hits_;
   std::vector<Neighbor> neighbors_;
