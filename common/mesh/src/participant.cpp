@@ -497,17 +497,24 @@ class WriterCore : public fdds::DataWriterListener {
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     counters.matched.store(s.current_count);
-    if (events.on_matched) events.on_matched(MatchChanged{s.current_count, s.current_count_change});
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    if (!closed && events.on_matched) events.on_matched(MatchChanged{s.current_count, s.current_count_change});
   }
   void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& s) override {
     counters.deadline_misses.store(static_cast<std::uint64_t>(s.total_count));
-    if (events.on_deadline_missed) {
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    if (!closed && events.on_deadline_missed) {
       events.on_deadline_missed(DeadlineMissed{static_cast<std::uint64_t>(s.total_count), static_cast<std::int32_t>(s.total_count_change)});
     }
   }
   void on_liveliness_lost(fdds::DataWriter*, const fdds::LivelinessLostStatus& s) override {
     counters.liveliness_losses.store(static_cast<std::uint64_t>(s.total_count));
-    if (events.on_liveliness_changed) events.on_liveliness_changed(LivelinessChanged{0, 0, 0, 0});
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    if (!closed && events.on_liveliness_changed) events.on_liveliness_changed(LivelinessChanged{0, 0, 0, 0});
+  }
+  void close() {
+    std::lock_guard<std::mutex> lock(callback_mutex);
+    closed = true;
   }
   void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
     counters.incompatible_qos.store(static_cast<std::uint64_t>(s.total_count));
@@ -519,6 +526,8 @@ class WriterCore : public fdds::DataWriterListener {
   EndpointEvents events;
   fdds::DataWriter* writer = nullptr;
   bool topic_acquired = false;
+  std::mutex callback_mutex;  // held while a user callback runs
+  bool closed = false;        // set by the handle's destructor: no more user callbacks
   Counters counters;
 };
 
@@ -542,6 +551,7 @@ class ReaderCore : public fdds::DataReaderListener {
 
   void on_data_available(fdds::DataReader* r) override {
     std::lock_guard<std::mutex> lock(take_mutex);
+    if (closed) return;
     fdds::SampleInfo info;
     while (r->take_next_sample(buffer, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -566,17 +576,20 @@ class ReaderCore : public fdds::DataReaderListener {
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     counters.matched.store(s.current_count);
-    if (events.on_matched) events.on_matched(MatchChanged{s.current_count, s.current_count_change});
+    std::lock_guard<std::mutex> lock(take_mutex);
+    if (!closed && events.on_matched) events.on_matched(MatchChanged{s.current_count, s.current_count_change});
   }
   void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) override {
     counters.deadline_misses.store(static_cast<std::uint64_t>(s.total_count));
-    if (events.on_deadline_missed) {
+    std::lock_guard<std::mutex> lock(take_mutex);
+    if (!closed && events.on_deadline_missed) {
       events.on_deadline_missed(DeadlineMissed{static_cast<std::uint64_t>(s.total_count), static_cast<std::int32_t>(s.total_count_change)});
     }
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
     if (s.not_alive_count_change > 0) counters.liveliness_losses.fetch_add(static_cast<std::uint64_t>(s.not_alive_count_change));
-    if (events.on_liveliness_changed) {
+    std::lock_guard<std::mutex> lock(take_mutex);
+    if (!closed && events.on_liveliness_changed) {
       events.on_liveliness_changed(
           LivelinessChanged{s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change});
     }
@@ -596,7 +609,13 @@ class ReaderCore : public fdds::DataReaderListener {
   RawDelivery deliver;
   fdds::TypeSupport type;
   void* buffer = nullptr;
-  std::mutex take_mutex;
+  void close() {
+    std::lock_guard<std::mutex> lock(take_mutex);
+    closed = true;
+  }
+
+  std::mutex take_mutex;  // held while taking samples and while any user callback runs
+  bool closed = false;    // set by the handle's destructor: no more user callbacks
   fdds::DataReader* reader = nullptr;
   bool topic_acquired = false;
   Counters counters;
@@ -610,6 +629,8 @@ bool writer_write(WriterCore& core, void* sample) {
   core.counters.write_failures.fetch_add(1);
   return false;
 }
+void writer_close(WriterCore& core) { core.close(); }
+void reader_close(ReaderCore& core) { core.close(); }
 EndpointStats writer_stats(const WriterCore& core) {
   return core.counters.snapshot(core.topic_name, core.type_name, true);
 }

@@ -489,3 +489,32 @@ TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
     server.wait(5s);
   }
 }
+
+TEST(MeshDds, ReaderDestroyedWhileSamplesArrive_NoHandlerRunsAfterItsDestructor) {
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  cfg.stats_period_s = 0.05;  // the stats thread briefly holds endpoints too
+  mesh::Participant p(cfg, "lifetime");
+  ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone, {"--topics", "cmd_velocity", "--rate-hz", "500", "--duration-s", "20"}));
+  std::atomic<int> after_destruction{0};
+  std::atomic<int> delivered{0};
+  for (int round = 0; round < 20; ++round) {
+    auto destroyed = std::make_shared<std::atomic<bool>>(false);
+    {
+      mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+      h.on_sample = [destroyed, &after_destruction, &delivered](const geometry_msgs::msg::TwistStamped&,
+                                                                const mesh::SampleMeta&) {
+        if (destroyed->load()) after_destruction.fetch_add(1);
+        delivered.fetch_add(1);
+      };
+      auto r = p.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity,
+                                                                         mesh::QosKind::control, std::move(h));
+      std::this_thread::sleep_for(round == 0 ? 1500ms : 50ms);
+    }
+    destroyed->store(true);
+  }
+  std::this_thread::sleep_for(200ms);
+  EXPECT_GT(delivered.load(), 0) << "no sample ever arrived: the test would prove nothing";
+  EXPECT_EQ(after_destruction.load(), 0);
+}

@@ -70,6 +70,8 @@ using RawValidator = std::function<std::optional<std::string>(const void* sample
 using RawDelivery = std::function<void(const void* sample, const SampleMeta& meta)>;
 
 bool writer_write(WriterCore& core, void* sample);
+void writer_close(WriterCore& core);
+void reader_close(ReaderCore& core);
 EndpointStats writer_stats(const WriterCore& core);
 const std::string& writer_topic(const WriterCore& core);
 EndpointStats reader_stats(const ReaderCore& core);
@@ -80,9 +82,11 @@ class Participant;
 
 /// A typed DataWriter. PubSubType is a fastddsgen-generated type support, e.g.
 /// sensor_msgs::msg::ImagePubSubType; its message type is PubSubType::type.
-/// Move-only handle; the DDS writer is deleted when the last handle goes. It keeps the
-/// participant's DDS entities alive, so destruction order between Writer and Participant does
-/// not matter. Thread-safe: write() may be called from any thread.
+/// Move-only handle; the DDS writer is deleted when the handle goes. It keeps the participant's
+/// DDS entities alive, so destruction order between Writer and Participant does not matter.
+/// After the destructor returns no event callback of this writer is running or will run (do
+/// not destroy a writer from inside its own callback). Thread-safe: write() may be called
+/// from any thread.
 template <class PubSubType>
 class Writer {
  public:
@@ -90,7 +94,16 @@ class Writer {
 
   Writer() = default;
   Writer(Writer&&) noexcept = default;
-  Writer& operator=(Writer&&) noexcept = default;
+  Writer& operator=(Writer&& other) noexcept {
+    if (this != &other) {
+      if (core_) detail::writer_close(*core_);
+      core_ = std::move(other.core_);
+    }
+    return *this;
+  }
+  ~Writer() {
+    if (core_) detail::writer_close(*core_);
+  }
 
   /// Publishes one sample. Returns false (and counts a write failure) when DDS refuses it;
   /// never blocks longer than the profile's max_blocking_time (sensor kind: never blocks).
@@ -127,7 +140,10 @@ struct ReaderHandlers {
 };
 
 /// A typed DataReader. Move-only handle; same lifetime rules as Writer. Destroying it stops
-/// deliveries: after the destructor returns no handler of this reader is running or will run.
+/// deliveries: after the destructor returns no handler of this reader is running or will run
+/// (so the handlers may capture state that dies right after the reader). The destructor waits
+/// for a handler in progress: do not destroy a reader from inside its own handler, nor while
+/// holding a lock that its handler takes.
 template <class PubSubType>
 class Reader {
  public:
@@ -135,7 +151,16 @@ class Reader {
 
   Reader() = default;
   Reader(Reader&&) noexcept = default;
-  Reader& operator=(Reader&&) noexcept = default;
+  Reader& operator=(Reader&& other) noexcept {
+    if (this != &other) {
+      if (core_) detail::reader_close(*core_);
+      core_ = std::move(other.core_);
+    }
+    return *this;
+  }
+  ~Reader() {
+    if (core_) detail::reader_close(*core_);
+  }
 
   EndpointStats stats() const { return core_ ? detail::reader_stats(*core_) : EndpointStats{}; }
   const std::string& topic() const { return detail::reader_topic(*core_); }
