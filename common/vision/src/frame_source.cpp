@@ -1,5 +1,6 @@
 #include "orcamesh/vision/frame_source.hpp"
 
+#include <filesystem>
 #include <stdexcept>
 #include <utility>
 
@@ -36,7 +37,15 @@ VideoFrameSource VideoFrameSource::open_device(int index, Clock clock, int width
 
 VideoFrameSource VideoFrameSource::open_file(const std::string& path, double file_start_stamp_s) {
   auto impl = std::make_unique<Impl>();
-  if (!impl->capture.open(path)) throw std::runtime_error("VideoFrameSource: cannot open video '" + path + "'");
+  // A plain path that does not exist is refused before any backend is asked (GStreamer's
+  // plugin scan, tried last by CAP_ANY, leaks memory that LeakSanitizer reports).
+  if (path.find("://") == std::string::npos && !std::filesystem::exists(path)) {
+    throw std::runtime_error("VideoFrameSource: no such video file '" + path + "'");
+  }
+  // FFmpeg first (files), then whatever backend OpenCV finds.
+  if (!impl->capture.open(path, cv::CAP_FFMPEG) && !impl->capture.open(path, cv::CAP_ANY)) {
+    throw std::runtime_error("VideoFrameSource: cannot open video '" + path + "'");
+  }
   impl->is_file = true;
   impl->file_start_stamp_s = file_start_stamp_s;
   return VideoFrameSource(std::move(impl));
