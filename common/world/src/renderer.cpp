@@ -378,12 +378,52 @@ cv::Rect draw_face(const DrawContext& ctx, const PlanarFace& f, const Mat3& r_ca
     edge_v = 0.75 * gv_max;
   }
   int dx0 = x1 + 1, dy0 = y1 + 1, dx1 = -1, dy1 = -1;
+  // The part of a row where u and v are in [-0.3, 1.3]: where the row lies wholly in front of
+  // the plane's horizon (c > 0 at both ends, c is linear in x), u(x) = (a0 + h00 x)/(c0 + h20 x)
+  // is monotone, so each bound is crossed at most once, at the root of a linear equation.
+  auto span = [](double e0, double e1, double a0, double ha, double c0, double hc, int xa, int xb, double& lo_x,
+                 double& hi_x) {
+    const double band_lo = -0.3, band_hi = 1.3;
+    const double ua = e0, ub = e1;  // values at xa, xb
+    auto cross = [&](double t) {
+      const double den = ha - t * hc;
+      return std::abs(den) < 1e-300 ? static_cast<double>(xa) : (t * c0 - a0) / den;
+    };
+    const bool rising = ub >= ua;
+    const double first = rising ? ua : ub;  // value at the low-x end in the rising frame
+    const double last = rising ? ub : ua;
+    if (last < band_lo || first > band_hi) return false;
+    double from = first >= band_lo ? -1e18 : cross(band_lo);
+    double to = last <= band_hi ? 1e18 : cross(band_hi);
+    if (!rising) {
+      from = last <= band_hi ? -1e18 : cross(band_hi);
+      to = first >= band_lo ? 1e18 : cross(band_lo);
+    }
+    lo_x = std::max(lo_x, std::max(static_cast<double>(xa), from));
+    hi_x = std::min(hi_x, std::min(static_cast<double>(xb), to));
+    return true;
+  };
   for (int y = y0; y <= y1; ++y) {
     std::uint8_t* row = img.ptr<std::uint8_t>(y);
-    double a = h00 * x0 + h01 * y + h02;
-    double b = h10 * x0 + h11 * y + h12;
-    double c = h20 * x0 + h21 * y + h22;
-    for (int x = x0; x <= x1; ++x, a += h00, b += h10, c += h20) {
+    int rx0 = x0;
+    int rx1 = x1;
+    {
+      const double ca = h20 * x0 + h21 * y + h22;
+      const double cb = h20 * x1 + h21 * y + h22;
+      if (ca > 0.0 && cb > 0.0) {
+        const double a0 = h01 * y + h02, b0 = h11 * y + h12, c0 = h21 * y + h22;
+        double lo_x = -1e18, hi_x = 1e18;
+        const bool ok_u = span((a0 + h00 * x0) / ca, (a0 + h00 * x1) / cb, a0, h00, c0, h20, x0, x1, lo_x, hi_x);
+        const bool ok_v = ok_u && span((b0 + h10 * x0) / ca, (b0 + h10 * x1) / cb, b0, h10, c0, h20, x0, x1, lo_x, hi_x);
+        if (!ok_v || hi_x < lo_x) continue;
+        rx0 = std::max(x0, static_cast<int>(std::floor(lo_x)) - 1);
+        rx1 = std::min(x1, static_cast<int>(std::ceil(hi_x)) + 1);
+      }
+    }
+    double a = h00 * rx0 + h01 * y + h02;
+    double b = h10 * rx0 + h11 * y + h12;
+    double c = h20 * rx0 + h21 * y + h22;
+    for (int x = rx0; x <= rx1; ++x, a += h00, b += h10, c += h20) {
       if (c <= 0.0) continue;  // the ray hits the plane behind the camera
       const double iw = 1.0 / c;
       const double uu = a * iw;
