@@ -121,7 +121,8 @@ struct Constraint {
   /// The paper's u: the smallest change of v_ij = v_i - v_j that leaves the VO (points out of
   /// it when v_ij is inside; into it when outside, then it is the margin to the boundary).
   Vec3 u_mps = Vec3::Zero();
-  /// The current v_ij is inside the truncated velocity obstacle: avoidance is needed.
+  /// The current v_ij is inside the truncated velocity obstacle: avoidance is needed. In the
+  /// colliding branch (already overlapping): v_ij would not end the overlap within one step.
   bool in_velocity_obstacle = false;
   /// The chosen velocity lies on (or, infeasible, beyond) this plane: it binds the result.
   bool active = false;
