@@ -281,10 +281,13 @@ Child spawn(const std::vector<std::string>& argv) {
   c.out = ::fdopen(fds[0], "r");
   return c;
 }
-std::string read_line(FILE* f) {
-  char buf[512];
-  if (!std::fgets(buf, sizeof(buf), f)) return "";
-  return buf;
+std::string read_line(FILE* f) {  // a whole line, however long ("" at end of output)
+  char* buf = nullptr;
+  std::size_t cap = 0;
+  const ssize_t n = ::getline(&buf, &cap, f);
+  std::string out = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  std::free(buf);
+  return out;
 }
 
 }  // namespace
