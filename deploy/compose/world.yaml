@@ -5,7 +5,7 @@
 #
 # Containers, on the world host (address 10.0.0.1, say):
 #   ORCAMESH_WORLD_ADDR=10.0.0.1 docker-compose -p world -f deploy/compose/world.yaml up -d
-#   ... --profile four  adds the pilots of drone3 and drone4
+#   ... --profile four  adds the pilots of drone3 and drone4, --profile eight those of drone3..8
 # Local processes, the same file:
 #   build/common/launcher/orcamesh_launch -f deploy/compose/world.yaml \
 #     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run
@@ -150,7 +150,7 @@ services:
 
   pilot_drone3:
     <<: *orcamesh-service
-    profiles: [four]
+    profiles: [four, eight]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -173,13 +173,105 @@ services:
 
   pilot_drone4:
     <<: *orcamesh-service
-    profiles: [four]
+    profiles: [four, eight]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - drone4
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone5:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone5
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone6:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone6
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone7:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone7
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-server}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone8:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone8
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery

@@ -25,6 +25,8 @@ check "drone.yaml validates for drone4 with peers discovery and UDP only" \
 check "world.yaml validates" docker-compose -f "$compose_dir/world.yaml" config -q
 check "world.yaml validates with the four-drone profile" \
   docker-compose -f "$compose_dir/world.yaml" --profile four config -q
+check "world.yaml validates with the eight-drone profile" \
+  docker-compose -f "$compose_dir/world.yaml" --profile eight config -q
 for f in "$compose_dir"/*.yaml; do
   check "$(basename "$f") validates with DRONE set" env DRONE=drone1 docker-compose -f "$f" config -q
 done
@@ -37,7 +39,7 @@ check "... and the message names DRONE" grep -q "set DRONE" "$tmp/err"
 
 # The resolved files keep the settings the deployment relies on, for every service.
 DRONE=drone2 docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/drone.yaml"
-docker-compose -f "$compose_dir/world.yaml" --profile four config >"$tmp/world.yaml"
+docker-compose -f "$compose_dir/world.yaml" --profile eight config >"$tmp/world.yaml"
 props=$(cat <<'PY'
 import sys, yaml
 doc = yaml.safe_load(open(sys.argv[1]))
@@ -67,7 +69,7 @@ check "drone.yaml: detector, estimator, avoidance; restart, host network+ipc, se
   python3 -c "$props" "$tmp/drone.yaml" detector,estimator,avoidance
 check "world.yaml: discovery, sim, pilots, logger, monitor; restart, host network+ipc, server discovery" \
   python3 -c "$props" "$tmp/world.yaml" \
-  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,groundtruth_logger,monitor
+  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger,monitor
 check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
 
 # The launcher reads the same files to the same services and commands as docker-compose.
@@ -95,7 +97,15 @@ if launch != compose:
 PY
 }
 check "launcher and docker-compose agree on drone.yaml" cmp_services "$compose_dir/drone.yaml"
-check "launcher and docker-compose agree on world.yaml (profile four)" cmp_services "$compose_dir/world.yaml" --profile four
+check "launcher and docker-compose agree on world.yaml (profile eight: every service)" \
+  cmp_services "$compose_dir/world.yaml" --profile eight
+
+# Profiles select the pilots (docker-compose config lists every service whatever the profile,
+# so this is checked on the launcher, which applies them as docker-compose up does).
+pilots() { "$launcher" -f "$compose_dir/world.yaml" "$@" --dry-run | grep -c '^pilot_drone'; }
+check "world.yaml runs 2 pilots by default" [ "$(pilots)" = 2 ]
+check "world.yaml runs 4 pilots with --profile four" [ "$(pilots --profile four)" = 4 ]
+check "world.yaml runs 8 pilots with --profile eight" [ "$(pilots --profile eight)" = 8 ]
 
 [ "$fails" -eq 0 ] && echo "compose config: all passed" || echo "compose config: $fails failed"
 [ "$fails" -eq 0 ]

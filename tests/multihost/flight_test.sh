@@ -64,7 +64,7 @@ if [ "$mode" = kill_estimator ]; then
 fi
 
 # The monitor watches from the world host while the drones fly.
-expect=(--expect camera/image=30 --expect odometry=60 --expect rt/world/mocap=100 --expect preferred_velocity=20
+expect=(--expect camera/image=30 --expect camera/camera_info=30 --expect odometry=60 --expect rt/world/mocap=100 --expect preferred_velocity=20
         --expect detections=30)
 [ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")
 monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
