@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Scale benchmark of the whole mesh on this machine: N drones (each on its own namespace host,
+# the world on another) fly through a common centre from a circle, everything started from the
+# compose files through orcamesh_launch. Per N it prints CPU and peak memory per service, the
+# simulator's real-time slips, the detections rate, and the control-path latency as the
+# monitor sees it (age of cmd_velocity = its reception minus its header stamp, which the
+# avoidance copies from its input and the estimator from the image, i.e. image -> command).
+# Real time is taken to hold when the simulator did not slip, every drone's detections run
+# within 10 % of 30 Hz, and the cmd_velocity age p99 is under one camera period (33 ms).
+#
+#   bench_scale.sh BUILD_DIR [N ...]      default N: 2 4 6 8        (root needed)
+set -uo pipefail
+source "$(dirname "$0")/mesh_hosts.sh"
+build=${1:?usage: bench_scale.sh BUILD_DIR [N ...]}
+shift
+counts=("$@")
+[ ${#counts[@]} -gt 0 ] || counts=(2 4 6 8)
+here=$(cd "$(dirname "$0")" && pwd)
+summary=$(mktemp)
+
+for n in "${counts[@]}"; do
+  (
+    MH_BOUND_S=90
+    mh_init "$build" "$n"
+    scen="$MH_RUN/circle_$n.yaml"
+    python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" <<'PY'
+import math, sys, yaml
+base = yaml.safe_load(open(sys.argv[1]))
+n = int(sys.argv[2])
+template = base["drones"][0]
+drones = []
+for k in range(n):
+    a = 2 * math.pi * k / n
+    x, y = 4.0 * math.cos(a), 4.0 * math.sin(a)
+    d = dict(template)
+    d["name"] = f"drone{k + 1}"
+    d["start"] = {"position_m": [round(-x, 3), round(-y, 3), 2.0], "yaw_deg": round(math.degrees(a), 1)}
+    d["pilot"] = dict(template["pilot"], direction=[round(math.cos(a), 4), round(math.sin(a), 4), 0])
+    d.pop("tags", None)
+    drones.append(d)
+base["drones"] = drones
+base["duration_s"] = 20
+yaml.safe_dump(base, open(sys.argv[3], "w"), sort_keys=False)
+PY
+    for ((k = 1; k <= n; k++)); do mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen"; done
+    world=(discovery sim groundtruth_logger)
+    for ((k = 1; k <= n; k++)); do world+=("pilot_drone$k"); done
+    mh_start_world -e "ORCAMESH_SCENARIO=$scen" --profile eight "${world[@]}"
+    mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
+    mh_wait_world 60
+    mh_stop_all
+    echo "=== $n drones"
+    python3 "$here/resources.py" "$MH_RUN"
+    slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
+    python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
+import glob, json, sys
+j = json.load(open(sys.argv[1]))
+n, slips, run = int(sys.argv[2]), sys.argv[3], sys.argv[4]
+t = {x["topic"]: x for x in j["topics"]}
+det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n + 1)]
+ages = [t.get(f"rt/drone{k}/cmd_velocity", {}).get("age_ms", {}) for k in range(1, n + 1)]
+med = max((a.get("median") or 0) for a in ages)
+p99 = max((a.get("p99") or 0) for a in ages)
+cpu = 0.0
+for f in glob.glob(run + "/*/status.json"):
+    cpu += sum(s.get("cpu_s", 0) for s in json.load(open(f))["services"])
+realtime = slips == "0" and all(d and abs(d - 30) <= 3 for d in det) and p99 < 33
+print(f"N={n}: sim slips {slips}, detections Hz {['%.1f' % d if d else '-' for d in det]}, "
+      f"cmd age median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s / 20 s, "
+      f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")
+PY
+    rm -rf "$MH_RUN"
+  )
+done
+echo "=== summary"
+cat "$summary"
+rm -f "$summary"
