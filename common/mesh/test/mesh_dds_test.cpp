@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -123,6 +126,49 @@ TEST(MeshDds, LocalhostModeUdp_ParticipantLocatorsAreLoopbackAndNoMulticast) {
   expect_loopback_only(mesh::TransportMode::udp, &meta, &user);
   EXPECT_GE(meta, 1);
   EXPECT_GE(user, 1) << "user data should run over UDP on loopback";
+}
+
+namespace {
+// Local addresses of this process's UDP sockets, from /proc/self/fd and /proc/net/udp.
+std::vector<std::string> own_udp_local_addresses() {
+  std::set<std::string> inodes;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const auto target = std::filesystem::read_symlink(e.path(), ec).string();
+    if (!ec && target.rfind("socket:[", 0) == 0) inodes.insert(target.substr(8, target.size() - 9));
+  }
+  std::vector<std::string> out;
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    std::istringstream ss(line);
+    std::string sl, local, remote, st, queues, tr, retr, uid, timeout, inode;
+    ss >> sl >> local >> remote >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+    if (!inodes.count(inode)) continue;
+    const unsigned long ip = std::stoul(local.substr(0, 8), nullptr, 16);  // little-endian hex
+    std::ostringstream a;
+    a << (ip & 0xff) << '.' << ((ip >> 8) & 0xff) << '.' << ((ip >> 16) & 0xff) << '.' << ((ip >> 24) & 0xff) << ':'
+      << std::stoul(local.substr(9), nullptr, 16);
+    out.push_back(a.str());
+  }
+  return out;
+}
+}  // namespace
+
+TEST(MeshDds, LocalhostMode_EveryUdpSocketOfTheProcessIsBoundToLoopback) {
+  ASSERT_TRUE(own_udp_local_addresses().empty()) << "the test process had UDP sockets before the participant";
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  mesh::Participant p(cfg, "socket_check");
+  auto w = p.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+  const auto addresses = own_udp_local_addresses();
+  ASSERT_FALSE(addresses.empty()) << "no UDP socket found: the check would prove nothing";
+  for (const auto& a : addresses) {
+    std::cout << "udp socket " << a << "\n";
+    EXPECT_EQ(a.rfind("127.0.0.1:", 0), 0u) << "UDP socket bound to " << a << " (0.0.0.0 would receive on every interface)";
+  }
 }
 
 namespace {
