@@ -18,9 +18,13 @@
 #                              service), default 127.0.0.1:11811
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_SCENARIO          scenario (or experiment) file the drone's parameters come from
-#                              (camera, tags, filter, ORCA ellipsoid, deadlines), the same file
-#                              the world runs; default /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_DETECTOR_CONFIG   detector parameters and tag map, default
+#                              /etc/orcamesh/config/detector.yaml (deploy/config/)
+#   ORCAMESH_ESTIMATOR_CONFIG  estimator parameters, camera and tag map, default
+#                              /etc/orcamesh/config/estimator.yaml
+#   ORCAMESH_SCENARIO          scenario (or experiment) file the avoidance's parameters come
+#                              from (ORCA ellipsoid, horizon, max speed, deadlines), the same
+#                              file the world runs; default /etc/orcamesh/scenarios/head_on.yaml
 #
 # Discovery needs no multicast across hosts: every participant is a client of the world's
 # discovery server (or, in peers mode, has the other hosts as unicast initial peers).
@@ -50,8 +54,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_detector
-      - --scenario
-      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --config
+      - ${ORCAMESH_DETECTOR_CONFIG:-/etc/orcamesh/config/detector.yaml}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -71,8 +75,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_estimator
-      - --scenario
-      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --config
+      - ${ORCAMESH_ESTIMATOR_CONFIG:-/etc/orcamesh/config/estimator.yaml}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
