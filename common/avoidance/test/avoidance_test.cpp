@@ -175,7 +175,9 @@ TEST(AvoidanceCore, GivenSurroundedByConvergingDronesWhenUpdatedThenInfeasibleRe
   std::vector<RelativeTrack> tracks;
   const Vec3 dirs[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (int k = 0; k < 6; ++k) {
-    tracks.push_back(track("d" + std::to_string(k), 1.5 * dirs[k], -3.0 * dirs[k] - Vec3(1, 0, 0)));
+    std::string name = "d";
+    name += std::to_string(k);
+    tracks.push_back(track(name, 1.5 * dirs[k], -3.0 * dirs[k] - Vec3(1, 0, 0)));
   }
   AvoidanceCore core = fed_core(tracks);
   const Decision d = core.update(10.0);
