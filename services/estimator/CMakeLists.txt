@@ -1,0 +1,17 @@
+# orcamesh_estimator: one drone's relative-state estimator (thin shell over orcamesh::estimation).
+add_executable(orcamesh_estimator estimator_main.cpp)
+target_link_libraries(orcamesh_estimator PRIVATE orcamesh::estimation orcamesh::vision orcamesh::mesh CLI11::CLI11)
+orcamesh_warnings(orcamesh_estimator)
+install(TARGETS orcamesh_estimator RUNTIME DESTINATION bin)
+
+if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_detector)
+  # Detector and estimator over real DDS on loopback, fed by the real simulator.
+  add_test(NAME estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/control_path_dds_test.sh
+                   $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_detector> $<TARGET_FILE:orcamesh_estimator>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml
+                   ${PROJECT_SOURCE_DIR}/services/detector/drone1.yaml
+                   ${CMAKE_CURRENT_SOURCE_DIR}/drone1.yaml)
+  set_tests_properties(estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
+                       PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
+endif()

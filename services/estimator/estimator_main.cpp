@@ -1,0 +1,260 @@
+// orcamesh_estimator: one drone's relative-state estimator, a thin shell over
+// orcamesh::estimation::RelativeEstimator (the paper's Kalman filter).
+//
+//   reads  rt/<drone>/detections      orcamesh_msgs/Detections      control QoS
+//          rt/<drone>/odometry        nav_msgs/Odometry             sensor QoS + deadline
+//          rt/<drone>/cmd_velocity    geometry_msgs/TwistStamped    control QoS
+//   writes rt/<drone>/relative_states orcamesh_msgs/RelativeStates  control QoS, after every
+//                                     applied detection frame and odometry sample
+// Only its own drone's topics: a drone knows of the others only through its camera.
+//
+// Threads: DDS callbacks only push the sample (or the event) into one bounded queue; one
+// worker thread (main) converts, feeds the core and publishes, in arrival order.
+//
+// Reaction to deadline misses of its inputs (documented in --help):
+//   odometry     : own velocity and attitude are unknown, so the estimate cannot be trusted:
+//                  relative_states are NOT published until odometry returns. The avoidance
+//                  service then misses its relative_states deadline and hovers ("not flying
+//                  blind"). Counted.
+//   detections   : (detector gone) states keep being published on odometry; tracks coast (their
+//                  covariance grows, tracked = false) and are dropped after drop_after_s.
+//                  Counted.
+//   cmd_velocity : nothing extra: the core's model already assumes the flight controller
+//                  hovers once the last command is older than command_timeout_s, as it does.
+//                  Counted.
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <variant>
+
+#include <CLI/CLI.hpp>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/estimation/params_yaml.hpp"
+#include "orcamesh/estimation/relative_estimator.hpp"
+#include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/vision/params_yaml.hpp"
+
+namespace mesh = orcamesh::mesh;
+namespace est = orcamesh::estimation;
+namespace vision = orcamesh::vision;
+
+namespace {
+
+using DetT = orcamesh_msgs::msg::DetectionsPubSubType;
+using OdomT = nav_msgs::msg::OdometryPubSubType;
+using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
+using StatesT = orcamesh_msgs::msg::RelativeStatesPubSubType;
+
+constexpr const char* kHelp =
+    "orcamesh_estimator: relative-state EKF of one drone (core: orcamesh::estimation::RelativeEstimator).\n"
+    "Topics (drone = --drone or mesh.drone of --config; only its own):\n"
+    "  reads  rt/<drone>/detections (orcamesh_msgs/Detections; control QoS, deadline --detections-deadline)\n"
+    "         rt/<drone>/odometry (nav_msgs/Odometry, twist in body axes; sensor QoS, deadline\n"
+    "         --odometry-deadline)\n"
+    "         rt/<drone>/cmd_velocity (geometry_msgs/TwistStamped, world axes; control QoS)\n"
+    "  writes rt/<drone>/relative_states (orcamesh_msgs/RelativeStates; control QoS) after every applied\n"
+    "         detection frame and odometry sample\n"
+    "Deadline misses: odometry -> relative_states are withheld until odometry returns (avoidance then\n"
+    "  hovers on its own deadline); detections -> tracks coast and are dropped after drop_after_s;\n"
+    "  cmd_velocity -> none (the model assumes hover after command_timeout_s). All counted.\n"
+    "Config (YAML, --config): mesh: {...}; camera: {...} (as the detector's); tags: [{id, drone, size_m}]\n"
+    "  (tag id -> drone); estimator: {t_body_camera_m, velocity_gain_per_s, own_accel_psd,\n"
+    "  other_accel_psd, assume_hover_without_command, command_timeout_s, odometry_velocity_sigma_mps,\n"
+    "  pixel_sigma_px, distance_sigma_abs_m, distance_sigma_rel, hull_offset_m,\n"
+    "  initial_own_velocity_sigma_mps, initial_other_velocity_sigma_mps, gate_chi2_detection,\n"
+    "  gate_chi2_odometry, reinit_after_rejections, coast_after_s, drop_after_s, max_sample_lag_s,\n"
+    "  attitude_buffer_s, max_tracks} (see common/estimation/include/orcamesh/estimation/params_yaml.hpp).\n"
+    "Exit: SIGINT/SIGTERM stop it cleanly and print its counters.";
+
+enum class Lost { odometry, detections, command };
+using Input = std::variant<orcamesh_msgs::msg::Detections, nav_msgs::msg::Odometry, geometry_msgs::msg::TwistStamped,
+                           Lost>;
+
+vision::DetectionFrame to_frame(const orcamesh_msgs::msg::Detections& m, const std::map<int, std::string>& tag_to_drone,
+                                std::map<std::string, int>& last_tag) {
+  vision::DetectionFrame f;
+  f.stamp_s = mesh::to_seconds(m.header().stamp());
+  for (const auto& t : m.detections()) {
+    vision::TagDetection d;
+    d.tag_id = t.tag_id();
+    if (const auto it = tag_to_drone.find(t.tag_id()); it != tag_to_drone.end()) {
+      d.drone = it->second;
+      last_tag[d.drone] = t.tag_id();
+    }
+    d.centre_px = Eigen::Vector2d(t.center().x_px(), t.center().y_px());
+    for (int k = 0; k < 4; ++k) d.corners_px[k] = Eigen::Vector2d(t.corners()[k].x_px(), t.corners()[k].y_px());
+    d.decision_margin = t.decision_margin();
+    d.hamming = t.hamming();
+    d.distance_m = t.distance_m();
+    f.detections.push_back(std::move(d));
+  }
+  return f;
+}
+
+est::OdometrySample to_odometry(const nav_msgs::msg::Odometry& m) {
+  const auto& q = m.pose().pose().orientation();
+  const auto& v = m.twist().twist().linear();
+  return est::OdometrySample::from_body_velocity(mesh::to_seconds(m.header().stamp()), est::Vec3(v.x(), v.y(), v.z()),
+                                                 est::Quat(q.w(), q.x(), q.y(), q.z()));
+}
+
+orcamesh_msgs::msg::RelativeStates to_message(const est::Snapshot& s, const std::string& drone,
+                                              const std::map<std::string, int>& last_tag) {
+  orcamesh_msgs::msg::RelativeStates m;
+  m.header().stamp(mesh::from_seconds(s.stamp_s));
+  m.header().frame_id("world");
+  m.drone(drone);
+  for (const auto& t : s.tracks) {
+    orcamesh_msgs::msg::RelativeState r;
+    r.other_drone(t.drone);
+    const auto it = last_tag.find(t.drone);
+    r.other_tag_id(it != last_tag.end() ? it->second : -1);
+    r.p_rel_world().x(t.p_rel_world_m.x());
+    r.p_rel_world().y(t.p_rel_world_m.y());
+    r.p_rel_world().z(t.p_rel_world_m.z());
+    r.v_rel_world().x(t.v_rel_world_mps.x());
+    r.v_rel_world().y(t.v_rel_world_mps.y());
+    r.v_rel_world().z(t.v_rel_world_mps.z());
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) r.covariance()[static_cast<std::size_t>(6 * i + j)] = t.covariance(i, j);
+    r.tracked(t.status == est::TrackStatus::kTracked);
+    r.age_s(t.age_s);
+    r.track_duration_s(std::max(0.0, s.stamp_s - t.born_s));
+    m.states().push_back(std::move(r));
+  }
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kHelp};
+  double odometry_deadline_s = 0.2, detections_deadline_s = 0.2, command_deadline_s = 0.5, duration_s = 0.0;
+  app.add_option("--odometry-deadline", odometry_deadline_s, "odometry deadline, s (>= 0.1, the writers' offer)")
+      ->check(CLI::Range(0.1, 60.0));
+  app.add_option("--detections-deadline", detections_deadline_s, "detections deadline, s (>= 0.1)")
+      ->check(CLI::Range(0.1, 60.0));
+  app.add_option("--cmd-deadline", command_deadline_s, "cmd_velocity deadline, s (>= 0.1)")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--duration", duration_s, "stop after this many seconds of wall time (0: until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e6));
+  mesh::MeshOptions mesh_options;
+  mesh_options.add_to(app);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    auto& stop = mesh::ShutdownSignal::install();
+    const mesh::MeshConfig cfg = mesh_options.resolve();
+    const std::string drone = cfg.drone;
+    const auto& file = mesh_options.config_file();
+    if (!file) throw std::invalid_argument("--config is required (camera intrinsics and the tag -> drone map)");
+    est::EstimatorParams defaults;
+    defaults.own_drone = drone;
+    const est::EstimatorParams params = est::estimator_params_from_yaml(*file, defaults);
+    if (params.own_drone != drone) throw std::invalid_argument("own_drone '" + params.own_drone + "' != mesh drone '" + drone + "'");
+    // The tag map is the detector's `tags:` section (the Detections message carries tag ids only).
+    const vision::TagDetectorParams tags = vision::tag_detector_params_from_yaml(*file);
+    file->reject_unknown_keys();
+    est::RelativeEstimator estimator(params);
+
+    mesh::Participant participant(cfg, "estimator");
+    auto writer = participant.make_writer<StatesT>(mesh::topics::relative_states, mesh::QosKind::control);
+    mesh::BoundedQueue<Input> inbox(256);
+
+    mesh::ReaderHandlers<orcamesh_msgs::msg::Detections> hd;
+    hd.on_sample = [&](const orcamesh_msgs::msg::Detections& m, const mesh::SampleMeta&) { inbox.put(m); };
+    hd.events.on_deadline_missed = [&](const mesh::DeadlineMissed&) { inbox.put(Lost::detections); };
+    mesh::EndpointOptions od;
+    od.deadline_s = detections_deadline_s;
+    auto det_reader = participant.make_reader<DetT>(mesh::topics::detections, mesh::QosKind::control, std::move(hd), od);
+
+    mesh::ReaderHandlers<nav_msgs::msg::Odometry> ho;
+    ho.on_sample = [&](const nav_msgs::msg::Odometry& m, const mesh::SampleMeta&) { inbox.put(m); };
+    ho.events.on_deadline_missed = [&](const mesh::DeadlineMissed&) { inbox.put(Lost::odometry); };
+    mesh::EndpointOptions oo;
+    oo.deadline_s = odometry_deadline_s;
+    auto odom_reader = participant.make_reader<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor, std::move(ho), oo);
+
+    mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> hc;
+    hc.on_sample = [&](const geometry_msgs::msg::TwistStamped& m, const mesh::SampleMeta&) { inbox.put(m); };
+    hc.events.on_deadline_missed = [&](const mesh::DeadlineMissed&) { inbox.put(Lost::command); };
+    mesh::EndpointOptions oc;
+    oc.deadline_s = command_deadline_s;
+    auto cmd_reader = participant.make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(hc), oc);
+
+    std::fprintf(stderr, "estimator %s: %zu mapped tags, hull offset %.3f m\n", drone.c_str(), tags.tag_to_drone.size(),
+                 params.hull_offset_m);
+    std::map<std::string, int> last_tag;
+    bool odometry_lost = false;
+    std::uint64_t published = 0, publish_failures = 0, withheld = 0, odometry_misses = 0, detection_misses = 0,
+                  command_misses = 0;
+    const auto start = std::chrono::steady_clock::now();
+    auto publish = [&] {
+      if (odometry_lost) {
+        ++withheld;
+        return;
+      }
+      if (writer.write(to_message(estimator.snapshot(), drone, last_tag))) ++published;
+      else ++publish_failures;
+    };
+    while (!stop.requested()) {
+      if (duration_s > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration_s) {
+        break;
+      }
+      std::optional<Input> in = inbox.wait_take(std::chrono::milliseconds(100));
+      if (!in) continue;
+      if (const auto* d = std::get_if<orcamesh_msgs::msg::Detections>(&*in)) {
+        const est::FrameOutcome o = estimator.add_detections(to_frame(*d, tags.tag_to_drone, last_tag));
+        if (o.frame == est::Outcome::kApplied) publish();
+      } else if (const auto* odo = std::get_if<nav_msgs::msg::Odometry>(&*in)) {
+        const est::Outcome o = estimator.add_odometry(to_odometry(*odo));
+        if (o != est::Outcome::kRejectedNonFinite && o != est::Outcome::kRejectedStale) {
+          if (odometry_lost) std::fprintf(stderr, "estimator %s: odometry back, publishing again\n", drone.c_str());
+          odometry_lost = false;
+        }
+        if (o == est::Outcome::kApplied) publish();
+      } else if (const auto* c = std::get_if<geometry_msgs::msg::TwistStamped>(&*in)) {
+        const auto& v = c->twist().linear();
+        estimator.add_command({mesh::to_seconds(c->header().stamp()), est::Vec3(v.x(), v.y(), v.z())});
+      } else {
+        switch (std::get<Lost>(*in)) {
+          case Lost::odometry:
+            if (!odometry_lost) std::fprintf(stderr, "estimator %s: odometry deadline missed, withholding states\n", drone.c_str());
+            odometry_lost = true;
+            ++odometry_misses;
+            break;
+          case Lost::detections: ++detection_misses; break;
+          case Lost::command: ++command_misses; break;
+        }
+      }
+    }
+    inbox.close();
+    const est::Counters& k = estimator.counters();
+    std::printf("estimator %s: published=%llu withheld=%llu publish_failures=%llu odometry_applied=%llu "
+                "frames_applied=%llu detections_applied=%llu commands_applied=%llu tracks_born=%llu "
+                "tracks_dropped=%llu rejected_gate=%llu rejected_non_finite=%llu rejected_stale=%llu no_attitude=%llu "
+                "deadline_misses_odometry=%llu deadline_misses_detections=%llu deadline_misses_cmd=%llu "
+                "inbox_dropped=%zu tracks_now=%zu\n",
+                drone.c_str(), (unsigned long long)published, (unsigned long long)withheld,
+                (unsigned long long)publish_failures, (unsigned long long)k.odometry_applied,
+                (unsigned long long)k.frames_applied, (unsigned long long)k.detections_applied,
+                (unsigned long long)k.commands_applied, (unsigned long long)k.tracks_born,
+                (unsigned long long)k.tracks_dropped, (unsigned long long)k.rejected_gate_detection,
+                (unsigned long long)k.rejected_non_finite, (unsigned long long)k.rejected_stale,
+                (unsigned long long)k.no_attitude, (unsigned long long)odometry_misses,
+                (unsigned long long)detection_misses, (unsigned long long)command_misses, inbox.dropped(),
+                estimator.snapshot().tracks.size());
+    for (const auto& t : estimator.snapshot().tracks) {
+      std::printf("track %s p_rel=%.3f,%.3f,%.3f v_rel=%.3f,%.3f,%.3f tracked=%d age_s=%.3f\n", t.drone.c_str(),
+                  t.p_rel_world_m.x(), t.p_rel_world_m.y(), t.p_rel_world_m.z(), t.v_rel_world_mps.x(),
+                  t.v_rel_world_mps.y(), t.v_rel_world_mps.z(), t.status == est::TrackStatus::kTracked ? 1 : 0,
+                  t.age_s);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orcamesh_estimator: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The detector and estimator shells over real DDS on loopback (the mesh's localhost mode),
+# each a separate process, fed by the real simulator: drone1 and drone2 hover 4 m apart facing
+# each other (hover_pair.yaml). Checks:
+#  - the detector takes its intrinsics from camera_info, publishes one Detections per frame and
+#    sees drone2's tags;
+#  - the estimator tracks drone2 at the true relative position (+4 m along world x) and
+#    publishes relative states at about the odometry + frame rate;
+#  - after the simulator stops, the estimator reports its odometry deadline miss, and both
+#    shells exit cleanly on SIGINT / SIGTERM with exit code 0.
+set -euo pipefail
+sim=$1
+detector=$2
+estimator=$3
+scenario=$4
+det_cfg=$5
+est_cfg=$6
+domain=$(( 100 + RANDOM % 100 ))
+out=$(mktemp -d)
+trap 'kill -9 ${sim_pid:-0} ${det_pid:-0} ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
+
+"$sim" --scenario "$scenario" --duration 0 --domain "$domain" >"$out/sim.out" 2>"$out/sim.err" &
+sim_pid=$!
+"$detector" --config "$det_cfg" --domain "$domain" >"$out/det.out" 2>"$out/det.err" &
+det_pid=$!
+"$estimator" --config "$est_cfg" --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
+est_pid=$!
+sleep 6
+kill -INT "$sim_pid"
+sim_rc=0
+wait "$sim_pid" || sim_rc=$?
+sleep 1   # > the estimator's 0.2 s odometry deadline
+kill -TERM "$est_pid"
+est_rc=0
+wait "$est_pid" || est_rc=$?
+kill -INT "$det_pid"
+det_rc=0
+wait "$det_pid" || det_rc=$?
+echo "--- detector"; cat "$out/det.out" "$out/det.err"
+echo "--- estimator"; cat "$out/est.out" "$out/est.err"
+
+fail=0
+check() { # name min max value
+  if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
+    echo "ok   $1 = $4 in [$2, $3]"
+  else
+    echo "FAIL $1 = '$4' not in [$2, $3]"; fail=1
+  fi
+}
+field() { sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p" "$out/$1" | head -1; }
+check "sim exit code" 0 0 "$sim_rc"
+check "detector exit code" 0 0 "$det_rc"
+check "estimator exit code" 0 0 "$est_rc"
+check "detector frames published (~30 Hz for ~5 s)" 90 200 "$(field det.out published)"
+check "detector frames without intrinsics" 0 5 "$(field det.out no_intrinsics)"
+check "detector camera_info updates" 1 1 "$(field det.out camera_info_updates)"
+check "detections (drone2's front tag in about every frame)" 80 400 "$(field det.out detections)"
+check "estimator tracks born" 1 1 "$(field est.out tracks_born)"
+check "estimator states published" 200 2000 "$(field est.out published)"
+check "estimator detections applied" 80 400 "$(field est.out detections_applied)"
+check "estimator odometry deadline misses after the sim stopped" 1 100 "$(field est.out deadline_misses_odometry)"
+track=$(grep "^track drone2 " "$out/est.out" || true)
+p=$(sed -n 's/.*p_rel=\([^ ]*\).*/\1/p' <<<"$track")
+check "p_rel x of drone2 (m, truth 4.0)" 3.8 4.2 "$(cut -d, -f1 <<<"$p")"
+check "p_rel y of drone2 (m, truth 0.0)" -0.15 0.15 "$(cut -d, -f2 <<<"$p")"
+check "p_rel z of drone2 (m, truth 0.0)" -0.15 0.15 "$(cut -d, -f3 <<<"$p")"
+grep -q "odometry deadline missed, withholding states" "$out/est.err" \
+  && echo "ok   estimator withholds states on the odometry deadline miss" \
+  || { echo "FAIL no odometry-deadline reaction logged"; fail=1; }
+exit $fail
