@@ -15,3 +15,16 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_detector)
   set_tests_properties(estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
                        PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
 endif()
+
+if(ORCAMESH_BUILD_TESTS)
+  # Reactions to lost odometry and lost detections, against a peer over real DDS on loopback.
+  add_executable(estimator_test_peer test/estimator_test_peer.cpp)
+  target_link_libraries(estimator_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  orcamesh_warnings(estimator_test_peer)
+  add_test(NAME estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/estimator_reactions_dds_test.sh
+                   $<TARGET_FILE:orcamesh_estimator> $<TARGET_FILE:estimator_test_peer>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/drone1.yaml)
+  set_tests_properties(estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# orcamesh_estimator's reactions to lost inputs, over real DDS on loopback, against a peer that
+# plays detector and flight controller (estimator_test_peer.cpp; phases there):
+#   A: tracked at 3 m (+ hull offset and camera offset along world x)
+#   B: odometry lost -> no relative_states at all (avoidance's deadline then makes it hover)
+#   C: odometry back -> states again
+#   D: detections lost -> states keep coming, drone2 coasts, and is dropped after drop_after_s
+set -euo pipefail
+estimator=$1
+peer=$2
+est_cfg=$3
+domain=$(( 100 + RANDOM % 100 ))
+out=$(mktemp -d)
+trap 'kill -9 ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
+
+"$estimator" --config "$est_cfg" --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
+est_pid=$!
+"$peer" --domain "$domain" >"$out/peer.out" 2>"$out/peer.err"
+kill -TERM "$est_pid"
+est_rc=0
+wait "$est_pid" || est_rc=$?
+cat "$out/peer.out" "$out/est.out" "$out/est.err"
+fail=0
+check() { # name min max value
+  if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
+    echo "ok   $1 = $4 in [$2, $3]"
+  else
+    echo "FAIL $1 = '$4' not in [$2, $3]"; fail=1
+  fi
+}
+field() { grep "^phase $1 " "$out/peer.out" | sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p"; }
+check "estimator exit code" 0 0 "$est_rc"
+check "A: states (60 + 30 Hz for 1.6 s)" 60 200 "$(field A states)"
+check "A: drone2 tracked" 1 1 "$(field A drone2_tracked)"
+check "A: p_rel x (m; 3 + 0.125 hull + 0.16 camera)" 3.15 3.42 "$(field A p_x)"
+check "B: states while odometry is lost" 0 0 "$(field B states)"
+check "C: states after odometry is back" 20 150 "$(field C states)"
+check "C: drone2 tracked" 1 1 "$(field C drone2_tracked)"
+check "D: states while detections are lost (odometry only)" 150 300 "$(field D states)"
+check "D: drone2 dropped at the end (tracks in the last state)" 0 0 "$(field D tracks)"
+grep -q "odometry deadline missed, withholding states" "$out/est.err" \
+  && echo "ok   withholding logged" || { echo "FAIL withholding not logged"; fail=1; }
+exit $fail
