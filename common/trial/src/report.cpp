@@ -50,7 +50,7 @@ std::pair<std::string, std::string> noncoop_pair(const ExperimentSpec& spec) {
   return {coop, other};
 }
 
-void write_trajectory(const TrialResult& t, const std::filesystem::path& p, std::vector<std::string>& written) {
+static void write_trajectory_file(const TrialResult& t, const std::filesystem::path& p, std::vector<std::string>& written) {
   std::ofstream out = open_out(p, written);
   out << "trial,seed,kind,drone,target,t_s,x_m,y_m,z_m,ux_mps,uy_mps,uz_mps\n";
   for (const scoring::DroneRecord& d : t.record.drones) {
@@ -69,6 +69,12 @@ void write_trajectory(const TrialResult& t, const std::filesystem::path& p, std:
 }
 
 }  // namespace
+
+std::string trajectory_csv_path_written(const TrialResult& t, const std::string& path) {
+  std::vector<std::string> written;
+  write_trajectory_file(t, path, written);
+  return written.front();
+}
 
 std::string table1_markdown(const BatchResult& b) {
   const scoring::OutcomeTable& t = b.table;
@@ -233,10 +239,10 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
   }
   if (b.spec.kind == ExperimentKind::HeadOn) {
     if (const auto k = first_trial_with(b, Outcome::ReciprocalDance)) {
-      write_trajectory(b.trials[*k], dir / "trajectory_dance.csv", written);
+      write_trajectory_file(b.trials[*k], dir / "trajectory_dance.csv", written);
     }
     if (const auto k = first_trial_with(b, Outcome::Smooth)) {
-      write_trajectory(b.trials[*k], dir / "trajectory_smooth.csv", written);
+      write_trajectory_file(b.trials[*k], dir / "trajectory_smooth.csv", written);
     }
   }
   if (b.spec.kind == ExperimentKind::NonCooperative) {

@@ -131,7 +131,9 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
       }
     }
 
-    if (t + 1e-12 >= next_pilot_s) {
+    // The pilots watch motion capture (as the pilot service does on rt/world/mocap): nothing
+    // before its first frame (seq 0 is an empty placeholder, not the world).
+    if (w.mocap().seq > 0 && t + 1e-12 >= next_pilot_s) {
       next_pilot_s += pilot_period;
       world::PilotView view;
       view.t_s = t;

@@ -110,6 +110,10 @@ TEST(Runner, HeadOnPairPassesWithoutCollisionAndBothTrackEachOther) {
   const auto& d1 = r.record.drone("drone1").truth.samples().back();
   const auto& d2 = r.record.drone("drone2").truth.samples().back();
   EXPECT_GT(d1.p_world_m.x(), d2.p_world_m.x());
+  // The pilots hold their altitude (about 2 m): nobody sinks to the floor.
+  for (const auto& d : r.record.drones) {
+    for (const auto& s : d.truth.samples()) ASSERT_NEAR(s.p_world_m.z(), 2.0, 0.3) << d.name << " at " << s.stamp_s;
+  }
   // Motion capture at 100 Hz, frames at 30 Hz per drone.
   const double t = r.stats.simulated_s;
   EXPECT_NEAR(static_cast<double>(r.record.drone("drone1").truth.samples().size()), 100.0 * t, 2.0);
@@ -127,8 +131,12 @@ TEST(Runner, NonCooperativeDroneNeverTracksAndTheOtherAvoidsAlone) {
   EXPECT_TRUE(r.record.drone("drone2").estimates.empty());
   EXPECT_TRUE(r.pairs[0].a_tracked_b);
   EXPECT_FALSE(r.pairs[0].separation.collision);
-  const scoring::HalvingFit f = convergence_fit(r, "drone1", "drone2", 0.02);
-  EXPECT_GT(f.used, 0u);
+  EXPECT_TRUE(r.pairs[0].a_tracked_b);
+  // The cooperative drone had to avoid the hovering one (it was in its velocity obstacle).
+  bool in_vo = false;
+  for (const auto& c : r.record.drone("drone1").corrections) in_vo = in_vo || c.in_velocity_obstacle;
+  EXPECT_TRUE(in_vo);
+  EXPECT_LT(r.pairs[0].separation.min_center_distance_m, 1.5);
 }
 
 TEST(Batch, SameSeedsGiveTheSameTableWhateverTheThreadCount) {

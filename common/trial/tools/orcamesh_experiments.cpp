@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress bar");
   app.add_option("--readme", readme, "replace the experiments block of this README with the results");
   app.add_option("--python", python, "python3 with matplotlib");
-  bool readme_only = false;
+  bool readme_only = false, dump_all = false;
+  app.add_flag("--dump-trials", dump_all, "also write every trial's truth and corrections (trial_K.csv)");
   app.add_flag("--readme-only", readme_only, "run nothing: copy OUT/results.md into --readme");
   CLI11_PARSE(app, argc, argv);
   if (readme_only) {
@@ -176,6 +177,13 @@ int main(int argc, char** argv) {
     trial::BatchResult b = trial::run_batch(spec, opt);
     const fs::path dir = out / spec.name;
     trial::write_report(b, dir.string());
+    if (dump_all) {
+      for (const trial::TrialResult& t : b.trials) {
+        if (t.error.empty()) {
+          trial::trajectory_csv_path_written(t, (dir / ("trial_" + std::to_string(t.index) + ".csv")).string());
+        }
+      }
+    }
     std::cout << spec.name << ": " << b.trials.size() << " trials in " << b.wall_time_s << " s wall ("
               << b.simulated_time_s << " s simulated), " << b.table.total_collisions() << " collisions, " << b.failed
               << " failed\n";

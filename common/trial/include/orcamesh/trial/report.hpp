@@ -47,6 +47,10 @@ std::optional<std::size_t> first_trial_with(const BatchResult& batch, scoring::O
 scoring::HalvingFit convergence_fit(const TrialResult& trial, const std::string& observer, const std::string& target,
                                     double floor_mps);
 
+/// Writes one trial's truth (100 Hz) and correction pushes as CSV (the trajectory_*.csv format);
+/// returns the path.
+std::string trajectory_csv_path_written(const TrialResult& trial, const std::string& path);
+
 /// Writes every file listed above into dir (created when missing). Returns the paths written.
 /// Throws std::runtime_error naming a file that cannot be written.
 std::vector<std::string> write_report(const BatchResult& batch, const std::string& dir);

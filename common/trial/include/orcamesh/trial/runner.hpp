@@ -9,8 +9,8 @@
 //   1. world.step(1 / physics_rate_hz): dynamics; sensor ticks due at the new time.
 //   2. motion capture tick  -> truth recorded (never shown to a drone).
 //   3. odometry tick        -> DronePipeline::on_odometry (estimator and avoidance).
-//   4. pilot tick (preferred_rate_hz) -> each pilot's preferred velocity
-//                           -> DronePipeline::on_preferred.
+//   4. pilot tick (preferred_rate_hz, from the first motion-capture frame on: a pilot watches
+//      motion capture) -> each pilot's preferred velocity -> DronePipeline::on_preferred.
 //   5. camera tick          -> world.render_camera -> DronePipeline::on_image (detector ->
 //                              estimator -> avoidance) -> the command is handed to the world
 //                              latency_s later (world.set_command), stamped with the image's
