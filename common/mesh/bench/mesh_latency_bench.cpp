@@ -1,7 +1,7 @@
 // Latency of the mesh library vs a plain Fast DDS pair with the same QoS, between two processes
 // on this host (localhost mode: shared memory + UDP on loopback), in the same run.
 //
-//   mesh_latency_bench [--rounds 2] [--samples 200] [--rate-hz 30] [--domain 201]
+//   mesh_latency_bench [--rounds 4] [--samples 150] [--rate-hz 30] [--domain 201] [--rt]
 //
 // For each message (a small TwistStamped on the control QoS; a 640x360 mono8 Image on the
 // sensor QoS) and each implementation (library; plain Fast DDS with the same participant
@@ -125,7 +125,10 @@ fdds::DomainParticipant* plain_participant(int domain, const std::string& qos_fi
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->sendBufferSize = udp->receiveBufferSize = 4u << 20;
   udp->interfaceWhiteList = {"127.0.0.1"};
+  udp->maxInitialPeersRange = 32;
   q.transport().user_transports = {shm, udp};
+  q.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(5, 0);
+  q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
   frtps::Locator_t l;
   l.kind = LOCATOR_KIND_UDPv4;
   frtps::IPLocator::setIPv4(l, "127.0.0.1");
@@ -295,7 +298,7 @@ std::string read_line(FILE* f) {  // a whole line, however long ("" at end of ou
 int main(int argc, char** argv) {
   CLI::App app{"mesh latency bench: library vs plain Fast DDS, two processes, same QoS"};
   std::string role = "parent", impl = "lib", msg = "small";
-  int samples = 200, rounds = 2, domain = 201;
+  int samples = 150, rounds = 4, domain = 201;
   double rate_hz = 30.0;
   app.add_option("--samples", samples, "measured samples per case and round (after 30 warm-up ones)");
   app.add_option("--rounds", rounds, "rounds; lib and plain alternate which goes first");
@@ -391,7 +394,8 @@ int main(int argc, char** argv) {
       const auto& v = all[m + " " + i];
       const std::string name = (m == "small" ? "TwistStamped (control)" : "Image 640x360 mono8 (sensor)") +
                                std::string(i == "lib" ? " lib" : " plain");
-      std::printf("%-34s %8zu %12.1f %12.1f\n", name.c_str(), v.size(), pct(v, 0.5), pct(v, 0.99));
+      std::printf("%-34s %8zu %12.1f %12.1f   max %.1f\n", name.c_str(), v.size(), pct(v, 0.5), pct(v, 0.99),
+                  v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()));
     }
     const auto& l = all[m + " lib"];
     const auto& p = all[m + " plain"];

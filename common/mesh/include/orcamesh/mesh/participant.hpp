@@ -112,9 +112,13 @@ class Writer {
     if (!core_) throw std::logic_error("orcamesh::mesh::Writer: empty handle");
     return detail::writer_write(*core_, const_cast<Msg*>(&sample));
   }
+  /// Counters (all zero for an empty handle).
   EndpointStats stats() const { return core_ ? detail::writer_stats(*core_) : EndpointStats{}; }
-  /// Full DDS topic name, e.g. "rt/drone1/cmd_velocity".
-  const std::string& topic() const { return detail::writer_topic(*core_); }
+  /// Full DDS topic name, e.g. "rt/drone1/cmd_velocity". Throws std::logic_error on an empty handle.
+  const std::string& topic() const {
+    if (!core_) throw std::logic_error("orcamesh::mesh::Writer: empty handle");
+    return detail::writer_topic(*core_);
+  }
   explicit operator bool() const { return core_ != nullptr; }
 
  private:
@@ -163,7 +167,11 @@ class Reader {
   }
 
   EndpointStats stats() const { return core_ ? detail::reader_stats(*core_) : EndpointStats{}; }
-  const std::string& topic() const { return detail::reader_topic(*core_); }
+  /// Full DDS topic name. Throws std::logic_error on an empty handle.
+  const std::string& topic() const {
+    if (!core_) throw std::logic_error("orcamesh::mesh::Reader: empty handle");
+    return detail::reader_topic(*core_);
+  }
   explicit operator bool() const { return core_ != nullptr; }
 
  private:
