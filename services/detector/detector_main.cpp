@@ -14,6 +14,7 @@
 // Intrinsics: from the config's `camera:` section, replaced by every camera_info sample of the
 // image's size (distortion ignored: the core assumes rectified images). Frames that arrive
 // before any intrinsics are counted and dropped.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgproc.hpp>
@@ -59,7 +61,18 @@ constexpr const char* kHelp =
 struct Counters {
   std::uint64_t frames_in = 0, frames_published = 0, publish_failures = 0, no_intrinsics = 0, bad_images = 0;
   std::uint64_t detections = 0, camera_info_updates = 0;
+  std::vector<double> detect_ms, frame_ms;  // core only; whole frame in this process (take -> written)
 };
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return -1.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // The grey view of an Image message: wraps mono8 data without copying, converts the others.
 bool grey_of(const sensor_msgs::msg::Image& img, cv::Mat& storage, cv::Mat& grey) {
@@ -198,13 +211,16 @@ int main(int argc, char** argv) {
     Counters n;
     const auto start = std::chrono::steady_clock::now();
     cv::Mat storage, grey;
-    auto process = [&](const cv::Mat& image, double stamp_s, const builtin_interfaces::msg::Time& stamp) {
+    auto process = [&](const cv::Mat& image, double stamp_s, const builtin_interfaces::msg::Time& stamp,
+                       std::chrono::steady_clock::time_point taken) {
       ++n.frames_in;
       if (!have_camera) {
         ++n.no_intrinsics;
         return;
       }
+      const auto t0 = std::chrono::steady_clock::now();
       const vision::DetectionFrame f = detector.detect(image, stamp_s);
+      if (n.detect_ms.size() < 100000) n.detect_ms.push_back(ms_since(t0));
       if (f.status != vision::FrameStatus::kOk) {
         ++n.bad_images;
         return;
@@ -212,6 +228,7 @@ int main(int argc, char** argv) {
       n.detections += f.detections.size();
       if (writer.write(to_message(f, drone, params.family, detector.params().camera, stamp))) ++n.frames_published;
       else ++n.publish_failures;
+      if (n.frame_ms.size() < 100000) n.frame_ms.push_back(ms_since(taken));
     };
 
     while (!stop.requested()) {
@@ -226,7 +243,7 @@ int main(int argc, char** argv) {
           const double wait_s = frame.stamp_s - mesh::wall_now_s();
           if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait_s, 1.0)));
         }
-        process(frame.image, frame.stamp_s, mesh::from_seconds(frame.stamp_s));
+        process(frame.image, frame.stamp_s, mesh::from_seconds(frame.stamp_s), std::chrono::steady_clock::now());
         continue;
       }
       if (auto info = info_slot.try_take()) {
@@ -240,21 +257,23 @@ int main(int argc, char** argv) {
       }
       std::optional<sensor_msgs::msg::Image> img = image_slot.wait_take(std::chrono::milliseconds(100));
       if (!img) continue;
+      const auto taken = std::chrono::steady_clock::now();
       if (!grey_of(*img, storage, grey)) {
         ++n.bad_images;
         continue;
       }
-      process(grey, mesh::to_seconds(img->header().stamp()), img->header().stamp());
+      process(grey, mesh::to_seconds(img->header().stamp()), img->header().stamp(), taken);
     }
     image_slot.close();
     info_slot.close();
     std::printf("detector %s: frames_in=%llu published=%llu detections=%llu no_intrinsics=%llu bad_images=%llu "
-                "publish_failures=%llu skipped_frames=%zu camera_info_updates=%llu\n",
+                "publish_failures=%llu skipped_frames=%zu camera_info_updates=%llu median_detect_ms=%.3f "
+                "median_frame_ms=%.3f\n",
                 drone.c_str(), static_cast<unsigned long long>(n.frames_in),
                 static_cast<unsigned long long>(n.frames_published), static_cast<unsigned long long>(n.detections),
                 static_cast<unsigned long long>(n.no_intrinsics), static_cast<unsigned long long>(n.bad_images),
                 static_cast<unsigned long long>(n.publish_failures), image_slot.overwritten(),
-                static_cast<unsigned long long>(n.camera_info_updates));
+                static_cast<unsigned long long>(n.camera_info_updates), median_of(n.detect_ms), median_of(n.frame_ms));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_detector: %s\n", e.what());
