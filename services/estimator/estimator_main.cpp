@@ -65,7 +65,7 @@ constexpr const char* kHelp =
     "  pixel_sigma_px, distance_sigma_abs_m, distance_sigma_rel, hull_offset_m,\n"
     "  initial_own_velocity_sigma_mps, initial_other_velocity_sigma_mps, gate_chi2_detection,\n"
     "  gate_chi2_odometry, reinit_after_rejections, coast_after_s, drop_after_s, max_sample_lag_s,\n"
-    "  attitude_buffer_s, max_tracks} (see common/estimation/include/orcamesh/estimation/params_yaml.hpp).\n"
+    "  max_time_jump_s, attitude_buffer_s, max_tracks} (see common/estimation/include/orcamesh/estimation/params_yaml.hpp).\n"
     "Exit: SIGINT/SIGTERM stop it cleanly and print its counters.";
 
 enum class Lost { odometry, detections, command };
