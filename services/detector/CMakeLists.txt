@@ -10,3 +10,16 @@ if(ORCAMESH_BUILD_BENCHMARKS)
   target_link_libraries(detector_service_bench PRIVATE orcamesh::mesh CLI11::CLI11 apriltag::apriltag)
   orcamesh_warnings(detector_service_bench)
 endif()
+
+if(ORCAMESH_BUILD_TESTS)
+  # The VideoCapture path: a generated video file instead of the camera topic.
+  add_executable(detector_make_test_video test/make_test_video.cpp)
+  target_link_libraries(detector_make_test_video PRIVATE orcamesh::vision opencv_imgproc opencv_videoio)
+  orcamesh_warnings(detector_make_test_video)
+  add_test(NAME detector.file_source_publishes_every_frame_also_empty_ones_and_finds_the_tags
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/detector_file_source_test.sh
+                   $<TARGET_FILE:orcamesh_detector> $<TARGET_FILE:detector_make_test_video>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/file_source.yaml)
+  set_tests_properties(detector.file_source_publishes_every_frame_also_empty_ones_and_finds_the_tags
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+endif()
