@@ -1,8 +1,11 @@
 # Every drone's detector in the deployment (deploy/compose/drone.yaml):
 #   orcamesh_detector --config /etc/orcamesh/config/detector.yaml --drone droneN ...
-# Drone-agnostic: the drone comes from --drone; no camera: section, so the intrinsics come from
-# rt/<drone>/camera/camera_info. Values as services/detector/drone1.yaml; the tag map covers
+# Drone-agnostic: the drone comes from --drone. The camera is the simulator's default (640x360,
+# 92 deg horizontal field of view); without a camera: section this build of the detector
+# refuses the file (its default intrinsics do not validate). Values as
+# services/detector/drone1.yaml; the tag map covers
 # drone1..drone8 in the simulator's default layout (drone k carries ids 4(k-1) .. 4(k-1)+3).
+camera: {width_px: 640, height_px: 360, hfov_deg: 92}
 detector:
   family: tag36h11
   decimate: 1.0
