@@ -10,7 +10,8 @@ with r, h the contact ellipsoids' horizontal radius and half height from the dat
 table (exact for identical z-aligned ellipsoids, whose Minkowski sum is the ellipsoid with the
 summed semi-axes: contact iff d < 1). Exit 1 when d < 1 (a collision), when there are fewer
 than 100 frames, or, with --hover-stale DRONE, when that drone's avoidance never reported
-its stale-relative-states hover (mode 3, avoidance::Mode::kHoverStaleRelative).
+its stale-relative-states hover (mode_reason "hover_stale_relative",
+avoidance::Mode::kHoverStaleRelative).
 """
 import argparse
 import itertools
@@ -48,7 +49,8 @@ if best_norm < 1.0:
     print("truth: FAIL: collision")
     ok = False
 if a.hover_stale:
-    n = con.execute("select count(*) from avoidance where drone = ? and mode = 3", (a.hover_stale,)).fetchone()[0]
+    n = con.execute("select count(*) from avoidance where drone = ? and mode_reason = 'hover_stale_relative'",
+                    (a.hover_stale,)).fetchone()[0]
     print(f"truth: {a.hover_stale} avoidance status rows in stale-relative hover: {n}")
     ok = ok and n > 0
 drops = list(con.execute("select table_name, dropped from drops where dropped > 0"))
