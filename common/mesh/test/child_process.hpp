@@ -1,6 +1,6 @@
 #pragma once
 // A child process for the mesh tests: spawned with its stdout (and stderr) on a pipe, read
-// line by line with a time budget, killed (if still running) and reaped by the destructor.
+// line by line with a time budget, stopped (if still running) and reaped by the destructor.
 
 #include <fcntl.h>
 #include <poll.h>
@@ -36,11 +36,21 @@ class ChildProcess {
     ::close(fds[1]);
     fd_ = fds[0];
   }
+  /// A child still running gets SIGTERM (a clean exit removes its shared-memory segments),
+  /// then SIGKILL after 3 s.
   ~ChildProcess() {
     if (!exit_status_) {
-      ::kill(pid_, SIGKILL);
+      ::kill(pid_, SIGTERM);
       int st = 0;
-      ::waitpid(pid_, &st, 0);
+      bool gone = false;
+      for (int i = 0; i < 300 && !gone; ++i) {
+        gone = ::waitpid(pid_, &st, WNOHANG) == pid_;
+        if (!gone) ::usleep(10000);
+      }
+      if (!gone) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &st, 0);
+      }
     }
     if (fd_ >= 0) ::close(fd_);
   }

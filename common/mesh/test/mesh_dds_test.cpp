@@ -242,13 +242,14 @@ TEST(MeshDds, WriterKilled_ReaderLivelinessEventWithinLeasePlus100ms) {
   cfg.domain_id = test_domain();
   cfg.drone = test_drone();
   cfg.stats_period_s = 0;
+  cfg.transport = mesh::TransportMode::udp;  // a SIGKILLed process would leave SHM segments behind
   mesh::Participant p(cfg, "liveliness_check");
   EventRecorder rec;
   auto reader = recording_reader(p, rec, 10.0, kLease);
   Clock::time_point killed;
   {
     ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone,
-                                  {"--topics", "cmd_velocity", "--rate-hz", "50", "--duration-s", "20"}));
+                                  {"--topics", "cmd_velocity", "--rate-hz", "50", "--duration-s", "20", "--transport", "udp"}));
     ASSERT_TRUE(rec.wait(10s, [&] { return rec.samples.size() >= 10; })) << writer.output();
     {
       std::lock_guard l(rec.m);
@@ -262,8 +263,6 @@ TEST(MeshDds, WriterKilled_ReaderLivelinessEventWithinLeasePlus100ms) {
   std::lock_guard l(rec.m);
   EXPECT_LE(since(killed, rec.liveliness_lost_events.front()), kLease + 0.1);
   EXPECT_GE(reader.stats().liveliness_losses, 1u);
-  // A killed process leaves its segments behind; remove the unused ones.
-  run_shell("fastdds shm clean >/dev/null 2>&1");
 }
 
 TEST(MeshDds, MalformedSamples_CountedAndNeverDelivered) {
@@ -511,10 +510,12 @@ TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
   const int port = 12000 + ::getpid() % 5000;
   const std::string server_addr = "127.0.0.1:" + std::to_string(port);
   {
-    ChildProcess server(in_ns({"fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}));
+    // The server binary itself (the `fastdds discovery` wrapper does not pass SIGTERM on).
+    ChildProcess server(in_ns({"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}));
     const int domain = test_domain();
     const std::string drone = test_drone();
-    const std::vector<std::string> mode = {"--discovery", "server", "--discovery-server", server_addr};
+    const std::vector<std::string> mode = {"--discovery", "server", "--discovery-server", server_addr, "--transport",
+                                           "udp"};
     auto rargs = peer_args("read", domain, drone, {"--duration-s", "15", "--min-samples", "3"});
     rargs.insert(rargs.end(), mode.begin(), mode.end());
     auto wargs = peer_args("write", domain, drone, {"--duration-s", "20"});
@@ -531,7 +532,7 @@ TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
     }
     writer.signal(SIGTERM);
     EXPECT_TRUE(writer.wait(10s).has_value());
-    server.signal(SIGINT);
+    server.signal(SIGTERM);
     server.wait(5s);
   }
 }
