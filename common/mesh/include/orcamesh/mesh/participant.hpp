@@ -252,8 +252,11 @@ class Participant {
     std::vector<std::string> default_unicast;
     std::vector<std::string> default_multicast;
   };
-  /// The locators this participant announces in discovery. Throws MeshError when they are not
-  /// known within `timeout`.
+  /// The locators this participant announces in discovery (its metatraffic and user-data
+  /// locator lists). Fast DDS 2.9 does not expose them through the DDS API, so the first call
+  /// creates a short-lived probe participant ("<drone>/<name>_locator_probe", same discovery
+  /// settings) that receives this participant's announcement; later calls return the cached
+  /// lists. Throws MeshError when they are not known within `timeout`.
   Locators local_locators(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) const;
 
   /// What this participant has discovered (participants, writers, readers). Valid for the
