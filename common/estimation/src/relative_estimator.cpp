@@ -163,14 +163,24 @@ void RelativeEstimator::predict(double dt) {
 
   const double qi = params_.own_accel_psd, qm = params_.other_accel_psd;
   const double dt2 = dt * dt, dt3 = dt2 * dt;
+  // Own-velocity noise through the lag: v gains e^{-k s}, every p_k gains -(1 - e^{-k s}) / k of
+  // a kick s before the end of the step; integrated over the step (exact; the k -> 0 limits
+  // dt, -dt^2/2, dt^3/3 when k dt is tiny or the velocity is held).
+  double q_vv = qi * dt, q_pv = -qi * dt2 / 2.0, q_pp = qi * dt3 / 3.0;
+  if (!hold && k * dt > 1e-4) {
+    const double e1 = -std::expm1(-k * dt), e2 = -std::expm1(-2.0 * k * dt);  // 1 - e^{-k dt}, 1 - e^{-2k dt}
+    q_vv = qi * e2 / (2.0 * k);
+    q_pv = -qi / k * (e1 / k - e2 / (2.0 * k));
+    q_pp = qi / (k * k) * (dt - 2.0 * e1 / k + e2 / (2.0 * k));
+  }
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(n, n);
   const Mat3 eye = Mat3::Identity();
-  q.block<3, 3>(kOwn, kOwn) = (hold ? qi * dt : qi * (1.0 - a * a) / (2.0 * k)) * eye;
+  q.block<3, 3>(kOwn, kOwn) = q_vv * eye;
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     const int o = track_offset(t);
-    q.block<3, 3>(o, kOwn) = -qi * dt2 / 2.0 * eye;
-    q.block<3, 3>(kOwn, o) = -qi * dt2 / 2.0 * eye;
-    for (std::size_t l = 0; l < tracks_.size(); ++l) q.block<3, 3>(o, track_offset(l)) += qi * dt3 / 3.0 * eye;
+    q.block<3, 3>(o, kOwn) = q_pv * eye;
+    q.block<3, 3>(kOwn, o) = q_pv * eye;
+    for (std::size_t l = 0; l < tracks_.size(); ++l) q.block<3, 3>(o, track_offset(l)) += q_pp * eye;
     q.block<3, 3>(o, o) += qm * dt3 / 3.0 * eye;
     q.block<3, 3>(o, o + 3) = qm * dt2 / 2.0 * eye;
     q.block<3, 3>(o + 3, o) = qm * dt2 / 2.0 * eye;

@@ -440,6 +440,29 @@ TEST(RelativeEstimator, GivenOneSampleFarInTheFutureThenItIsRefusedAndLaterSampl
   EXPECT_DOUBLE_EQ(*est.time_s(), 100.04);
 }
 
+TEST(RelativeEstimator, GivenNoMeasurementsThenOneLongPredictionEqualsManyShortOnesBecauseTheDiscretisationIsExact) {
+  EstimatorParams params = test_params();
+  params.drop_after_s = 100.0;
+  RelativeEstimator a(params);
+  a.add_odometry({0.0, Vec3(0.2, 0.0, 0.0), Quat::Identity()});
+  a.add_command({0.0, Vec3(1.0, 0.5, 0.0)});
+  DetectionFrame f;
+  f.stamp_s = 0.01;
+  TagDetection d;
+  d.drone = "drone2";
+  d.centre_px = Eigen::Vector2d(300.0, 170.0);
+  d.distance_m = 4.0;
+  f.detections.push_back(d);
+  ASSERT_EQ(a.add_detections(f).detections[0], Outcome::kApplied);
+  RelativeEstimator b = a;
+  // WHEN one copy predicts 0.4 s in one step and the other in 40 steps (command still fresh)
+  ASSERT_EQ(a.advance_to(0.41), Outcome::kApplied);
+  for (int i = 1; i <= 40; ++i) ASSERT_EQ(b.advance_to(0.01 + 0.01 * i), Outcome::kApplied);
+  // THEN mean and covariance agree to rounding
+  EXPECT_LT((a.state() - b.state()).norm(), 1e-12);
+  EXPECT_LT((a.covariance() - b.covariance()).norm(), 1e-12 * a.covariance().norm());
+}
+
 TEST(RelativeEstimator, GivenSamplesOlderThanTheLagLimitThenTheyAreRejectedAsStale) {
   EstimatorParams params = test_params();
   params.max_sample_lag_s = 0.1;

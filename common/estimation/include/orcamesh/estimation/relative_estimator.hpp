@@ -24,9 +24,12 @@
 //   v_i' = a v_i + (1 - a) v_i*
 //   p_k' = p_k + dt w_k - b v_i - (dt - b) v_i*
 //   w_k' = w_k
-// Process noise over dt (per axis; exact for w_k, and for v_i as k -> 0):
-//   Q[v_i,v_i] = q_i (1 - a^2) / (2k)   Q[p_k,v_i] = -q_i dt^2/2   Q[p_k,p_l] += q_i dt^3/3
+// Process noise over dt (per axis, exact), with a2 = exp(-2k dt):
+//   Q[v_i,v_i] = q_i (1 - a2) / (2k)
+//   Q[p_k,v_i] = -q_i / k ((1 - a) / k - (1 - a2) / (2k))                  (-> -q_i dt^2/2)
+//   Q[p_k,p_l] += q_i / k^2 (dt - 2 (1 - a) / k + (1 - a2) / (2k))  all k, l (-> q_i dt^3/3)
 //   Q[p_k,p_k] += M dt^3/3              Q[p_k,w_k] = M dt^2/2      Q[w_k,w_k] = M dt
+// (the k -> 0 limits in brackets are used when k dt < 1e-4 or the velocity is held).
 //
 // ## Measurement models
 // Odometry (60 Hz): z = v_i + n, n ~ N(0, odometry_velocity_sigma^2 I); H = [I 0 ...].
