@@ -51,6 +51,7 @@ PY
     mh_stop_all
     echo "=== $n drones"
     python3 "$here/resources.py" "$MH_RUN"
+    # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
 import glob, json, sys
@@ -61,12 +62,14 @@ det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n +
 ages = [t.get(f"rt/drone{k}/cmd_velocity", {}).get("age_ms", {}) for k in range(1, n + 1)]
 med = max((a.get("median") or 0) for a in ages)
 p99 = max((a.get("p99") or 0) for a in ages)
-cpu = 0.0
+cpu, wall = 0.0, 0.0
 for f in glob.glob(run + "/*/status.json"):
-    cpu += sum(s.get("cpu_s", 0) for s in json.load(open(f))["services"])
+    for s in json.load(open(f))["services"]:
+        cpu += s.get("cpu_s", 0)
+        wall = max(wall, s.get("wall_s", 0))
 realtime = slips == "0" and all(d and abs(d - 30) <= 3 for d in det) and p99 < 33
 print(f"N={n}: sim slips {slips}, detections Hz {['%.1f' % d if d else '-' for d in det]}, "
-      f"cmd age median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s / 20 s, "
+      f"cmd age median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
       f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")
 PY
     rm -rf "$MH_RUN"
