@@ -7,7 +7,8 @@
 #
 #   deploy/run-mesh.sh [BUILD_DIR] [SCENARIO]      default: build, head_on
 #   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...).
-# Logs: run/<utc>/{world,droneN}/<service>.log
+# Logs: BUILD_DIR/run/<utc>/{world,droneN}/<service>.log (or $ORCAMESH_MESH_RUN/...); the
+# DDS domain is $ORCAMESH_DOMAIN (default 0).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
@@ -15,7 +16,7 @@ scenario=${2:-head_on}
 scenario_file="$root/deploy/scenarios/${scenario%.yaml}.yaml"
 [ -f "$scenario_file" ] || { echo "run-mesh: no scenario $scenario_file" >&2; exit 2; }
 launch="$build/common/launcher/orcamesh_launch"
-run="$root/run/$(date -u +%Y%m%dT%H%M%SZ)"
+run=${ORCAMESH_MESH_RUN:-$build/run/$(date -u +%Y%m%dT%H%M%SZ)}
 mkdir -p "$run/db"
 
 drones=$(python3 -c 'import sys, yaml; print(" ".join(d["name"] for d in yaml.safe_load(open(sys.argv[1]))["drones"]))' "$scenario_file")
@@ -43,7 +44,7 @@ mkdir -p "$run/world"
 world_pid=$!
 
 echo "run-mesh: $scenario with drones: $drones; logs in $run"
-"$build/services/monitor/orcamesh_monitor" --discovery localhost --once --warmup 4 --duration 8 \
+"$build/services/monitor/orcamesh_monitor" --discovery localhost --domain "${ORCAMESH_DOMAIN:-0}" --once --warmup 4 --duration 8 \
   --check-isolation --json "$run/monitor.json" || true
 wait "$world_pid" || true
 stop

@@ -1,0 +1,11 @@
+# One drone pair's whole control path on this host: every service a separate process, started
+# from deploy/compose/{world,drone}.yaml through orcamesh_launch by deploy/run-mesh.sh.
+# Serial: the flight loads both cores and runs in real time.
+add_executable(control_path_latency control_path_latency.cpp)
+target_link_libraries(control_path_latency PRIVATE orcamesh::mesh CLI11::CLI11)
+orcamesh_warnings(control_path_latency)
+
+add_test(NAME pipeline.two_drones_head_on_pass_without_collision_resume_pilot_velocity_topics_isolated
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/head_on_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline.two_drones_head_on_pass_without_collision_resume_pilot_velocity_topics_isolated
+                     PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
