@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/pilot.hpp"
 #ifdef ORCAMESH_HAVE_GAMEPAD
 #include "orcamesh/gamepad/gamepad.hpp"
@@ -53,7 +54,10 @@ int main(int argc, char** argv) {
   double view_timeout_s = 0.5;
   bool use_gamepad = false;
   int gamepad_index = -1;
-  app.add_option("--scenario", scenario_path, "scenario YAML file: the pilot of --drone is taken from it")->required();
+  std::size_t trial = 0;
+  app.add_option("--scenario", scenario_path, "scenario or experiment YAML file: the pilot of --drone is taken from it")
+      ->required();
+  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario file), as orcamesh_sim --trial");
   app.add_option("--rate", rate_hz, "publication rate, Hz (>= 10)")->check(CLI::Range(10.0, 1000.0));
   app.add_option("--view-timeout", view_timeout_s, "a mocap view older than this (s) counts as lost: publish zero")
       ->check(CLI::Range(0.05, 10.0));
@@ -65,8 +69,8 @@ int main(int argc, char** argv) {
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
-    const world::Scenario sc = world::load_scenario_file(scenario_path);
     mesh::MeshConfig cfg = mesh_options.resolve();
+    const world::Scenario sc = orcamesh::trial::load_drone_setup(scenario_path, cfg.drone, trial).scenario;
     const std::size_t self = sc.index_of(cfg.drone);
     world::PilotSpec spec = sc.drones[self].pilot;
     if (use_gamepad) spec.type = world::PilotSpec::Type::gamepad;

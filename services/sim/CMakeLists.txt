@@ -1,6 +1,6 @@
 # orcamesh_sim: the simulated world on the mesh (thin shell over orcamesh::world).
 add_executable(orcamesh_sim sim_main.cpp)
-target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::mesh CLI11::CLI11)
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::trial orcamesh::mesh CLI11::CLI11)
 orcamesh_warnings(orcamesh_sim)
 install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
 
@@ -15,4 +15,14 @@ if(ORCAMESH_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml $<TARGET_FILE:orcamesh_pilot>)
   set_tests_properties(sim.peer_gets_images_odometry_mocap_at_their_rates_commands_move_the_drone_pilot_publishes
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+  # Regression: the sim ends by itself every time while commands flood in (teardown hang).
+  add_executable(sim_flood_peer test/sim_flood_peer.cpp)
+  target_link_libraries(sim_flood_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  orcamesh_warnings(sim_flood_peer)
+  add_test(NAME sim.ends_by_itself_with_final_line_in_every_run_while_commands_flood_in
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/sim_teardown_test.sh
+                   $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:sim_flood_peer>
+                   ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml 12)
+  set_tests_properties(sim.ends_by_itself_with_final_line_in_every_run_while_commands_flood_in
+                       PROPERTIES LABELS "mesh" TIMEOUT 400 RUN_SERIAL TRUE)
 endif()

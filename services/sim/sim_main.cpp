@@ -16,6 +16,10 @@
 // Time: every published stamp is epoch + world time, where epoch is the wall clock at start;
 // with --rate-factor 1 the stamps are wall time. Commands are mapped back with the same epoch,
 // so services that stamp their output with their input's stamp work at any rate factor.
+//
+// --scenario may also be an experiment file (root key `experiment:`): then --trial K flies
+// exactly trial K of the in-process runner (trial::trial_scenario(): its seed, start offsets
+// and pilot speeds), as the drone services do through trial::load_drone_setup.
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -26,7 +30,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "orcamesh/config/config.hpp"
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/trial/experiment.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -94,6 +100,21 @@ nav_msgs::msg::Odometry odometry_msg(const world::OdometrySample& o, const std::
   return m;
 }
 
+/// The scenario of `path`: a world scenario file (trial must be 0) or trial `trial` of an
+/// experiment file.
+world::Scenario load_world_scenario(const std::string& path, std::size_t trial) {
+  if (orcamesh::config::Node::load_file(path).has("experiment")) {
+    const orcamesh::trial::ExperimentSpec spec = orcamesh::trial::load_experiment_file(path);
+    if (trial >= spec.trials) {
+      throw std::invalid_argument("--trial " + std::to_string(trial) + ": " + path + " has " +
+                                  std::to_string(spec.trials) + " trials");
+    }
+    return orcamesh::trial::trial_scenario(spec, trial);
+  }
+  if (trial != 0) throw std::invalid_argument("--trial " + std::to_string(trial) + ": " + path + " is a scenario file (one trial)");
+  return world::load_scenario_file(path);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,7 +129,9 @@ int main(int argc, char** argv) {
   double rate_factor = 1.0;
   double duration_s = -1.0;
   double cmd_deadline_s = -1.0;
-  app.add_option("--scenario", scenario_path, "scenario YAML file (see deploy/scenarios/)")->required();
+  std::size_t trial = 0;
+  app.add_option("--scenario", scenario_path, "scenario or experiment YAML file (see deploy/scenarios/)")->required();
+  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario file)");
   app.add_option("--rate-factor", rate_factor, "simulated seconds per wall second (1 = real time)")
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--duration", duration_s, "stop after this simulated time, s (default: the scenario's; 0: run until "
@@ -121,7 +144,7 @@ int main(int argc, char** argv) {
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
-    world::World w(world::load_scenario_file(scenario_path));
+    world::World w(load_world_scenario(scenario_path, trial));
     const world::Scenario& sc = w.scenario();
     if (duration_s < 0.0) duration_s = sc.duration_s;
     if (cmd_deadline_s < 0.0) cmd_deadline_s = std::max(0.1, sc.dynamics.command_timeout_s);
@@ -135,9 +158,15 @@ int main(int argc, char** argv) {
     std::vector<mesh::Writer<ImageT>> image_writers;
     std::vector<mesh::Writer<InfoT>> info_writers;
     std::vector<mesh::Writer<OdomT>> odom_writers;
-    std::vector<mesh::Reader<TwistT>> cmd_readers;
+    // LIFETIME: the command slots and hover flags are written from the readers' DDS threads, so
+    // they are declared BEFORE the readers (destroyed after them) and the readers are closed
+    // explicitly after the loop. (They used to be declared after the readers: at the end of a
+    // run they were freed while cmd_velocity samples still arrived, a handler locked a freed
+    // mutex and hung, the reader's close waited for that handler, and the process hung after
+    // its loop, where SIGTERM is no longer looked at.)
     std::vector<std::unique_ptr<mesh::Latest<Command>>> commands;
     std::vector<std::unique_ptr<std::atomic<bool>>> hover_now;
+    std::vector<mesh::Reader<TwistT>> cmd_readers;
     std::vector<sensor_msgs::msg::CameraInfo> infos;
     std::vector<sensor_msgs::msg::Image> images(n);
     const double epoch_s = mesh::wall_now_s();
@@ -177,8 +206,8 @@ int main(int argc, char** argv) {
     mocap_msg.bodies().resize(n);
     for (std::size_t i = 0; i < n; ++i) mocap_msg.bodies()[i].name(w.name(i));
 
-    std::fprintf(stderr, "orcamesh_sim: %zu drones from %s, rate factor %.2f, %s\n", n, scenario_path.c_str(),
-                 rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
+    std::fprintf(stderr, "orcamesh_sim: %zu drones from %s (trial %zu, seed %llu), rate factor %.2f, %s\n", n,
+                 scenario_path.c_str(), trial, static_cast<unsigned long long>(sc.seed), rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
                                                 : "until stopped");
 
     using clock = std::chrono::steady_clock;
@@ -248,6 +277,10 @@ int main(int argc, char** argv) {
                      e.start_s);
       }
     }
+    // Stop deliveries first (each Reader's destructor waits for a handler in progress), then
+    // report; the slots die after the readers.
+    cmd_readers.clear();
+    for (auto& c : commands) c->close();
     for (const world::CollisionEvent& e : w.collisions()) {
       std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
                   w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
@@ -256,7 +289,7 @@ int main(int argc, char** argv) {
                 w.collisions().size(), static_cast<unsigned long long>(slips),
                 static_cast<unsigned long long>(w.rejected_commands()),
                 static_cast<unsigned long long>(deadline_hovers));
-    for (auto& c : commands) c->close();
+    std::fflush(stdout);  // the result is on record even if DDS teardown were to stall
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_sim: %s\n", e.what());
     return 1;
