@@ -1,18 +1,47 @@
-# Four drones crossing: two pairs flying head-on along x and along a line at 60 deg to it,
-# all meeting near the origin about 2 m up. Defaults for everything else.
+# Four drones, two crossing pairs: each pair crosses at 40 deg off head-on (140 deg between the
+# two flight directions), the pairs' crossing points 5 m apart along y, about 2 m up.
+#
+# Why this geometry (camera-only avoidance, the paper's setup): a drone can only avoid what its
+# forward camera sees, 92 deg horizontal field of view (the AR.Drone 2.0's, +-46 deg about its
+# heading). Two drones flying straight at the same speed towards one crossing point see each
+# other at a bearing of (180 deg - angle between their directions) / 2 off their headings the
+# whole way in: head-on 0 deg, this file's pairs 20 deg (inside the +-46 deg, with room for the
+# turn of the avoidance manoeuvre), a 90 deg crossing 45 deg (at the edge), the former 60 deg
+# crossing of this file 60 deg (OUTSIDE: its drone2/drone4 pair flew into each other, each
+# invisible to the other; normalised contact distance 0.889). Two lines crossing at one point
+# can never keep all four drones' conflicts inside the camera (the two angles between the lines
+# add up to 180 deg, and both would need to be >= 92 deg + margin), so the four drones fly two
+# crossings, one per pair, at shallow angles:
+#   pair A: drone1 (from -x) and drone2 (from +x) cross at (0, -2.5)
+#   pair B: drone3 (from -x) and drone4 (from +x) cross at (0, +2.5)
+# All four climb in y at the same rate (direction y component +0.342), so drone1/drone3 and
+# drone2/drone4 fly parallel 4.7 m apart and never converge, and each drone of one pair passes
+# the oncoming drone of the other pair at about 5 m (in view ahead of it, no conflict). Whichever
+# way the pairs turn to avoid (about 1 m), 3.7 m remain between the pairs' lanes. The encounters
+# happen about 6 s in (4.26 m from each start to its crossing point at 0.7 m/s).
+#
+# LIMITATION (the paper's own stated drawback of camera-only sensing): a drone approaching from
+# outside the camera's field of view, from the side or from behind, is not seen and cannot be
+# avoided, unless the other drone sees it and avoids alone. A crossing steeper than about 90 deg
+# (bearing > 46 deg minus the manoeuvre) is such a case; this scenario deliberately stays
+# inside what a forward camera can handle and is not a test of that case.
+#
+# Checked in process (orcamesh_experiments, kind head_on on this scenario, seeds 1..6, start
+# offsets sigma [0.1, 0.1, 0.05] m, speed sigma 0.05 m/s): no collision; both pairs avoided
+# ("smooth") in every trial; see the closing note of the change for the figures.
 seed: 4
 duration_s: 25
 
 drones:
   - name: drone1
-    start: {position_m: [-4.0, 0.0, 2.0], yaw_deg: 0}
-    pilot: {type: straight, direction: [1, 0, 0], speed_mps: 0.7, altitude_m: 2.0}
+    start: {position_m: [-4.0, -3.956, 2.0], yaw_deg: 20}
+    pilot: {type: straight, direction: [0.9397, 0.3420, 0], speed_mps: 0.7, altitude_m: 2.0}
   - name: drone2
-    start: {position_m: [4.0, 0.0, 2.0], yaw_deg: 180}
-    pilot: {type: straight, direction: [-1, 0, 0], speed_mps: 0.7, altitude_m: 2.0}
+    start: {position_m: [4.0, -3.956, 2.0], yaw_deg: 160}
+    pilot: {type: straight, direction: [-0.9397, 0.3420, 0], speed_mps: 0.7, altitude_m: 2.0}
   - name: drone3
-    start: {position_m: [-2.0, -3.464, 2.0], yaw_deg: 60}
-    pilot: {type: straight, direction: [0.5, 0.866, 0], speed_mps: 0.7, altitude_m: 2.0}
+    start: {position_m: [-4.0, 1.044, 2.0], yaw_deg: 20}
+    pilot: {type: straight, direction: [0.9397, 0.3420, 0], speed_mps: 0.7, altitude_m: 2.0}
   - name: drone4
-    start: {position_m: [2.0, 3.464, 2.0], yaw_deg: -120}
-    pilot: {type: straight, direction: [-0.5, -0.866, 0], speed_mps: 0.7, altitude_m: 2.0}
+    start: {position_m: [4.0, 1.044, 2.0], yaw_deg: 160}
+    pilot: {type: straight, direction: [-0.9397, 0.3420, 0], speed_mps: 0.7, altitude_m: 2.0}
