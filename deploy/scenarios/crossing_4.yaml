@@ -16,9 +16,10 @@
 #   pair B: drone3 (from -x) and drone4 (from +x) cross at (0, +2.5)
 # All four climb in y at the same rate (direction y component +0.342), so drone1/drone3 and
 # drone2/drone4 fly parallel 4.7 m apart and never converge, and each drone of one pair passes
-# the oncoming drone of the other pair at about 5 m (in view ahead of it, no conflict). Whichever
-# way the pairs turn to avoid (about 1 m), 3.7 m remain between the pairs' lanes. The encounters
-# happen about 6 s in (4.26 m from each start to its crossing point at 0.7 m/s).
+# the oncoming drone of the other pair at about 5 m (in view ahead of it, no conflict). The
+# avoidance turns move drones sideways towards the other pair's lane, so the spacing between the
+# pairs is the margin for that (figures below). The encounters happen about 7 s in (4.26 m from
+# each start to its crossing point at 0.7 m/s after the pilots start at 1 s).
 #
 # LIMITATION (the paper's own stated drawback of camera-only sensing): a drone approaching from
 # outside the camera's field of view, from the side or from behind, is not seen and cannot be
@@ -27,8 +28,12 @@
 # inside what a forward camera can handle and is not a test of that case.
 #
 # Checked in process (orcamesh_experiments, kind head_on on this scenario, seeds 1..6, start
-# offsets sigma [0.1, 0.1, 0.05] m, speed sigma 0.05 m/s): no collision; both pairs avoided
-# ("smooth") in every trial; see the closing note of the change for the figures.
+# offsets sigma [0.1, 0.1, 0.05] m, speed sigma 0.05 m/s, full 25 s): no collision in 6 of 6
+# trials; both crossings avoided ("smooth") in 12 of 12, closest centre distance within a pair
+# 1.15 m (normalised 1.92; the former 60 deg file: contact in 4 of 4). Between the pairs the
+# closest was 1.32 m (normalised 2.19), drone1 and drone3: the parallel neighbours, never in
+# each other's view, drawn together by their avoidance turns; that is the margin the 5 m pair
+# spacing buys, and it is what would shrink first with a smaller spacing.
 seed: 4
 duration_s: 25
 
