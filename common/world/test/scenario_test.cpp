@@ -2,6 +2,8 @@
 // the key and the reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "orcamesh/config/config.hpp"
@@ -11,6 +13,7 @@ namespace orcamesh::world {
 namespace {
 
 const std::string kDir = ORCAMESH_SCENARIO_DIR;
+constexpr double kPi = 3.14159265358979323846;
 
 TEST(Scenario, ShippedHeadOnHasTwoDronesFacingEachOtherWithPaperDefaults) {
   const Scenario s = load_scenario_file(kDir + "/head_on.yaml");
@@ -47,6 +50,52 @@ TEST(Scenario, ShippedCrossingAndNoncooperativeLoad) {
   const Scenario m = load_scenario_file(kDir + "/malicious.yaml");
   EXPECT_EQ(m.drones[0].pilot.type, PilotSpec::Type::malicious);
   EXPECT_EQ(m.drones[0].pilot.target, "drone2");
+}
+
+// crossing_4.yaml must be a crossing a forward camera can handle: for every pair of drones
+// that would come within 2 m of each other flying their pilots' straight lines (no avoidance),
+// each sees the other inside its field of view less 15 deg of margin (room for the turn of the
+// manoeuvre) at every moment of the 4 s before the closest approach. Also: at least two pairs
+// are in conflict (it is a crossing, not four drones flying apart). The former 60 deg crossing
+// failed this (its drone2/drone4 pair at a 60 deg bearing) and collided in flight.
+TEST(Scenario, ShippedCrossing4_EveryConflictingPairSeesEachOtherInTheCamera) {
+  const Scenario c = load_scenario_file(kDir + "/crossing_4.yaml");
+  ASSERT_EQ(c.drones.size(), 4u);
+  const double half_fov_rad = 0.5 * c.camera.hfov_deg * kPi / 180.0;
+  const double margin_rad = 15.0 * kPi / 180.0;
+  auto pos = [&](const DroneSpec& d, double t) -> Vec3 {
+    const double flying = std::max(0.0, t - d.pilot.start_time_s);
+    return d.start_position_m + d.pilot.direction.normalized() * d.pilot.speed_mps * flying;
+  };
+  int conflicts = 0;
+  for (std::size_t i = 0; i < c.drones.size(); ++i) {
+    for (std::size_t j = i + 1; j < c.drones.size(); ++j) {
+      const DroneSpec& a = c.drones[i];
+      const DroneSpec& b = c.drones[j];
+      ASSERT_EQ(a.pilot.type, PilotSpec::Type::straight);
+      ASSERT_EQ(b.pilot.type, PilotSpec::Type::straight);
+      double t_min = 0.0, d_min = 1e9;
+      for (double t = 0.0; t <= c.duration_s; t += 0.01) {
+        const double d = (pos(b, t) - pos(a, t)).head<2>().norm();
+        if (d < d_min) { d_min = d; t_min = t; }
+      }
+      if (d_min >= 2.0) continue;
+      ++conflicts;
+      for (double t = std::max(0.0, t_min - 4.0); t < t_min - 0.05; t += 0.05) {
+        for (int k = 0; k < 2; ++k) {
+          const DroneSpec& self = k == 0 ? a : b;
+          const DroneSpec& other = k == 0 ? b : a;
+          const Vec3 rel = pos(other, t) - pos(self, t);
+          const Vec3 dir = self.pilot.direction.normalized();
+          const double bearing = std::abs(std::atan2(dir.x() * rel.y() - dir.y() * rel.x(), dir.x() * rel.x() + dir.y() * rel.y()));
+          EXPECT_LT(bearing, half_fov_rad - margin_rad)
+              << self.name << " does not see " << other.name << " at t=" << t << " s (closest " << d_min << " m at "
+              << t_min << " s), bearing " << bearing * 180.0 / kPi << " deg";
+        }
+      }
+    }
+  }
+  EXPECT_GE(conflicts, 2);
 }
 
 // Parses `text` and expects a ConfigError naming `key` with `reason` in its message.
