@@ -23,6 +23,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <thread>
@@ -277,10 +278,14 @@ int main(int argc, char** argv) {
                      e.start_s);
       }
     }
-    // Stop deliveries first (each Reader's destructor waits for a handler in progress), then
-    // report; the slots die after the readers.
-    cmd_readers.clear();
-    for (auto& c : commands) c->close();
+    // Past the loop SIGTERM is no longer looked at, so teardown gets a bound of its own: a
+    // stall of DDS teardown (whatever its cause) ends the process with code 3 and a message
+    // instead of a silent hang until the launcher's SIGKILL. The result is printed first.
+    std::thread([] {
+      std::this_thread::sleep_for(std::chrono::seconds(10));
+      std::fprintf(stderr, "orcamesh_sim: teardown stalled for 10 s; exiting with code 3\n");
+      std::_Exit(3);
+    }).detach();
     for (const world::CollisionEvent& e : w.collisions()) {
       std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
                   w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
@@ -290,6 +295,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(w.rejected_commands()),
                 static_cast<unsigned long long>(deadline_hovers));
     std::fflush(stdout);  // the result is on record even if DDS teardown were to stall
+    // Stop deliveries (each Reader's destructor waits for a handler in progress) while the
+    // slots they write still exist; the slots die after the readers.
+    cmd_readers.clear();
+    for (auto& c : commands) c->close();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_sim: %s\n", e.what());
     return 1;
