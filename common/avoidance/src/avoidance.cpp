@@ -103,16 +103,16 @@ bool AvoidanceCore::on_relative_states(const RelativeStates& states) {
     ++counters_.dropped_out_of_order;
     return false;
   }
-  RelativeStates kept;
-  kept.stamp_s = states.stamp_s;
+  std::uint64_t bad_tracks = 0;
   for (const RelativeTrack& t : states.tracks) {
-    if (track_ok(t)) {
-      kept.tracks.push_back(t);
-    } else {
-      ++counters_.dropped_bad_tracks;
-    }
+    if (!track_ok(t)) ++bad_tracks;
   }
-  relative_ = std::move(kept);
+  if (bad_tracks > 0) {  // refuse the whole set: see the header
+    counters_.dropped_bad_tracks += bad_tracks;
+    ++counters_.dropped_bad_relative;
+    return false;
+  }
+  relative_ = states;
   ++counters_.relative_accepted;
   return true;
 }

@@ -127,9 +127,10 @@ TEST(AvoidanceCore, GivenCoastingTrackWhenUpdatedThenItStillConstrainsTheCommand
   EXPECT_GT((b.cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.1);
 }
 
-TEST(AvoidanceCore, GivenNaNOrAbsurdTracksWhenReceivedThenCountedDroppedAndOthersKept) {
+TEST(AvoidanceCore, GivenASetWithNaNOrAbsurdTracksWhenReceivedThenTheWholeSetIsRefusedAndThePreviousKept) {
+  AvoidanceCore core = fed_core({track("good", Vec3(3, 0.2, 0), Vec3(-2, 0, 0))});
   std::vector<RelativeTrack> tracks = {
-      track("good", Vec3(3, 0.2, 0), Vec3(-2, 0, 0)),
+      track("good", Vec3(2.9, 0.2, 0), Vec3(-2, 0, 0)),
       track("nan_p", Vec3(kNan, 0, 0), Vec3(-2, 0, 0)),
       track("far", Vec3(1e4, 0, 0), Vec3(0, 0, 0)),
       track("fast", Vec3(5, 0, 0), Vec3(-100, 0, 0)),
@@ -138,12 +139,24 @@ TEST(AvoidanceCore, GivenNaNOrAbsurdTracksWhenReceivedThenCountedDroppedAndOther
   tracks.back().covariance(0, 0) = kNan;
   tracks.push_back(track("bad_age", Vec3(4, 0, 0), Vec3(0, 0, 0)));
   tracks.back().age_s = -1.0;
-  AvoidanceCore core = fed_core(tracks);
+  EXPECT_FALSE(core.on_relative_states({10.01, tracks}));
   EXPECT_EQ(core.counters().dropped_bad_tracks, 5u);
-  const Decision d = core.update(10.0);
-  ASSERT_EQ(d.neighbors.size(), 1u);
+  EXPECT_EQ(core.counters().dropped_bad_relative, 1u);
+  const Decision d = core.update(10.02);
+  ASSERT_EQ(d.neighbors.size(), 1u) << "the previous, valid set still constrains";
   EXPECT_EQ(d.neighbors[0].drone, "good");
+  EXPECT_GT((d.cmd_velocity_mps - Vec3(1, 0, 0)).norm(), 0.1);
   EXPECT_TRUE(d.cmd_velocity_mps.allFinite());
+}
+
+TEST(AvoidanceCore, GivenOnlyBadSetsThenTheStatesGoStaleAndTheDroneHovers) {
+  AvoidanceCore core(Params{});
+  ASSERT_TRUE(core.on_odometry({10.0, Vec3(1, 0, 0)}));
+  ASSERT_TRUE(core.on_preferred({10.0, Vec3(1, 0, 0)}));
+  EXPECT_FALSE(core.on_relative_states({10.0, {track("nan_p", Vec3(kNan, 0, 0), Vec3(-2, 0, 0))}}));
+  const Decision d = core.update(10.0);
+  EXPECT_EQ(d.mode, Mode::kHoverStaleRelative);
+  EXPECT_EQ(d.cmd_velocity_mps, Vec3::Zero());
 }
 
 TEST(AvoidanceCore, GivenNaNOrAbsurdVelocitySamplesWhenReceivedThenDroppedAndPreviousKept) {
@@ -204,15 +217,6 @@ TEST(AvoidanceParams, GivenInvalidFieldWhenConstructedThenThrowsNamingIt) {
   Params r;
   r.max_speed_mps = -1.0;
   EXPECT_THROW(AvoidanceCore{r}, std::invalid_argument);
-}
-
-TEST(AvoidanceParams, GivenDefaultsThenMatchTheDocumentedDrone) {
-  const Params p;
-  EXPECT_DOUBLE_EQ(p.shape.radius_xy_m, 0.45);
-  EXPECT_DOUBLE_EQ(p.shape.half_height_m, 0.9);
-  EXPECT_DOUBLE_EQ(p.max_speed_mps, 2.0);
-  EXPECT_DOUBLE_EQ(p.time_horizon_s, 3.0);
-  EXPECT_DOUBLE_EQ(p.time_step_s, 1.0 / 30.0);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ Node Node::load_file(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "", std::string("not valid YAML: ") + e.what());
   }
+  reject_duplicate_keys(root, "", path);
   auto state = std::make_shared<State>();
   state->source = path;
   return Node(root, "", state);
@@ -34,6 +35,7 @@ Node Node::parse(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(source, "", std::string("not valid YAML: ") + e.what());
   }
+  reject_duplicate_keys(root, "", source);
   auto state = std::make_shared<State>();
   state->source = source;
   return Node(root, "", state);
@@ -134,6 +136,23 @@ void Node::check_read(const YAML::Node& node, const std::string& path) const {
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) check_read(node[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+
+void Node::reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
+  // yaml-cpp keeps the first of two equal keys silently; a second `seed:` must not be ignored.
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second) throw ConfigError(source, child, "duplicated key");
+      reject_duplicate_keys(kv.second, child, source);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      reject_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source);
+    }
   }
 }
 

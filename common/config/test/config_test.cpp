@@ -62,5 +62,20 @@ TEST(Config, MissingFileAndBadYamlAreClearErrors) {
   EXPECT_THROW((void)Node::parse("a: [1, 2\n"), ConfigError);
 }
 
+TEST(Config, DuplicatedKeyIsRejectedNamingIt) {
+  try {
+    (void)Node::parse("drones:\n  - id: 1\n    id: 2\n", "d.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "drones[0].id");
+  }
+}
+
+TEST(Config, NonFiniteNumberIsRejected) {
+  const Node root = Node::parse("a: .nan\nb: .inf\n");
+  EXPECT_THROW((void)root.get<double>("a"), ConfigError);
+  EXPECT_THROW((void)root.get_or<double>("b", 1.0), ConfigError);
+}
+
 }  // namespace
 }  // namespace orcamesh::config

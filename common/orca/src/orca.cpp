@@ -18,8 +18,9 @@ bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 }  // namespace
 
 void SolverParams::validate() const {
-  if (!finite_positive(time_step_s)) {
-    throw std::invalid_argument("SolverParams.time_step_s: must be finite and > 0, got " +
+  // Below a microsecond p/dt overflows in the colliding branch: refuse rather than return NaN.
+  if (!std::isfinite(time_step_s) || time_step_s < 1e-6) {
+    throw std::invalid_argument("SolverParams.time_step_s: must be finite and >= 1e-6, got " +
                                 std::to_string(time_step_s));
   }
   if (!std::isfinite(active_tolerance_mps) || active_tolerance_mps < 0.0) {
@@ -367,7 +368,9 @@ bool validate_inputs(const AgentState& self, std::span<const Neighbor> neighbors
   if (!std::isfinite(self.max_speed_mps) || self.max_speed_mps < 0.0) {
     return refuse(out, "self.max_speed_mps: must be finite and >= 0");
   }
-  if (!finite_positive(self.time_horizon_s)) return refuse(out, "self.time_horizon_s: must be finite and > 0");
+  if (!std::isfinite(self.time_horizon_s) || self.time_horizon_s < 1e-6) {
+    return refuse(out, "self.time_horizon_s: must be finite and >= 1e-6");
+  }
   for (std::size_t j = 0; j < neighbors.size(); ++j) {
     const Neighbor& nb = neighbors[j];
     const char* bad = nullptr;
@@ -418,6 +421,10 @@ void Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors
   }
   // Feasible: any positive violation is round-off of a satisfied constraint.
   out.largest_violation_mps = lp.feasible ? 0.0 : worst;
+  // Guard of the "result is finite" contract (inputs were checked; this catches overflow).
+  if (!out.new_velocity_mps.allFinite() || !std::isfinite(out.largest_violation_mps)) {
+    refuse(out, "non-finite result (inputs too extreme for double precision)");
+  }
 }
 
 }  // namespace orcamesh::orca

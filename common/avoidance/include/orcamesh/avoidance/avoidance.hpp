@@ -23,8 +23,11 @@
 //   coasting track is a drone the camera lost a moment ago; it still constrains).
 // Bad input: a sample with a non-finite stamp or vector, or an absurd magnitude
 // (|v| > max_abs_velocity_mps, |p_rel| > max_abs_position_m), a non-finite or negative age or
-// covariance diagonal, is counted and dropped (whole sample for odometry / preferred, one track
-// for relative states); a sample older than the latest accepted one of its kind is counted and
+// covariance diagonal, is counted and dropped — the whole sample, also for relative states: a
+// set with one bad track is refused whole (each bad track counted in dropped_bad_tracks, the set
+// in dropped_bad_relative), because dropping only that track would turn a nearby drone into
+// "nobody there"; the previous set stays, and if bad sets persist it goes stale -> hover. This
+// is also what the mesh's validator does with such a sample; a sample older than the latest accepted one of its kind is counted and
 // dropped (out of order). Nothing non-finite reaches the solver; the command is always finite.
 // "Older than the deadline" is |now_s - stamp| > deadline: a stamp far in the future (a broken
 // clock) is stale too.

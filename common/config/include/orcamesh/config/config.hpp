@@ -6,7 +6,9 @@
 // Keys that nobody read are errors too (a typo must not become a silent default):
 // call Node::reject_unknown_keys() once a whole file has been read.
 
+#include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -19,7 +21,7 @@
 
 namespace orcamesh::config {
 
-/// Thrown for a missing, malformed, out-of-range or unknown key. what() names source and key.
+/// Thrown for a missing, malformed, out-of-range, non-finite, duplicated or unknown key. what() names source and key.
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string source, std::string key, const std::string& reason);
@@ -97,14 +99,20 @@ class Node {
   std::optional<YAML::Node> lookup(std::string_view key, bool required) const;
   void mark(const std::string& path) const;
   void check_read(const YAML::Node& node, const std::string& path) const;
+  static void reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source);
 
   template <typename T>
   T convert(const YAML::Node& n, std::string_view key) const {
+    T value{};
     try {
-      return n.as<T>();
+      value = n.as<T>();
     } catch (const YAML::Exception&) {
       fail(key, "cannot be read as " + type_name<T>() + " (got '" + describe(n) + "')");
     }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) fail(key, "must be a finite number (got '" + describe(n) + "')");
+    }
+    return value;
   }
   template <typename T>
   static std::string type_name();

@@ -89,7 +89,7 @@ struct AgentState {
   Vec3 preferred_velocity_mps = Vec3::Zero();  ///< v_pref (pilot / goal), world axes
   Ellipsoid shape{0.5, 0.5};                   ///< own ellipsoid; sphere: radius_xy == half_height
   double max_speed_mps = 1.0;                  ///< radius of the speed ball, finite, >= 0
-  double time_horizon_s = 3.0;                 ///< tau, finite, > 0
+  double time_horizon_s = 3.0;                 ///< tau, finite, >= 1e-6 s
 };
 
 /// One neighbour j as agent i sees it.
@@ -149,7 +149,7 @@ struct Outcome {
 
 /// Solver parameters, validated at construction.
 struct SolverParams {
-  /// dt of the control loop, s, finite, > 0: an overlap is resolved within one time step.
+  /// dt of the control loop, s, finite, >= 1e-6: an overlap is resolved within one time step.
   double time_step_s = 0.125;
   /// Tolerance for Constraint::active, m/s, finite, >= 0.
   double active_tolerance_mps = 1e-9;
