@@ -7,3 +7,6 @@ mesh:
   discovery: server
   discovery_server: "192.0.2.1:11811"
   transport: udp
+  # true only for tools that must see every endpoint (orcamesh_monitor sets it itself): a plain
+  # client is told only of endpoints matching its own.
+  discovery_super_client: false

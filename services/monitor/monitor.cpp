@@ -18,6 +18,8 @@
 //   --expect P=HZ     with --once: every topic matching P (relative "odometry" or full
 //                     "rt/drone1/odometry") must run within --rate-tolerance of HZ; exit 4
 //                     otherwise
+// Discovery: in server mode the monitor is always a discovery-server SUPER_CLIENT
+// (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // Exit codes: 0 ok, 1 bad arguments or DDS error, 3 isolation violated (or nothing to
 // check), 4 a rate expectation failed.
 
@@ -434,6 +436,10 @@ int main(int argc, char** argv) {
     if (app.count("--drone") == 0 && !(mesh_options.config_file() && mesh_options.config_file()->has("mesh")))
       cfg.drone = std::string(mesh::topics::world);
     if (mesh_options.config_file()) mesh_options.config_file()->reject_unknown_keys();
+    // The monitor must see the whole graph, not only endpoints matching its own: against a
+    // discovery server it is always a SUPER_CLIENT (a plain client would see almost nothing
+    // and the isolation check would have nothing to check).
+    if (cfg.discovery == mesh::DiscoveryMode::server) cfg.discovery_super_client = true;
     mesh::Participant participant(cfg, "monitor");
     Monitor monitor(participant, !no_subscribe);
 

@@ -129,6 +129,7 @@ MeshConfig mesh_config_from_yaml(const config::Node& n) {
   }
   c.peers = n.get_or<std::vector<std::string>>("peers", c.peers);
   c.discovery_server = n.get_or<std::string>("discovery_server", c.discovery_server);
+  c.discovery_super_client = n.get_or<bool>("discovery_super_client", c.discovery_super_client);
   if (n.has("transport")) {
     const auto text = n.get<std::string>("transport");
     wrap("transport", [&] { c.transport = parse_transport_mode(text); });
@@ -168,6 +169,9 @@ void MeshOptions::add_to(CLI::App& app) {
   app.add_option("--peers", peers_, "peers mode: A.B.C.D[:PORT] of every host (comma separated)")
       ->delimiter(',');
   app.add_option("--discovery-server", server_, "server mode: A.B.C.D:PORT[;A.B.C.D:PORT] (ids 0, 1, ...)");
+  app.add_flag("--super-client", super_client_,
+               "server mode: discovery-server SUPER_CLIENT (learns every endpoint the server knows, not only "
+               "those matching its own)");
   app.add_option("--transport", transport_, "shm_udp (one host, default) | udp (across hosts)")
       ->check(CLI::IsMember({"shm_udp", "shm+udp", "udp"}));
   app.add_option("--qos-file", qos_file_, "QoS XML profiles (default: deploy/qos/orcamesh_qos.xml found from the executable)");
@@ -186,6 +190,7 @@ MeshConfig MeshOptions::resolve() {
   if (!discovery_.empty()) c.discovery = parse_discovery_mode(discovery_);
   if (!peers_.empty()) c.peers = peers_;
   if (!server_.empty()) c.discovery_server = server_;
+  if (super_client_) c.discovery_super_client = true;
   if (!transport_.empty()) c.transport = parse_transport_mode(transport_);
   if (!qos_file_.empty()) c.qos_file = qos_file_;
   c.validate();

@@ -237,7 +237,9 @@ fdds::DomainParticipantQos make_participant_qos(const MeshConfig& c, const std::
       for (const auto& p : c.peers) b.initialPeersList.push_back(parse_peer(p));
       break;
     case DiscoveryMode::server: {
-      b.discovery_config.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+      // A plain CLIENT hears only of endpoints matching its own; a SUPER_CLIENT of all of them.
+      b.discovery_config.discoveryProtocol =
+          c.discovery_super_client ? frtps::DiscoveryProtocol_t::SUPER_CLIENT : frtps::DiscoveryProtocol_t::CLIENT;
       std::stringstream ss(c.discovery_server);
       std::string item;
       uint16_t id = 0;

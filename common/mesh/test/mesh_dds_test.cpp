@@ -537,6 +537,66 @@ TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
   }
 }
 
+TEST(MeshDds, ServerMode_SuperClientSeesEndpointsOfTwoOrdinaryClients_PlainClientSeesNone) {
+  // A plain discovery-server CLIENT is only told of endpoints matching its own; a SUPER_CLIENT
+  // (MeshConfig::discovery_super_client, --super-client; what orcamesh_monitor uses) of all.
+  // Two ordinary clients (a writer and a reader of odometry); two observers without endpoints
+  // of their own (but their mesh/stats writer, which nobody reads): the super client must list
+  // both clients' odometry endpoints, the plain one must list neither within the same wait
+  // (the negative control that shows the option is what makes the difference).
+  const std::string ns = "om_sc_" + std::to_string(::getpid() % 100000);
+  std::string out;
+  run_shell("ip netns del " + ns + " 2>/dev/null; true");
+  if (run_shell("ip netns add " + ns + " 2>&1 && ip -n " + ns + " link set lo up 2>&1", &out) != 0) {
+    run_shell("ip netns del " + ns + " 2>/dev/null; true");
+    GTEST_SKIP() << "network namespaces unavailable (needs root / CAP_SYS_ADMIN): " << out;
+  }
+  struct NsGuard {
+    std::string name;
+    ~NsGuard() { run_shell("ip netns del " + name + " 2>/dev/null; true"); }
+  } guard{ns};
+  auto in_ns = [&](std::vector<std::string> argv) {
+    std::vector<std::string> a = {"ip", "netns", "exec", ns};
+    a.insert(a.end(), argv.begin(), argv.end());
+    return a;
+  };
+  const int port = 17000 + ::getpid() % 5000;
+  const std::string server_addr = "127.0.0.1:" + std::to_string(port);
+  ChildProcess server(in_ns({"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}));
+  const int domain = test_domain();
+  const std::string drone = test_drone();
+  const std::vector<std::string> mode = {"--discovery", "server", "--discovery-server", server_addr, "--transport", "udp"};
+  auto with_mode = [&](std::vector<std::string> a, std::vector<std::string> extra = {}) {
+    a.insert(a.end(), mode.begin(), mode.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return in_ns(a);
+  };
+  ChildProcess writer(with_mode(peer_args("write", domain, drone, {"--duration-s", "40", "--topics", "odometry"})));
+  ChildProcess reader(with_mode(peer_args("read", domain, drone, {"--duration-s", "40", "--topics", "odometry", "--min-samples", "1000000"})));
+  ChildProcess super_obs(with_mode(peer_args("observe", domain, drone, {"--duration-s", "15", "--expect", "odometry"}), {"--super-client"}));
+  const auto super_rc = super_obs.wait(25s);
+  ASSERT_TRUE(super_rc.has_value()) << super_obs.output();
+  EXPECT_EQ(*super_rc, 0) << super_obs.output() << "\nserver:\n" << server.output();
+  const std::string odom = "rt/" + drone + "/odometry";
+  EXPECT_NE(super_obs.output().find("endpoint writer " + odom + " " + drone + "/test_writer"), std::string::npos)
+      << super_obs.output();
+  EXPECT_NE(super_obs.output().find("endpoint reader " + odom + " " + drone + "/test_reader"), std::string::npos)
+      << super_obs.output();
+  // The same wait for a plain client, started after the super client has seen everything.
+  ChildProcess plain_obs(with_mode(peer_args("observe", domain, drone, {"--duration-s", "5", "--expect", "odometry"})));
+  const auto plain_rc = plain_obs.wait(20s);
+  ASSERT_TRUE(plain_rc.has_value()) << plain_obs.output();
+  EXPECT_EQ(*plain_rc, 2) << plain_obs.output();
+  EXPECT_EQ(plain_obs.output().find("endpoint writer " + odom), std::string::npos) << plain_obs.output();
+  EXPECT_EQ(plain_obs.output().find("endpoint reader " + odom), std::string::npos) << plain_obs.output();
+  reader.signal(SIGTERM);
+  writer.signal(SIGTERM);
+  EXPECT_TRUE(reader.wait(10s).has_value());
+  EXPECT_TRUE(writer.wait(10s).has_value());
+  server.signal(SIGTERM);
+  server.wait(5s);
+}
+
 TEST(MeshDds, ReaderDestroyedWhileSamplesArrive_NoHandlerRunsAfterItsDestructor) {
   mesh::MeshConfig cfg;
   cfg.domain_id = test_domain();

@@ -4,6 +4,7 @@
 //   mesh_test_peer --mode write [--rate-hz 20] [--duration-s 10] [--write-for-s S]
 //                  [--malformed-every K] [--topics a,b] [mesh options]
 //   mesh_test_peer --mode read  [--duration-s 10] [--min-samples 3] [--topics a,b] [mesh options]
+//   mesh_test_peer --mode observe [--expect odometry] [--duration-s 10] [mesh options, e.g. --super-client]
 //
 // Malformed samples (every K-th, K > 0) carry header.stamp.nanosec == 123 as a marker.
 // read mode prints "topic <t> valid <n> rejected <r> received <c> marked <m> lost <l>" per topic and
@@ -200,6 +201,44 @@ int run_reader(mesh::Participant& p, const std::vector<std::string>& topics, dou
   return all ? 0 : 2;
 }
 
+// observe mode: no endpoints of its own (but its mesh/stats writer); watches discovery. Exits
+// 0 as soon as it knows a writer and a reader of rt/<drone>/<expect> owned by OTHER
+// participants, else 2 after duration_s. Prints "endpoint writer|reader <topic> <participant>"
+// for every endpoint of another participant it knows at the end.
+int run_observer(mesh::Participant& p, const std::string& expect, double duration_s) {
+  auto& stop = mesh::ShutdownSignal::install();
+  const std::string topic = mesh::topics::name(p.config().drone, expect);
+  const auto start = std::chrono::steady_clock::now();
+  mesh::DiscoveryGraph g;
+  bool found = false;
+  while (!stop.requested()) {
+    g = p.discovery().snapshot();
+    std::map<std::string, std::string> names;
+    std::string own;
+    for (const auto& q : g.participants) {
+      names[q.guid_prefix] = q.name;
+      if (q.local) own = q.guid_prefix;
+    }
+    bool w = false, r = false;
+    for (const auto& e : g.endpoints) {
+      if (e.participant_guid_prefix == own || e.topic != topic) continue;
+      (e.is_writer ? w : r) = true;
+    }
+    found = w && r;
+    if (found || std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > duration_s) {
+      for (const auto& e : g.endpoints) {
+        if (e.participant_guid_prefix == own) continue;
+        std::cout << "endpoint " << (e.is_writer ? "writer " : "reader ") << e.topic << " " << names[e.participant_guid_prefix]
+                  << "\n";
+      }
+      break;
+    }
+    stop.wait_for(std::chrono::milliseconds(50));
+  }
+  std::cout << (found ? "observed: yes" : "observed: no") << std::endl;
+  return found ? 0 : 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,7 +250,9 @@ int main(int argc, char** argv) {
   double rate_hz = 20.0, duration_s = 10.0, write_for_s = -1.0;
   int malformed_every = 0, min_samples = 3;
   std::uint32_t width = 64, height = 36;
-  app.add_option("--mode", mode, "write | read")->required()->check(CLI::IsMember({"write", "read"}));
+  std::string expect = "odometry";
+  app.add_option("--mode", mode, "write | read | observe")->required()->check(CLI::IsMember({"write", "read", "observe"}));
+  app.add_option("--expect", expect, "observe mode: relative topic whose writer and reader must be discovered");
   app.add_option("--topics", topics, "relative topic names (default: all)")->delimiter(',');
   app.add_option("--rate-hz", rate_hz, "write rate")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration-s", duration_s, "run at most this long");
@@ -223,7 +264,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     mesh::ShutdownSignal::install();
-    mesh::Participant participant(mesh_options.resolve(), mode == "write" ? "test_writer" : "test_reader");
+    mesh::Participant participant(mesh_options.resolve(), "test_" + std::string(mode == "write" ? "writer" : mode == "read" ? "reader" : "observer"));
+    if (mode == "observe") return run_observer(participant, expect, duration_s);
     if (mode == "write") return run_writer(participant, topics, rate_hz, duration_s, write_for_s, malformed_every, width, height);
     return run_reader(participant, topics, duration_s, min_samples);
   } catch (const std::exception& e) {

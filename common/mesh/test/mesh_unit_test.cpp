@@ -162,6 +162,34 @@ TEST(MeshOptions, CommandLineOverridesTheFile) {
   EXPECT_NO_THROW(options.config_file()->reject_unknown_keys());
 }
 
+TEST(MeshConfigYaml, DiscoverySuperClient_DefaultsFalseAndIsRead_BadValueNamesTheKey) {
+  EXPECT_FALSE(mesh::MeshConfig{}.discovery_super_client);
+  const auto root = orcamesh::config::Node::parse(
+      "mesh:\n  discovery: server\n  discovery_server: '127.0.0.1:11811'\n  discovery_super_client: true\n", "sc.yaml");
+  EXPECT_TRUE(mesh::mesh_config_from_yaml(root.child("mesh")).discovery_super_client);
+  const auto bad = orcamesh::config::Node::parse("mesh:\n  discovery_super_client: sometimes\n", "bad.yaml");
+  try {
+    mesh::mesh_config_from_yaml(bad.child("mesh"));
+    FAIL() << "no exception";
+  } catch (const orcamesh::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("discovery_super_client"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshOptions, SuperClientFlag_SetsDiscoverySuperClient) {
+  CLI::App app{"test"};
+  mesh::MeshOptions options;
+  options.add_to(app);
+  std::vector<std::string> args = {"prog", "--discovery", "server", "--discovery-server", "127.0.0.1:11811",
+                                   "--super-client"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  const auto c = options.resolve();
+  EXPECT_EQ(c.discovery, mesh::DiscoveryMode::server);
+  EXPECT_TRUE(c.discovery_super_client);
+}
+
 TEST(MeshOptions, NoOptions_GiveDefaults) {
   CLI::App app{"test"};
   mesh::MeshOptions options;
@@ -172,6 +200,7 @@ TEST(MeshOptions, NoOptions_GiveDefaults) {
   app.parse(static_cast<int>(argv.size()), argv.data());
   const auto c = options.resolve();
   EXPECT_EQ(c.discovery, mesh::DiscoveryMode::localhost);
+  EXPECT_FALSE(c.discovery_super_client);
   EXPECT_FALSE(options.config_file().has_value());
 }
 

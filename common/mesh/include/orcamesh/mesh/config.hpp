@@ -56,6 +56,13 @@ struct MeshConfig {
   /// server mode: "A.B.C.D:PORT" of the discovery server with id 0; several servers are
   /// separated by ';' and get ids 0, 1, ... (as ROS_DISCOVERY_SERVER). Ignored otherwise.
   std::string discovery_server = "127.0.0.1:11811";
+  /// server mode: be a discovery-server SUPER_CLIENT instead of a plain CLIENT. A plain client
+  /// is only told about the endpoints that match its own (so a process without readers and
+  /// writers learns almost nothing); a super client receives every participant and endpoint the
+  /// server knows, like a participant in simple discovery. For tools that must see the whole
+  /// graph (orcamesh_monitor sets it itself in server mode). Costs one copy of all discovery
+  /// traffic. Ignored in the other modes (they already see everything they can reach).
+  bool discovery_super_client = false;
   TransportMode transport = TransportMode::shm_udp;
   /// peers/server modes: IPv4 addresses of the local interfaces UDP may use (empty = all of
   /// this host / namespace). localhost mode always uses exactly 127.0.0.1.
@@ -80,7 +87,7 @@ struct MeshConfig {
 
 /// Reads a `mesh:` section (the node itself, not its parent). Every key is optional and
 /// defaults to MeshConfig{}; keys: domain_id, drone, discovery, peers (list), discovery_server,
-/// transport, interfaces (list), qos_file, socket_buffer_bytes, shm_segment_bytes,
+/// discovery_super_client (bool), transport, interfaces (list), qos_file, socket_buffer_bytes, shm_segment_bytes,
 /// max_participants_per_host, stats_period_s. Throws config::ConfigError naming the key for a
 /// bad value and for an unknown key inside the section. Relative qos_file paths are resolved
 /// against the YAML file's folder.
@@ -96,7 +103,7 @@ MeshConfig mesh_config_from_yaml(const config::Node& mesh_section);
 ///
 /// Options: --config FILE (YAML with an optional `mesh:` section), --domain N, --drone NAME,
 /// --discovery localhost|peers|server, --peers ADDR[,ADDR...], --discovery-server ADDR:PORT,
-/// --transport shm_udp|udp, --qos-file FILE. Command-line values override the file.
+/// --super-client (server mode: discovery_super_client = true), --transport shm_udp|udp, --qos-file FILE. Command-line values override the file.
 class MeshOptions {
  public:
   /// Adds the options to `app`. `app` must outlive this object's use of resolve().
@@ -116,6 +123,7 @@ class MeshOptions {
   std::string discovery_;
   std::vector<std::string> peers_;
   std::string server_;
+  bool super_client_ = false;
   std::string transport_;
   std::string qos_file_;
   std::optional<config::Node> file_;
