@@ -18,13 +18,17 @@
 #                              service), default 127.0.0.1:11811
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_DETECTOR_CONFIG   detector parameters and tag map, default
-#                              /etc/orcamesh/config/detector.yaml (deploy/config/)
-#   ORCAMESH_ESTIMATOR_CONFIG  estimator parameters, camera and tag map, default
-#                              /etc/orcamesh/config/estimator.yaml
-#   ORCAMESH_SCENARIO          scenario (or experiment) file the avoidance's parameters come
-#                              from (ORCA ellipsoid, horizon, max speed, deadlines), the same
-#                              file the world runs; default /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_SCENARIO          scenario (or experiment) file every service of this file takes
+#                              its core parameters from, exactly as the in-process trial runner
+#                              does (trial::load_drone_setup): detector (camera intrinsics, tag
+#                              map and sizes, decimate, margin), estimator (camera mount, vehicle
+#                              lag, noise, track lifetimes), avoidance (ORCA ellipsoid, horizon,
+#                              max speed, deadlines). The same file the world runs; default
+#                              /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_TRIAL             trial index of an experiment file (the world's sim and pilots
+#                              must fly the same trial), default 0 (the only one of a scenario)
+# --config is not passed: it would only carry a mesh: section, and every mesh setting is given
+# on the command line here.
 #
 # Discovery needs no multicast across hosts: every participant is a client of the world's
 # discovery server (or, in peers mode, has the other hosts as unicast initial peers).
@@ -54,8 +58,10 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_detector
-      - --config
-      - ${ORCAMESH_DETECTOR_CONFIG:-/etc/orcamesh/config/detector.yaml}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -75,8 +81,10 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_estimator
-      - --config
-      - ${ORCAMESH_ESTIMATOR_CONFIG:-/etc/orcamesh/config/estimator.yaml}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -99,6 +107,8 @@ services:
       - /usr/local/bin/orcamesh_avoidance
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain

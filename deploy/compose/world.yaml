@@ -19,7 +19,10 @@
 #   ORCAMESH_DISCOVERY         server (default) | peers | localhost (then no server is used)
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_SCENARIO          scenario file, default /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_SCENARIO          scenario (or experiment) file, default
+#                              /etc/orcamesh/scenarios/head_on.yaml
+#   ORCAMESH_TRIAL             trial index of an experiment file for the sim and the pilots (the
+#                              drones' services take the same, see drone.yaml), default 0
 #   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
 #
 # Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
@@ -88,6 +91,8 @@ services:
       - /usr/local/bin/orcamesh_sim
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - world
       - --domain
@@ -110,6 +115,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone1
       - --domain
@@ -132,6 +139,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone2
       - --domain
@@ -155,6 +164,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone3
       - --domain
@@ -178,6 +189,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone4
       - --domain
@@ -201,6 +214,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone5
       - --domain
@@ -224,6 +239,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone6
       - --domain
@@ -247,6 +264,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone7
       - --domain
@@ -270,6 +289,8 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone8
       - --domain

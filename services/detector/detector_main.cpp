@@ -1,4 +1,8 @@
-// orcamesh_detector: one drone's AprilTag detector, a thin shell over orcamesh::vision.
+// orcamesh_detector: one drone's AprilTag detector, a thin shell over orcamesh::vision, with
+// its core parameters from the same scenario/experiment file as the in-process trial runner
+// (trial::load_drone_setup(--scenario, drone, --trial).params.detector: family, decimate,
+// quad_sigma, min_decision_margin, camera intrinsics, tag id -> drone and tag sizes of every
+// drone of the scenario). --config only carries the `mesh:` section.
 //
 //   reads  rt/<drone>/camera/image        sensor_msgs/Image        sensor QoS (latest only)
 //          rt/<drone>/camera/camera_info  sensor_msgs/CameraInfo   status QoS (intrinsics)
@@ -11,11 +15,19 @@
 // arrives while the previous one is being processed replaces the unread one (counted as
 // skipped): the detector always works on the newest image.
 //
-// Intrinsics: from the config's `camera:` section, replaced by every camera_info sample of the
-// image's size (distortion ignored: the core assumes rectified images). Frames that arrive
-// before any intrinsics are counted and dropped.
+// Intrinsics: the scenario's camera wins (width_px, height_px, hfov_deg -> square pixels,
+// principal point at the centre, as the simulator renders and the trial runner assumes). The
+// estimator uses the same scenario intrinsics for its pixel model and never sees camera_info,
+// so taking camera_info's numbers here would split detector and estimator. camera_info is only
+// checked: a sample whose size or K (fx, fy, cx, cy; within 1e-3 px) differs from the
+// scenario's is counted (camera_info_mismatches) and logged once per distinct camera; frames
+// are still processed with the scenario's intrinsics (an image of another size is counted as
+// bad). For a real camera (--source device:N|file:PATH, or DDS from a camera driver), put its
+// resolution and horizontal field of view into the scenario's camera: section; the device is
+// opened at the scenario's width x height. Distortion is ignored (rectified images assumed).
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -29,8 +41,8 @@
 
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/vision/frame_source.hpp"
-#include "orcamesh/vision/params_yaml.hpp"
 #include "orcamesh/vision/tag_detector.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -50,17 +62,20 @@ constexpr const char* kHelp =
     "         device or a file\n"
     "  writes rt/<drone>/detections (orcamesh_msgs/Detections; control QoS), one per processed frame,\n"
     "         also when empty; header.stamp = the image's stamp\n"
-    "Config (YAML, --config): mesh: {...} (see the mesh layer), camera: {width_px, height_px, fx_px,\n"
-    "  fy_px, cx_px, cy_px | hfov_deg}, detector: {family, decimate, quad_sigma, threads, refine_edges,\n"
-    "  decode_sharpening, max_hamming, min_decision_margin, default_tag_size_m, drop_unmapped_tags},\n"
-    "  tags: [{id, drone, size_m}] (see common/vision/include/orcamesh/vision/params_yaml.hpp).\n"
+    "Parameters (--scenario FILE [--trial K], required): the scenario or experiment file the simulator\n"
+    "  and the in-process trial runner read; the core's parameters are exactly the runner's\n"
+    "  (trial::load_drone_setup -> make_pipeline_params: the experiment's pipeline: detector_decimate,\n"
+    "  detector_quad_sigma, detector_min_margin; the scenario's camera and every drone's tags and tag size).\n"
+    "  --config FILE carries only the mesh: section (any other key is refused).\n"
+    "Intrinsics: the scenario's camera wins; camera_info is compared with it (mismatches counted and\n"
+    "  logged, never applied), so detector, estimator and runner use one camera model.\n"
     "Distance model: d = Z * |ray(centre)| with Z = tag_size / edge (normalised units), see\n"
     "  tag_detector.hpp.\n"
     "Exit: SIGINT/SIGTERM stop it cleanly and print its counters.";
 
 struct Counters {
-  std::uint64_t frames_in = 0, frames_published = 0, publish_failures = 0, no_intrinsics = 0, bad_images = 0;
-  std::uint64_t detections = 0, camera_info_updates = 0;
+  std::uint64_t frames_in = 0, frames_published = 0, publish_failures = 0, bad_images = 0;
+  std::uint64_t detections = 0, camera_info_seen = 0, camera_info_mismatches = 0;
   std::vector<double> detect_ms, frame_ms;  // core only; whole frame in this process (take -> written)
 };
 
@@ -117,9 +132,12 @@ std::optional<vision::CameraModel> camera_of(const sensor_msgs::msg::CameraInfo&
   return c;
 }
 
+// Same size and K within 1e-3 px (the simulator sends the scenario's numbers as doubles).
 bool same(const vision::CameraModel& a, const vision::CameraModel& b) {
-  return a.width_px == b.width_px && a.height_px == b.height_px && a.fx_px == b.fx_px && a.fy_px == b.fy_px &&
-         a.cx_px == b.cx_px && a.cy_px == b.cy_px;
+  constexpr double tol_px = 1e-3;
+  return a.width_px == b.width_px && a.height_px == b.height_px && std::abs(a.fx_px - b.fx_px) <= tol_px &&
+         std::abs(a.fy_px - b.fy_px) <= tol_px && std::abs(a.cx_px - b.cx_px) <= tol_px &&
+         std::abs(a.cy_px - b.cy_px) <= tol_px;
 }
 
 orcamesh_msgs::msg::Detections to_message(const vision::DetectionFrame& f, const std::string& drone,
@@ -163,22 +181,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
+  std::string scenario_path;
+  std::size_t trial = 0;
+  app.add_option("--scenario", scenario_path, "scenario or experiment YAML (deploy/scenarios/...)")->required();
+  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario)");
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
     const std::string drone = cfg.drone;
-    vision::TagDetectorParams params;
-    // Without a camera section the core still needs valid intrinsics to be built: a
-    // placeholder, replaced by the first camera_info; no frame is processed before that.
-    params.camera = vision::CameraModel::from_horizontal_fov(640, 360, 1.6);
-    bool have_camera = false;
-    if (const auto& file = mesh_options.config_file()) {
-      params = vision::tag_detector_params_from_yaml(*file, params);  // validates
-      have_camera = file->has("camera");
-      file->reject_unknown_keys();
-    }
+    if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
+    const orcamesh::trial::DroneSetup setup = orcamesh::trial::load_drone_setup(scenario_path, drone, trial);
+    const vision::TagDetectorParams& params = setup.params.detector;
     vision::TagDetector detector(params);
 
     mesh::Participant participant(cfg, "detector");
@@ -204,20 +219,21 @@ int main(int argc, char** argv) {
     } else {
       throw std::invalid_argument("--source: expected dds, device:N or file:PATH, got '" + source + "'");
     }
-    if (video && !have_camera) throw std::invalid_argument("--source " + source + " needs a camera: section in --config");
 
-    std::fprintf(stderr, "detector %s: source %s, family %s, decimate %.1f, %zu mapped tags\n", drone.c_str(),
-                 source.c_str(), params.family.c_str(), params.decimate, params.tag_to_drone.size());
+    std::fprintf(stderr,
+                 "detector %s: %s (trial %zu), source %s, family %s, decimate %.1f, min margin %.1f, %zu mapped tags, "
+                 "camera %dx%d fx=%.3f fy=%.3f cx=%.3f cy=%.3f px\n",
+                 drone.c_str(), setup.source.c_str(), setup.trial, source.c_str(), params.family.c_str(),
+                 params.decimate, params.min_decision_margin, params.tag_to_drone.size(), params.camera.width_px,
+                 params.camera.height_px, params.camera.fx_px, params.camera.fy_px, params.camera.cx_px,
+                 params.camera.cy_px);
+    std::vector<vision::CameraModel> reported;  // mismatching cameras already logged
     Counters n;
     const auto start = std::chrono::steady_clock::now();
     cv::Mat storage, grey;
     auto process = [&](const cv::Mat& image, double stamp_s, const builtin_interfaces::msg::Time& stamp,
                        std::chrono::steady_clock::time_point taken) {
       ++n.frames_in;
-      if (!have_camera) {
-        ++n.no_intrinsics;
-        return;
-      }
       const auto t0 = std::chrono::steady_clock::now();
       const vision::DetectionFrame f = detector.detect(image, stamp_s);
       if (n.detect_ms.size() < 100000) n.detect_ms.push_back(ms_since(t0));
@@ -247,12 +263,19 @@ int main(int argc, char** argv) {
         continue;
       }
       if (auto info = info_slot.try_take()) {
-        if (const auto cam = camera_of(*info)) {
-          if (!have_camera || !same(*cam, detector.params().camera)) {
-            detector.set_camera(*cam);
-            ++n.camera_info_updates;
+        ++n.camera_info_seen;
+        const std::optional<vision::CameraModel> cam = camera_of(*info);
+        if (!cam || !same(*cam, params.camera)) {
+          ++n.camera_info_mismatches;
+          const vision::CameraModel shown = cam.value_or(vision::CameraModel{});
+          if (std::none_of(reported.begin(), reported.end(), [&](const auto& r) { return same(r, shown); })) {
+            reported.push_back(shown);
+            std::fprintf(stderr,
+                         "detector %s: camera_info %ux%u fx=%.3f fy=%.3f cx=%.3f cy=%.3f px%s differs from the "
+                         "scenario's camera; keeping the scenario's (fix the scenario's camera: section)\n",
+                         drone.c_str(), info->width(), info->height(), info->k()[0], info->k()[4], info->k()[2],
+                         info->k()[5], cam ? "" : " (invalid)");
           }
-          have_camera = true;
         }
       }
       std::optional<sensor_msgs::msg::Image> img = image_slot.wait_take(std::chrono::milliseconds(100));
@@ -266,14 +289,15 @@ int main(int argc, char** argv) {
     }
     image_slot.close();
     info_slot.close();
-    std::printf("detector %s: frames_in=%llu published=%llu detections=%llu no_intrinsics=%llu bad_images=%llu "
-                "publish_failures=%llu skipped_frames=%zu camera_info_updates=%llu median_detect_ms=%.3f "
-                "median_frame_ms=%.3f\n",
+    std::printf("detector %s: frames_in=%llu published=%llu detections=%llu bad_images=%llu "
+                "publish_failures=%llu skipped_frames=%zu camera_info_seen=%llu camera_info_mismatches=%llu "
+                "median_detect_ms=%.3f median_frame_ms=%.3f\n",
                 drone.c_str(), static_cast<unsigned long long>(n.frames_in),
                 static_cast<unsigned long long>(n.frames_published), static_cast<unsigned long long>(n.detections),
-                static_cast<unsigned long long>(n.no_intrinsics), static_cast<unsigned long long>(n.bad_images),
-                static_cast<unsigned long long>(n.publish_failures), image_slot.overwritten(),
-                static_cast<unsigned long long>(n.camera_info_updates), median_of(n.detect_ms), median_of(n.frame_ms));
+                static_cast<unsigned long long>(n.bad_images), static_cast<unsigned long long>(n.publish_failures),
+                image_slot.overwritten(), static_cast<unsigned long long>(n.camera_info_seen),
+                static_cast<unsigned long long>(n.camera_info_mismatches), median_of(n.detect_ms),
+                median_of(n.frame_ms));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_detector: %s\n", e.what());

@@ -1,6 +1,8 @@
-# orcamesh_estimator: one drone's relative-state estimator (thin shell over orcamesh::estimation).
+# orcamesh_estimator: one drone's relative-state estimator (thin shell over orcamesh::estimation;
+# parameters from the scenario/experiment file through orcamesh::trial's load_drone_setup).
 add_executable(orcamesh_estimator estimator_main.cpp)
-target_link_libraries(orcamesh_estimator PRIVATE orcamesh::estimation orcamesh::vision orcamesh::mesh CLI11::CLI11)
+target_link_libraries(orcamesh_estimator PRIVATE orcamesh::estimation orcamesh::vision orcamesh::trial orcamesh::mesh
+                                                 CLI11::CLI11)
 orcamesh_warnings(orcamesh_estimator)
 install(TARGETS orcamesh_estimator RUNTIME DESTINATION bin)
 
@@ -9,9 +11,7 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_detector)
   add_test(NAME estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/control_path_dds_test.sh
                    $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_detector> $<TARGET_FILE:orcamesh_estimator>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml
-                   ${PROJECT_SOURCE_DIR}/services/detector/drone1.yaml
-                   ${CMAKE_CURRENT_SOURCE_DIR}/drone1.yaml)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml)
   set_tests_properties(estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
                        PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
 endif()
@@ -24,7 +24,7 @@ if(ORCAMESH_BUILD_TESTS)
   add_test(NAME estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/estimator_reactions_dds_test.sh
                    $<TARGET_FILE:orcamesh_estimator> $<TARGET_FILE:estimator_test_peer>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/drone1.yaml)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml)
   set_tests_properties(estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

@@ -1,5 +1,10 @@
 // orcamesh_estimator: one drone's relative-state estimator, a thin shell over
-// orcamesh::estimation::RelativeEstimator (the paper's Kalman filter).
+// orcamesh::estimation::RelativeEstimator (the paper's Kalman filter), with its core parameters
+// from the same scenario/experiment file as the in-process trial runner
+// (trial::load_drone_setup(--scenario, drone, --trial).params.estimator: camera intrinsics and
+// mount, vehicle velocity gain and command timeout, hull offset, the experiment's noise and
+// track-lifetime settings) and the tag id -> drone map of that setup's detector parameters.
+// --config only carries the `mesh:` section.
 //
 //   reads  rt/<drone>/detections      orcamesh_msgs/Detections      control QoS
 //          rt/<drone>/odometry        nav_msgs/Odometry             sensor QoS + deadline
@@ -31,10 +36,9 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/config/config.hpp"
-#include "orcamesh/estimation/params_yaml.hpp"
 #include "orcamesh/estimation/relative_estimator.hpp"
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/vision/params_yaml.hpp"
+#include "orcamesh/trial/drone_setup.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace est = orcamesh::estimation;
@@ -59,13 +63,13 @@ constexpr const char* kHelp =
     "Deadline misses: odometry -> relative_states are withheld until odometry returns (avoidance then\n"
     "  hovers on its own deadline); detections -> tracks coast and are dropped after drop_after_s;\n"
     "  cmd_velocity -> none (the model assumes hover after command_timeout_s). All counted.\n"
-    "Config (YAML, --config): mesh: {...}; camera: {...} (as the detector's); tags: [{id, drone, size_m}]\n"
-    "  (tag id -> drone); estimator: {t_body_camera_m, velocity_gain_per_s, own_accel_psd,\n"
-    "  other_accel_psd, assume_hover_without_command, command_timeout_s, odometry_velocity_sigma_mps,\n"
-    "  pixel_sigma_px, distance_sigma_abs_m, distance_sigma_rel, hull_offset_m,\n"
-    "  initial_own_velocity_sigma_mps, initial_other_velocity_sigma_mps, gate_chi2_detection,\n"
-    "  gate_chi2_odometry, reinit_after_rejections, coast_after_s, drop_after_s, max_sample_lag_s,\n"
-    "  max_time_jump_s, attitude_buffer_s, max_tracks} (see common/estimation/include/orcamesh/estimation/params_yaml.hpp).\n"
+    "Parameters (--scenario FILE [--trial K], required): the scenario or experiment file the simulator\n"
+    "  and the in-process trial runner read; the core's parameters are exactly the runner's\n"
+    "  (trial::load_drone_setup -> make_pipeline_params: the scenario's camera, camera mount, dynamics\n"
+    "  and tag layout; the experiment's pipeline: pixel_sigma_px, distance_sigma_abs_m,\n"
+    "  distance_sigma_rel, other_accel_psd, coast_after_s, drop_after_s; core defaults otherwise).\n"
+    "  The tag id -> drone map is the same setup's (every drone of the scenario).\n"
+    "  --config FILE carries only the mesh: section (any other key is refused).\n"
     "Exit: SIGINT/SIGTERM stop it cleanly and print its counters.";
 
 enum class Lost { odometry, detections, command };
@@ -141,21 +145,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
+  std::string scenario_path;
+  std::size_t trial = 0;
+  app.add_option("--scenario", scenario_path, "scenario or experiment YAML (deploy/scenarios/...)")->required();
+  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario)");
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
     const std::string drone = cfg.drone;
-    const auto& file = mesh_options.config_file();
-    if (!file) throw std::invalid_argument("--config is required (camera intrinsics and the tag -> drone map)");
-    est::EstimatorParams defaults;
-    defaults.own_drone = drone;
-    const est::EstimatorParams params = est::estimator_params_from_yaml(*file, defaults);
-    if (params.own_drone != drone) throw std::invalid_argument("own_drone '" + params.own_drone + "' != mesh drone '" + drone + "'");
-    // The tag map is the detector's `tags:` section (the Detections message carries tag ids only).
-    const vision::TagDetectorParams tags = vision::tag_detector_params_from_yaml(*file);
-    file->reject_unknown_keys();
+    if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
+    const orcamesh::trial::DroneSetup setup = orcamesh::trial::load_drone_setup(scenario_path, drone, trial);
+    const est::EstimatorParams& params = setup.params.estimator;  // own_drone == drone
+    // The Detections message carries tag ids only: the map is the setup's detector map.
+    const std::map<int, std::string>& tag_to_drone = setup.params.detector.tag_to_drone;
     est::RelativeEstimator estimator(params);
 
     mesh::Participant participant(cfg, "estimator");
@@ -183,8 +187,13 @@ int main(int argc, char** argv) {
     oc.deadline_s = command_deadline_s;
     auto cmd_reader = participant.make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(hc), oc);
 
-    std::fprintf(stderr, "estimator %s: %zu mapped tags, hull offset %.3f m\n", drone.c_str(), tags.tag_to_drone.size(),
-                 params.hull_offset_m);
+    std::fprintf(stderr,
+                 "estimator %s: %s (trial %zu), %zu mapped tags, hull offset %.3f m, camera %dx%d fx=%.3f px at "
+                 "[%.3f, %.3f, %.3f] m, velocity gain %.3f /s, other accel psd %.3f\n",
+                 drone.c_str(), setup.source.c_str(), setup.trial, tag_to_drone.size(), params.hull_offset_m,
+                 params.camera.width_px, params.camera.height_px, params.camera.fx_px, params.t_body_camera_m.x(),
+                 params.t_body_camera_m.y(), params.t_body_camera_m.z(), params.velocity_gain_per_s,
+                 params.other_accel_psd);
     std::map<std::string, int> last_tag;
     bool odometry_lost = false;
     std::uint64_t published = 0, publish_failures = 0, withheld = 0, odometry_misses = 0, detection_misses = 0,
@@ -206,7 +215,7 @@ int main(int argc, char** argv) {
       std::optional<Input> in = inbox.wait_take(std::chrono::milliseconds(100));
       if (!in) continue;
       if (const auto* d = std::get_if<orcamesh_msgs::msg::Detections>(&*in)) {
-        const est::FrameOutcome o = estimator.add_detections(to_frame(*d, tags.tag_to_drone, last_tag));
+        const est::FrameOutcome o = estimator.add_detections(to_frame(*d, tag_to_drone, last_tag));
         if (o.frame == est::Outcome::kApplied) publish();
       } else if (const auto* odo = std::get_if<nav_msgs::msg::Odometry>(&*in)) {
         const est::Outcome o = estimator.add_odometry(to_odometry(*odo));

@@ -2,18 +2,30 @@
 # orcamesh_detector with --source file:VIDEO (OpenCV VideoCapture, no simulator): it reads every
 # frame of a 30-frame test video at the file's own rate, publishes one Detections per frame on
 # rt/drone1/detections (loopback DDS), also for the 15 frames without a tag, finds drone2's tag
-# in the other 15, and exits 0 at the end of the file.
+# in the other 15, and exits 0 at the end of the file. Its parameters (camera intrinsics, tag
+# map) come from the scenario file, as for the simulated camera; a --config with anything but
+# the mesh: section, and a missing --scenario, are refused.
 set -euo pipefail
 detector=$1
 make_video=$2
-cfg=$3
+scenario=$3
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$make_video" "$out/tags.avi" 30
 domain=$(( 100 + RANDOM % 100 ))
 rc=0
-"$detector" --config "$cfg" --source "file:$out/tags.avi" --domain "$domain" >"$out/det.out" 2>"$out/det.err" || rc=$?
+"$detector" --scenario "$scenario" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" \
+  >"$out/det.out" 2>"$out/det.err" || rc=$?
 cat "$out/det.out" "$out/det.err"
+# Refusals (they exit before any DDS participant is made).
+printf 'mesh:\n  drone: drone1\ndetector:\n  decimate: 2.0\n' >"$out/old.yaml"
+old_rc=0
+"$detector" --scenario "$scenario" --config "$out/old.yaml" --source "file:$out/tags.avi" --domain "$domain" \
+  >/dev/null 2>"$out/old.err" || old_rc=$?
+cat "$out/old.err"
+none_rc=0
+"$detector" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" >/dev/null 2>"$out/none.err" || none_rc=$?
+cat "$out/none.err"
 fail=0
 check() { # name min max value
   if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
@@ -27,4 +39,10 @@ check "exit code" 0 0 "$rc"
 check "frames read" 30 30 "$(field frames_in)"
 check "frames published (also the empty ones)" 30 30 "$(field published)"
 check "detections (one per even frame)" 15 15 "$(field detections)"
+check "exit code with a detector: section in --config" 1 1 "$old_rc"
+grep -q "detector" "$out/old.err" && echo "ok   ... and the message names the key" \
+  || { echo "FAIL the refusal does not name the detector key"; fail=1; }
+check "exit code without --scenario (CLI11: required option)" 100 110 "$none_rc"
+grep -q -- "--scenario" "$out/none.err" && echo "ok   ... and the message names --scenario" \
+  || { echo "FAIL the refusal does not name --scenario"; fail=1; }
 exit $fail

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The detector and estimator shells over real DDS on loopback (the mesh's localhost mode),
 # each a separate process, fed by the real simulator: drone1 and drone2 hover 4 m apart facing
-# each other (hover_pair.yaml). Checks:
-#  - the detector takes its intrinsics from camera_info, publishes one Detections per frame and
-#    sees drone2's tags;
+# each other (hover_pair.yaml). All three read the same scenario file (--scenario): the detector
+# and estimator build their core parameters from it exactly as the trial runner does. Checks:
+#  - the simulator's camera_info agrees with the scenario's intrinsics the detector uses (no
+#    mismatch among the camera_info samples it compared), the detector publishes one Detections
+#    per frame and sees drone2's tags;
 #  - the estimator tracks drone2 at the true relative position (+4 m along world x) and
 #    publishes relative states at about the odometry + frame rate;
 #  - after the simulator stops, the estimator reports its odometry deadline miss, and both
@@ -13,17 +15,15 @@ sim=$1
 detector=$2
 estimator=$3
 scenario=$4
-det_cfg=$5
-est_cfg=$6
 domain=$(( 100 + RANDOM % 100 ))
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${det_pid:-0} ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 
 "$sim" --scenario "$scenario" --duration 0 --domain "$domain" >"$out/sim.out" 2>"$out/sim.err" &
 sim_pid=$!
-"$detector" --config "$det_cfg" --domain "$domain" >"$out/det.out" 2>"$out/det.err" &
+"$detector" --scenario "$scenario" --drone drone1 --domain "$domain" >"$out/det.out" 2>"$out/det.err" &
 det_pid=$!
-"$estimator" --config "$est_cfg" --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
+"$estimator" --scenario "$scenario" --trial 0 --drone drone1 --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
 est_pid=$!
 sleep 6
 kill -INT "$sim_pid"
@@ -52,8 +52,10 @@ check "sim exit code" 0 0 "$sim_rc"
 check "detector exit code" 0 0 "$det_rc"
 check "estimator exit code" 0 0 "$est_rc"
 check "detector frames published (~30 Hz for ~5 s)" 90 200 "$(field det.out published)"
-check "detector frames without intrinsics" 0 5 "$(field det.out no_intrinsics)"
-check "detector camera_info updates" 1 1 "$(field det.out camera_info_updates)"
+check "detector camera_info samples compared with the scenario's camera" 10 1000 "$(field det.out camera_info_seen)"
+check "detector camera_info mismatches (sim's camera_info == scenario intrinsics within 1e-3 px)" 0 0 \
+  "$(field det.out camera_info_mismatches)"
+check "detector bad images (size != the scenario's camera)" 0 0 "$(field det.out bad_images)"
 check "detections (drone2's front tag in about every frame)" 80 400 "$(field det.out detections)"
 check "estimator tracks born" 1 1 "$(field est.out tracks_born)"
 check "estimator states published" 200 2000 "$(field est.out published)"

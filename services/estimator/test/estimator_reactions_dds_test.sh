@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # orcamesh_estimator's reactions to lost inputs, over real DDS on loopback, against a peer that
-# plays detector and flight controller (estimator_test_peer.cpp; phases there):
+# plays detector and flight controller (estimator_test_peer.cpp; phases there). Its parameters
+# come from hover_pair.yaml (camera 640x360, 92 deg, 0.16 m ahead; 0.2 m tags on 0.25 m cubes),
+# as in the trial runner:
 #   A: tracked at 3 m (+ hull offset and camera offset along world x)
 #   B: odometry lost -> no relative_states at all (avoidance's deadline then makes it hover)
 #   C: odometry back -> states again
@@ -8,12 +10,12 @@
 set -euo pipefail
 estimator=$1
 peer=$2
-est_cfg=$3
+scenario=$3
 domain=$(( 100 + RANDOM % 100 ))
 out=$(mktemp -d)
 trap 'kill -9 ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 
-"$estimator" --config "$est_cfg" --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
+"$estimator" --scenario "$scenario" --drone drone1 --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
 est_pid=$!
 "$peer" --domain "$domain" >"$out/peer.out" 2>"$out/peer.err"
 kill -TERM "$est_pid"
