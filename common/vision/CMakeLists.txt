@@ -1,8 +1,8 @@
 orcamesh_library(vision
-  SOURCES src/camera.cpp src/tag_detector.cpp src/tag_render.cpp src/frame_source.cpp src/params_yaml.cpp
-  DEPS Eigen3::Eigen opencv_core orcamesh::config
+  SOURCES src/camera.cpp src/tag_detector.cpp src/tag_render.cpp src/frame_source.cpp
+  DEPS Eigen3::Eigen opencv_core
   PRIVATE_DEPS apriltag::apriltag opencv_imgproc opencv_videoio)
-orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cpp test/params_yaml_test.cpp
+orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cpp
   test/frame_source_test.cpp
   DEPS orcamesh::vision opencv_imgproc opencv_videoio LABELS core)
 orcamesh_benchmark(vision_bench SOURCES bench/tag_detector_bench.cpp DEPS orcamesh::vision apriltag::apriltag)
