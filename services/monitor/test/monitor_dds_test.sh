@@ -2,7 +2,9 @@
 # orcamesh_monitor over real DDS on loopback (localhost discovery) against real processes:
 #  1. a clean two-drone mesh: the isolation check passes, the report lists who reads whom,
 #     and the measured rates are the peers' rates within 10 %;
-#  2. a rogue reader of drone2 on drone1's topic: the check exits 3 naming the pair.
+#  2. a rogue reader of drone2 on drone1's topic: the check exits 3 naming the pair;
+#  3. the same rogue reader in discovery-server mode (needs network namespaces; skipped with a
+#     message otherwise): the monitor, a super client, still sees it.
 # Usage: monitor_dds_test.sh ORCAMESH_MONITOR MONITOR_TEST_PEER
 set -uo pipefail
 monitor=${1:?}
@@ -64,6 +66,36 @@ check "... naming reader, topic and writer" \
 "$monitor" --domain "$((domain + 1))" --check-isolation --duration 2 --no-subscribe >"$tmp/empty.txt" 2>&1
 rc=$?
 check "empty mesh: check exits 3 with 'nothing to check' (rc $rc)" bash -c "[ $rc -eq 3 ] && grep -q 'NOTHING TO CHECK' '$tmp/empty.txt'"
+
+# 3. Discovery-server mode (the compose default), in a loopback-only network namespace of its
+# own: the monitor is a SUPER_CLIENT there, so it learns endpoints that match none of its own
+# (--no-subscribe: it reads only mesh/stats) and still finds the rogue cross-drone reader.
+ns="om_mon_$$"
+if ip netns add "$ns" 2>/dev/null && ip -n "$ns" link set lo up 2>/dev/null; then
+  port=$((13000 + $$ % 5000))
+  sdomain=$((domain + 2))
+  srv=(--discovery server --discovery-server "127.0.0.1:$port" --transport udp)
+  ip netns exec "$ns" fast-discovery-server -i 0 -l 127.0.0.1 -p "$port" >"$tmp/server.log" 2>&1 & spid=$!
+  sstart() { ip netns exec "$ns" "$peer" --domain "$sdomain" "${srv[@]}" "$@" >>"$tmp/speers.log" 2>&1 & pids+=($!); }
+  sstart --drone drone1 --name avoidance --write cmd_velocity --read preferred_velocity --rate 50
+  sstart --drone drone1 --name pilot --write preferred_velocity --rate 20
+  sstart --drone drone2 --name estimator --read cmd_velocity --read-ns drone1 --rate 10
+  ip netns exec "$ns" "$monitor" --domain "$sdomain" "${srv[@]}" --check-isolation --duration 4 --no-subscribe \
+    >"$tmp/srv_iso.txt" 2>&1
+  rc=$?
+  cat "$tmp/srv_iso.txt"
+  check "server mode: the monitor sees the rogue reader of two ordinary clients (rc $rc, want 3)" [ "$rc" -eq 3 ]
+  check "... naming reader, topic and writer" \
+    grep -q "drone2/estimator.* reads rt/drone1/cmd_velocity from drone1/avoidance" "$tmp/srv_iso.txt"
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  pids=()
+  kill -TERM "$spid" 2>/dev/null; wait "$spid" 2>/dev/null
+  ip netns del "$ns"
+else
+  ip netns del "$ns" 2>/dev/null
+  echo "SKIPPED (not counted as passed): server-mode part, network namespaces unavailable here"
+fi
 
 [ "$fails" -eq 0 ] && echo "monitor dds test: all passed" || echo "monitor dds test: $fails failed"
 [ "$fails" -eq 0 ]
