@@ -18,7 +18,10 @@ trap 'kill -9 ${sim_pid:-0} ${peer_pid:-0} 2>/dev/null || true; rm -rf "$out"' E
 peer_pid=$!
 fail=0
 for i in $(seq 1 "$runs"); do
-  "$sim" --scenario "$scenario" --duration 1.5 --domain "$domain" >"$out/sim.out" 2>"$out/sim.err" &
+  # MALLOC_PERTURB_ fills freed memory with garbage, so a use after free (the cause of the
+  # hang: a handler locking a freed mutex) hangs at once instead of only now and then.
+  MALLOC_PERTURB_=${MALLOC_PERTURB_:-165} "$sim" --scenario "$scenario" --duration 1.5 --domain "$domain" \
+    >"$out/sim.out" 2>"$out/sim.err" &
   sim_pid=$!
   waited=0
   while kill -0 "$sim_pid" 2>/dev/null && [ "$waited" -lt 300 ]; do sleep 0.1; waited=$((waited + 1)); done
