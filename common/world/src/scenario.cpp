@@ -88,6 +88,9 @@ void CameraParams::validate() const {
   in_range(background_top, 0.0, 255.0, "camera.background_top");
   in_range(background_horizon, 0.0, 255.0, "camera.background_horizon");
   in_range(background_floor, 0.0, 255.0, "camera.background_floor");
+  in_range(backlit_probability, 0.0, 1.0, "camera.backlit_probability");
+  in_range(backlit_glare_min, 0.0, 1.0, "camera.backlit_glare_min");
+  in_range(backlit_glare_max, backlit_glare_min, 1.0, "camera.backlit_glare_max");
 }
 
 void OdometryParams::validate() const {
@@ -101,6 +104,8 @@ void OdometryParams::validate() const {
   in_range(yaw_bias_sigma_rad, 0.0, 1.0, "odometry.yaw_bias_sigma_rad");
   in_range(yaw_bias_time_s, 0.0, 1e4, "odometry.yaw_bias_time_s", true);
   in_range(altitude_noise_m, 0.0, 1.0, "odometry.altitude_noise_m");
+  in_range(magnetic_heading_error_rad, 0.0, 0.5, "odometry.magnetic_heading_error_rad");
+  in_range(magnetic_wavelength_m, 0.0, 1e3, "odometry.magnetic_wavelength_m", true);
 }
 
 void MocapParams::validate() const {
@@ -241,6 +246,9 @@ void read_camera(const Node& n, CameraParams& p) {
   p.background_top = num(n, "background_top", p.background_top, 0.0, 255.0);
   p.background_horizon = num(n, "background_horizon", p.background_horizon, 0.0, 255.0);
   p.background_floor = num(n, "background_floor", p.background_floor, 0.0, 255.0);
+  p.backlit_probability = num(n, "backlit_probability", p.backlit_probability, 0.0, 1.0);
+  p.backlit_glare_min = num(n, "backlit_glare_min", p.backlit_glare_min, 0.0, 1.0);
+  p.backlit_glare_max = num(n, "backlit_glare_max", p.backlit_glare_max, 0.0, 1.0);
 }
 
 void read_odometry(const Node& n, OdometryParams& p) {
@@ -254,6 +262,8 @@ void read_odometry(const Node& n, OdometryParams& p) {
   p.yaw_bias_sigma_rad = num(n, "yaw_bias_sigma_rad", p.yaw_bias_sigma_rad, 0.0, 1.0);
   p.yaw_bias_time_s = num(n, "yaw_bias_time_s", p.yaw_bias_time_s, 1e-3, 1e4);
   p.altitude_noise_m = num(n, "altitude_noise_m", p.altitude_noise_m, 0.0, 1.0);
+  p.magnetic_heading_error_rad = num(n, "magnetic_heading_error_rad", p.magnetic_heading_error_rad, 0.0, 0.5);
+  p.magnetic_wavelength_m = num(n, "magnetic_wavelength_m", p.magnetic_wavelength_m, 1e-3, 1e3);
 }
 
 void read_mocap(const Node& n, MocapParams& p) {

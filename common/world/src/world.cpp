@@ -9,7 +9,7 @@ namespace orcamesh::world {
 namespace {
 
 // Streams of randomness derived from the scenario seed (one per purpose and drone).
-enum Stream : std::uint64_t { kGust = 1, kOdometry = 2, kCamera = 3, kMocap = 4, kNoiseTable = 5, kVehicle = 6 };
+enum Stream : std::uint64_t { kGust = 1, kOdometry = 2, kCamera = 3, kMocap = 4, kNoiseTable = 5, kVehicle = 6, kRoom = 7 };
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -49,6 +49,7 @@ struct World::Vehicle {
   Eigen::Vector2d velocity_bias{0.0, 0.0};
   double velocity_scale = 0.0;
   double yaw_bias = 0.0;
+  double glare = 0.0;  // veiling-glare fraction of this drone's camera for the trial, [0, 1]
   std::mt19937_64 gust_rng;
   std::mt19937_64 odometry_rng;
 };
@@ -79,10 +80,22 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
     v.yaw_bias = o.yaw_bias_sigma_rad * g(init);
     const GustParams& gp = scenario_.gusts;
     t.wind_world_mps = Vec3(gp.sigma_mps * g(init), gp.sigma_mps * g(init), 0.0);
+    // Drawn after every older draw, so that the older draws keep their values.
+    const CameraParams& c = scenario_.camera;
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const bool backlit = u01(init) < c.backlit_probability;
+    const double glare = c.backlit_glare_min + (c.backlit_glare_max - c.backlit_glare_min) * u01(init);
+    v.glare = backlit ? glare : 0.0;
     camera_rngs_.emplace_back(derive_seed(scenario_.seed, kCamera * 1000 + i));
     for (const TagSpec& tag : d.tags) tag_ids.push_back(tag.id);
   }
   mocap_rng_.seed(derive_seed(scenario_.seed, kMocap));
+  {
+    std::mt19937_64 room(derive_seed(scenario_.seed, kRoom));
+    std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+    magnetic_phase_x_ = phase(room);
+    magnetic_phase_y_ = phase(room);
+  }
   renderer_ = std::make_unique<Renderer>(scenario_.camera, scenario_.body, tag_ids,
                                          derive_seed(scenario_.seed, kNoiseTable));
 }
@@ -174,7 +187,7 @@ void World::physics_step(double h) {
     cmd.z() = std::clamp(cmd.z(), -d.vz_max_mps, d.vz_max_mps);
 
     // On-board velocity loop in the heading frame, on the drone's own (biased) estimates.
-    const double yaw_est = s.yaw_rad + v.yaw_bias;
+    const double yaw_est = s.yaw_rad + v.yaw_bias + magnetic_heading_error(s.p_world_m);
     const Eigen::Vector2d cmd_h = rot2(-yaw_est, Eigen::Vector2d(cmd.x(), cmd.y()));
     const Eigen::Vector2d vel_h_est =
         (1.0 + v.velocity_scale) * rot2(-s.yaw_rad, Eigen::Vector2d(s.v_world_mps.x(), s.v_world_mps.y())) +
@@ -219,7 +232,8 @@ void World::sample_odometry() {
     const double vz = s.v_world_mps.z() + o.vertical_noise_mps * n(v.odometry_rng);
     const double roll = s.roll_rad + o.attitude_noise_rad * n(v.odometry_rng);
     const double pitch = s.pitch_rad + o.attitude_noise_rad * n(v.odometry_rng);
-    const double yaw = s.yaw_rad + v.yaw_bias + o.attitude_noise_rad * n(v.odometry_rng);
+    const double yaw = s.yaw_rad + v.yaw_bias + magnetic_heading_error(s.p_world_m) +
+                       o.attitude_noise_rad * n(v.odometry_rng);
     const double dt = out.seq == 0 ? 0.0 : t - out.stamp_s;
     out.stamp_s = t;
     ++out.seq;
@@ -283,6 +297,17 @@ void World::check_collisions() {
   }
 }
 
+double World::magnetic_heading_error(const Vec3& p_world_m) const {
+  const OdometryParams& o = scenario_.odometry;
+  if (o.magnetic_heading_error_rad <= 0.0) return 0.0;
+  const double k = 2.0 * M_PI / o.magnetic_wavelength_m;
+  return o.magnetic_heading_error_rad *
+         (std::sin(k * p_world_m.x() + magnetic_phase_x_) + std::sin(k * p_world_m.y() + magnetic_phase_y_)) /
+         std::sqrt(2.0);
+}
+
+double World::camera_glare(std::size_t i) const { return vehicles_.at(i).glare; }
+
 CameraPose World::camera_pose_of(std::size_t i) const {
   const DroneTruth& s = truth_.at(i);
   return camera_pose(s.p_world_m, s.q_world_body, s.v_world_mps, scenario_.camera);
@@ -303,6 +328,12 @@ double World::render_camera(std::size_t i, cv::Mat& out_gray) {
     targets.push_back(t);
   }
   renderer_->render(pose, targets, camera_rngs_[i], out_gray);
+  const double g = vehicles_[i].glare;
+  if (g > 0.0) {
+    // Veiling glare of a back-lit scene: stray light adds a uniform level and the exposure
+    // control scales the rest down, so the image keeps its range but loses contrast.
+    out_gray.convertTo(out_gray, CV_8UC1, 1.0 - g, 255.0 * g);
+  }
   return time();
 }
 

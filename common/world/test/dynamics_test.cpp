@@ -16,6 +16,7 @@ Scenario quiet_single() {
   s.odometry.velocity_bias_sigma_mps = 0.0;
   s.odometry.velocity_scale_sigma = 0.0;
   s.odometry.yaw_bias_sigma_rad = 0.0;
+  s.odometry.magnetic_heading_error_rad = 0.0;
   DroneSpec d;
   d.name = "drone1";
   d.tags = default_tags(0);

@@ -122,7 +122,7 @@ TEST(Scenario, UnknownKeyIsNamed) {
 TEST(Scenario, OutOfRangeValueIsNamedWithItsRange) {
   expect_error("camera:\n  hfov_deg: 200\n" + kDrones, "camera.hfov_deg", "must be in [10, 170]");
   expect_error("dynamics:\n  tilt_max_rad: -0.1\n" + kDrones, "dynamics.tilt_max_rad", "must be in");
-  expect_error("odometry:\n  rate_hz: .nan\n" + kDrones, "odometry.rate_hz", "must be in");
+  expect_error("odometry:\n  rate_hz: .nan\n" + kDrones, "odometry.rate_hz", "must be a finite number");
   expect_error("camera:\n  width_px: 640.5\n" + kDrones, "camera.width_px", "integer");
 }
 

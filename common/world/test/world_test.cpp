@@ -157,6 +157,7 @@ Scenario two_quiet_drones(double gap_m) {
   s.odometry.velocity_bias_sigma_mps = 0.0;
   s.odometry.velocity_scale_sigma = 0.0;
   s.odometry.yaw_bias_sigma_rad = 0.0;
+  s.odometry.magnetic_heading_error_rad = 0.0;
   s.drones[0].start_position_m = Vec3(-0.5 * gap_m, 0.0, 2.0);
   s.drones[1].start_position_m = Vec3(0.5 * gap_m, 0.0, 2.0);
   return s;

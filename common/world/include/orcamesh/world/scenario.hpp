@@ -115,6 +115,16 @@ struct CameraParams {
   double background_top = 165.0;      ///< [0, 255]
   double background_horizon = 150.0;  ///< [0, 255]
   double background_floor = 120.0;    ///< [0, 255]
+  /// Back-lit trials (per drone, per seed): probability that this drone's camera faces a
+  /// bright source (window, lamp) for the whole trial, [0, 1]. Stray light then veils the
+  /// image: grey = (1 - g) * grey + g * 255, with g drawn uniformly in
+  /// [backlit_glare_min, backlit_glare_max]; the tag's contrast falls by (1 - g) and the
+  /// detector decides from the image whether it can still decode it. Default 0 (a room
+  /// without bright sources in the flight direction); the Table I experiment scenario sets
+  /// its own value, argued there.
+  double backlit_probability = 0.0;
+  double backlit_glare_min = 0.85;    ///< [0, 1]
+  double backlit_glare_max = 0.97;    ///< [backlit_glare_min, 1]
   void validate() const;
 };
 
@@ -133,6 +143,19 @@ struct OdometryParams {
   double yaw_bias_sigma_rad = 0.017;     ///< stationary sigma of the yaw bias, [0, 1]
   double yaw_bias_time_s = 60.0;         ///< (0, 1e4]
   double altitude_noise_m = 0.01;        ///< [0, 1]
+  /// Indoor magnetic distortion of the heading estimate (rad), [0, 0.5]: the AR.Drone's yaw
+  /// is gyro-integrated and pulled towards the magnetometer, and indoors (steel in floors,
+  /// walls, cables) the field's direction varies by several degrees over a few metres, so
+  /// the heading error changes as the drone flies through the room. Modelled as
+  /// A*(sin(2 pi x/L + phi1) + sin(2 pi y/L + phi2))/sqrt(2) of the true position, the
+  /// phases drawn per seed (where in the room the trial is flown). Each drone sees its own
+  /// part of the field, so the two drones' world-aligned frames rotate differently while they
+  /// approach: the asymmetric relative velocity the paper names as the cause of dances.
+  /// Default 3 deg: an argued value (indoor heading errors of 5-10 deg and more are common
+  /// near steel; the estimator's gyro fusion smooths part of it), not a measurement.
+  double magnetic_heading_error_rad = 0.052;
+  /// Spatial period L of the distortion (m), (0, 1e3]: a few metres (rebar spacing, beams).
+  double magnetic_wavelength_m = 4.0;
   void validate() const;
 };
 

@@ -140,6 +140,12 @@ class World {
   const CameraIntrinsics& camera_intrinsics() const;
   /// Camera pose of drone i now (for tests and visualisation).
   CameraPose camera_pose_of(std::size_t i) const;
+  /// Heading error (rad) the indoor magnetic distortion gives an on-board estimate at this
+  /// true position (OdometryParams::magnetic_heading_error_rad); 0 when that is 0.
+  double magnetic_heading_error(const Vec3& p_world_m) const;
+  /// Veiling-glare fraction of drone i's camera for this trial (CameraParams::backlit_*), 0 if
+  /// the drone is not back-lit.
+  double camera_glare(std::size_t i) const;
   const Renderer& renderer() const;
 
   /// Latest odometry of drone i (seq 0 before the first tick).
@@ -168,6 +174,8 @@ class World {
   std::unique_ptr<Renderer> renderer_;
   std::vector<std::mt19937_64> camera_rngs_;
   std::mt19937_64 mocap_rng_;
+  double magnetic_phase_x_ = 0.0;
+  double magnetic_phase_y_ = 0.0;
   std::uint64_t step_count_ = 0;
   double pending_s_ = 0.0;
   // Index of the next tick of each sensor: tick n is due at n / rate, n >= 1.
