@@ -120,7 +120,7 @@ bool update_readme(const std::string& readme, const fs::path& out, const std::st
 int main(int argc, char** argv) {
   CLI::App app{"Run the paper's experiments in process and write Table I, CSVs and figures"};
   std::vector<std::string> files;
-  std::string out_dir = "experiments-out";
+  std::string out_dir = "tests/experiments/results";
   std::size_t threads = 0, limit = 0;
   bool no_plots = false, quiet = false;
   std::string readme;
