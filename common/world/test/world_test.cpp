@@ -223,5 +223,61 @@ TEST(World, EachCameraSeesTheOtherDroneButNotItself) {
   EXPECT_EQ(k.height_px, 360);
 }
 
+TEST(World, MagneticHeadingErrorIsBoundedByItsAmplitudeAndDependsOnPosition) {
+  Scenario s = head_on_scenario(3);
+  s.odometry.magnetic_heading_error_rad = 0.05;
+  s.odometry.magnetic_wavelength_m = 4.0;
+  const World w(s);
+  double lo = 1.0, hi = -1.0;
+  for (int k = 0; k <= 400; ++k) {
+    const double e = w.magnetic_heading_error(Vec3(-4.0 + 0.02 * k, 0.3, 2.0));
+    EXPECT_LE(std::abs(e), 0.05 * std::sqrt(2.0) + 1e-12);
+    lo = std::min(lo, e);
+    hi = std::max(hi, e);
+  }
+  // Along 8 m (two periods) the x term sweeps its full range: peak to peak 2A/sqrt(2).
+  EXPECT_NEAR(hi - lo, 2.0 * 0.05 / std::sqrt(2.0), 1e-3);
+  s.odometry.magnetic_heading_error_rad = 0.0;
+  EXPECT_EQ(World(s).magnetic_heading_error(Vec3(1.0, 2.0, 2.0)), 0.0);
+}
+
+TEST(World, MagneticHeadingErrorRotatesTheOdometryYawOfAHoveringDrone) {
+  Scenario s = two_quiet_drones(4.0);
+  s.odometry.attitude_noise_rad = 0.0;
+  s.odometry.magnetic_heading_error_rad = 0.05;
+  World w(s);
+  w.step(0.1);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Vec3 x_est = w.odometry(i).q_world_body_est * Vec3::UnitX();
+    const Vec3 x_true = w.truth()[i].q_world_body * Vec3::UnitX();
+    const double err = std::atan2(x_true.x() * x_est.y() - x_true.y() * x_est.x(), x_true.dot(x_est));
+    EXPECT_NEAR(err, w.magnetic_heading_error(w.truth()[i].p_world_m), 1e-6);
+  }
+}
+
+TEST(World, BackLitCameraLosesContrastByItsGlare) {
+  Scenario s = head_on_scenario(9);
+  s.camera.noise_sigma = 0.0;
+  World plain(s);
+  s.camera.backlit_probability = 1.0;
+  s.camera.backlit_glare_min = 0.9;
+  s.camera.backlit_glare_max = 0.9;
+  World lit(s);
+  EXPECT_EQ(plain.camera_glare(0), 0.0);
+  EXPECT_DOUBLE_EQ(lit.camera_glare(0), 0.9);
+  plain.step(0.1);
+  lit.step(0.1);
+  cv::Mat a, b;
+  plain.render_camera(0, a);
+  lit.render_camera(0, b);
+  double a_lo, a_hi, b_lo, b_hi;
+  cv::minMaxLoc(a, &a_lo, &a_hi);
+  cv::minMaxLoc(b, &b_lo, &b_hi);
+  ASSERT_GT(a_hi - a_lo, 100.0);  // the tag's black and white are in view
+  // grey -> 0.1 grey + 229.5: the range shrinks tenfold (within rounding).
+  EXPECT_NEAR(b_hi - b_lo, 0.1 * (a_hi - a_lo), 1.5);
+  EXPECT_GE(b_lo, 229.0);
+}
+
 }  // namespace
 }  // namespace orcamesh::world
