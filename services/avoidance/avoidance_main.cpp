@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   try {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
+    if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
     const orcamesh::trial::DroneSetup setup = orcamesh::trial::load_drone_setup(scenario_path, cfg.drone, trial);
     avoidance::AvoidanceCore core(setup.params.avoidance);
     const double period_s = setup.params.avoidance.time_step_s;

@@ -8,7 +8,7 @@
 #                   check on the true ellipsoids), the isolation check passes, every topic at its
 #                   nominal rate within 10 % in the monitor's report, no service restarted
 #   crossing_4      four drones crossing (deploy/scenarios/crossing_4.yaml, profile four): same
-#   kill_estimator  head-on; drone1's estimator is killed (SIGKILL) before the encounter: the
+#   kill_estimator  head-on; drone1's estimator hangs (SIGSTOP, 1 s) and is killed (SIGKILL) before the encounter: the
 #                   avoidance turns to its stale-relative-state failsafe, the restart policy
 #                   brings the estimator back (restarted once), and still no collision
 #   loss            head-on with 10 % random packet loss on drone2's host link: no collision,
@@ -55,7 +55,12 @@ if [ "$mode" = kill_estimator ]; then
   sleep 3
   victim=$(mh_service_pid drone1 estimator)
   if [ -n "$victim" ]; then
-    mh_log "killing drone1's estimator (pid $victim) with SIGKILL"
+    # Freeze it first (a hung process) so that its outage is longer than the avoidance's
+    # relative-state deadline (0.3 s) however fast the restart policy brings it back (0.1 s
+    # backoff + start-up can be quicker than the deadline on an idle machine), then kill it.
+    mh_log "freezing drone1's estimator (pid $victim) for 1 s, then killing it with SIGKILL"
+    kill -STOP "$victim"
+    sleep 1
     kill -KILL "$victim"
   else
     echo "FAIL: drone1's estimator pid not found in its launcher log"
