@@ -31,9 +31,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "orcamesh/config/config.hpp"
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/experiment.hpp"
+#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -101,20 +100,6 @@ nav_msgs::msg::Odometry odometry_msg(const world::OdometrySample& o, const std::
   return m;
 }
 
-/// The scenario of `path`: a world scenario file (trial must be 0) or trial `trial` of an
-/// experiment file.
-world::Scenario load_world_scenario(const std::string& path, std::size_t trial) {
-  if (orcamesh::config::Node::load_file(path).has("experiment")) {
-    const orcamesh::trial::ExperimentSpec spec = orcamesh::trial::load_experiment_file(path);
-    if (trial >= spec.trials) {
-      throw std::invalid_argument("--trial " + std::to_string(trial) + ": " + path + " has " +
-                                  std::to_string(spec.trials) + " trials");
-    }
-    return orcamesh::trial::trial_scenario(spec, trial);
-  }
-  if (trial != 0) throw std::invalid_argument("--trial " + std::to_string(trial) + ": " + path + " is a scenario file (one trial)");
-  return world::load_scenario_file(path);
-}
 
 }  // namespace
 
@@ -145,7 +130,7 @@ int main(int argc, char** argv) {
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
-    world::World w(load_world_scenario(scenario_path, trial));
+    world::World w(orcamesh::trial::load_trial_scenario(scenario_path, trial));
     const world::Scenario& sc = w.scenario();
     if (duration_s < 0.0) duration_s = sc.duration_s;
     if (cmd_deadline_s < 0.0) cmd_deadline_s = std::max(0.1, sc.dynamics.command_timeout_s);

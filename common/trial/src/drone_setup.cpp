@@ -7,26 +7,30 @@
 
 namespace orcamesh::trial {
 
-DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial) {
-  DroneSetup setup;
-  setup.source = path;
-  setup.trial = trial;
+world::Scenario load_trial_scenario(const std::string& path, std::size_t trial, bool* from_experiment,
+                                    PipelineConfig* pipeline) {
   const config::Node root = config::Node::load_file(path);
+  if (from_experiment) *from_experiment = root.has("experiment");
   if (root.has("experiment")) {
     const ExperimentSpec spec = load_experiment_file(path);
     if (trial >= spec.trials) {
       throw std::invalid_argument(path + ": trial " + std::to_string(trial) + " out of range (the experiment has " +
                                   std::to_string(spec.trials) + " trials)");
     }
-    setup.from_experiment = true;
-    setup.scenario = trial_scenario(spec, trial);
-    setup.pipeline = spec.pipeline;
-  } else {
-    if (trial != 0) {
-      throw std::invalid_argument(path + ": a scenario file has a single trial, got trial " + std::to_string(trial));
-    }
-    setup.scenario = world::load_scenario_file(path);
+    if (pipeline) *pipeline = spec.pipeline;
+    return trial_scenario(spec, trial);
   }
+  if (trial != 0) {
+    throw std::invalid_argument(path + ": a scenario file has a single trial, got trial " + std::to_string(trial));
+  }
+  return world::load_scenario_file(path);
+}
+
+DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial) {
+  DroneSetup setup;
+  setup.source = path;
+  setup.trial = trial;
+  setup.scenario = load_trial_scenario(path, trial, &setup.from_experiment, &setup.pipeline);
   try {
     setup.drone_index = setup.scenario.index_of(drone);
   } catch (const std::out_of_range&) {

@@ -26,6 +26,12 @@ struct DroneSetup {
   PipelineParams params;       ///< make_pipeline_params(scenario, drone_index, pipeline)
 };
 
+/// The scenario `path` names: trial `trial` of an experiment file (trial_scenario()), or a plain
+/// scenario file (then trial must be 0). Sets *from_experiment / *pipeline when given.
+/// Throws config::ConfigError for a bad file, std::invalid_argument for a bad trial.
+world::Scenario load_trial_scenario(const std::string& path, std::size_t trial, bool* from_experiment = nullptr,
+                                    PipelineConfig* pipeline = nullptr);
+
 /// Throws config::ConfigError naming the key for a bad file, std::invalid_argument when `drone`
 /// is not in the scenario or `trial` is out of range (or non-zero for a scenario file).
 DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial = 0);
