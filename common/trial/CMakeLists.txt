@@ -4,7 +4,7 @@ orcamesh_library(trial
   SOURCES src/pipeline_config.cpp src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp
           src/report.cpp src/drone_setup.cpp
   DEPS orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca orcamesh::scoring
-       orcamesh::config Threads::Threads opencv_core)
+       orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
 
 orcamesh_test(trial_test
   SOURCES test/trial_test.cpp

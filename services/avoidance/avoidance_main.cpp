@@ -120,17 +120,15 @@ int main(int argc, char** argv) {
       "exactly as the in-process trial runner uses them."};
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
-  std::string scenario_path;
-  std::size_t trial = 0;
-  app.add_option("--scenario", scenario_path, "scenario or experiment YAML (deploy/scenarios/...)")->required();
-  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario)");
+  orcamesh::trial::DroneSetupOptions setup_options;
+  setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
-    const orcamesh::trial::DroneSetup setup = orcamesh::trial::load_drone_setup(scenario_path, cfg.drone, trial);
+    const orcamesh::trial::DroneSetup setup = setup_options.load(cfg.drone);
     avoidance::AvoidanceCore core(setup.params.avoidance);
     const double period_s = setup.params.avoidance.time_step_s;
 

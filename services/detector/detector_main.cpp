@@ -181,10 +181,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
-  std::string scenario_path;
-  std::size_t trial = 0;
-  app.add_option("--scenario", scenario_path, "scenario or experiment YAML (deploy/scenarios/...)")->required();
-  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario)");
+  orcamesh::trial::DroneSetupOptions setup_options;
+  setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -192,7 +190,7 @@ int main(int argc, char** argv) {
     const mesh::MeshConfig cfg = mesh_options.resolve();
     const std::string drone = cfg.drone;
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
-    const orcamesh::trial::DroneSetup setup = orcamesh::trial::load_drone_setup(scenario_path, drone, trial);
+    const orcamesh::trial::DroneSetup setup = setup_options.load(drone);
     const vision::TagDetectorParams& params = setup.params.detector;
     vision::TagDetector detector(params);
 

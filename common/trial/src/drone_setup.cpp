@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <CLI/CLI.hpp>
+
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/trial/experiment.hpp"
 
@@ -38,6 +40,11 @@ DroneSetup load_drone_setup(const std::string& path, const std::string& drone, s
   }
   setup.params = make_pipeline_params(setup.scenario, setup.drone_index, setup.pipeline);
   return setup;
+}
+
+void DroneSetupOptions::add_to(CLI::App& app) {
+  app.add_option("--scenario", path_, "scenario or experiment YAML (deploy/scenarios/...)")->required();
+  app.add_option("--trial", trial_, "trial index of an experiment file (0 for a scenario)");
 }
 
 }  // namespace orcamesh::trial

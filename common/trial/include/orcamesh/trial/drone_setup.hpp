@@ -14,6 +14,10 @@
 #include "orcamesh/trial/pipeline_config.hpp"
 #include "orcamesh/world/scenario.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace orcamesh::trial {
 
 struct DroneSetup {
@@ -35,5 +39,20 @@ world::Scenario load_trial_scenario(const std::string& path, std::size_t trial, 
 /// Throws config::ConfigError naming the key for a bad file, std::invalid_argument when `drone`
 /// is not in the scenario or `trial` is out of range (or non-zero for a scenario file).
 DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial = 0);
+
+/// The drone services' standard options: --scenario FILE (required) and --trial K.
+///   DroneSetupOptions setup_options;
+///   setup_options.add_to(app);           // before CLI11_PARSE
+///   DroneSetup setup = setup_options.load(drone);
+class DroneSetupOptions {
+ public:
+  void add_to(CLI::App& app);
+  /// load_drone_setup(--scenario, drone, --trial); throws as it does.
+  DroneSetup load(const std::string& drone) const { return load_drone_setup(path_, drone, trial_); }
+
+ private:
+  std::string path_;
+  std::size_t trial_ = 0;
+};
 
 }  // namespace orcamesh::trial
