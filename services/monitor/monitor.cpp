@@ -274,7 +274,7 @@ class Monitor {
       h.on_sample = [s](const Msg& m, const mesh::SampleMeta& meta) {
         s->meter.add(meta.reception_time_s, meta.source_time_s, mesh::to_seconds(m.header().stamp()));
       };
-      h.validate = [](const Msg&) { return std::optional<std::string>(); };  // count everything
+      h.skip_builtin_check = true;  // count everything on the wire, malformed samples too
       h.events.on_liveliness_changed = [s](const mesh::LivelinessChanged& c) {
         s->writers_alive.store(c.alive_count);
         if (c.alive_change < 0) s->writers_lost.fetch_add(static_cast<std::uint64_t>(-c.alive_change));
@@ -297,7 +297,7 @@ class Monitor {
       std::lock_guard<std::mutex> lock(board->mutex);
       board->by_participant[m.participant()] = m;
     };
-    h.validate = [](const Msg&) { return std::optional<std::string>(); };
+    h.skip_builtin_check = true;
     try {
       state.reader = std::make_shared<mesh::Reader<PubSub>>(
           participant_.make_reader<PubSub>(rest, mesh::QosKind::status, std::move(h), {}, ns));

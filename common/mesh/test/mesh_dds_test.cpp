@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -282,6 +283,64 @@ TEST(MeshDds, MalformedSamples_CountedAndNeverDelivered) {
     EXPECT_GE(s.rejected, 1) << topic << ": malformed samples not counted";
     EXPECT_EQ(s.received, s.valid + s.rejected) << topic;
   }
+}
+
+TEST(MeshDds, ServiceValidateHook_AddsToTheBuiltInCheck_NonFiniteSamplesStillRejectedFirst) {
+  // The writer makes every 2nd cmd_velocity sample non-finite (linear.x NaN, marked); the
+  // service's own hook rejects sequence numbers divisible by 3. The built-in check must run
+  // first: the hook never sees a NaN, and only samples that pass both are delivered.
+  mesh::MeshConfig cfg;
+  cfg.domain_id = test_domain();
+  cfg.drone = test_drone();
+  mesh::Participant p(cfg, "validate_hook");
+  std::mutex m;
+  std::condition_variable cv;
+  int hook_calls = 0, hook_saw_non_finite = 0, hook_rejected = 0;
+  int delivered = 0, delivered_bad = 0, delivered_hook_rejected = 0;
+  auto finite = [](const geometry_msgs::msg::TwistStamped& t) {
+    const auto& l = t.twist().linear();
+    const auto& a = t.twist().angular();
+    return std::isfinite(l.x()) && std::isfinite(l.y()) && std::isfinite(l.z()) && std::isfinite(a.x()) &&
+           std::isfinite(a.y()) && std::isfinite(a.z());
+  };
+  mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+  h.validate = [&](const geometry_msgs::msg::TwistStamped& t) -> std::optional<std::string> {
+    std::lock_guard l(m);
+    ++hook_calls;
+    if (!finite(t)) ++hook_saw_non_finite;
+    if (t.header().stamp().sec() % 3 == 0) {
+      ++hook_rejected;
+      return "service rule: sequence divisible by 3";
+    }
+    return std::nullopt;
+  };
+  h.on_sample = [&](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+    std::lock_guard l(m);
+    ++delivered;
+    if (!finite(t)) ++delivered_bad;
+    if (t.header().stamp().sec() % 3 == 0) ++delivered_hook_rejected;
+    cv.notify_all();
+  };
+  auto reader = p.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity,
+                                                                          mesh::QosKind::control, std::move(h));
+  ChildProcess writer(peer_args("write", cfg.domain_id, cfg.drone,
+                                {"--topics", "cmd_velocity", "--rate-hz", "100", "--duration-s", "20",
+                                 "--malformed-every", "2"}));
+  {
+    std::unique_lock l(m);
+    ASSERT_TRUE(cv.wait_for(l, 15s, [&] { return delivered >= 30; })) << "only " << delivered << " delivered\n"
+                                                                        << writer.output();
+  }
+  reader = {};  // no handler runs after this: the counters are final
+  writer.signal(SIGTERM);
+  writer.wait(5s);
+  std::lock_guard l(m);
+  EXPECT_EQ(hook_saw_non_finite, 0) << "the service hook replaced the built-in check";
+  EXPECT_EQ(delivered_bad, 0) << "a non-finite sample reached the service";
+  EXPECT_GT(hook_rejected, 0) << "the service hook never rejected: the test would prove nothing";
+  EXPECT_EQ(delivered_hook_rejected, 0);
+  // Every sample the hook saw was either delivered or rejected by it.
+  EXPECT_EQ(hook_calls, delivered + hook_rejected);
 }
 
 namespace {

@@ -134,11 +134,16 @@ struct ReaderHandlers {
   /// only hand over (copy or move into a mailbox/queue, see handover.hpp) and return. The
   /// reference is valid only during the call.
   std::function<void(const Msg& sample, const SampleMeta& meta)> on_sample;
-  /// Validation hook: return a reason to reject the sample (counted in stats().rejected and
-  /// never delivered), or std::nullopt to accept. Unset = orcamesh::mesh::check(sample, ctx)
-  /// for the message types of idl/ (finite numbers, consistent sizes, known frames; see
-  /// validate.hpp); types without such a check are accepted.
+  /// The service's own validation, in addition to the built-in one: return a reason to reject
+  /// the sample (counted in stats().rejected and never delivered), or std::nullopt to accept.
+  /// The built-in orcamesh::mesh::check(sample, ctx) of the message types of idl/ (finite
+  /// numbers, consistent sizes, known frames; see validate.hpp) always runs first, and this
+  /// hook only sees samples that passed it; types without a built-in check go straight here.
+  /// Unset = the built-in check alone.
   std::function<std::optional<std::string>(const Msg& sample)> validate;
+  /// Diagnostics only (the monitor, which meters every sample on the wire): skip the built-in
+  /// check, so malformed samples reach on_sample. No service on the control path sets this.
+  bool skip_builtin_check = false;
   /// Deadline, liveliness and match events (requested side).
   EndpointEvents events;
 };
@@ -213,14 +218,21 @@ class Participant {
                                  ReaderHandlers<typename PubSubType::type> handlers,
                                  EndpointOptions options = {}, std::string_view ns = {}) {
     using Msg = typename PubSubType::type;
+    // Built-in check first, then the service's own: a service hook adds to it, never replaces it.
+    std::function<std::optional<std::string>(const Msg&)> builtin;
+    if constexpr (requires(const Msg& m, const ValidationContext& c) { check(m, c); }) {
+      if (!handlers.skip_builtin_check) {
+        builtin = [ctx = validation_context(ns)](const Msg& m) { return check(m, ctx); };
+      }
+    }
     detail::RawValidator raw_validate;
-    if (handlers.validate) {
-      raw_validate = [v = std::move(handlers.validate)](const void* s) {
-        return v(*static_cast<const Msg*>(s));
-      };
-    } else if constexpr (requires(const Msg& m, const ValidationContext& c) { check(m, c); }) {
-      raw_validate = [ctx = validation_context(ns)](const void* s) {
-        return check(*static_cast<const Msg*>(s), ctx);
+    if (builtin || handlers.validate) {
+      raw_validate = [b = std::move(builtin), v = std::move(handlers.validate)](const void* s) {
+        const Msg& m = *static_cast<const Msg*>(s);
+        if (b) {
+          if (std::optional<std::string> reason = b(m)) return reason;
+        }
+        return v ? v(m) : std::optional<std::string>();
       };
     }
     detail::RawDelivery raw_deliver;

@@ -1,6 +1,6 @@
 #pragma once
-// The default validation of every message type of idl/, applied by every Reader unless the
-// service gives its own hook (ReaderHandlers::validate). Each check returns the reason a sample
+// The built-in validation of every message type of idl/, applied by every Reader before the
+// service's own hook (ReaderHandlers::validate), which can only add rejections. Each check returns the reason a sample
 // is malformed, or std::nullopt when it is fine. A rejected sample is counted
 // (EndpointStats::rejected, last_rejection) and never reaches the service.
 //
