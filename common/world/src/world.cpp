@@ -116,6 +116,12 @@ CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_c
     ++rejected_commands_;
     return CommandOutcome::rejected_non_finite;
   }
+  // A command from the future beyond the watchdog's tolerance comes from another clock: it
+  // would otherwise never go stale.
+  if (stamp_s - time() > scenario_.dynamics.command_timeout_s) {
+    ++rejected_commands_;
+    return CommandOutcome::rejected_future_stamp;
+  }
   Vehicle& v = vehicles_[i];
   v.v_cmd = v_cmd_world_mps;
   v.cmd_stamp_s = stamp_s;
@@ -177,7 +183,7 @@ void World::physics_step(double h) {
     v.yaw_bias = ou_step(v.yaw_bias, o.yaw_bias_sigma_rad, o.yaw_bias_time_s, h, v.gust_rng);
 
     // Command, or hover when it is missing or stale.
-    s.hovering = !v.has_cmd || (t_now - v.cmd_stamp_s) > d.command_timeout_s;
+    s.hovering = !v.has_cmd || std::abs(t_now - v.cmd_stamp_s) > d.command_timeout_s;
     Vec3 cmd = s.hovering ? Vec3::Zero() : v.v_cmd;
     const double speed_xy = std::hypot(cmd.x(), cmd.y());
     if (speed_xy > d.max_speed_mps) {

@@ -183,6 +183,39 @@ TEST(World, HeadOnWithoutAvoidanceCollidesWithTimeAndDepth) {
   EXPECT_LE(e.max_depth_time_s, e.end_s);
 }
 
+TEST(World, CommandStampedBeyondTheTimeoutInTheFuture_CountedDroppedAndTheDroneHovers) {
+  // command_timeout_s = 0.5 s (default). A command 10 s ahead of the world clock would never
+  // go stale if only past ages were tested; it must be refused like a stale one.
+  Scenario s = two_quiet_drones(4.0);
+  ASSERT_DOUBLE_EQ(s.dynamics.command_timeout_s, 0.5);
+  World w(s);
+  w.step(0.2);
+  EXPECT_EQ(w.set_command(0, w.time() + 10.0, Vec3(1.0, 0.0, 0.0)), CommandOutcome::rejected_future_stamp);
+  EXPECT_EQ(w.set_command(1, w.time() + 0.5 + 1e-6, Vec3(-1.0, 0.0, 0.0)), CommandOutcome::rejected_future_stamp);
+  EXPECT_EQ(w.rejected_commands(), 2u);
+  for (int k = 0; k < 100; ++k) w.step(0.01);  // 1 s
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_TRUE(w.truth()[i].hovering) << i;
+    EXPECT_LT(w.truth()[i].v_world_mps.norm(), 1e-6) << i;  // noise-free: exactly still
+  }
+}
+
+TEST(World, CommandStampedInTheFutureWithinTheTimeout_AppliedUntilItsAbsoluteAgeExceedsIt) {
+  // Stamped 0.3 s ahead: accepted; it holds while |t - stamp| <= 0.5 s, i.e. for 0.8 s of
+  // world time after it was given, then the drone hovers.
+  World w(two_quiet_drones(4.0));
+  const double stamp = w.time() + 0.3;
+  EXPECT_EQ(w.set_command(0, stamp, Vec3(1.0, 0.0, 0.0)), CommandOutcome::accepted);
+  EXPECT_EQ(w.rejected_commands(), 0u);
+  w.step(0.5);
+  EXPECT_FALSE(w.truth()[0].hovering);
+  EXPECT_GT(w.truth()[0].v_world_mps.x(), 0.1);
+  w.step(0.25);  // t = 0.75: age 0.45 s
+  EXPECT_FALSE(w.truth()[0].hovering);
+  w.step(0.1);   // t = 0.85: age 0.55 s
+  EXPECT_TRUE(w.truth()[0].hovering);
+}
+
 TEST(World, ContactUsesTheEllipsoidNotASphere) {
   // Stacked vertically: closer than 0.3 m (two 0.15 m half-heights) overlaps, 0.35 m does not,
   // although both are well inside the 0.6 m horizontal reach of the pair.

@@ -13,8 +13,8 @@
 //     roll, pitch -> roll*, pitch*  first order with attitude_time_constant_s
 //     thrust T per unit mass holds the vertical-speed loop: T cos(roll) cos(pitch) = g + (vz* - vz)/tau_z
 //     a = T * R e_z - g e_z - drag * (v - w)_xy,   w = Ornstein-Uhlenbeck gust
-//   Yaw is held at its start value. The ground (z = 0) stops descent. Commands older than
-//   command_timeout_s (or none yet) mean hover: v* = 0.
+//   Yaw is held at its start value. The ground (z = 0) stops descent. Commands whose stamp is
+//   more than command_timeout_s from the world time, either way (or none yet), mean hover: v* = 0.
 //   Collisions do not change the motion (no contact forces); they are reported.
 //
 // Sensors (sample n >= 1 appears at the physics step that reaches n / rate, stamped with that
@@ -105,7 +105,12 @@ struct StepReport {
 };
 
 /// Outcome of set_command().
-enum class CommandOutcome { accepted, rejected_non_finite, rejected_bad_index };
+enum class CommandOutcome {
+  accepted,
+  rejected_non_finite,
+  rejected_bad_index,
+  rejected_future_stamp,  ///< stamped more than command_timeout_s after time()
+};
 
 class World {
  public:
@@ -129,8 +134,9 @@ class World {
   StepReport step(double dt_s);
 
   /// Velocity command for drone i (world-aligned axes with the drone's heading estimate),
-  /// measured at stamp_s (its age is judged against time()). Non-finite commands are counted
-  /// and dropped.
+  /// measured at stamp_s (its age |time() - stamp_s| is judged against command_timeout_s).
+  /// Non-finite commands, and commands stamped more than command_timeout_s in the future
+  /// (a clock that is not the world's), are counted and dropped; the previous command stands.
   CommandOutcome set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps);
   std::uint64_t rejected_commands() const { return rejected_commands_; }
 
