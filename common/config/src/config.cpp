@@ -113,6 +113,16 @@ double Node::number_in(std::string_view key, double fallback, double lo, double 
   return v;
 }
 
+std::int64_t Node::integer_in(std::string_view key, std::int64_t fallback, std::int64_t lo,
+                              std::int64_t hi) const {
+  const std::int64_t v = get_or<std::int64_t>(key, fallback);
+  if (v < lo || v > hi) {
+    fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  std::to_string(v));
+  }
+  return v;
+}
+
 double Node::number_in(std::string_view key, double lo, double hi) const {
   const double v = get<double>(key);
   return number_in(key, v, lo, hi);

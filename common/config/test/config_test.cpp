@@ -27,6 +27,26 @@ TEST(Config, OutOfRangeNumberIsRejectedWithItsValue) {
   }
 }
 
+TEST(Config, IntegerKey_FractionIsRejectedNamingTheKey_IntegerAndDefaultAccepted) {
+  const Node root = Node::parse("a: 3.7\nb: 7\nc: 300\n", "i.yaml");
+  try {
+    (void)root.integer_in("a", 0, 0, 232);
+    FAIL() << "3.7 accepted as an integer";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "a");
+    EXPECT_NE(std::string(e.what()).find("3.7"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(root.integer_in("b", 0, 0, 232), 7);
+  EXPECT_EQ(root.integer_in("absent", 5, 0, 232), 5);
+  try {
+    (void)root.integer_in("c", 0, 0, 232);
+    FAIL() << "300 accepted in [0, 232]";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "c");
+    EXPECT_NE(std::string(e.what()).find("got 300"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, DefaultIsUsedOnlyWhenKeyAbsent) {
   const Node root = Node::parse("a: 2.5\n");
   EXPECT_DOUBLE_EQ(root.get_or<double>("a", 1.0), 2.5);

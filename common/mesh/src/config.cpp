@@ -120,7 +120,7 @@ MeshConfig mesh_config_from_yaml(const config::Node& n) {
       n.fail(key, e.what());
     }
   };
-  c.domain_id = static_cast<int>(n.number_in("domain_id", c.domain_id, 0, 232));
+  c.domain_id = static_cast<int>(n.integer_in("domain_id", c.domain_id, 0, 232));
   c.drone = n.get_or<std::string>("drone", c.drone);
   if (!topics::is_valid_namespace(c.drone)) n.fail("drone", "'" + c.drone + "' is not a valid name ([a-z][a-z0-9_]*)");
   if (n.has("discovery")) {
@@ -141,11 +141,11 @@ MeshConfig mesh_config_from_yaml(const config::Node& n) {
     c.qos_file = (std::filesystem::path(n.source()).parent_path() / c.qos_file).string();
   }
   c.socket_buffer_bytes = static_cast<std::uint32_t>(
-      n.number_in("socket_buffer_bytes", c.socket_buffer_bytes, 65536, 268435456));
+      n.integer_in("socket_buffer_bytes", c.socket_buffer_bytes, 65536, 268435456));
   c.shm_segment_bytes = static_cast<std::uint32_t>(
-      n.number_in("shm_segment_bytes", c.shm_segment_bytes, 1048576, 1073741824));
+      n.integer_in("shm_segment_bytes", c.shm_segment_bytes, 1048576, 1073741824));
   c.max_participants_per_host = static_cast<std::uint32_t>(
-      n.number_in("max_participants_per_host", c.max_participants_per_host, 1, 120));
+      n.integer_in("max_participants_per_host", c.max_participants_per_host, 1, 120));
   c.stats_period_s = n.number_in("stats_period_s", c.stats_period_s, 0, 3600);
   // Cross-field checks (e.g. peers required in peers mode), reported against the section.
   try {

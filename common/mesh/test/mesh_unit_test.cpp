@@ -141,6 +141,32 @@ TEST(MeshConfigYaml, BadDiscoveryMode_ThrowsNamingTheKey) {
   }
 }
 
+TEST(MeshConfigYaml, NonIntegerDomainIdOrByteCount_ThrowsNamingTheKeyInsteadOfTruncating) {
+  for (const std::string key : {"domain_id", "socket_buffer_bytes", "shm_segment_bytes", "max_participants_per_host"}) {
+    const std::string value = key == "domain_id" ? "3.7" : key == "max_participants_per_host" ? "12.5" : "4194304.5";
+    const auto root = orcamesh::config::Node::parse("mesh:\n  " + key + ": " + value + "\n", "frac.yaml");
+    try {
+      const auto c = mesh::mesh_config_from_yaml(root.child("mesh"));
+      FAIL() << key << ": " << value << " accepted (domain_id read as " << c.domain_id << ")";
+    } catch (const orcamesh::config::ConfigError& e) {
+      EXPECT_EQ(e.key(), "mesh." + key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
+    }
+  }
+  const auto ok = orcamesh::config::Node::parse("mesh:\n  domain_id: 3\n", "int.yaml");
+  EXPECT_EQ(mesh::mesh_config_from_yaml(ok.child("mesh")).domain_id, 3);
+}
+
+TEST(MeshOptions, NonIntegerDomainOnTheCommandLine_IsAParseError) {
+  CLI::App app{"test"};
+  mesh::MeshOptions options;
+  options.add_to(app);
+  std::vector<std::string> args = {"prog", "--domain", "3.7"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  EXPECT_THROW(app.parse(static_cast<int>(argv.size()), argv.data()), CLI::ParseError);
+}
+
 TEST(MeshOptions, CommandLineOverridesTheFile) {
   const auto path = temp_file("cli.yaml", "mesh:\n  domain_id: 7\n  drone: drone2\n  transport: udp\nservice:\n  x: 1\n");
   CLI::App app{"test"};

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 #include <memory>
 #include <optional>
@@ -77,6 +78,9 @@ class Node {
   /// As get_or() for numbers, also checking lo <= value <= hi (finite).
   double number_in(std::string_view key, double fallback, double lo, double hi) const;
   double number_in(std::string_view key, double lo, double hi) const;  // required
+  /// As number_in() for integer keys: a value that is not an integer (3.7, 1e3, "three")
+  /// is an error naming the key, never truncated.
+  std::int64_t integer_in(std::string_view key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const;
   /// This node's own scalar value.
   template <typename T>
   T as() const {
