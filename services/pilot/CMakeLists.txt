@@ -7,3 +7,16 @@ if(TARGET orcamesh_gamepad)
 endif()
 orcamesh_warnings(orcamesh_pilot)
 install(TARGETS orcamesh_pilot RUNTIME DESTINATION bin)
+
+if(ORCAMESH_BUILD_TESTS)
+  # The pilots' stamps on the world's (mocap) clock, with the sim at half real time.
+  add_executable(pilot_clock_peer test/pilot_clock_peer.cpp)
+  target_link_libraries(pilot_clock_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  orcamesh_warnings(pilot_clock_peer)
+  add_test(NAME pilot.stationary_and_scripted_pilots_stamp_on_the_mocap_clock_with_the_sim_at_half_real_time
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/pilot_clock_dds_test.sh
+                   $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_pilot> $<TARGET_FILE:pilot_clock_peer>
+                   ${PROJECT_SOURCE_DIR}/deploy/scenarios/noncooperative.yaml)
+  set_tests_properties(pilot.stationary_and_scripted_pilots_stamp_on_the_mocap_clock_with_the_sim_at_half_real_time
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

@@ -6,12 +6,15 @@
 // Pilots are world-side, not drone processes: like the paper's operators they watch the real
 // scene (here the motion-capture truth) and move the sticks. No drone process reads mocap.
 //
-// Time: a scripted pilot's clock starts at the first mocap frame it sees (the operator's own
-// watch; start_time_s and reaction_time_s count from there) and runs on the mocap stamps, so
-// it follows the simulator's rate factor. A published sample is stamped with the mocap frame
-// it was computed from. Without a fresh frame (older than --view-timeout) it publishes zero
-// (the operator lets go of the sticks). Stationary and gamepad pilots need no view and are
-// stamped with the wall clock.
+// Time: every pilot (scripted, stationary, gamepad) runs on the world's clock, the mocap
+// stamps, as the services that read its samples do: with the simulator that is simulated time
+// (any rate factor), with real motion capture wall time. A pilot's own clock starts at the
+// first mocap frame it sees (the operator's watch; start_time_s and reaction_time_s count from
+// there). A sample computed from a fresh frame is stamped with that frame's stamp. Without a
+// fresh frame (older than --view-timeout) it publishes zero (the operator lets go of the
+// sticks), stamped with the last frame's stamp plus the time elapsed since it arrived; before
+// the first frame it has no clock and publishes nothing (the avoidance's preferred_velocity
+// deadline then holds the drone in hover).
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -47,8 +50,9 @@ struct View {
 int main(int argc, char** argv) {
   CLI::App app{
       "orcamesh_pilot: the human operator of one drone (scripted from the scenario, or a gamepad)\n"
-      "Writes rt/<drone>/preferred_velocity (TwistStamped, frame 'world', control QoS) at --rate Hz; scripted "
-      "pilots that watch the world read rt/world/mocap. --drone names the drone flown."};
+      "Writes rt/<drone>/preferred_velocity (TwistStamped, frame 'world', control QoS) at --rate Hz, stamped on "
+      "the clock of rt/world/mocap (read by every pilot; scripted pilots also watch the scene in it). Nothing is "
+      "published before the first mocap frame. --drone names the drone flown."};
   std::string scenario_path;
   double rate_hz = 20.0;
   double view_timeout_s = 0.5;
@@ -94,9 +98,10 @@ int main(int argc, char** argv) {
     mesh::Participant participant(cfg, "pilot");
     auto writer = participant.make_writer<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control);
 
+    // Every pilot reads mocap: its stamps are the clock of the samples published.
     mesh::Latest<View> latest_view;
     mesh::Reader<MocapT> mocap_reader;
-    if (needs_view) {
+    {
       mesh::ReaderHandlers<orcamesh_msgs::msg::MocapFrame> h;
       h.on_sample = [&latest_view, &sc](const orcamesh_msgs::msg::MocapFrame& m, const mesh::SampleMeta&) {
         View v;
@@ -118,32 +123,36 @@ int main(int argc, char** argv) {
       mocap_reader = participant.make_reader<MocapT>(mesh::topics::mocap, mesh::QosKind::control, std::move(h), {},
                                                      mesh::topics::world);
     }
-    std::fprintf(stderr, "orcamesh_pilot: %s pilot '%s' at %.1f Hz%s\n", cfg.drone.c_str(),
-                 world::pilot_type_name(spec.type), rate_hz, needs_view ? ", watching rt/world/mocap" : "");
+    std::fprintf(stderr, "orcamesh_pilot: %s pilot '%s' at %.1f Hz, on the clock of rt/world/mocap%s\n",
+                 cfg.drone.c_str(), world::pilot_type_name(spec.type), rate_hz,
+                 needs_view ? " (and watching it)" : "");
 
     geometry_msgs::msg::TwistStamped out;
     out.header().frame_id("world");
     std::optional<View> view;
     double first_stamp_s = -1.0;
-    std::uint64_t published = 0, blind = 0;
+    std::uint64_t published = 0, blind = 0, no_clock = 0;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(1.0 / rate_hz));
     auto next = std::chrono::steady_clock::now();
     while (!stop.requested()) {
       next += period;
       if (std::optional<View> v = latest_view.try_take()) view = std::move(v);
+      if (!view) {
+        ++no_clock;  // no mocap frame yet: no time to stamp a sample with
+        std::this_thread::sleep_until(next);
+        continue;
+      }
       world::Vec3 vel = world::Vec3::Zero();
-      double stamp_s = mesh::wall_now_s();
-      if (needs_view) {
-        if (view && mesh::wall_now_s() - view->received_wall_s <= view_timeout_s) {
-          if (first_stamp_s < 0.0) first_stamp_s = view->stamp_s;
-          vel = pilot->preferred_velocity({view->stamp_s - first_stamp_s, &view->bodies});
-          stamp_s = view->stamp_s;
-        } else {
-          ++blind;  // no fresh view: sticks released
-        }
+      double stamp_s = 0.0;
+      const double since_frame_s = mesh::wall_now_s() - view->received_wall_s;
+      if (since_frame_s <= view_timeout_s) {
+        if (first_stamp_s < 0.0) first_stamp_s = view->stamp_s;
+        vel = pilot->preferred_velocity({view->stamp_s - first_stamp_s, needs_view ? &view->bodies : nullptr});
+        stamp_s = view->stamp_s;
       } else {
-        vel = pilot->preferred_velocity({stamp_s, nullptr});
+        ++blind;  // no fresh view: sticks released, at the world time now
+        stamp_s = view->stamp_s + since_frame_s;
       }
       if (!vel.allFinite()) vel = world::Vec3::Zero();
       out.header().stamp(mesh::from_seconds(stamp_s));
@@ -154,8 +163,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_until(next);
     }
     latest_view.close();
-    std::printf("published=%llu blind=%llu\n", static_cast<unsigned long long>(published),
-                static_cast<unsigned long long>(blind));
+    std::printf("published=%llu blind=%llu no_clock=%llu\n", static_cast<unsigned long long>(published),
+                static_cast<unsigned long long>(blind), static_cast<unsigned long long>(no_clock));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_pilot: %s\n", e.what());
     return 1;
