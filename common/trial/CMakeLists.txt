@@ -14,8 +14,20 @@ orcamesh_test(trial_test
 target_compile_definitions(trial_test PRIVATE
   ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 
+# A batch flown through the mesh, read back from the ground-truth logger's databases
+# (deploy/run-experiment-mesh.sh) and scored like an in-process batch; needs SQLite.
+if(TARGET orcamesh::scoring_db)
+  orcamesh_library(trial_logs SOURCES src/mesh_logs.cpp DEPS orcamesh::trial orcamesh::scoring_db)
+  orcamesh_test(mesh_logs_test SOURCES test/mesh_logs_test.cpp DEPS orcamesh::trial_logs LABELS core)
+  target_compile_definitions(mesh_logs_test PRIVATE ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+endif()
+
 add_executable(orcamesh_experiments tools/orcamesh_experiments.cpp)
 target_link_libraries(orcamesh_experiments PRIVATE orcamesh::trial CLI11::CLI11)
+if(TARGET orcamesh::trial_logs)
+  target_link_libraries(orcamesh_experiments PRIVATE orcamesh::trial_logs)
+  target_compile_definitions(orcamesh_experiments PRIVATE ORCAMESH_HAVE_MESH_LOGS=1)
+endif()
 orcamesh_warnings(orcamesh_experiments)
 target_compile_definitions(orcamesh_experiments PRIVATE
   ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -21,7 +21,8 @@
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
 #   ORCAMESH_SCENARIO          scenario (or experiment) file, default
 #                              /etc/orcamesh/scenarios/head_on.yaml
-#   ORCAMESH_TRIAL             trial index of an experiment file for the sim and the pilots (the
+#   ORCAMESH_TRIAL             trial index of an experiment file for the sim, the pilots and the
+#                              logger (its seed goes into the database's run metadata; the
 #                              drones' services take the same, see drone.yaml), default 0
 #   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
 #
@@ -55,6 +56,10 @@ services:
       - -p
       - ${ORCAMESH_DISCOVERY_PORT:-11811}
     restart: always
+    # fast-discovery-server removes its shared-memory segments on SIGINT only: stopped with
+    # SIGTERM it leaves its port files and segment in /dev/shm (seen in the experiment runner's
+    # private /dev/shm, deploy/run-experiment-mesh.sh).
+    stop_signal: SIGINT
 
   groundtruth_logger:
     <<: *orcamesh-service
@@ -62,6 +67,8 @@ services:
       - /usr/local/bin/orcamesh_groundtruth_logger
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --trial
+      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - world
       - --domain

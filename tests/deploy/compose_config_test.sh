@@ -100,9 +100,9 @@ check "drone.yaml: ORCAMESH_SCENARIO and ORCAMESH_TRIAL reach all three drone se
   python3 -c "$same_params" "$tmp/drone_trial.yaml" detector,estimator,avoidance /etc/orcamesh/scenarios/experiments/x.yaml 7
 ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/experiments/x.yaml ORCAMESH_TRIAL=7 \
   docker-compose -f "$compose_dir/world.yaml" --profile eight config >"$tmp/world_trial.yaml"
-check "world.yaml: the same ORCAMESH_SCENARIO and ORCAMESH_TRIAL reach the sim and every pilot" \
+check "world.yaml: the same ORCAMESH_SCENARIO and ORCAMESH_TRIAL reach the sim, every pilot and the logger" \
   python3 -c "$same_params" "$tmp/world_trial.yaml" \
-  sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8 \
+  sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger \
   /etc/orcamesh/scenarios/experiments/x.yaml 7
 
 # The launcher reads the same files to the same services and commands as docker-compose.

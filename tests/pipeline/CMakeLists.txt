@@ -9,3 +9,11 @@ add_test(NAME pipeline.two_drones_head_on_pass_without_collision_resume_pilot_ve
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/head_on_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(pipeline.two_drones_head_on_pass_without_collision_resume_pilot_velocity_topics_isolated
                      PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
+
+# A small experiment batch through the mesh (deploy/run-experiment-mesh.sh, 2 trials of
+# ci_head_on_small, ~25 s each in real time) scored by orcamesh_experiments --from-logs beside
+# the same trials in process. Label "mesh" and "experiments" (not core): it needs the services.
+add_test(NAME pipeline.experiment_batch_through_mesh_scores_every_trial_no_collision_table_sums_beside_in_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_mesh_test.sh ${CMAKE_BINARY_DIR} 2)
+set_tests_properties(pipeline.experiment_batch_through_mesh_scores_every_trial_no_collision_table_sums_beside_in_process
+                     PROPERTIES LABELS "mesh;experiments" TIMEOUT 240 RUN_SERIAL TRUE)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <mutex>
 #include <ostream>
+#include <stdexcept>
 #include <thread>
 
 namespace orcamesh::trial {
@@ -76,12 +77,44 @@ void ProgressBar::finish() {
 
 // ---------------------------------------------------------------------------------------------
 
+const char* to_string(BatchMode m) { return m == BatchMode::Mesh ? "through the mesh" : "in process"; }
+
+void tabulate_batch(BatchResult& out) {
+  out.pairs.clear();
+  out.failed = 0;
+  out.simulated_time_s = 0.0;
+  std::vector<scoring::TrialRecord> records;
+  records.reserve(out.trials.size());
+  for (const TrialResult& r : out.trials) {
+    if (!r.error.empty()) {
+      ++out.failed;
+      continue;
+    }
+    out.pairs.insert(out.pairs.end(), r.pairs.begin(), r.pairs.end());
+    out.simulated_time_s += r.stats.simulated_s;
+    records.push_back(r.record);
+  }
+  out.table = scoring::tabulate(out.pairs);
+  out.error = scoring::score_estimate_error(records, out.spec.error_bins);
+}
+
 BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options) {
   spec.validate();
   const auto t0 = std::chrono::steady_clock::now();
   BatchResult out;
   out.spec = spec;
-  const std::size_t n = options.limit == 0 ? spec.trials : std::min(options.limit, spec.trials);
+  std::vector<std::size_t> indices = options.trial_indices;
+  if (indices.empty()) {
+    const std::size_t n = options.limit == 0 ? spec.trials : std::min(options.limit, spec.trials);
+    for (std::size_t k = 0; k < n; ++k) indices.push_back(k);
+  }
+  for (std::size_t k : indices) {
+    if (k >= spec.trials) {
+      throw std::out_of_range("run_batch: trial " + std::to_string(k) + " of an experiment with " +
+                              std::to_string(spec.trials) + " trials");
+    }
+  }
+  const std::size_t n = indices.size();
   out.trials.resize(n);
 
   TrialOptions topt;
@@ -98,9 +131,10 @@ BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options) {
   std::atomic<std::size_t> next{0};
   auto worker = [&]() {
     for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= n) return;
-      TrialResult& r = out.trials[k];
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      const std::size_t k = indices[i];
+      TrialResult& r = out.trials[i];
       try {
         r = run_trial(trial_scenario(spec, k), topt);
       } catch (const std::exception& ex) {
@@ -118,19 +152,7 @@ BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options) {
   for (std::thread& t : pool) t.join();
   bar.finish();
 
-  std::vector<scoring::TrialRecord> records;
-  records.reserve(n);
-  for (const TrialResult& r : out.trials) {
-    if (!r.error.empty()) {
-      ++out.failed;
-      continue;
-    }
-    out.pairs.insert(out.pairs.end(), r.pairs.begin(), r.pairs.end());
-    out.simulated_time_s += r.stats.simulated_s;
-    records.push_back(r.record);
-  }
-  out.table = scoring::tabulate(out.pairs);
-  out.error = scoring::score_estimate_error(records, spec.error_bins);
+  tabulate_batch(out);
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

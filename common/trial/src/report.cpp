@@ -79,7 +79,8 @@ std::string trajectory_csv_path_written(const TrialResult& t, const std::string&
 std::string table1_markdown(const BatchResult& b) {
   const scoring::OutcomeTable& t = b.table;
   std::ostringstream os;
-  os << "| Behaviour | Trials (ours) | % (ours) | Collisions (ours) | Trials (paper) | % (paper) | Collisions (paper) |\n";
+  const std::string ours = std::string("ours, ") + to_string(b.mode);
+  os << "| Behaviour | Trials (" << ours << ") | % (ours) | Collisions (ours) | Trials (paper) | % (paper) | Collisions (paper) |\n";
   os << "|---|---:|---:|---:|---:|---:|---:|\n";
   struct Row {
     const char* name;
@@ -136,9 +137,14 @@ scoring::HalvingFit convergence_fit(const TrialResult& t, const std::string& obs
 std::string summary_markdown(const BatchResult& b) {
   const ExperimentSpec& s = b.spec;
   std::ostringstream os;
-  os << "## " << s.name << " (" << to_string(s.kind) << ")\n\n";
+  os << "## " << s.name << " (" << to_string(s.kind) << ", " << to_string(b.mode) << ")\n\n";
+  std::uint64_t seed_lo = s.first_seed, seed_hi = s.first_seed;
+  for (std::size_t i = 0; i < b.trials.size(); ++i) {
+    seed_lo = i == 0 ? b.trials[i].seed : std::min(seed_lo, b.trials[i].seed);
+    seed_hi = i == 0 ? b.trials[i].seed : std::max(seed_hi, b.trials[i].seed);
+  }
   os << "Scenario `" << std::filesystem::path(s.scenario_path).filename().string() << "`, " << b.trials.size()
-     << " trials, seeds " << s.first_seed << "–" << s.first_seed + (b.trials.empty() ? 0 : b.trials.size() - 1) << ", "
+     << " trials " << to_string(b.mode) << ", seeds " << seed_lo << "–" << seed_hi << ", "
      << fmt("%.1f", b.simulated_time_s) << " s simulated in " << fmt("%.1f", b.wall_time_s) << " s wall time";
   if (b.failed) os << ", **" << b.failed << " trials failed**";
   os << ".\n\n";
@@ -203,10 +209,15 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
     std::ofstream out = open_out(dir / "outcomes.csv", written);
     out << "trial,seed,a,b,outcome,collision,first_contact_s,max_depth_m,min_center_distance_m,"
            "min_normalized_distance,a_measured,b_measured,avoided,both_avoiding_s,same_side_s,longest_same_side_s,"
-           "dance_start_s,min_cos,max_cos,world_collisions,frames,detections,sim_s,wall_s,error\n";
+           "dance_start_s,min_cos,max_cos,world_collisions,frames,detections,sim_s,wall_s,error,mode\n";
+    const std::string mode = b.mode == BatchMode::Mesh ? "mesh" : "in_process";
     for (const TrialResult& t : b.trials) {
       if (!t.error.empty()) {
-        out << t.index << ',' << t.seed << ",,,failed,,,,,,,,,,,,,,,,,,,,\"" << t.error << "\"\n";
+        std::string e = t.error;
+        for (char& c : e) {
+          if (c == '"' || c == '\n' || c == '\r') c = '\'';
+        }
+        out << t.index << ',' << t.seed << ",,,failed,,,,,,,,,,,,,,,,,,,,\"" << e << "\"," << mode << "\n";
         continue;
       }
       for (const scoring::PairOutcome& p : t.pairs) {
@@ -217,7 +228,7 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
             << p.b_measured << ',' << (p.avoided ? 1 : 0) << ',' << p.both_avoiding_s << ',' << p.same_side_s << ','
             << p.longest_same_side_s << ',' << p.dance_start_s << ',' << p.min_u_dot << ',' << p.max_u_dot << ','
             << t.world_collisions.size() << ',' << t.stats.frames << ',' << t.stats.detections << ','
-            << t.stats.simulated_s << ',' << t.stats.wall_s << ",\n";
+            << t.stats.simulated_s << ',' << t.stats.wall_s << ",," << mode << "\n";
       }
     }
   }
@@ -238,11 +249,18 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
     }
   }
   if (b.spec.kind == ExperimentKind::HeadOn) {
+    // first_trial_with gives the experiment's trial index; trials[i].index need not be i.
+    auto by_index = [&](std::size_t k) -> const TrialResult& {
+      for (const TrialResult& t : b.trials) {
+        if (t.index == k) return t;
+      }
+      throw std::logic_error("write_report: no trial " + std::to_string(k));
+    };
     if (const auto k = first_trial_with(b, Outcome::ReciprocalDance)) {
-      write_trajectory_file(b.trials[*k], dir / "trajectory_dance.csv", written);
+      write_trajectory_file(by_index(*k), dir / "trajectory_dance.csv", written);
     }
     if (const auto k = first_trial_with(b, Outcome::Smooth)) {
-      write_trajectory_file(b.trials[*k], dir / "trajectory_smooth.csv", written);
+      write_trajectory_file(by_index(*k), dir / "trajectory_smooth.csv", written);
     }
   }
   if (b.spec.kind == ExperimentKind::NonCooperative) {

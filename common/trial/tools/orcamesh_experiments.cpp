@@ -7,12 +7,21 @@
 //
 // Without experiment files it runs the three shipped ones under
 // deploy/scenarios/experiments/ (table1_head_on, noncooperative, error_vs_distance).
+//
+// Through the mesh: deploy/run-experiment-mesh.sh flies the trials as processes and then calls
+//   orcamesh_experiments EXPERIMENT.yaml --from-logs RUN_DIR --out DIR [--compare-in-process]
+// which scores the logger's databases of RUN_DIR (trial::load_mesh_batch) and writes the same
+// files, marked "through the mesh"; --compare-in-process also runs the same trials in process
+// (DIR/<name>_in_process/) and writes DIR/<name>/mesh_vs_in_process.csv and a side-by-side
+// table. --score-trial K prints trial K's scored line only (the driver's running tally).
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +30,9 @@
 
 #include "orcamesh/trial/batch.hpp"
 #include "orcamesh/trial/report.hpp"
+#ifdef ORCAMESH_HAVE_MESH_LOGS
+#include "orcamesh/trial/mesh_logs.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace orcamesh;
@@ -115,6 +127,110 @@ bool update_readme(const std::string& readme, const fs::path& out, const std::st
   return true;
 }
 
+const trial::TrialResult* find_trial(const trial::BatchResult& b, std::size_t k) {
+  for (const trial::TrialResult& t : b.trials) {
+    if (t.index == k) return &t;
+  }
+  return nullptr;
+}
+
+std::string fixed3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+// Table I of the mesh batch beside the in-process batch of the same trials and the paper's,
+// then trial by trial (first pair of each trial).
+std::string comparison_markdown(const trial::BatchResult& mesh, const trial::BatchResult& inproc) {
+  std::ostringstream os;
+  os << "### " << mesh.spec.name << ": through the mesh beside in process, the same " << mesh.trials.size()
+     << " trials\n\n";
+  os << "| Behaviour | Trials (through the mesh) | Collisions (mesh) | Trials (in process) | Collisions (in process) | "
+        "% (paper) |\n|---|---:|---:|---:|---:|---:|\n";
+  using scoring::Outcome;
+  const std::pair<const char*, Outcome> rows[] = {{"Reciprocal dance", Outcome::ReciprocalDance},
+                                                  {"One non-cooperative", Outcome::OneNonCooperative},
+                                                  {"Both non-cooperative", Outcome::BothNonCooperative},
+                                                  {"Collision avoidance (smooth)", Outcome::Smooth}};
+  const double paper_pct[] = {trial::PaperTable::smooth_pct, trial::PaperTable::dance_pct,
+                              trial::PaperTable::one_noncooperative_pct, trial::PaperTable::both_noncooperative_pct};
+  for (const auto& [name, o] : rows) {
+    const int k = static_cast<int>(o);
+    os << "| " << name << " | " << mesh.table.count[k] << " | " << mesh.table.collisions[k] << " | "
+       << inproc.table.count[k] << " | " << inproc.table.collisions[k] << " | " << paper_pct[k] << " % |\n";
+  }
+  os << "| **Total** | " << mesh.table.total << " | " << mesh.table.total_collisions() << " | " << inproc.table.total
+     << " | " << inproc.table.total_collisions() << " | 100 % |\n";
+  os << "| Failed to run | " << mesh.failed << " | | " << inproc.failed << " | | |\n\n";
+  std::size_t same = 0, both = 0;
+  os << "| trial | seed | outcome (mesh) | outcome (in process) | min normalised distance (mesh / in process) | "
+        "min centre distance m (mesh / in process) | wall s (mesh) |\n|---:|---:|---|---|---:|---:|---:|\n";
+  for (const trial::TrialResult& m : mesh.trials) {
+    const trial::TrialResult* p = find_trial(inproc, m.index);
+    auto outcome = [](const trial::TrialResult* t) -> std::string {
+      if (t == nullptr) return "-";
+      if (!t->error.empty() || t->pairs.empty()) return "failed";
+      return scoring::to_string(t->pairs.front().outcome);
+    };
+    auto sep = [](const trial::TrialResult* t, bool normalized) -> std::string {
+      if (t == nullptr || !t->error.empty() || t->pairs.empty()) return "-";
+      const scoring::SeparationReport& s = t->pairs.front().separation;
+      return fixed3(normalized ? s.min_normalized_distance : s.min_center_distance_m);
+    };
+    const std::string om = outcome(&m), op = outcome(p);
+    if (om != "failed" && op != "failed" && op != "-") {
+      ++both;
+      if (om == op) ++same;
+    }
+    os << "| " << m.index << " | " << m.seed << " | " << om << " | " << op << " | " << sep(&m, true) << " / "
+       << sep(p, true) << " | " << sep(&m, false) << " / " << sep(p, false) << " | " << fixed3(m.stats.wall_s)
+       << " |\n";
+  }
+  os << "\nSame outcome in " << same << " of " << both
+     << " trials scored both ways. The mesh runs on wall-clock timing (threads, DDS, a shared machine): the "
+        "same trial is close, not identical.\n\n";
+  return os.str();
+}
+
+void write_comparison_csv(const trial::BatchResult& mesh, const trial::BatchResult& inproc, const fs::path& path) {
+  std::ofstream out(path);
+  out.precision(9);
+  out << "trial,seed,mesh_outcome,in_process_outcome,mesh_min_normalized_distance,in_process_min_normalized_distance,"
+         "mesh_min_center_distance_m,in_process_min_center_distance_m,mesh_collision,in_process_collision,mesh_wall_s,"
+         "in_process_wall_s,mesh_error,in_process_error\n";
+  for (const trial::TrialResult& m : mesh.trials) {
+    const trial::TrialResult* p = find_trial(inproc, m.index);
+    out << m.index << ',' << m.seed;
+    auto cells = [&out](const trial::TrialResult* t) {
+      const bool ok = t != nullptr && t->error.empty() && !t->pairs.empty();
+      return ok;
+    };
+    const bool mo = cells(&m), po = cells(p);
+    out << ',' << (mo ? scoring::to_string(m.pairs.front().outcome) : "failed") << ','
+        << (po ? scoring::to_string(p->pairs.front().outcome) : "failed");
+    auto num = [&out](bool ok, double v) {
+      out << ',';
+      if (ok) out << v;
+    };
+    num(mo, mo ? m.pairs.front().separation.min_normalized_distance : 0.0);
+    num(po, po ? p->pairs.front().separation.min_normalized_distance : 0.0);
+    num(mo, mo ? m.pairs.front().separation.min_center_distance_m : 0.0);
+    num(po, po ? p->pairs.front().separation.min_center_distance_m : 0.0);
+    num(mo, mo ? (m.pairs.front().separation.collision ? 1.0 : 0.0) : 0.0);
+    num(po, po ? (p->pairs.front().separation.collision ? 1.0 : 0.0) : 0.0);
+    out << ',' << m.stats.wall_s << ',' << (p ? p->stats.wall_s : 0.0);
+    auto err = [](const trial::TrialResult* t) {
+      std::string e = t ? t->error : std::string("not run");
+      for (char& c : e) {
+        if (c == ',' || c == '"' || c == '\n') c = ' ';
+      }
+      return e;
+    };
+    out << ',' << err(&m) << ',' << err(p) << '\n';
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,7 +252,112 @@ int main(int argc, char** argv) {
   bool readme_only = false, dump_all = false;
   app.add_flag("--dump-trials", dump_all, "also write every trial's truth and corrections (trial_K.csv)");
   app.add_flag("--readme-only", readme_only, "run nothing: copy OUT/results.md into --readme");
+  std::string from_logs;
+  bool compare_in_process = false;
+  long score_trial = -1;
+  app.add_option("--from-logs", from_logs,
+                 "run nothing in process: score the trials a mesh batch flew (run folder of "
+                 "deploy/run-experiment-mesh.sh: RUN/trial_K/{trial.txt,db/*.db}); one experiment file");
+  app.add_flag("--compare-in-process", compare_in_process,
+               "with --from-logs: also run the same trials in process and write them side by side");
+  app.add_option("--score-trial", score_trial, "with --from-logs: print trial K's scored line and exit");
   CLI11_PARSE(app, argc, argv);
+  if (!from_logs.empty()) {
+#ifndef ORCAMESH_HAVE_MESH_LOGS
+    std::cerr << "orcamesh_experiments: built without SQLite: --from-logs is not available\n";
+    return 2;
+#else
+    if (files.size() != 1) {
+      std::cerr << "orcamesh_experiments: --from-logs needs exactly one experiment file\n";
+      return 2;
+    }
+    if (!readme.empty() || readme_only) {
+      std::cerr << "orcamesh_experiments: --readme is for the in-process results; not with --from-logs\n";
+      return 2;
+    }
+    trial::ExperimentSpec spec;
+    try {
+      spec = trial::load_experiment_file(files.front());
+    } catch (const std::exception& e) {
+      std::cerr << "orcamesh_experiments: " << e.what() << "\n";
+      return 2;
+    }
+    if (score_trial >= 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "trial_%03ld", score_trial);
+      try {
+        const trial::TrialResult t = trial::load_mesh_trial(spec, (fs::path(from_logs) / name).string());
+        if (!t.error.empty() || t.pairs.empty()) {
+          std::string e = t.error.empty() ? "no pair scored" : t.error;
+          std::cout << "trial=" << t.index << " outcome=failed error=" << e << "\n";
+          return 1;
+        }
+        const scoring::PairOutcome& p = t.pairs.front();
+        std::cout << "trial=" << t.index << " outcome=" << scoring::to_string(p.outcome)
+                  << " collision=" << (p.separation.collision ? 1 : 0) << " world_collisions=" << t.world_collisions.size()
+                  << " min_normalized=" << fixed3(p.separation.min_normalized_distance)
+                  << " min_center_m=" << fixed3(p.separation.min_center_distance_m) << "\n";
+        return 0;
+      } catch (const std::exception& e) {
+        std::cerr << "orcamesh_experiments: " << e.what() << "\n";
+        return 2;
+      }
+    }
+    trial::BatchResult mesh;
+    try {
+      mesh = trial::load_mesh_batch(spec, from_logs);
+    } catch (const std::exception& e) {
+      std::cerr << "orcamesh_experiments: " << e.what() << "\n";
+      return 2;
+    }
+    const fs::path out(out_dir);
+    const fs::path dir = out / spec.name;
+    trial::write_report(mesh, dir.string());
+    std::cout << spec.name << " through the mesh: " << mesh.trials.size() << " trials (" << mesh.wall_time_s
+              << " s wall), " << mesh.table.total_collisions() << " collisions, " << mesh.failed << " failed\n";
+    std::ostringstream results;
+    results << "# Experiments through the mesh, scored by orcamesh_experiments --from-logs\n\n"
+            << "Through the mesh: every service a process (the drones' detector, estimator and avoidance from "
+               "deploy/compose/drone.yaml, the simulator, pilots and ground-truth logger from world.yaml, through "
+               "orcamesh_launch on loopback), in real time; each trial's logger database scored by the same "
+               "scoring and report code as the in-process runner. Run folder: `"
+            << from_logs << "`.\n\n";
+    std::optional<trial::BatchResult> inproc;
+    if (compare_in_process) {
+      trial::BatchOptions opt;
+      opt.threads = threads;
+      opt.progress = quiet ? nullptr : &std::cerr;
+      for (const trial::TrialResult& t : mesh.trials) opt.trial_indices.push_back(t.index);
+      inproc = trial::run_batch(spec, opt);
+      trial::write_report(*inproc, (out / (spec.name + "_in_process")).string());
+      write_comparison_csv(mesh, *inproc, dir / "mesh_vs_in_process.csv");
+      std::cout << spec.name << " in process, the same trials: " << inproc->trials.size() << " trials ("
+                << inproc->wall_time_s << " s wall), " << inproc->table.total_collisions() << " collisions, "
+                << inproc->failed << " failed\n";
+    }
+    int status = mesh.failed ? 1 : 0;
+    if (!no_plots) {
+      const fs::path script = fs::path(ORCAMESH_SOURCE_DIR) / "common/trial/tools/plot_experiments.py";
+      const std::string cmd = shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(out.string());
+      if (std::system(cmd.c_str()) != 0) {
+        std::cerr << "orcamesh_experiments: plotting failed: " << cmd << "\n";
+        status = 1;
+      }
+    }
+    results << trial::summary_markdown(mesh) << figure_block(mesh, dir, out);
+    if (inproc) {
+      results << comparison_markdown(mesh, *inproc) << "Raw numbers: [" << spec.name << "/mesh_vs_in_process.csv]("
+              << spec.name << "/mesh_vs_in_process.csv).\n\n"
+              << trial::summary_markdown(*inproc) << figure_block(*inproc, out / (spec.name + "_in_process"), out);
+    }
+    {
+      std::ofstream r(out / "results.md");
+      r << results.str();
+    }
+    std::cout << "wrote " << (out / "results.md").string() << "\n";
+    return status;
+#endif
+  }
   if (readme_only) {
     if (readme.empty()) {
       std::cerr << "orcamesh_experiments: --readme-only needs --readme\n";

@@ -25,6 +25,16 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+MODE = {"mesh": "through the mesh", "in_process": "in process"}
+
+
+def mode_of(folder):
+    """' (through the mesh)' / ' (in process)' from outcomes.csv's mode column ('' if none)."""
+    rows = read_csv(os.path.join(folder, "outcomes.csv"))
+    m = rows[0].get("mode") if rows else None
+    return " (%s)" % MODE[m] if m in MODE else ""
+
+
 def plot_error(folder):
     bins = [b for b in read_csv(os.path.join(folder, "error_bins.csv")) if int(b["count"]) > 0]
     if not bins:
@@ -49,7 +59,7 @@ def plot_error(folder):
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xlabel("true distance (m)")
     ax.set_ylabel("relative position error (m)")
-    ax.set_title("Estimated relative position vs motion capture")
+    ax.set_title("Estimated relative position vs motion capture" + mode_of(folder))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
@@ -84,7 +94,8 @@ def plot_top_view(folder, which):
     ax.set_xlabel("world x (m)")
     ax.set_ylabel("world y (m)")
     title = "reciprocal dance" if which == "dance" else "smooth avoidance"
-    ax.set_title("Top view, %s (trial %s); arrows: ORCA correction on the pilot's velocity" % (title, trial),
+    ax.set_title("Top view, %s (trial %s%s); arrows: ORCA correction on the pilot's velocity"
+                 % (title, trial, mode_of(folder)),
                  fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
@@ -136,7 +147,7 @@ def plot_convergence(folder):
     ax.set_xlim(-0.5, 3.0)
     ax.set_xlabel("time since the peak correction (s)")
     ax.set_ylabel("|u| / |u| at peak")
-    ax.set_title("ORCA correction against a non-cooperative drone", fontsize=10)
+    ax.set_title("ORCA correction against a non-cooperative drone" + mode_of(folder), fontsize=10)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     ax2.set_xlabel("trial time (s)")

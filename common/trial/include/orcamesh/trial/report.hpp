@@ -5,7 +5,8 @@
 //
 // Files in <dir> (all written by write_report; which depend on the experiment kind):
 //   summary.md              every kind: set-up, counts, wall time, the kind's table
-//   outcomes.csv            every kind: one row per pair per trial (scoring::PairOutcome)
+//   outcomes.csv            every kind: one row per pair per trial (scoring::PairOutcome); last
+//                           column `mode`: in_process or mesh (BatchResult::mode)
 //   error_bins.csv          every kind: estimate error per true-distance bin
 //   error_samples.csv       error_vs_distance: every matched measured estimate
 //   trajectory_dance.csv    head_on: truth (100 Hz) and corrections of the first dance trial
