@@ -12,7 +12,15 @@
          any value >= 0.1 s and its lease to any value >= 0.5 s without losing the match. -->
     <!-- sensor: latest-value streams (camera images, odometry). Best effort, keep last 1,
          volatile: a writer never blocks and a slow reader only sees the newest sample.
-         Writers offer a 100 ms deadline (images 30 Hz, odometry 60 Hz) and a 500 ms lease. -->
+         Writers offer a 100 ms deadline (images 30 Hz, odometry 60 Hz) and a 500 ms lease.
+         LIVELINESS is MANUAL_BY_TOPIC on every writer: each sample asserts its writer's
+         liveliness, so a writer that writes faster than its lease (every one here does, at
+         >= 10 Hz against 500 ms) is kept alive without any extra message. AUTOMATIC liveliness
+         would make every participant announce itself to every other one (WLP) at the
+         announcement period: N^2 messages, about 10^4 per second in an 8-drone mesh of 35
+         participants at 125 ms, which cost more CPU than the data (measured, see
+         tests/multihost/README.md). A reader that requests AUTOMATIC (the least strict kind)
+         matches it; a reader learns of a dead or silent writer within its lease. -->
     <data_writer profile_name="sensor_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -21,7 +29,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>125000000</nanosec></announcement_period></liveliness>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -40,7 +48,7 @@
          velocity, motion capture). Reliable, keep last 1 (the newest command wins; a full history
          replaces the oldest sample, so the writer does not block), writers offer a 100 ms
          deadline, readers request 200 ms (two writer periods; a miss means the stream stopped);
-         automatic liveliness with a 500 ms lease announced every 125 ms. The code may override
+         liveliness asserted by each sample (MANUAL_BY_TOPIC, see sensor) with a 500 ms lease. The code may override
          deadline and lease per endpoint (EndpointOptions), within the matching rule above. -->
     <data_writer profile_name="control_writer">
       <topic>
@@ -50,7 +58,7 @@
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration><announcement_period><sec>0</sec><nanosec>125000000</nanosec></announcement_period></liveliness>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>

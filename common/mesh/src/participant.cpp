@@ -470,9 +470,10 @@ void apply_options(const EndpointOptions& o, fdds::DeadlineQosPolicy& deadline, 
   }
   if (o.liveliness_lease_s) {
     positive("liveliness_lease_s", *o.liveliness_lease_s);
-    liveliness.kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    // Writers: each sample asserts liveliness (no periodic participant-wide announcements, see
+    // deploy/qos/README.md); readers request the least strict kind, which matches any writer.
+    liveliness.kind = is_writer ? fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS : fdds::AUTOMATIC_LIVELINESS_QOS;
     liveliness.lease_duration = Duration_t(static_cast<long double>(*o.liveliness_lease_s));
-    if (is_writer) liveliness.announcement_period = Duration_t(static_cast<long double>(*o.liveliness_lease_s / 4.0));
   }
 }
 

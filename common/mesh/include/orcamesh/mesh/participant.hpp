@@ -52,8 +52,9 @@ const char* to_string(QosKind kind);
 struct EndpointOptions {
   /// Deadline period, s (> 0, finite). Unset = the profile's.
   std::optional<double> deadline_s;
-  /// Liveliness lease (AUTOMATIC), s (> 0, finite). Unset = the profile's. A writer's
-  /// announcement period is set to lease / 4.
+  /// Liveliness lease, s (> 0, finite). Unset = the profile's. A writer's liveliness is
+  /// MANUAL_BY_TOPIC (asserted by each sample it writes: it must write more often than its
+  /// lease); a reader's is AUTOMATIC (matches any writer).
   std::optional<double> liveliness_lease_s;
   /// Name of a profile in the XML file to use instead of the kind's default
   /// ("<kind>_writer" / "<kind>_reader"). "" = the default.
