@@ -13,9 +13,14 @@
 // dynamics.command_timeout_s) hovers at once; the world also hovers a vehicle whose newest
 // command is older than command_timeout_s in its own time.
 //
-// Time: every published stamp is epoch + world time, where epoch is the wall clock at start;
-// with --rate-factor 1 the stamps are wall time. Commands are mapped back with the same epoch,
-// so services that stamp their output with their input's stamp work at any rate factor.
+// Time: every published stamp is epoch + world time, where epoch is the wall clock when the
+// world starts to run (after every endpoint exists, so set-up time is not in the stamps); with
+// --rate-factor 1 the stamps are wall time. When the machine is too busy and the world falls
+// more than 0.25 s behind (a slip: it does not try to catch up), the epoch moves forward by the
+// time lost, so stamps stay the wall time of the measurement and a reader's age (reception -
+// stamp) stays the true latency. Commands are mapped back with the current epoch, so services
+// that stamp their output with their input's stamp work at any rate factor (a command computed
+// before a slip is older by the slip, as it is).
 //
 // --scenario may also be an experiment file (root key `experiment:`): then --trial K flies
 // exactly trial K of the in-process runner (trial::trial_scenario(): its seed, start offsets
@@ -145,17 +150,17 @@ int main(int argc, char** argv) {
     std::vector<mesh::Writer<InfoT>> info_writers;
     std::vector<mesh::Writer<OdomT>> odom_writers;
     // LIFETIME: the command slots and hover flags are written from the readers' DDS threads, so
-    // they are declared BEFORE the readers (destroyed after them) and the readers are closed
+    // they (and the epoch) are declared BEFORE the readers (destroyed after them) and the readers are closed
     // explicitly after the loop. (They used to be declared after the readers: at the end of a
     // run they were freed while cmd_velocity samples still arrived, a handler locked a freed
     // mutex and hung, the reader's close waited for that handler, and the process hung after
     // its loop, where SIGTERM is no longer looked at.)
     std::vector<std::unique_ptr<mesh::Latest<Command>>> commands;
     std::vector<std::unique_ptr<std::atomic<bool>>> hover_now;
+    std::atomic<double> epoch_s{mesh::wall_now_s()};  // set again when the world starts; moved on slips
     std::vector<mesh::Reader<TwistT>> cmd_readers;
     std::vector<sensor_msgs::msg::CameraInfo> infos;
     std::vector<sensor_msgs::msg::Image> images(n);
-    const double epoch_s = mesh::wall_now_s();
 
     for (std::size_t i = 0; i < n; ++i) {
       const std::string& d = w.name(i);
@@ -171,9 +176,9 @@ int main(int argc, char** argv) {
       mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
       mesh::Latest<Command>* slot = commands.back().get();
       std::atomic<bool>* hover = hover_now.back().get();
-      h.on_sample = [slot, epoch_s](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+      h.on_sample = [slot, &epoch_s](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
         Command c;
-        c.stamp_s = mesh::to_seconds(t.header().stamp()) - epoch_s;
+        c.stamp_s = mesh::to_seconds(t.header().stamp()) - epoch_s.load();
         c.v = world::Vec3(t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z());
         slot->put(c);
       };
@@ -198,6 +203,7 @@ int main(int argc, char** argv) {
 
     using clock = std::chrono::steady_clock;
     auto t0 = clock::now();
+    epoch_s.store(mesh::wall_now_s() - w.time());
     const double h = 1.0 / sc.physics_rate_hz;
     std::uint64_t slips = 0, deadline_hovers = 0;
     std::size_t collisions_reported = 0;
@@ -214,6 +220,7 @@ int main(int argc, char** argv) {
       if (target - w.time() > 0.25) {  // fell behind (machine too busy): do not try to catch up
         ++slips;
         t0 = clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.time() / rate_factor));
+        epoch_s.store(epoch_s.load() + (target - w.time()));  // where the stamps would be without the slip
       }
       for (std::size_t i = 0; i < n; ++i) {
         if (std::optional<Command> c = commands[i]->try_take()) {
@@ -225,16 +232,17 @@ int main(int argc, char** argv) {
         }
       }
       const world::StepReport r = w.step(h);
-      const double stamp = epoch_s + w.time();
+      const double epoch = epoch_s.load();
+      const double stamp = epoch + w.time();
       if (r.odometry_ticks > 0) {
         for (std::size_t i = 0; i < n; ++i) {
-          odom_writers[i].write(odometry_msg(w.odometry(i), w.name(i), epoch_s + w.odometry(i).stamp_s, sc.odometry,
+          odom_writers[i].write(odometry_msg(w.odometry(i), w.name(i), epoch + w.odometry(i).stamp_s, sc.odometry,
                                              w.truth()[i].omega_body_radps));
         }
       }
       if (r.mocap_ticks > 0) {
         const world::MocapFrame& m = w.mocap();
-        mocap_msg.header().stamp(mesh::from_seconds(epoch_s + m.stamp_s));
+        mocap_msg.header().stamp(mesh::from_seconds(epoch + m.stamp_s));
         for (std::size_t i = 0; i < n; ++i) {
           auto& b = mocap_msg.bodies()[i];
           set_pose(b.pose_world_body(), m.bodies[i].p_world_m, m.bodies[i].q_world_body);
