@@ -9,6 +9,10 @@
 # within 10 % of 30 Hz, and the cmd_velocity age p99 is under one camera period (33 ms).
 #
 #   bench_scale.sh BUILD_DIR [N ...]      default N: 2 4 6 8        (root needed)
+#
+# Environment: MH_ONE_HOST=1 puts every drone on the world's host (one machine, images over
+# shared memory) instead of one host each; MH_DISCOVERY=peers (default) | server; NETNS_MTU
+# (default 9000) sets the links' MTU; BENCH_KEEP=1 keeps each run's folder (logs, status files).
 set -uo pipefail
 source "$(dirname "$0")/mesh_hosts.sh"
 build=${1:?usage: bench_scale.sh BUILD_DIR [N ...]}
@@ -54,7 +58,7 @@ PY
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
-import glob, json, sys
+import glob, json, os, sys
 j = json.load(open(sys.argv[1]))
 n, slips, run = int(sys.argv[2]), sys.argv[3], sys.argv[4]
 t = {x["topic"]: x for x in j["topics"]}
@@ -68,11 +72,12 @@ for f in glob.glob(run + "/*/status.json"):
         cpu += s.get("cpu_s", 0)
         wall = max(wall, s.get("wall_s", 0))
 realtime = slips == "0" and all(d and abs(d - 30) <= 3 for d in det) and p99 < 33
-print(f"N={n}: sim slips {slips}, detections Hz {['%.1f' % d if d else '-' for d in det]}, "
+print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
+      f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): sim slips {slips}, detections Hz {['%.1f' % d if d else '-' for d in det]}, "
       f"cmd age median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
       f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")
 PY
-    rm -rf "$MH_RUN"
+    if [ "${BENCH_KEEP:-0}" = 1 ]; then echo "=== kept $MH_RUN"; else rm -rf "$MH_RUN"; fi
   )
 done
 echo "=== summary"

@@ -29,6 +29,9 @@ MH_TRANSPORT=${MH_TRANSPORT:-shm_udp}
 # `fastdds discovery`; a plain client only learns the endpoints matching its own, so the
 # monitor's who-reads-whom and isolation check need peers mode (see README in this folder).
 MH_DISCOVERY=${MH_DISCOVERY:-peers}
+# MH_ONE_HOST=1: every drone's launcher runs on host 1 with the world (one machine: shared
+# memory carries the images), for the scale benchmark's one-host figures.
+MH_ONE_HOST=${MH_ONE_HOST:-0}
 declare -A MH_LAUNCHER_PID=()
 
 mh_log() { echo "multihost: $*" >&2; }
@@ -44,17 +47,20 @@ mh_init() {
   MH_RUN=$(mktemp -d /tmp/orcamesh-multihost.XXXXXX)
   mkdir -p "$MH_RUN/run"
   MH_DOMAIN=$((10 + $$ % 200))
-  netns_create $((MH_DRONES + 1))
+  netns_create "$(mh_host_count)"
   trap 'mh_stop_all' EXIT
   trap 'mh_stop_all; exit 130' INT
   trap 'mh_stop_all; exit 143' TERM
   mh_log "run folder $MH_RUN, domain $MH_DOMAIN, hosts ${NETNS_HOSTS[*]}"
 }
 
+mh_host_count() { if [ "$MH_ONE_HOST" = 1 ]; then echo 1; else echo $((MH_DRONES + 1)); fi; }
+# Host of drone K: K+1, or 1 with MH_ONE_HOST=1.
+mh_drone_host() { if [ "$MH_ONE_HOST" = 1 ]; then echo 1; else echo $(($1 + 1)); fi; }
 mh_world_addr() { netns_addr 1; }
 mh_peers() {
   local i list=""
-  for ((i = 1; i <= MH_DRONES + 1; i++)); do list+="${list:+,}$(netns_addr "$i")"; done
+  for ((i = 1; i <= $(mh_host_count); i++)); do list+="${list:+,}$(netns_addr "$i")"; done
   echo "$list"
 }
 
@@ -68,14 +74,15 @@ mh_launch_args() {
     -e "ORCAMESH_WORLD_ADDR=$(mh_world_addr)" -e "ORCAMESH_DISCOVERY_SERVER=$(mh_world_addr):11811"
 }
 
-# mh_start_drone K [launcher args...]: drone.yaml for droneK on host K+1, in the background.
+# mh_start_drone K [launcher args...]: drone.yaml for droneK on host K+1 (host 1 with
+# MH_ONE_HOST=1), in the background.
 mh_start_drone() {
   local k=$1
   shift
   local label="drone$k"
   mkdir -p "$MH_RUN/$label"
   # shellcheck disable=SC2046
-  "$(mh_launcher)" -f "$MH_REPO/deploy/compose/drone.yaml" --netns "$(netns_name $((k + 1)))" \
+  "$(mh_launcher)" -f "$MH_REPO/deploy/compose/drone.yaml" --netns "$(netns_name "$(mh_drone_host "$k")")" \
     --label "$label" --log-dir "$MH_RUN/$label" --status-file "$MH_RUN/$label/status.json" \
     --duration "$MH_BOUND_S" $(mh_launch_args) -e "DRONE=$label" "$@" \
     >"$MH_RUN/$label/launcher.log" 2>&1 &
@@ -93,11 +100,13 @@ mh_start_world() {
   MH_LAUNCHER_PID[world]=$!
 }
 
-# mh_monitor HOST ARGS...: the monitor on host HOST (1 = world), as a client of the server.
+# mh_monitor HOST ARGS...: the monitor on host HOST (1 = world); in server mode a SUPER_CLIENT
+# of the world's server (a plain client would not hear of the endpoints it does not match).
 mh_monitor() {
-  local host=$1
+  local host=$1 super=()
   shift
-  netns_exec "$host" "$MH_BUILD/services/monitor/orcamesh_monitor" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
+  [ "$MH_DISCOVERY" = server ] && super=(--super-client)
+  netns_exec "$host" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
     --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" --transport "$MH_TRANSPORT" \
     --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" "$@"
 }

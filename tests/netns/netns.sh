@@ -14,12 +14,19 @@
 # namespaces, so no packet can be routed off the machine. Every namespace has loopback up and
 # no default route. Names are unique per call (pid + random), so tests can run in parallel.
 #
+# MTU: every link is NETNS_MTU bytes (default 9000, jumbo frames as on a wired robot LAN). The
+# simulator on the world host sends each drone its camera images (640x360 mono, 230 KB, 30 Hz;
+# on a real drone the camera is on board and images never cross a link): at 1500 bytes each
+# 64 KB datagram is 45 IP fragments, and fragmentation and reassembly on the bridge were a large
+# share of an 8-drone mesh's CPU (tests/multihost/README.md). NETNS_MTU=1500 gives the old links.
+#
 # Loss: `tc qdisc netem` is used where the kernel has it; otherwise (kernels without the
 # sch_netem module, as on this project's CI machines) an nftables rule in the host drops each
 # packet in and out of eth0 with the given probability (numgen random), which is the same
 # independent per-packet loss.
 
 NETNS_SUBNET_PREFIX=${NETNS_SUBNET_PREFIX:-10.77.0}
+NETNS_MTU=${NETNS_MTU:-9000}
 NETNS_HOSTS=()
 NETNS_BRIDGE=""
 NETNS_PREFIX=""
@@ -69,6 +76,8 @@ netns_create() {
     ip -n "$host" link set lo up
     # Both ends are made in the bridge namespace; the host end moves straight into its host.
     ip -n "$NETNS_BRIDGE" link add "vh$i" type veth peer name eth0 netns "$host"
+    ip -n "$NETNS_BRIDGE" link set "vh$i" mtu "$NETNS_MTU"
+    ip -n "$host" link set eth0 mtu "$NETNS_MTU"
     ip -n "$NETNS_BRIDGE" link set "vh$i" master br0
     ip -n "$NETNS_BRIDGE" link set "vh$i" up
     ip -n "$host" addr add "$NETNS_SUBNET_PREFIX.$i/24" dev eth0
