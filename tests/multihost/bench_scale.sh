@@ -50,11 +50,19 @@ PY
     world=(discovery sim groundtruth_logger)
     for ((k = 1; k <= n; k++)); do world+=("pilot_drone$k"); done
     mh_start_world -e "ORCAMESH_SCENARIO=$scen" --profile eight "${world[@]}"
+    # The monitor runs outside the launchers: its CPU and peak memory come from this wrapper.
+    MH_MONITOR_WRAP=(python3 -c 'import resource, subprocess, sys
+rc = subprocess.call(sys.argv[2:])
+r = resource.getrusage(resource.RUSAGE_CHILDREN)
+open(sys.argv[1], "w").write(f"{r.ru_utime + r.ru_stime:.2f} {r.ru_maxrss / 1024:.1f}\n")
+sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
     mh_wait_world 60
     mh_stop_all
     echo "=== $n drones"
     python3 "$here/resources.py" "$MH_RUN"
+    read -r mon_cpu mon_rss <"$MH_RUN/monitor_rusage.txt" 2>/dev/null || { mon_cpu=?; mon_rss=?; }
+    echo "monitor (14 s: 4 s warm-up, 10 s measured): cpu_s $mon_cpu, peak rss $mon_rss MiB"
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"

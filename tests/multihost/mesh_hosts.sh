@@ -32,6 +32,8 @@ MH_DISCOVERY=${MH_DISCOVERY:-peers}
 # MH_ONE_HOST=1: every drone's launcher runs on host 1 with the world (one machine: shared
 # memory carries the images), for the scale benchmark's one-host figures.
 MH_ONE_HOST=${MH_ONE_HOST:-0}
+# Command words put before the monitor (e.g. a wrapper that reports its CPU time); none by default.
+MH_MONITOR_WRAP=()
 declare -A MH_LAUNCHER_PID=()
 
 mh_log() { echo "multihost: $*" >&2; }
@@ -106,7 +108,7 @@ mh_monitor() {
   local host=$1 super=()
   shift
   [ "$MH_DISCOVERY" = server ] && super=(--super-client)
-  netns_exec "$host" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
+  netns_exec "$host" "${MH_MONITOR_WRAP[@]}" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
     --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" --transport "$MH_TRANSPORT" \
     --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" "$@"
 }
