@@ -8,6 +8,9 @@ orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cp
 orcamesh_benchmark(vision_bench SOURCES bench/tag_detector_bench.cpp DEPS orcamesh::vision apriltag::apriltag)
 # The same comparison on the simulator's rendered frames (common/world).
 if(TARGET orcamesh::world)
+  # Region-of-interest tracking, on synthetic and on the simulator's rendered frames.
+  orcamesh_test(vision_tracking_test SOURCES test/tag_tracking_test.cpp
+    DEPS orcamesh::vision orcamesh::world apriltag::apriltag LABELS core)
   orcamesh_benchmark(vision_sim_bench SOURCES bench/sim_frames_bench.cpp
     DEPS orcamesh::vision orcamesh::world apriltag::apriltag)
 endif()

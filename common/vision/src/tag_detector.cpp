@@ -52,6 +52,11 @@ void TagDetectorParams::validate() const {
   require(max_hamming >= 0 && max_hamming <= 2, "max_hamming", "must be in [0, 2]");
   require(std::isfinite(min_decision_margin) && min_decision_margin >= 0.0 && min_decision_margin <= 255.0,
           "min_decision_margin", "must be in [0, 255]");
+  require(full_frame_period >= 1 && full_frame_period <= 30, "full_frame_period", "must be in [1, 30]");
+  require(std::isfinite(roi_margin_fraction) && roi_margin_fraction >= 0.0 && roi_margin_fraction <= 4.0,
+          "roi_margin_fraction", "must be in [0, 4]");
+  require(std::isfinite(roi_margin_min_px) && roi_margin_min_px >= 0.0 && roi_margin_min_px <= 1000.0,
+          "roi_margin_min_px", "must be in [0, 1000]");
   require(std::isfinite(default_tag_size_m) && default_tag_size_m > 0.0 && default_tag_size_m <= 10.0,
           "default_tag_size_m", "must be in (0, 10]");
   for (const auto& [id, size] : tag_sizes_m) {
@@ -93,6 +98,22 @@ struct TagDetector::Impl {
   apriltag_family_t* family = nullptr;
   apriltag_detector_t* detector = nullptr;
 
+  // Tracking state: the previous frame's reported tags and how many window searches followed
+  // the last full-frame search.
+  struct Tracked {
+    int tag_id;
+    double min_x, min_y, max_x, max_y;  // corner bounding box, OpenCV pixels
+  };
+  std::vector<Tracked> tracked;
+  int windowed_since_full = 0;
+  bool force_full = true;
+
+  void forget() {
+    tracked.clear();
+    windowed_since_full = 0;
+    force_full = true;
+  }
+
   ~Impl() {
     if (detector != nullptr) apriltag_detector_destroy(detector);
     if (family != nullptr) ops.destroy(family);
@@ -124,48 +145,169 @@ void TagDetector::set_camera(const CameraModel& camera) {
   p.camera = camera;
   p.validate();
   params_.camera = camera;
+  impl_->forget();
 }
+
+void TagDetector::reset_tracking() { impl_->forget(); }
+
+namespace {
+
+// Pixel multiple on which a window's edges are put so that AprilTag's decimation grid and its
+// 4x4 threshold tiles (on the decimated image) coincide with those of a full-frame search.
+// AprilTag 3.3 decimates by 1.5 in blocks of 3 pixels and otherwise by the integer part.
+int window_alignment_px(double decimate) {
+  if (decimate == 1.5) return 12;
+  return 4 * std::max(1, static_cast<int>(decimate));
+}
+
+struct Window {
+  int x0, y0, x1, y1;  // [x0, x1) x [y0, y1), full-image pixels
+  bool overlaps(const Window& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+  void merge(const Window& o) {
+    x0 = std::min(x0, o.x0);
+    y0 = std::min(y0, o.y0);
+    x1 = std::max(x1, o.x1);
+    y1 = std::max(y1, o.y1);
+  }
+};
+
+// Merges overlapping windows into their bounding boxes until no two overlap (a merged box may
+// overlap a third window, hence the loop).
+void merge_overlapping(std::vector<Window>& w) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < w.size() && !merged; ++i) {
+      for (std::size_t j = i + 1; j < w.size(); ++j) {
+        if (w[i].overlaps(w[j])) {
+          w[i].merge(w[j]);
+          w.erase(w.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+          break;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
 
 DetectionFrame TagDetector::detect(const cv::Mat& grey, double stamp_s) {
   DetectionFrame out;
   out.stamp_s = stamp_s;
   const CameraModel& cam = params_.camera;
+  Impl& st = *impl_;
   if (grey.empty() || grey.type() != CV_8UC1 || grey.cols != cam.width_px || grey.rows != cam.height_px ||
       grey.dims != 2) {
     out.status = FrameStatus::kBadImage;
+    st.forget();
     return out;
   }
-  // A view of the caller's pixels. AprilTag takes a non-const pointer but only reads the input
-  // (decimation and blurring work on copies it makes itself).
-  image_u8_t view{grey.cols, grey.rows, static_cast<int32_t>(grey.step[0]), const_cast<uint8_t*>(grey.ptr<uint8_t>(0))};
-  std::unique_ptr<zarray_t, DetectionsDeleter> found(apriltag_detector_detect(impl_->detector, &view));
-  const int n = zarray_size(found.get());
-  out.detections.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    apriltag_detection_t* det = nullptr;
-    zarray_get(found.get(), i, &det);
-    if (det->decision_margin < params_.min_decision_margin) {
-      ++out.dropped_low_margin;
-      continue;
+
+  const bool full = params_.full_frame_period == 1 || st.force_full || st.tracked.empty() ||
+                    st.windowed_since_full + 1 >= params_.full_frame_period;
+  std::vector<Window> windows;
+  if (full) {
+    windows.push_back({0, 0, grey.cols, grey.rows});
+  } else {
+    const int align = window_alignment_px(params_.decimate);
+    for (const Impl::Tracked& t : st.tracked) {
+      const double side = std::max(t.max_x - t.min_x, t.max_y - t.min_y);
+      const double margin = std::max(params_.roi_margin_fraction * side, params_.roi_margin_min_px);
+      // Pixels whose centres lie within the grown box, then aligned outwards and clipped.
+      int x0 = static_cast<int>(std::floor(t.min_x - margin));
+      int y0 = static_cast<int>(std::floor(t.min_y - margin));
+      int x1 = static_cast<int>(std::ceil(t.max_x + margin)) + 1;
+      int y1 = static_cast<int>(std::ceil(t.max_y + margin)) + 1;
+      x0 = std::clamp(x0, 0, grey.cols);
+      y0 = std::clamp(y0, 0, grey.rows);
+      x1 = std::clamp(x1, 0, grey.cols);
+      y1 = std::clamp(y1, 0, grey.rows);
+      x0 -= x0 % align;
+      y0 -= y0 % align;
+      x1 = std::min(grey.cols, x1 + (align - x1 % align) % align);
+      y1 = std::min(grey.rows, y1 + (align - y1 % align) % align);
+      if (x1 - x0 < 1 || y1 - y0 < 1) continue;
+      windows.push_back({x0, y0, x1, y1});
     }
-    TagDetection d;
-    d.tag_id = det->id;
-    if (const auto it = params_.tag_to_drone.find(det->id); it != params_.tag_to_drone.end()) {
-      d.drone = it->second;
-    } else if (params_.drop_unmapped_tags) {
-      ++out.dropped_unmapped;
-      continue;
+    merge_overlapping(windows);
+    out.search = SearchMode::kWindows;
+    out.windows_searched = static_cast<int>(windows.size());
+  }
+
+  const int32_t stride = static_cast<int32_t>(grey.step[0]);
+  uint8_t* const base = const_cast<uint8_t*>(grey.ptr<uint8_t>(0));
+  for (const Window& w : windows) {
+    // A view of the caller's pixels (the window's first pixel, the full row stride). AprilTag
+    // takes a non-const pointer but only reads the input (decimation and blurring work on
+    // copies it makes itself).
+    image_u8_t view{w.x1 - w.x0, w.y1 - w.y0, stride,
+                    base + static_cast<std::ptrdiff_t>(w.y0) * stride + w.x0};
+    out.pixels_searched += static_cast<std::int64_t>(view.width) * view.height;
+    const double ox = static_cast<double>(w.x0) - 0.5, oy = static_cast<double>(w.y0) - 0.5;
+    std::unique_ptr<zarray_t, DetectionsDeleter> found(apriltag_detector_detect(st.detector, &view));
+    const int n = zarray_size(found.get());
+    out.detections.reserve(out.detections.size() + static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      apriltag_detection_t* det = nullptr;
+      zarray_get(found.get(), i, &det);
+      if (det->decision_margin < params_.min_decision_margin) {
+        ++out.dropped_low_margin;
+        continue;
+      }
+      TagDetection d;
+      d.tag_id = det->id;
+      if (const auto it = params_.tag_to_drone.find(det->id); it != params_.tag_to_drone.end()) {
+        d.drone = it->second;
+      } else if (params_.drop_unmapped_tags) {
+        ++out.dropped_unmapped;
+        continue;
+      }
+      d.centre_px = Eigen::Vector2d(det->c[0] + ox, det->c[1] + oy);
+      for (int k = 0; k < 4; ++k) d.corners_px[k] = Eigen::Vector2d(det->p[k][0] + ox, det->p[k][1] + oy);
+      d.decision_margin = det->decision_margin;
+      d.hamming = det->hamming;
+      const auto size_it = params_.tag_sizes_m.find(det->id);
+      d.tag_size_m = size_it != params_.tag_sizes_m.end() ? size_it->second : params_.default_tag_size_m;
+      double edge_norm = 0.0;
+      d.distance_m = distance_from_tag_size(cam, d.corners_px, d.centre_px, d.tag_size_m, &edge_norm);
+      d.edge_px = edge_norm * std::sqrt(cam.fx_px * cam.fy_px);
+      out.detections.push_back(std::move(d));
     }
-    d.centre_px = Eigen::Vector2d(det->c[0] - 0.5, det->c[1] - 0.5);
-    for (int k = 0; k < 4; ++k) d.corners_px[k] = Eigen::Vector2d(det->p[k][0] - 0.5, det->p[k][1] - 0.5);
-    d.decision_margin = det->decision_margin;
-    d.hamming = det->hamming;
-    const auto size_it = params_.tag_sizes_m.find(det->id);
-    d.tag_size_m = size_it != params_.tag_sizes_m.end() ? size_it->second : params_.default_tag_size_m;
-    double edge_norm = 0.0;
-    d.distance_m = distance_from_tag_size(cam, d.corners_px, d.centre_px, d.tag_size_m, &edge_norm);
-    d.edge_px = edge_norm * std::sqrt(cam.fx_px * cam.fy_px);
-    out.detections.push_back(std::move(d));
+  }
+
+  if (!full) {
+    // One detection per id (the larger decision margin), in id order as AprilTag reports them.
+    std::stable_sort(out.detections.begin(), out.detections.end(), [](const TagDetection& a, const TagDetection& b) {
+      return a.tag_id != b.tag_id ? a.tag_id < b.tag_id : a.decision_margin > b.decision_margin;
+    });
+    out.detections.erase(std::unique(out.detections.begin(), out.detections.end(),
+                                     [](const TagDetection& a, const TagDetection& b) { return a.tag_id == b.tag_id; }),
+                         out.detections.end());
+  }
+
+  // Tracking state for the next frame.
+  bool lost = false;
+  if (!full) {
+    for (const Impl::Tracked& t : st.tracked) {
+      lost = lost || std::none_of(out.detections.begin(), out.detections.end(),
+                                  [&](const TagDetection& d) { return d.tag_id == t.tag_id; });
+    }
+  }
+  st.windowed_since_full = full ? 0 : st.windowed_since_full + 1;
+  st.force_full = lost;
+  st.tracked.clear();
+  if (params_.full_frame_period > 1) {
+    for (const TagDetection& d : out.detections) {
+      Impl::Tracked t{d.tag_id, d.corners_px[0].x(), d.corners_px[0].y(), d.corners_px[0].x(), d.corners_px[0].y()};
+      for (const Eigen::Vector2d& c : d.corners_px) {
+        t.min_x = std::min(t.min_x, c.x());
+        t.min_y = std::min(t.min_y, c.y());
+        t.max_x = std::max(t.max_x, c.x());
+        t.max_y = std::max(t.max_y, c.y());
+      }
+      st.tracked.push_back(t);
+    }
   }
   return out;
 }

@@ -26,6 +26,35 @@
 //   Equivalently, on the optical axis: d = f * s / edge_px. The error grows with the tag's
 //   obliquity (a tag turned by a about both axes reads ~1/cos(a) too far) and with pixel noise
 //   on small tags (relative error ~ corner noise / edge_px).
+//
+// Region-of-interest tracking (full_frame_period > 1), as tag trackers do to save CPU:
+//   - The whole image is searched on every full_frame_period-th frame, and also whenever the
+//     previous frame reported no detection, a tag reported by the frame before it was not found
+//     again by a window search, the previous frame was bad, or set_camera()/reset() was called.
+//   - On the other frames only windows around the tags reported by the previous frame are
+//     searched: each window is the tag's corner bounding box grown on every side by
+//     max(roi_margin_fraction * side, roi_margin_min_px), side = the box's larger extent, then
+//     clipped to the image. Its origin is moved down (and its far edge up) to multiples of
+//     4 x the decimation factor, so AprilTag's 4x4 threshold tiles and the decimation grid fall
+//     on the same pixels as in a full-frame search and the corners come out the same
+//     (within 0.05 px, tested). Overlapping windows are merged into their bounding box, so no
+//     image area is searched twice, and the detections are de-duplicated by tag id anyway
+//     (the larger decision margin is kept).
+//   - Each window is searched at full resolution with the same settings (decimate, blur,
+//     refinement) on a view of the caller's pixels (pointer offset, the full row stride, no
+//     copy); coordinates are shifted back by the window origin, so every output is in full-image
+//     OpenCV pixels and the distance model uses the full-image camera.
+//   - Margin reasoning (defaults 0.5 and 24 px, 30 Hz camera, fx ~ 309 px for 640 px at 92 deg
+//     HFOV): a tag of edge s at depth Z moving sideways at v moves fx * v / (30 Z) px per frame
+//     while its side is fx * s / Z px, so motion / side = v / (30 s) whatever the depth: 0.5 for
+//     v = 3 m/s and the scenarios' 0.2 m tags (62 px per frame at 0.5 m, 4 px at 8 m). The
+//     24 px floor covers the observer's own rotation for small, far tags: fx * w / 30 px per
+//     frame, 24 px at w = 2.3 rad/s. Approach along the axis grows the box by Z'/(30 Z) (20 %
+//     at 3 m/s and 0.5 m, split on both sides). A tag that moves further is lost for one frame
+//     and found again by the next frame's full-frame search.
+//   - With full_frame_period = 1 every frame is a full-frame search and the output is bit for
+//     bit the same as without tracking. New tags appear in the output at the latest
+//     full_frame_period - 1 frames after they enter the view (66 ms at 30 Hz for 3).
 
 #include <array>
 #include <cstdint>
@@ -70,6 +99,17 @@ struct TagDetectorParams {
   /// When true, detections of ids absent from tag_to_drone are dropped (counted); when false
   /// they are kept with an empty drone name.
   bool drop_unmapped_tags = false;
+  /// Search the whole image every full_frame_period-th frame and only windows around the
+  /// previous frame's tags in between (see "Region-of-interest tracking" above), in [1, 30].
+  /// 1 (default here) = the whole image every frame, the output of a detector without tracking.
+  /// The experiment pipeline's default is 3 (trial::PipelineConfig::detector_full_frame_period).
+  int full_frame_period = 1;
+  /// Window margin around a tracked tag's corner bounding box, as a fraction of the box's
+  /// larger side, in [0, 4] (default 0.5: a 0.2 m tag moving sideways at 3 m/s at 30 Hz).
+  double roi_margin_fraction = 0.5;
+  /// Smallest window margin, pixels, in [0, 1000] (default 24: the observer's own rotation up
+  /// to ~2.3 rad/s at 30 Hz, and AprilTag's threshold tiles and white ring around small tags).
+  double roi_margin_min_px = 24.0;
   /// Intrinsics of the images passed to detect().
   CameraModel camera;
 
@@ -96,9 +136,18 @@ enum class FrameStatus {
   kBadImage,  ///< not CV_8UC1, empty, or not the camera's width x height; nothing detected
 };
 
+/// What part of the image a detect() call searched.
+enum class SearchMode {
+  kFullFrame,  ///< the whole image (also for a bad image, where nothing was searched)
+  kWindows,    ///< only windows around the previous frame's tags (region-of-interest tracking)
+};
+
 struct DetectionFrame {
   double stamp_s = 0.0;  ///< the image's measurement time, copied from the input
   FrameStatus status = FrameStatus::kOk;
+  SearchMode search = SearchMode::kFullFrame;
+  int windows_searched = 0;          ///< merged windows searched (0 for a full-frame search)
+  std::int64_t pixels_searched = 0;  ///< pixels handed to AprilTag (width x height summed)
   std::vector<TagDetection> detections;
   int dropped_low_margin = 0;  ///< candidates below min_decision_margin
   int dropped_unmapped = 0;    ///< ids absent from tag_to_drone (when drop_unmapped_tags)
@@ -124,7 +173,12 @@ class TagDetector {
   DetectionFrame detect(const cv::Mat& grey, double stamp_s);
 
   /// Replaces the intrinsics (e.g. from a camera-info sample); throws like validate().
+  /// Forgets the tracked tags (the next frame is a full-frame search).
   void set_camera(const CameraModel& camera);
+
+  /// Forgets the tracked tags: the next frame is a full-frame search (e.g. after a gap in the
+  /// image stream or a jump of the stamps).
+  void reset_tracking();
 
   const TagDetectorParams& params() const { return params_; }
 
