@@ -39,6 +39,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   p.detector.decimate = config.detector_decimate;
   p.detector.quad_sigma = config.detector_quad_sigma;
   p.detector.min_decision_margin = config.detector_min_margin;
+  p.detector.full_frame_period = config.detector_full_frame_period;
   p.detector.camera = cam;
   p.detector.drop_unmapped_tags = true;
   double hull_offset_m = 0.0;

@@ -21,6 +21,8 @@ void PipelineConfig::validate() const {
   check(in(detector_decimate, 1.0, 8.0), "detector_decimate", "must be in [1, 8]");
   check(in(detector_quad_sigma, 0.0, 5.0), "detector_quad_sigma", "must be in [0, 5]");
   check(in(detector_min_margin, 0.0, 255.0), "detector_min_margin", "must be in [0, 255]");
+  check(detector_full_frame_period >= 1 && detector_full_frame_period <= 30, "detector_full_frame_period",
+        "must be an integer in [1, 30]");
   check(in(pixel_sigma_px, 1e-9, 100.0), "pixel_sigma_px", "must be in (0, 100]");
   check(in(distance_sigma_abs_m, 0.0, 10.0), "distance_sigma_abs_m", "must be in [0, 10]");
   check(in(distance_sigma_rel, 0.0, 1.0), "distance_sigma_rel", "must be in [0, 1]");
@@ -40,6 +42,8 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.detector_decimate = n.number_in("detector_decimate", c.detector_decimate, 1.0, 8.0);
   c.detector_quad_sigma = n.number_in("detector_quad_sigma", c.detector_quad_sigma, 0.0, 5.0);
   c.detector_min_margin = n.number_in("detector_min_margin", c.detector_min_margin, 0.0, 255.0);
+  c.detector_full_frame_period =
+      static_cast<int>(n.integer_in("detector_full_frame_period", c.detector_full_frame_period, 1, 30));
   c.pixel_sigma_px = n.number_in("pixel_sigma_px", c.pixel_sigma_px, 1e-6, 100.0);
   c.distance_sigma_abs_m = n.number_in("distance_sigma_abs_m", c.distance_sigma_abs_m, 0.0, 10.0);
   c.distance_sigma_rel = n.number_in("distance_sigma_rel", c.distance_sigma_rel, 0.0, 1.0);

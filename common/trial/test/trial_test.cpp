@@ -57,6 +57,33 @@ TEST(PipelineConfig, YamlReadsKeysAndLeavesUnknownOnesForRejection) {
   EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("latency_s: 3\n")), config::ConfigError);
 }
 
+TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetector) {
+  EXPECT_EQ(PipelineConfig{}.detector_full_frame_period, 3);
+  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("detector_full_frame_period: 5\n")).detector_full_frame_period,
+            5);
+  for (const char* bad : {"detector_full_frame_period: 0\n", "detector_full_frame_period: 31\n",
+                          "detector_full_frame_period: 2.5\n"}) {
+    try {
+      pipeline_config_from_yaml(config::Node::parse(bad));
+      ADD_FAILURE() << "no throw for " << bad;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
+    }
+  }
+  PipelineConfig c;
+  c.detector_full_frame_period = 0;
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
+  }
+  c.detector_full_frame_period = 7;
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 7);
+  c.detector_full_frame_period = 1;
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 1);
+}
+
 TEST(Experiment, ShippedExperimentFilesLoadWithThePapersSetUp) {
   const ExperimentSpec t1 = load_experiment_file(kExperiments + "/table1_head_on.yaml");
   EXPECT_EQ(t1.trials, 108u);

@@ -14,11 +14,13 @@ namespace orcamesh::vision::bench {
 
 class FrameTimes {
  public:
+  /// Times f() and returns its thread CPU time (ms).
   template <typename F>
-  void time(F&& f) {
+  double time(F&& f) {
     const double t0 = thread_cpu_ms();
     f();
     ms_.push_back(thread_cpu_ms() - t0);
+    return ms_.back();
   }
   void report(benchmark::State& state, std::size_t frames_per_iteration) {
     std::sort(ms_.begin(), ms_.end());

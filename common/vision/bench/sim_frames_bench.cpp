@@ -11,6 +11,15 @@
 //            --benchmark_min_time=0.0001
 //   callgrind_annotate --inclusive=yes callgrind.out.* | grep -E 'TagDetector::detect|apriltag_detector_detect'
 // (seen: 4,953,374,834 vs 4,953,175,358 over 271 frames: the wrapper adds 0.004 %).
+//
+// Region-of-interest tracking (TagDetectorParams::full_frame_period, args: decimate, period) on
+// the same consecutive frames, each benchmark iteration from a fresh detector so the schedule
+// of full-frame and window searches is the same every time:
+//   vision_sim_bench --benchmark_filter=BM_TagDetectorTrackingSimFrames --benchmark_repetitions=5
+//                    --benchmark_report_aggregates_only=true   (one command line)
+// Counters: median/p99/mean CPU ms per frame, median over the window-searched frames, tags_per_frame, windowed_fraction (frames searched in
+// windows) and searched_fraction (mean share of the image handed to AprilTag).
+#include <algorithm>
 #include <vector>
 
 #include <apriltag/apriltag.h>
@@ -106,7 +115,56 @@ void BM_TagDetectorCoreSimFrames(benchmark::State& state) {
   times.report(state, f.frames.size());
 }
 
+void BM_TagDetectorTrackingSimFrames(benchmark::State& state) {
+  const SimFrames& f = sim_frames();
+  orcamesh::vision::TagDetectorParams p;
+  p.camera = f.camera;
+  p.decimate = static_cast<double>(state.range(0));
+  p.full_frame_period = static_cast<int>(state.range(1));
+  p.default_tag_size_m = 0.2;
+  for (int id = 0; id < 16; ++id) p.tag_to_drone[id] = "drone" + std::to_string(id / 4 + 1);
+  std::size_t found = 0, windowed = 0;
+  double searched = 0.0, total_ms = 0.0;
+  std::vector<double> windowed_ms;
+  orcamesh::vision::bench::FrameTimes times;
+  for (auto _ : state) {
+    orcamesh::vision::TagDetector detector(p);
+    double stamp = 0.0;
+    for (const cv::Mat& m : f.frames) {
+      orcamesh::vision::DetectionFrame out;
+      const double ms = times.time([&] {
+        out = detector.detect(m, stamp += 1.0 / 30.0);
+        benchmark::DoNotOptimize(out);
+      });
+      found += out.detections.size();
+      searched += static_cast<double>(out.pixels_searched) / (m.cols * m.rows);
+      total_ms += ms;
+      if (out.search == orcamesh::vision::SearchMode::kWindows) {
+        ++windowed;
+        windowed_ms.push_back(ms);
+      }
+    }
+  }
+  const double frames = static_cast<double>(state.iterations() * f.frames.size());
+  state.counters["tags_per_frame"] = static_cast<double>(found) / frames;
+  state.counters["windowed_fraction"] = static_cast<double>(windowed) / frames;
+  state.counters["searched_fraction"] = searched / frames;
+  state.counters["mean_frame_cpu_ms"] = total_ms / frames;
+  if (!windowed_ms.empty()) {
+    std::nth_element(windowed_ms.begin(), windowed_ms.begin() + windowed_ms.size() / 2, windowed_ms.end());
+    state.counters["median_windowed_frame_cpu_ms"] = windowed_ms[windowed_ms.size() / 2];
+  }
+  times.report(state, f.frames.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_TagDetectorTrackingSimFrames)
+    ->Args({1, 1})
+    ->Args({1, 3})
+    ->Args({1, 10})
+    ->Args({2, 1})
+    ->Args({2, 3})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BareApriltagSimFrames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TagDetectorCoreSimFrames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

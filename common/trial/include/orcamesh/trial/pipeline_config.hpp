@@ -18,6 +18,11 @@ struct PipelineConfig {
   double detector_decimate = 1.0;        ///< [1, 8]; 1 keeps small (far) tags
   double detector_quad_sigma = 0.0;      ///< [0, 5]
   double detector_min_margin = 20.0;     ///< [0, 255]
+  /// [1, 30] (integer): search the whole image every k-th frame and only windows around the
+  /// tags of the previous frame in between (vision::TagDetectorParams::full_frame_period).
+  /// 3: a drone entering the view is reported within 2 frames (67 ms at 30 Hz); 1 = the whole
+  /// image every frame.
+  int detector_full_frame_period = 3;
 
   // Estimator (estimation::EstimatorParams; defaults there unless set here)
   double pixel_sigma_px = 2.0;           ///< (0, 100]
