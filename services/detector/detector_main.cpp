@@ -65,6 +65,7 @@ constexpr const char* kHelp =
     "Parameters (--scenario FILE [--trial K], required): the scenario or experiment file the simulator\n"
     "  and the in-process trial runner read; the core's parameters are exactly the runner's\n"
     "  (trial::load_drone_setup -> make_pipeline_params: the experiment's pipeline: detector_decimate,\n"
+    "  detector_full_frame_period (windowed search between full-frame ones; 1 = whole image always),\n"
     "  detector_quad_sigma, detector_min_margin; the scenario's camera and every drone's tags and tag size).\n"
     "  --config FILE carries only the mesh: section (any other key is refused).\n"
     "Intrinsics: the scenario's camera wins; camera_info is compared with it (mismatches counted and\n"
@@ -76,6 +77,7 @@ constexpr const char* kHelp =
 struct Counters {
   std::uint64_t frames_in = 0, frames_published = 0, publish_failures = 0, bad_images = 0;
   std::uint64_t detections = 0, camera_info_seen = 0, camera_info_mismatches = 0;
+  std::uint64_t full_frame_searches = 0, window_searches = 0;  // detector core's SearchMode
   std::vector<double> detect_ms, frame_ms;  // core only; whole frame in this process (take -> written)
 };
 
@@ -219,10 +221,10 @@ int main(int argc, char** argv) {
     }
 
     std::fprintf(stderr,
-                 "detector %s: %s (trial %zu), source %s, family %s, decimate %.1f, min margin %.1f, %zu mapped tags, "
-                 "camera %dx%d fx=%.3f fy=%.3f cx=%.3f cy=%.3f px\n",
+                 "detector %s: %s (trial %zu), source %s, family %s, decimate %.1f, min margin %.1f, full-frame "
+                 "period %d, %zu mapped tags, camera %dx%d fx=%.3f fy=%.3f cx=%.3f cy=%.3f px\n",
                  drone.c_str(), setup.source.c_str(), setup.trial, source.c_str(), params.family.c_str(),
-                 params.decimate, params.min_decision_margin, params.tag_to_drone.size(), params.camera.width_px,
+                 params.decimate, params.min_decision_margin, params.full_frame_period, params.tag_to_drone.size(), params.camera.width_px,
                  params.camera.height_px, params.camera.fx_px, params.camera.fy_px, params.camera.cx_px,
                  params.camera.cy_px);
     std::vector<vision::CameraModel> reported;  // mismatching cameras already logged
@@ -240,6 +242,8 @@ int main(int argc, char** argv) {
         return;
       }
       n.detections += f.detections.size();
+      if (f.search == vision::SearchMode::kWindows) ++n.window_searches;
+      else ++n.full_frame_searches;
       if (writer.write(to_message(f, drone, params.family, detector.params().camera, stamp))) ++n.frames_published;
       else ++n.publish_failures;
       if (n.frame_ms.size() < 100000) n.frame_ms.push_back(ms_since(taken));
@@ -289,13 +293,14 @@ int main(int argc, char** argv) {
     info_slot.close();
     std::printf("detector %s: frames_in=%llu published=%llu detections=%llu bad_images=%llu "
                 "publish_failures=%llu skipped_frames=%zu camera_info_seen=%llu camera_info_mismatches=%llu "
-                "median_detect_ms=%.3f median_frame_ms=%.3f\n",
+                "median_detect_ms=%.3f median_frame_ms=%.3f full_frame_searches=%llu window_searches=%llu\n",
                 drone.c_str(), static_cast<unsigned long long>(n.frames_in),
                 static_cast<unsigned long long>(n.frames_published), static_cast<unsigned long long>(n.detections),
                 static_cast<unsigned long long>(n.bad_images), static_cast<unsigned long long>(n.publish_failures),
                 image_slot.overwritten(), static_cast<unsigned long long>(n.camera_info_seen),
                 static_cast<unsigned long long>(n.camera_info_mismatches), median_of(n.detect_ms),
-                median_of(n.frame_ms));
+                median_of(n.frame_ms), static_cast<unsigned long long>(n.full_frame_searches),
+                static_cast<unsigned long long>(n.window_searches));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orcamesh_detector: %s\n", e.what());
