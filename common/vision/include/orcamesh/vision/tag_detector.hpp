@@ -36,8 +36,11 @@
 //     max(roi_margin_fraction * side, roi_margin_min_px), side = the box's larger extent, then
 //     clipped to the image. Its origin is moved down (and its far edge up) to multiples of
 //     4 x the decimation factor, so AprilTag's 4x4 threshold tiles and the decimation grid fall
-//     on the same pixels as in a full-frame search and the corners come out the same
-//     (within 0.05 px, tested). Overlapping windows are merged into their bounding box, so no
+//     on the same pixels as in a full-frame search: the quads come out the same up to AprilTag's
+//     float storage of them (1e-5 px seen). refine_edges then samples the image at truncated
+//     positions, and that rounding moves refined corners by a few hundredths of a pixel (on the
+//     head-on frames: median 0, 90th percentile 0.07, max 0.12 px; tested < 0.2 px), the same
+//     sensitivity a full-frame search has to a sub-ulp change of its quads. Overlapping windows are merged into their bounding box, so no
 //     image area is searched twice, and the detections are de-duplicated by tag id anyway
 //     (the larger decision margin is kept).
 //   - Each window is searched at full resolution with the same settings (decimate, blur,
