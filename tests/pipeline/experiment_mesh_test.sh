@@ -11,16 +11,20 @@
 #   - Table I of the mesh report: the four behaviours' counts sum to the total, which is the
 #     number of trials run; its header says "through the mesh"
 #   - mesh_vs_in_process.csv: one row per trial with both outcomes scored and both minimum
-#     separations; each mesh separation within TOL of the in-process one (see below)
+#     separations; each mesh trial's smallest centre distance within TOL of the in-process one
 #   - every trial recorded processes_left=0 and shm_left=0, and no process of the run is left
 #     on the machine
-# Tolerance on the smallest normalised distance, |mesh - in process| <= 0.6 (1 = contact): the
-# mesh runs on wall-clock timing (the images' delivery, the services' scheduling on 2 shared
-# cores, the logger's start-up), so the same seeded trial avoids a little earlier or later and
-# the outcome may differ (a dance in one, smooth in the other); on this machine the two
-# differed by up to ~0.3 in trials 0-11 of table1_head_on. 0.6 still fails when the mesh drones
-# do not avoid at all (then the distance falls to near-contact, far below the in-process one)
-# or avoid wildly. Outcome equality is printed, not asserted.
+#   - a trial that does not run (a simulator that ends at once) is recorded as failed with its
+#     reason: the driver exits non-zero, the report has one failed row, Table I's total is 0
+# Tolerance on the smallest true centre distance, |mesh - in process| <= 0.35 m: the mesh runs
+# on wall-clock timing (image delivery, the services' scheduling on 2 shared cores, the
+# logger's start-up), so the same seeded trial avoids a little earlier or later, and its outcome
+# may differ (a dance in one, smooth in the other: 27 of 36 table1_head_on trials agreed). Over
+# trials 0-35 of table1_head_on (same set-up and seeds as this file's) the centre distances
+# differed by 0.032 m median, 0.195 m at most; the normalised ellipsoid distance is not
+# compared, it weighs height twice (contact half height 0.15 m, radius 0.3 m) and differed by up to
+# 1.1 where one run also climbed. 0.35 m still fails when the mesh drones do not avoid (the
+# distance then falls to the start offsets, ~0.1 m, against ~0.8 m in process).
 #
 #   experiment_mesh_test.sh BUILD_DIR [TRIALS]      default: 2 trials of ci_head_on_small
 set -uo pipefail
@@ -46,7 +50,7 @@ fi
 python3 - "$run" "$n" <<'PY' || fails=$((fails + 1))
 import csv, glob, os, re, sys
 run, n = sys.argv[1], int(sys.argv[2])
-TOL = 0.6
+TOL = 0.35  # m, smallest centre distance, see the header
 bad = []
 def check(ok, what):
     print(("ok: " if ok else "FAIL: ") + what)
@@ -88,14 +92,15 @@ cmp_rows = list(csv.DictReader(open(os.path.join(rep, "mesh_vs_in_process.csv"))
 check(len(cmp_rows) == n, f"mesh_vs_in_process.csv has a row per trial ({len(cmp_rows)})")
 same = 0
 for r in cmp_rows:
-    m, p = r["mesh_min_normalized_distance"], r["in_process_min_normalized_distance"]
+    m, p = r["mesh_min_center_distance_m"], r["in_process_min_center_distance_m"]
     ok = m != "" and p != "" and r["mesh_outcome"] != "failed" and r["in_process_outcome"] != "failed"
     check(ok, f"trial {r['trial']}: outcome mesh {r['mesh_outcome']} / in process {r['in_process_outcome']}, "
-              f"smallest normalised distance mesh {m} / in process {p}")
+              f"smallest centre distance mesh {m} / in process {p} m, normalised "
+              f"{r['mesh_min_normalized_distance']} / {r['in_process_min_normalized_distance']}")
     if ok:
         same += r["mesh_outcome"] == r["in_process_outcome"]
         d = abs(float(m) - float(p))
-        check(d <= TOL, f"trial {r['trial']}: |mesh - in process| smallest normalised distance {d:.3f} <= {TOL}")
+        check(d <= TOL, f"trial {r['trial']}: |mesh - in process| smallest centre distance {d:.3f} m <= {TOL} m")
 print(f"info: same outcome in {same} of {len(cmp_rows)} trials (not asserted: wall-clock timing)")
 
 for t in sorted(glob.glob(os.path.join(run, "trial_*", "trial.txt"))):
@@ -103,6 +108,43 @@ for t in sorted(glob.glob(os.path.join(run, "trial_*", "trial.txt"))):
     check(kv.get("processes_left") == "0" and kv.get("shm_left") == "0",
           f"{os.path.basename(os.path.dirname(t))}: nothing left at its end (processes_left="
           f"{kv.get('processes_left')}, shm_left={kv.get('shm_left')})")
+sys.exit(1 if bad else 0)
+PY
+
+# A trial that does not run is recorded as failed, not skipped: the same driver with a build
+# whose simulator ends at once without flying (every other executable the real one).
+fake=$run/fake_build
+for exe in common/launcher/orcamesh_launch common/trial/orcamesh_experiments services/pilot/orcamesh_pilot \
+           services/groundtruth_logger/orcamesh_groundtruth_logger services/detector/orcamesh_detector \
+           services/estimator/orcamesh_estimator services/avoidance/orcamesh_avoidance; do
+  mkdir -p "$fake/$(dirname "$exe")"
+  ln -s "$build/$exe" "$fake/$exe"
+done
+mkdir -p "$fake/services/sim"
+printf '#!/bin/sh\necho "fake sim: ends at once without flying" >&2\nexit 0\n' >"$fake/services/sim/orcamesh_sim"
+chmod +x "$fake/services/sim/orcamesh_sim"
+bash "$root/deploy/run-experiment-mesh.sh" --build "$fake" --limit 1 --run "$run/failing" --domain "$domain" --no-plots \
+  "$exp" >"$run/failing.out" 2>&1
+frc=$?
+cat "$run/failing.out"
+python3 - "$run/failing" "$frc" <<'PY' || fails=$((fails + 1))
+import csv, os, sys
+run, rc = sys.argv[1], int(sys.argv[2])
+bad = []
+def check(ok, what):
+    print(("ok: " if ok else "FAIL: ") + what)
+    if not ok:
+        bad.append(what)
+check(rc != 0, f"a batch with a trial that did not run exits non-zero ({rc})")
+kv = dict(l.rstrip("\n").split("=", 1) for l in open(os.path.join(run, "trial_000", "trial.txt")) if "=" in l)
+check(kv.get("status") == "failed" and "no result" in kv.get("reason", ""),
+      f"trial.txt: status {kv.get('status')}, reason '{kv.get('reason')}'")
+rows = list(csv.DictReader(open(os.path.join(run, "report", "ci_head_on_small", "outcomes.csv"))))
+check(len(rows) == 1 and rows[0]["outcome"] == "failed" and "no result" in rows[0]["error"],
+      "the report has the trial as one failed row with its reason: %s" % [(r["outcome"], r["error"]) for r in rows])
+summary = open(os.path.join(run, "report", "ci_head_on_small", "summary.md")).read()
+check("1 trials failed" in summary and "| **Total** | 0 |" in summary,
+      "the summary counts it as failed and Table I's total is 0")
 sys.exit(1 if bad else 0)
 PY
 

@@ -28,11 +28,11 @@ def read_csv(path):
 MODE = {"mesh": "through the mesh", "in_process": "in process"}
 
 
-def mode_of(folder):
+def mode_of(folder, fmt=" (%s)"):
     """' (through the mesh)' / ' (in process)' from outcomes.csv's mode column ('' if none)."""
     rows = read_csv(os.path.join(folder, "outcomes.csv"))
     m = rows[0].get("mode") if rows else None
-    return " (%s)" % MODE[m] if m in MODE else ""
+    return fmt % MODE[m] if m in MODE else ""
 
 
 def plot_error(folder):
@@ -95,7 +95,7 @@ def plot_top_view(folder, which):
     ax.set_ylabel("world y (m)")
     title = "reciprocal dance" if which == "dance" else "smooth avoidance"
     ax.set_title("Top view, %s (trial %s%s); arrows: ORCA correction on the pilot's velocity"
-                 % (title, trial, mode_of(folder)),
+                 % (title, trial, mode_of(folder, ", %s")),
                  fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
