@@ -18,7 +18,7 @@
 #
 # Per trial K, everything from scratch and on loopback (ORCAMESH_DISCOVERY=localhost, the
 # batch's own DDS domain):
-#   1. each drone's detector, estimator and avoidance from deploy/compose/drone.yaml, then the
+#   1. each cooperative drone's detector, estimator and avoidance from drone.yaml, then the
 #      ground-truth logger, the simulator and the pilots from deploy/compose/world.yaml, every
 #      one through orcamesh_launch with ORCAMESH_SCENARIO=EXPERIMENT and ORCAMESH_TRIAL=K (so
 #      every process flies trial K's seed, start offsets and pilot speeds, exactly the trial the
@@ -71,17 +71,21 @@ for exe in "$launch" "$experiments" "$build/services/sim/orcamesh_sim" "$build/s
   [ -x "$exe" ] || { echo "run-experiment-mesh: $exe is not built" >&2; exit 2; }
 done
 
-# name, number of trials, duration of a trial (s), drone names
-read -r name ntrials duration drones < <(python3 - "$exp" <<'PY'
+# name, number of trials, duration of a trial (s), drone names, cooperative drones (a drone
+# with `cooperative: false` runs no on-board services, as in the in-process runner: the sim
+# flies it on its pilot's preferred velocity)
+read -r name ntrials duration drones coop < <(python3 - "$exp" <<'PY'
 import os, sys, yaml
 doc = yaml.safe_load(open(sys.argv[1]))
 e = doc["experiment"]
 sc = yaml.safe_load(open(os.path.join(os.path.dirname(sys.argv[1]), e["scenario"])))
 print(e["name"], e.get("trials", 1), e.get("duration_s", sc.get("duration_s", 20)),
-      ",".join(d["name"] for d in sc["drones"]))
+      ",".join(d["name"] for d in sc["drones"]),
+      ",".join(d["name"] for d in sc["drones"] if d.get("cooperative", True)) or "-")
 PY
 ) || { echo "run-experiment-mesh: cannot read $exp" >&2; exit 2; }
-[ -n "${drones:-}" ] || { echo "run-experiment-mesh: cannot read $exp" >&2; exit 2; }
+[ -n "${coop:-}" ] || { echo "run-experiment-mesh: cannot read $exp" >&2; exit 2; }
+[ "$coop" = - ] && coop=""
 
 first=0 last=$((ntrials - 1))
 if [ -n "$range" ]; then
@@ -114,7 +118,8 @@ fi
 export ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY=localhost ORCAMESH_TRANSPORT=$transport
 export ORCAMESH_DISCOVERY_PORT=$((30000 + $$ % 20000))
 export ORCAMESH_SCENARIO=$exp
-cat >"$run/batch.txt" <<EOF
+# one block per invocation (a run folder may be extended with more trials)
+cat >>"$run/batch.txt" <<EOF
 experiment=$name
 experiment_file=$exp
 trials=$first..$last
@@ -124,7 +129,7 @@ namespaces=$use_ns
 started_utc=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 EOF
 echo "run-experiment-mesh: $name trials $first..$last ($total, ~${duration} s each in real time) through the mesh;" \
-     "drones $drones; DDS domain $domain; run folder $run; $( [ $use_ns = 1 ] && echo "one PID namespace and private /dev/shm per trial" || echo "no namespaces (host /dev/shm)")"
+     "drones $drones (on-board services: ${coop:-none}); DDS domain $domain; run folder $run; $( [ $use_ns = 1 ] && echo "one PID namespace and private /dev/shm per trial" || echo "no namespaces (host /dev/shm)")"
 
 # One trial: run inside its namespaces (or not). Arguments: TRIAL_DIR K.
 body=$run/.trial_body.sh
@@ -138,7 +143,7 @@ fi
 common=(--bin-dir "$BUILD/services" --map "/etc/orcamesh=$ROOT/deploy" --map "/var/lib/orcamesh=$tdir/db"
         -e ORCAMESH_TRIAL=$k)
 pids=()
-for d in ${DRONES//,/ }; do
+for d in ${COOP_DRONES//,/ }; do
   mkdir -p "$tdir/$d"
   DRONE=$d "$LAUNCH" -f "$ROOT/deploy/compose/drone.yaml" --label "$d" --log-dir "$tdir/$d" "${common[@]}" \
     --duration $((WORLD_LIMIT + 10)) --status-file "$tdir/$d/status.json" 2>"$tdir/$d/launcher.log" &
@@ -185,7 +190,7 @@ fi
 echo "processes_left=$(grep -c . "$tdir/left_processes.txt")" >>"$tdir/body.txt"
 echo "shm_left=$(grep -c . "$tdir/left_shm.txt")" >>"$tdir/body.txt"
 BODY
-export ROOT=$root BUILD=$build LAUNCH=$launch DRONES=$drones WORLD_LIMIT=$world_limit USE_NS=$use_ns
+export ROOT=$root BUILD=$build LAUNCH=$launch DRONES=$drones COOP_DRONES=$coop WORLD_LIMIT=$world_limit USE_NS=$use_ns
 
 current=""
 on_signal() {
@@ -198,7 +203,7 @@ on_signal() {
 trap on_signal INT TERM
 
 clock() { local t=${1%.*}; [ "$t" -ge 60 ] && printf "%dm%02ds" $((t / 60)) $((t % 60)) || printf "%ds" "$t"; }
-declare -A tally=([smooth]=0 [reciprocal_dance]=0 [one_non_cooperative]=0 [both_non_cooperative]=0 [failed]=0)
+declare -A tally=([smooth]=0 [reciprocal_dance]=0 [one_noncooperative]=0 [both_noncooperative]=0 [failed]=0)
 batch_t0=$(date +%s.%N)
 done_n=0 failed_n=0
 for ((k = first; k <= last; k++)); do
@@ -255,10 +260,10 @@ if logger is None or logger["starts"] != 1:
 print("")
 PY
 )
-  restarts=$(python3 - "$tdir" "$drones" <<'PY'
+  restarts=$(python3 - "$tdir" "$coop" <<'PY'
 import json, os, sys
 n = 0
-for d in sys.argv[2].split(","):
+for d in filter(None, sys.argv[2].split(",")):
     p = os.path.join(sys.argv[1], d, "status.json")
     if os.path.exists(p):
         n += sum(s["restarts"] for s in json.load(open(p))["services"])
@@ -286,6 +291,7 @@ PY
   else
     outcome=failed detail=$reason
   fi
+  [ -n "${tally[$outcome]+x}" ] || outcome=failed  # an outcome the tally does not know is a bug, shown as failed
   tally[$outcome]=$((${tally[$outcome]:-0} + 1))
   [ "$outcome" = failed ] && failed_n=$((failed_n + 1))
   done_n=$((done_n + 1))
@@ -295,7 +301,7 @@ PY
   printf "run-experiment-mesh: [%d/%d] trial %d: %s (%s; %.1f s%s)  elapsed %s  ETA %s  | smooth %d, dance %d, one non-coop %d, both non-coop %d, failed %d\n" \
     "$done_n" "$total" "$k" "$outcome" "$detail" "$wall" "$( [ -n "${left// /}" ] && grep -q "=[1-9]" <<<"$left" && echo "; LEFT: $left")" \
     "$(clock "$elapsed")" "$(clock "$eta")" "${tally[smooth]}" "${tally[reciprocal_dance]}" \
-    "${tally[one_non_cooperative]}" "${tally[both_non_cooperative]}" "${tally[failed]}"
+    "${tally[one_noncooperative]}" "${tally[both_noncooperative]}" "${tally[failed]}"
   if [ "$max_failed" -gt 0 ] && [ "$failed_n" -ge "$max_failed" ]; then
     echo "run-experiment-mesh: $failed_n trials failed; stopping the batch (--max-failed $max_failed)"
     break

@@ -3,6 +3,7 @@
 // drones flying past each other 1 m apart), and trial.txt / sim.log files as
 // deploy/run-experiment-mesh.sh writes them. No DDS.
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
