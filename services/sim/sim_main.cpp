@@ -219,6 +219,10 @@ int main(int argc, char** argv) {
       }
       if (target - w.time() > 0.25) {  // fell behind (machine too busy): do not try to catch up
         ++slips;
+        if (slips <= 10) {  // when and how much: a slip at start-up is not one in flight
+          std::fprintf(stderr, "orcamesh_sim: slip %llu at t=%.3f s: %.3f s behind, not caught up\n",
+                       static_cast<unsigned long long>(slips), w.time(), target - w.time());
+        }
         t0 = clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.time() / rate_factor));
         epoch_s.store(epoch_s.load() + (target - w.time()));  // where the stamps would be without the slip
       }
