@@ -19,9 +19,9 @@
 # Tolerance on the smallest true centre distance, |mesh - in process| <= 0.35 m: the mesh runs
 # on wall-clock timing (image delivery, the services' scheduling on 2 shared cores, the
 # logger's start-up), so the same seeded trial avoids a little earlier or later, and its outcome
-# may differ (a dance in one, smooth in the other: 56 of 72 table1_head_on trials agreed). Over
-# trials 0-71 of table1_head_on (same set-up and seeds as this file's) the centre distances
-# differed by 0.029 m median, 0.10 m at the 90th percentile, 0.195 m at most. The normalised
+# may differ (a dance in one, smooth in the other: 89 of 108 table1_head_on trials agreed). Over
+# the 108 trials of table1_head_on (same set-up and seeds as this file's) the centre distances
+# differed by 0.029 m median, 0.10 m at the 90th percentile, 0.22 m at most. The normalised
 # ellipsoid distance is not compared: it weighs height twice (contact half height 0.15 m,
 # radius 0.3 m) and differed by up to 1.1 where one run also climbed. 0.35 m still fails when
 # the mesh drones do not avoid (the distance then falls to the start offsets, ~0.1 m, against
