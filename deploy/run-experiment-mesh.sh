@@ -15,6 +15,7 @@
 #     --domain D             DDS domain of the batch (default: 200 + PID % 30)
 #     --transport T          shm_udp (default, as deployed) | udp
 #     --max-failed N         stop the batch after N failed trials (default 0: never)
+#     --no-namespaces        run the trials in the host's PID namespace and /dev/shm
 #
 # Per trial K, everything from scratch and on loopback (ORCAMESH_DISCOVERY=localhost, the
 # batch's own DDS domain):
@@ -40,8 +41,8 @@
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$root/build
-range="" limit="" run="" out="" compare=0 plots=1 domain="" transport=shm_udp max_failed=0 exp=""
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+range="" limit="" run="" out="" compare=0 plots=1 domain="" transport=shm_udp max_failed=0 exp="" try_ns=1
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -54,6 +55,7 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --transport) transport=$2; shift 2 ;;
     --max-failed) max_failed=$2; shift 2 ;;
+    --no-namespaces) try_ns=0; shift ;;
     -h|--help) usage ;;
     -*) echo "run-experiment-mesh: unknown option $1" >&2; usage ;;
     *) [ -z "$exp" ] || usage; exp=$1; shift ;;
@@ -110,7 +112,7 @@ trial_limit=$((world_limit + 30))
 
 # Namespaces: a PID namespace (nothing outlives the trial) with a private /dev/shm.
 use_ns=0
-if unshare --mount --pid --fork --kill-child --mount-proc --propagation private \
+if [ "$try_ns" = 1 ] && unshare --mount --pid --fork --kill-child --mount-proc --propagation private \
      /bin/sh -c 'mount -t tmpfs orcamesh_probe /dev/shm' >/dev/null 2>&1; then
   use_ns=1
 fi
