@@ -25,6 +25,7 @@
 #                              logger (its seed goes into the database's run metadata; the
 #                              drones' services take the same, see drone.yaml), default 0
 #   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
+#   ORCAMESH_SIM_NICE          the simulator's nice value, default -5 (it stands in for physics)
 #
 # Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
 # fastdds-tools package) is the one address every participant is given. Shared memory: as in
@@ -114,6 +115,11 @@ services:
       - ${ORCAMESH_TRANSPORT:-shm_udp}
       - --qos-file
       - /etc/orcamesh/qos/orcamesh_qos.xml
+      - --nice
+      - ${ORCAMESH_SIM_NICE:--5}
+    # The world never waits for a CPU: the simulator runs ahead of the services under test on a
+    # busy machine (nice -5; CAP_SYS_NICE to lower it). ORCAMESH_SIM_NICE=0 turns this off.
+    cap_add: [SYS_NICE]
     depends_on: [discovery]
 
   pilot_drone1:

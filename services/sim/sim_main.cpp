@@ -25,7 +25,12 @@
 // --scenario may also be an experiment file (root key `experiment:`): then --trial K flies
 // exactly trial K of the in-process runner (trial::trial_scenario(): its seed, start offsets
 // and pilot speeds), as the drone services do through trial::load_drone_setup.
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -129,9 +134,21 @@ int main(int argc, char** argv) {
                                            "SIGINT/SIGTERM)");
   app.add_option("--cmd-deadline", cmd_deadline_s, "cmd_velocity deadline, s (>= 0.1; default: the scenario's "
                                                    "dynamics.command_timeout_s)");
+  int nice_value = 0;
+  app.add_option("--nice", nice_value,
+                 "scheduling priority of the whole simulator, -20..19 (default 0). The simulator stands in for "
+                 "physics and sensors, which never wait for a CPU: world.yaml gives it -5 so that on a busy machine "
+                 "the services under test, not the world, are the ones that wait. Needs CAP_SYS_NICE for < 0; "
+                 "without it the simulator says so and runs at 0")
+      ->check(CLI::Range(-20, 19));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
+  // Before any thread exists (DDS threads inherit it; on Linux the nice value is per thread).
+  if (nice_value != 0 && ::setpriority(PRIO_PROCESS, 0, nice_value) != 0) {
+    std::fprintf(stderr, "orcamesh_sim: --nice %d not applied (%s): running at the default priority\n", nice_value,
+                 std::strerror(errno));
+  }
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
@@ -206,6 +223,7 @@ int main(int argc, char** argv) {
     epoch_s.store(mesh::wall_now_s() - w.time());
     const double h = 1.0 / sc.physics_rate_hz;
     std::uint64_t slips = 0, deadline_hovers = 0;
+    std::vector<double> command_ages_s;  // cooperative drones' cmd_velocity, at the step that applies it
     std::size_t collisions_reported = 0;
     cv::Mat frame;
     while (!stop.requested() && (duration_s <= 0.0 || w.time() + 0.5 * h < duration_s)) {
@@ -228,6 +246,10 @@ int main(int argc, char** argv) {
       }
       for (std::size_t i = 0; i < n; ++i) {
         if (std::optional<Command> c = commands[i]->try_take()) {
+          // Control-path latency as the vehicle sees it: the command takes effect at this step,
+          // and its stamp is the image's (the avoidance copies the estimator's, the estimator the
+          // detection's), so age = image capture -> actuation, in world time, no observer involved.
+          if (sc.drones[i].cooperative && command_ages_s.size() < 1000000) command_ages_s.push_back(w.time() - c->stamp_s);
           w.set_command(i, c->stamp_s, c->v);  // a refused one is counted by the world
         }
         if (hover_now[i]->exchange(false)) {
@@ -287,10 +309,18 @@ int main(int argc, char** argv) {
       std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
                   w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
     }
-    std::printf("sim_time_s=%.3f collisions=%zu slips=%llu rejected_commands=%llu deadline_hovers=%llu\n", w.time(),
-                w.collisions().size(), static_cast<unsigned long long>(slips),
-                static_cast<unsigned long long>(w.rejected_commands()),
-                static_cast<unsigned long long>(deadline_hovers));
+    auto age_ms = [&command_ages_s](double q) {
+      if (command_ages_s.empty()) return -1.0;
+      std::vector<double> v = command_ages_s;
+      const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+      std::nth_element(v.begin(), v.begin() + k, v.end());
+      return 1e3 * v[static_cast<std::size_t>(k)];
+    };
+    std::printf("sim_time_s=%.3f collisions=%zu slips=%llu rejected_commands=%llu deadline_hovers=%llu "
+                "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f\n",
+                w.time(), w.collisions().size(), static_cast<unsigned long long>(slips),
+                static_cast<unsigned long long>(w.rejected_commands()), static_cast<unsigned long long>(deadline_hovers),
+                command_ages_s.size(), age_ms(0.5), age_ms(0.99));
     std::fflush(stdout);  // the result is on record even if DDS teardown were to stall
     // Stop deliveries (each Reader's destructor waits for a handler in progress) while the
     // slots they write still exist; the slots die after the readers.

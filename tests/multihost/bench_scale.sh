@@ -2,11 +2,16 @@
 # Scale benchmark of the whole mesh on this machine: N drones (each on its own namespace host,
 # the world on another) fly through a common centre from a circle, everything started from the
 # compose files through orcamesh_launch. Per N it prints CPU and peak memory per service, the
-# simulator's real-time slips, the detections rate, and the control-path latency as the
-# monitor sees it (age of cmd_velocity = its reception minus its header stamp, which the
-# avoidance copies from its input and the estimator from the image, i.e. image -> command).
-# Real time is taken to hold when the simulator did not slip, every drone's detections run
-# within 10 % of 30 Hz, and the cmd_velocity age p99 is under one camera period (33 ms).
+# simulator's real-time slips, the detections rate, and the control-path latency: image stamp ->
+# cmd_velocity written, each frame followed through detections and relative_states by
+# tests/pipeline/control_path_latency from the writers' DDS source stamps (one machine, one
+# clock: the observer's own scheduling does not count); also the command's age when the
+# simulator's physics step applies it (its stamp is the avoidance's newest input) and the age
+# the monitor sees (reception minus stamp, which includes the monitor's own scheduling).
+# Real time is taken to hold when the simulator did not slip in flight (a slip in the first 2 s
+# of world time, while 30-odd processes start at once, is reported but not counted), every
+# drone's detections run within 10 % of 30 Hz, and the image stamp -> cmd_velocity p99 is under
+# one camera period (33 ms), the pipeline issue's target.
 #
 #   bench_scale.sh BUILD_DIR [N ...]      default N: 2 4 6 8        (root needed)
 #
@@ -56,7 +61,17 @@ rc = subprocess.call(sys.argv[2:])
 r = resource.getrusage(resource.RUSAGE_CHILDREN)
 open(sys.argv[1], "w").write(f"{r.ru_utime + r.ru_stime:.2f} {r.ru_maxrss / 1024:.1f}\n")
 sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
+    # Control-path latency from the writers' DDS source stamps (one machine, one clock), so the
+    # observer's own scheduling does not count (tests/pipeline/control_path_latency.cpp).
+    observe=()
+    for ((k = 1; k <= n; k++)); do observe+=(--observe "drone$k"); done
+    netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
+      --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
+      --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup 4 --duration 10 \
+      >"$MH_RUN/latency.txt" 2>&1 &
+    latency_pid=$!
     mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
+    wait "$latency_pid"
     mh_wait_world 60
     mh_stop_all
     echo "=== $n drones"
@@ -66,9 +81,20 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
-import glob, json, os, sys
+import glob, json, os, re, sys
 j = json.load(open(sys.argv[1]))
 n, slips, run = int(sys.argv[2]), sys.argv[3], sys.argv[4]
+sim = open(run + "/world/sim.log", errors="replace").read()
+slip_times = [float(x) for x in re.findall(r"slip \d+ at t=([0-9.]+) s", sim)]
+startup_slips = sum(1 for x in slip_times if x < 2.0)
+flight_slips = int(slips) - startup_slips if slips.isdigit() else None
+m = re.search(r"cmd_age_median_ms=(\S+) cmd_age_p99_ms=(\S+)", sim)
+act_med, act_p99 = (float(m.group(1)), float(m.group(2))) if m else (float("nan"), float("nan"))
+lat = open(run + "/latency.txt", errors="replace").read() if os.path.exists(run + "/latency.txt") else ""
+m = re.search(r"^all: image_stamp->cmd_velocity_written\s+n=(\d+) median_ms=(\S+) p99_ms=(\S+)", lat, re.M)
+cmd_n, cmd_med, cmd_p99 = (int(m.group(1)), float(m.group(2)), float(m.group(3))) if m else (0, float("nan"), float("nan"))
+m = re.search(r"^all: image_published->cmd_velocity_written\s+n=(\d+) median_ms=(\S+) p99_ms=(\S+)", lat, re.M)
+pub_med, pub_p99 = (float(m.group(2)), float(m.group(3))) if m else (float("nan"), float("nan"))
 t = {x["topic"]: x for x in j["topics"]}
 det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n + 1)]
 ages = [t.get(f"rt/drone{k}/cmd_velocity", {}).get("age_ms", {}) for k in range(1, n + 1)]
@@ -79,10 +105,13 @@ for f in glob.glob(run + "/*/status.json"):
     for s in json.load(open(f))["services"]:
         cpu += s.get("cpu_s", 0)
         wall = max(wall, s.get("wall_s", 0))
-realtime = slips == "0" and all(d and abs(d - 30) <= 3 for d in det) and p99 < 33
+realtime = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det) and cmd_p99 < 33
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
-      f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): sim slips {slips}, detections Hz {['%.1f' % d if d else '-' for d in det]}, "
-      f"cmd age median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
+      f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): "
+      f"sim slips {slips} ({startup_slips} at start-up), detections Hz {['%.1f' % d if d else '-' for d in det]}, "
+      f"image stamp->cmd_velocity written median {cmd_med:.1f} ms p99 {cmd_p99:.1f} ms ({cmd_n} frames; "
+      f"from image published: {pub_med:.1f} / {pub_p99:.1f} ms), cmd age at actuation {act_med:.1f} / {act_p99:.1f} ms; "
+      f"cmd age at the monitor median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
       f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")
 PY
     if [ "${BENCH_KEEP:-0}" = 1 ]; then echo "=== kept $MH_RUN"; else rm -rf "$MH_RUN"; fi
