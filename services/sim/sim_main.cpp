@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
     const double h = 1.0 / sc.physics_rate_hz;
     std::uint64_t slips = 0, deadline_hovers = 0;
     std::vector<double> command_ages_s;  // cooperative drones' cmd_velocity, at the step that applies it
+    std::vector<double> frame_lateness_s, camera_tick_s;  // per camera tick: behind schedule; render + write all
     std::size_t collisions_reported = 0;
     cv::Mat frame;
     while (!stop.requested() && (duration_s <= 0.0 || w.time() + 0.5 * h < duration_s)) {
@@ -278,6 +279,10 @@ int main(int argc, char** argv) {
         mocap_writer.write(mocap_msg);
       }
       if (r.camera_ticks > 0) {
+        // Lateness of this frame against the schedule (wall now minus the frame's stamp): what
+        // a reader's "image stamp -> published" is made of, before any DDS.
+        if (frame_lateness_s.size() < 100000) frame_lateness_s.push_back(mesh::wall_now_s() - stamp);
+        const auto tick0 = clock::now();
         for (std::size_t i = 0; i < n; ++i) {
           w.render_camera(i, frame);
           sensor_msgs::msg::Image& img = images[i];
@@ -290,6 +295,7 @@ int main(int argc, char** argv) {
           infos[i].header().stamp(mesh::from_seconds(stamp));
           info_writers[i].write(infos[i]);
         }
+        if (camera_tick_s.size() < 100000) camera_tick_s.push_back(std::chrono::duration<double>(clock::now() - tick0).count());
       }
       for (; collisions_reported < w.collisions().size(); ++collisions_reported) {
         const world::CollisionEvent& e = w.collisions()[collisions_reported];
@@ -309,18 +315,20 @@ int main(int argc, char** argv) {
       std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
                   w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
     }
-    auto age_ms = [&command_ages_s](double q) {
-      if (command_ages_s.empty()) return -1.0;
-      std::vector<double> v = command_ages_s;
+    auto pct_ms = [](std::vector<double> v, double q) {
+      if (v.empty()) return -1.0;
       const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
       std::nth_element(v.begin(), v.begin() + k, v.end());
       return 1e3 * v[static_cast<std::size_t>(k)];
     };
     std::printf("sim_time_s=%.3f collisions=%zu slips=%llu rejected_commands=%llu deadline_hovers=%llu "
-                "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f\n",
+                "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f frame_late_median_ms=%.1f "
+                "frame_late_p99_ms=%.1f camera_tick_median_ms=%.1f camera_tick_p99_ms=%.1f\n",
                 w.time(), w.collisions().size(), static_cast<unsigned long long>(slips),
                 static_cast<unsigned long long>(w.rejected_commands()), static_cast<unsigned long long>(deadline_hovers),
-                command_ages_s.size(), age_ms(0.5), age_ms(0.99));
+                command_ages_s.size(), pct_ms(command_ages_s, 0.5), pct_ms(command_ages_s, 0.99),
+                pct_ms(frame_lateness_s, 0.5), pct_ms(frame_lateness_s, 0.99), pct_ms(camera_tick_s, 0.5),
+                pct_ms(camera_tick_s, 0.99));
     std::fflush(stdout);  // the result is on record even if DDS teardown were to stall
     // Stop deliveries (each Reader's destructor waits for a handler in progress) while the
     // slots they write still exist; the slots die after the readers.
