@@ -547,25 +547,43 @@ TEST(MeshDds, MeshStats_PublishedPeriodicallyWithEndpointCounters) {
   EXPECT_TRUE(cmd_found);
 }
 
+namespace {
+// A network namespace of the test's own with only loopback up, removed on destruction: for
+// tools that use Fast DDS defaults (the discovery server) and must not see any other interface.
+class LoopbackNamespace {
+ public:
+  explicit LoopbackNamespace(const std::string& prefix) : name_(prefix + std::to_string(::getpid() % 100000)) {
+    std::string out;
+    remove();
+    if (run_shell("ip netns add " + name_ + " 2>&1 && ip -n " + name_ + " link set lo up 2>&1", &out) != 0) {
+      error_ = "network namespaces unavailable (needs root / CAP_SYS_ADMIN): " + out;
+      remove();
+    }
+  }
+  ~LoopbackNamespace() { remove(); }
+  LoopbackNamespace(const LoopbackNamespace&) = delete;
+  LoopbackNamespace& operator=(const LoopbackNamespace&) = delete;
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+  std::vector<std::string> exec(std::vector<std::string> argv) const {
+    std::vector<std::string> a = {"ip", "netns", "exec", name_};
+    a.insert(a.end(), argv.begin(), argv.end());
+    return a;
+  }
+
+ private:
+  void remove() const { run_shell("ip netns del " + name_ + " 2>/dev/null; true"); }
+  std::string name_;
+  std::string error_;
+};
+}  // namespace
+
 TEST(MeshDds, ServerMode_TwoClientsOfADiscoveryServerExchangeEveryMessageType) {
   // The discovery server tool uses Fast DDS defaults beyond its listening address, so the whole
   // test runs inside a network namespace of its own with only loopback up.
-  const std::string ns = "om_s_" + std::to_string(::getpid() % 100000);
-  std::string out;
-  run_shell("ip netns del " + ns + " 2>/dev/null; true");
-  if (run_shell("ip netns add " + ns + " 2>&1 && ip -n " + ns + " link set lo up 2>&1", &out) != 0) {
-    run_shell("ip netns del " + ns + " 2>/dev/null; true");
-    GTEST_SKIP() << "network namespaces unavailable (needs root / CAP_SYS_ADMIN): " << out;
-  }
-  struct NsGuard {
-    std::string name;
-    ~NsGuard() { run_shell("ip netns del " + name + " 2>/dev/null; true"); }
-  } guard{ns};
-  auto in_ns = [&](std::vector<std::string> argv) {
-    std::vector<std::string> a = {"ip", "netns", "exec", ns};
-    a.insert(a.end(), argv.begin(), argv.end());
-    return a;
-  };
+  const LoopbackNamespace ns("om_s_");
+  if (!ns.ok()) GTEST_SKIP() << ns.error();
+  auto in_ns = [&](std::vector<std::string> argv) { return ns.exec(std::move(argv)); };
   const int port = 12000 + ::getpid() % 5000;
   const std::string server_addr = "127.0.0.1:" + std::to_string(port);
   {
@@ -603,22 +621,9 @@ TEST(MeshDds, ServerMode_SuperClientSeesEndpointsOfTwoOrdinaryClients_PlainClien
   // of their own (but their mesh/stats writer, which nobody reads): the super client must list
   // both clients' odometry endpoints, the plain one must list neither within the same wait
   // (the negative control that shows the option is what makes the difference).
-  const std::string ns = "om_sc_" + std::to_string(::getpid() % 100000);
-  std::string out;
-  run_shell("ip netns del " + ns + " 2>/dev/null; true");
-  if (run_shell("ip netns add " + ns + " 2>&1 && ip -n " + ns + " link set lo up 2>&1", &out) != 0) {
-    run_shell("ip netns del " + ns + " 2>/dev/null; true");
-    GTEST_SKIP() << "network namespaces unavailable (needs root / CAP_SYS_ADMIN): " << out;
-  }
-  struct NsGuard {
-    std::string name;
-    ~NsGuard() { run_shell("ip netns del " + name + " 2>/dev/null; true"); }
-  } guard{ns};
-  auto in_ns = [&](std::vector<std::string> argv) {
-    std::vector<std::string> a = {"ip", "netns", "exec", ns};
-    a.insert(a.end(), argv.begin(), argv.end());
-    return a;
-  };
+  const LoopbackNamespace ns("om_sc_");
+  if (!ns.ok()) GTEST_SKIP() << ns.error();
+  auto in_ns = [&](std::vector<std::string> argv) { return ns.exec(std::move(argv)); };
   const int port = 17000 + ::getpid() % 5000;
   const std::string server_addr = "127.0.0.1:" + std::to_string(port);
   ChildProcess server(in_ns({"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}));
