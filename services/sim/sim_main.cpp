@@ -3,7 +3,7 @@
 // Steps the world of a scenario in real time (or at --rate-factor times real time) and gives
 // each drone only what its own sensors would give:
 //   writes rt/<drone>/camera/image        sensor_msgs/Image (mono8, 640x360)   30 Hz  sensor
-//          rt/<drone>/camera/camera_info  sensor_msgs/CameraInfo (with each image)   status
+//          rt/<drone>/camera/camera_info  sensor_msgs/CameraInfo (latched: 1st frame, then 1 Hz) status
 //          rt/<drone>/odometry            nav_msgs/Odometry (on-board estimate) 60 Hz sensor
 //          rt/world/mocap                 orcamesh_msgs/MocapFrame (truth)     100 Hz control
 //   reads  rt/<drone>/cmd_velocity        geometry_msgs/TwistStamped                  control
@@ -22,9 +22,17 @@
 // that stamp their output with their input's stamp work at any rate factor (a command computed
 // before a slip is older by the slip, as it is).
 //
+// Threads: the physics thread steps the world, samples odometry and mocap and renders each
+// camera's frame at its tick (optionally SCHED_FIFO, --rt-priority); a sensor thread does every
+// DDS write of them, so that DDS never holds the world's clock. It sends each sensor's newest
+// sample (older unwritten ones are dropped and counted, as a sensor driver drops what it could
+// not send); stamps are the measurement times.
+//
 // --scenario may also be an experiment file (root key `experiment:`): then --trial K flies
 // exactly trial K of the in-process runner (trial::trial_scenario(): its seed, start offsets
 // and pilot speeds), as the drone services do through trial::load_drone_setup.
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -32,8 +40,10 @@
 #include <cerrno>
 #include <cstring>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -50,6 +60,17 @@ namespace world = orcamesh::world;
 
 namespace {
 
+// SCHED_FIFO at `priority` for the calling thread; a message (not an error) when refused.
+void make_realtime(int priority, const char* what) {
+  if (priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0) {
+    std::fprintf(stderr, "orcamesh_sim: --rt-priority %d not applied to the %s thread (%s): it stays time-shared\n",
+                 priority, what, std::strerror(rc));
+  }
+}
+
 using ImageT = sensor_msgs::msg::ImagePubSubType;
 using InfoT = sensor_msgs::msg::CameraInfoPubSubType;
 using OdomT = nav_msgs::msg::OdometryPubSubType;
@@ -60,6 +81,7 @@ struct Command {
   double stamp_s = 0.0;
   world::Vec3 v{0.0, 0.0, 0.0};
 };
+
 
 void set_vec(geometry_msgs::msg::Vector3& out, const world::Vec3& v) {
   out.x(v.x());
@@ -117,7 +139,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "orcamesh_sim: the simulated physical world (quadrotors, cameras with AprilTags, odometry, motion capture)\n"
       "Per drone <d> of the scenario it writes rt/<d>/camera/image (30 Hz, sensor), rt/<d>/camera/camera_info "
-      "(status), rt/<d>/odometry (60 Hz, sensor) and reads rt/<d>/cmd_velocity (control, deadline => hover); "
+      "(status: latched, with the first frame and then once a second), rt/<d>/odometry (60 Hz, sensor) and reads rt/<d>/cmd_velocity (control, deadline => hover); "
       "it writes rt/world/mocap (100 Hz, control). A drone with 'cooperative: false' in the scenario is flown "
       "directly by its pilot: for it rt/<d>/preferred_velocity is read instead of cmd_velocity. The participant is "
       "always in namespace 'world'."};
@@ -141,6 +163,14 @@ int main(int argc, char** argv) {
                  "the services under test, not the world, are the ones that wait. Needs CAP_SYS_NICE for < 0; "
                  "without it the simulator says so and runs at 0")
       ->check(CLI::Range(-20, 19));
+  int rt_priority = 0;
+  app.add_option("--rt-priority", rt_priority,
+                 "real-time priority (SCHED_FIFO, 1..98) of the physics thread and, one below it (at least 1), the "
+                 "sensor thread (every DDS write of the world's sensors); 0 (default) leaves them time-shared. They sleep between ticks and use a few percent of "
+                 "a core, so the world keeps its clock however busy the services under test are. Set after the DDS "
+                 "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE; without it "
+                 "the simulator says so and runs time-shared")
+      ->check(CLI::Range(0, 98));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -218,15 +248,95 @@ int main(int argc, char** argv) {
                  scenario_path.c_str(), trial, static_cast<unsigned long long>(sc.seed), rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
                                                 : "until stopped");
 
+    make_realtime(rt_priority, "physics");  // this thread from here on; every DDS thread exists already
     using clock = std::chrono::steady_clock;
     auto t0 = clock::now();
     epoch_s.store(mesh::wall_now_s() - w.time());
     const double h = 1.0 / sc.physics_rate_hz;
     std::uint64_t slips = 0, deadline_hovers = 0;
     std::vector<double> command_ages_s;  // cooperative drones' cmd_velocity, at the step that applies it
-    std::vector<double> frame_lateness_s, camera_tick_s;  // per camera tick: behind schedule; render + write all
+    std::vector<double> frame_lateness_s, camera_render_s;  // per camera tick: physics behind schedule; render the due
     std::size_t collisions_reported = 0;
-    cv::Mat frame;
+
+    // The sensor thread does every DDS write of the world's sensors (images, camera_info,
+    // odometry, mocap) while the physics thread only steps, samples and renders. A DDS write can
+    // wait for a writer's lock that a time-shared Fast DDS thread holds (discovery of a late
+    // joiner, acknowledgements), and writing 8 images of 230 KB takes milliseconds, tens of them
+    // on a busy machine; on the physics thread either held the world's clock. Like a sensor's
+    // driver, the thread sends each sensor's newest sample: one not yet written when that
+    // sensor's next sample is ready is dropped (counted per kind in the final line). The
+    // samples keep the stamps of their measurement, so a late write shows as latency.
+    // camera_info is latched (status QoS: reliable, transient local) and static, so it goes with
+    // a camera's first frame and then once a second (every camera.rate_hz frames), with that
+    // frame's stamp, rather than as a reliable sample with every image.
+    struct Outgoing {
+      double stamp_s = 0.0;
+      std::function<void()> write;
+    };
+    // Each sensor has `depth` slots used in turn: its newest `depth` samples wait, an older one
+    // is dropped. Images: 1 (230 KB, only the newest matters); odometry: 2; mocap: 32, so the
+    // truth the logger records survives a sensor-thread stall of 320 ms whole. (On the 2-core
+    // VM here, with the machine otherwise idle, single DDS writes were seen to take 15-50 ms
+    // now and then, and the thread to fall ~100 ms behind.)
+    struct SlotRing {
+      std::size_t first = 0, depth = 1;
+      std::uint64_t next = 0;
+      std::size_t take() { return first + static_cast<std::size_t>(next++ % depth); }
+    };
+    constexpr std::size_t kImageDepth = 1, kOdometryDepth = 2, kMocapDepth = 32;
+    std::vector<SlotRing> image_ring(n), odom_ring(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      image_ring[i] = {i * kImageDepth, kImageDepth};
+      odom_ring[i] = {n * kImageDepth + i * kOdometryDepth, kOdometryDepth};
+    }
+    const std::size_t images_end = n * kImageDepth, odom_end = images_end + n * kOdometryDepth;
+    SlotRing mocap_ring{odom_end, kMocapDepth};
+    mesh::LatestPerSlot<Outgoing> outbox(odom_end + kMocapDepth);
+    std::vector<std::uint64_t> frames_taken(n, 0);  // physics thread: frame index per camera
+    std::vector<double> camera_write_late_s;  // per written frame: wall time after its write - stamp
+    const auto info_every = static_cast<std::uint64_t>(std::max(1.0, std::round(sc.camera.rate_hz)));
+    std::thread sensor_thread([&] {
+      if (rt_priority > 0) make_realtime(std::max(1, rt_priority - 1), "sensor");
+      for (;;) {
+        std::vector<std::pair<std::size_t, Outgoing>> due = outbox.wait_take_all(std::chrono::milliseconds(100));
+        if (due.empty()) {
+          if (outbox.closed()) return;
+          continue;
+        }
+        std::stable_sort(due.begin(), due.end(),
+                         [](const auto& x, const auto& y) { return x.second.stamp_s < y.second.stamp_s; });
+        for (const auto& [slot, out] : due) {
+          out.write();
+          if (slot < images_end && camera_write_late_s.size() < 100000) camera_write_late_s.push_back(mesh::wall_now_s() - out.stamp_s);
+        }
+      }
+    });
+    auto send_frame = [&](std::size_t i, double stamp_s, cv::Mat image) {
+      const bool with_info = frames_taken[i]++ % info_every == 0;  // by frame index: on the 1 s grid
+      outbox.put(image_ring[i].take(), {stamp_s, [&, i, stamp_s, image, with_info] {
+                       sensor_msgs::msg::Image& img = images[i];
+                       img.header().stamp(mesh::from_seconds(stamp_s));
+                       img.height(static_cast<uint32_t>(image.rows));
+                       img.width(static_cast<uint32_t>(image.cols));
+                       img.step(static_cast<uint32_t>(image.cols));
+                       img.data().assign(image.datastart, image.dataend);
+                       image_writers[i].write(img);
+                       if (with_info) {
+                         infos[i].header().stamp(mesh::from_seconds(stamp_s));
+                         info_writers[i].write(infos[i]);
+                       }
+                     }});
+    };
+    // Joined on every way out of this scope (the writers, messages and vectors it uses outlive it),
+    // and explicitly after the loop, before the final line reads camera_write_late_s.
+    auto join_sensor = [&] {
+      outbox.close();
+      if (sensor_thread.joinable()) sensor_thread.join();
+    };
+    struct OnExit {
+      std::function<void()> f;
+      ~OnExit() { f(); }
+    } sensor_joined{join_sensor};
     while (!stop.requested() && (duration_s <= 0.0 || w.time() + 0.5 * h < duration_s)) {
       // Real-time pacing: the world may not run ahead of (wall elapsed) * rate factor.
       const double wall_elapsed = std::chrono::duration<double>(clock::now() - t0).count();
@@ -263,8 +373,11 @@ int main(int argc, char** argv) {
       const double stamp = epoch + w.time();
       if (r.odometry_ticks > 0) {
         for (std::size_t i = 0; i < n; ++i) {
-          odom_writers[i].write(odometry_msg(w.odometry(i), w.name(i), epoch + w.odometry(i).stamp_s, sc.odometry,
-                                             w.truth()[i].omega_body_radps));
+          const double odom_stamp = epoch + w.odometry(i).stamp_s;
+          outbox.put(odom_ring[i].take(), {odom_stamp, [&, i, m = odometry_msg(w.odometry(i), w.name(i), odom_stamp, sc.odometry,
+                                                                        w.truth()[i].omega_body_radps)] {
+                                       odom_writers[i].write(m);
+                                     }});
         }
       }
       if (r.mocap_ticks > 0) {
@@ -276,26 +389,21 @@ int main(int argc, char** argv) {
           set_vec(b.v_world(), m.bodies[i].v_world_mps);
           set_vec(b.omega_body(), m.bodies[i].omega_body_radps);
         }
-        mocap_writer.write(mocap_msg);
+        outbox.put(mocap_ring.take(),
+                   {epoch + m.stamp_s, [&, msg = mocap_msg] { mocap_writer.write(msg); }});
       }
       if (r.camera_ticks > 0) {
-        // Lateness of this frame against the schedule (wall now minus the frame's stamp): what
-        // a reader's "image stamp -> published" is made of, before any DDS.
+        // Lateness of these frames against the schedule (wall now minus their stamp): how far
+        // the physics itself runs behind, before any rendering or DDS.
         if (frame_lateness_s.size() < 100000) frame_lateness_s.push_back(mesh::wall_now_s() - stamp);
         const auto tick0 = clock::now();
         for (std::size_t i = 0; i < n; ++i) {
-          w.render_camera(i, frame);
-          sensor_msgs::msg::Image& img = images[i];
-          img.header().stamp(mesh::from_seconds(stamp));
-          img.height(static_cast<uint32_t>(frame.rows));
-          img.width(static_cast<uint32_t>(frame.cols));
-          img.step(static_cast<uint32_t>(frame.cols));
-          img.data().assign(frame.datastart, frame.dataend);
-          image_writers[i].write(img);
-          infos[i].header().stamp(mesh::from_seconds(stamp));
-          info_writers[i].write(infos[i]);
+          if (!w.camera_due(i)) continue;
+          cv::Mat image;
+          w.render_camera(i, image);
+          send_frame(i, stamp, std::move(image));
         }
-        if (camera_tick_s.size() < 100000) camera_tick_s.push_back(std::chrono::duration<double>(clock::now() - tick0).count());
+        if (camera_render_s.size() < 100000) camera_render_s.push_back(std::chrono::duration<double>(clock::now() - tick0).count());
       }
       for (; collisions_reported < w.collisions().size(); ++collisions_reported) {
         const world::CollisionEvent& e = w.collisions()[collisions_reported];
@@ -311,6 +419,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "orcamesh_sim: teardown stalled for 10 s; exiting with code 3\n");
       std::_Exit(3);
     }).detach();
+    join_sensor();  // writes what it holds (each sensor's newest sample), then ends
     for (const world::CollisionEvent& e : w.collisions()) {
       std::printf("collision %s %s start_s=%.3f end_s=%.3f max_depth_m=%.3f\n", w.name(e.a).c_str(),
                   w.name(e.b).c_str(), e.start_s, e.end_s, e.max_depth_m);
@@ -323,12 +432,15 @@ int main(int argc, char** argv) {
     };
     std::printf("sim_time_s=%.3f collisions=%zu slips=%llu rejected_commands=%llu deadline_hovers=%llu "
                 "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f frame_late_median_ms=%.1f "
-                "frame_late_p99_ms=%.1f camera_tick_median_ms=%.1f camera_tick_p99_ms=%.1f\n",
+                "frame_late_p99_ms=%.1f camera_render_median_ms=%.1f camera_render_p99_ms=%.1f "
+                "camera_write_late_median_ms=%.1f camera_write_late_p99_ms=%.1f camera_frames_dropped=%zu odometry_dropped=%zu mocap_dropped=%zu\n",
                 w.time(), w.collisions().size(), static_cast<unsigned long long>(slips),
                 static_cast<unsigned long long>(w.rejected_commands()), static_cast<unsigned long long>(deadline_hovers),
                 command_ages_s.size(), pct_ms(command_ages_s, 0.5), pct_ms(command_ages_s, 0.99),
-                pct_ms(frame_lateness_s, 0.5), pct_ms(frame_lateness_s, 0.99), pct_ms(camera_tick_s, 0.5),
-                pct_ms(camera_tick_s, 0.99));
+                pct_ms(frame_lateness_s, 0.5), pct_ms(frame_lateness_s, 0.99), pct_ms(camera_render_s, 0.5),
+                pct_ms(camera_render_s, 0.99), pct_ms(camera_write_late_s, 0.5), pct_ms(camera_write_late_s, 0.99),
+                outbox.overwritten(0, images_end), outbox.overwritten(images_end, odom_end),
+                outbox.overwritten(odom_end, odom_end + kMocapDepth));
     std::fflush(stdout);  // the result is on record even if DDS teardown were to stall
     // Stop deliveries (each Reader's destructor waits for a handler in progress) while the
     // slots they write still exist; the slots die after the readers.

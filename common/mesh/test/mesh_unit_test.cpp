@@ -368,6 +368,38 @@ TEST(BoundedQueue, FullQueueDropsTheOldest) {
   EXPECT_THROW(mesh::BoundedQueue<int>(0), std::invalid_argument);
 }
 
+TEST(LatestPerSlot, ANewValueReplacesOnlyItsOwnSlotsUnreadOne) {
+  mesh::LatestPerSlot<int> slots(3);
+  slots.put(0, 10);
+  slots.put(2, 30);
+  slots.put(0, 11);  // replaces slot 0's unread 10; slot 2 keeps its value
+  EXPECT_EQ(slots.overwritten(), 1u);
+  EXPECT_EQ(slots.overwritten(0, 1), 1u);
+  EXPECT_EQ(slots.overwritten(1, 3), 0u);
+  const auto got = slots.wait_take_all(0ms);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0], (std::pair<std::size_t, int>{0, 11}));
+  EXPECT_EQ(got[1], (std::pair<std::size_t, int>{2, 30}));
+  EXPECT_TRUE(slots.wait_take_all(0ms).empty());  // all read
+  EXPECT_THROW(slots.put(3, 1), std::out_of_range);
+  EXPECT_THROW(mesh::LatestPerSlot<int>(0), std::invalid_argument);
+}
+
+TEST(LatestPerSlot, CloseWakesTheWaiterAndUnreadValuesAreStillTaken) {
+  mesh::LatestPerSlot<int> slots(2);
+  std::thread closer([&] {
+    std::this_thread::sleep_for(20ms);
+    slots.close();
+  });
+  EXPECT_TRUE(slots.wait_take_all(10s).empty());  // returns on close, not after 10 s
+  closer.join();
+  EXPECT_TRUE(slots.closed());
+  slots.put(1, 5);  // written before the consumer's last look: not lost
+  const auto got = slots.wait_take_all(10s);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].second, 5);
+}
+
 // ---- shutdown ------------------------------------------------------------------------------------
 TEST(ShutdownSignal, SigtermSetsTheFlagAndWakesTheWaiter) {
   auto& s = mesh::ShutdownSignal::install();

@@ -152,7 +152,7 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
 
     if (rep.camera_ticks > 0) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!pipes[i]) continue;
+        if (!pipes[i] || !w.camera_due(i)) continue;
         const double stamp = w.render_camera(i, image);
         take(pipes[i]->on_image(image, stamp), latency, result.record.drones[i], pending[i], result.stats);
       }

@@ -140,6 +140,7 @@ void Scenario::validate() const {
     check(d.start_position_m.allFinite(), f + ".start.position_m", "must be finite");
     check(std::isfinite(d.start_yaw_rad), f + ".start.yaw_deg", "must be finite");
     in_range(d.tag_size_m, 0.02, 2.0, f + ".tag_size_m");
+    check(d.camera_phase >= 0.0 && d.camera_phase < 1.0, f + ".camera_phase", "must be in [0, 1)");
     std::set<int> faces;
     for (std::size_t k = 0; k < d.tags.size(); ++k) {
       const std::string tf = f + ".tags[" + std::to_string(k) + "]";
@@ -346,6 +347,8 @@ Scenario scenario_from_yaml(const Node& root) {
     }
     d.cooperative = dn.get_or<bool>("cooperative", true);
     d.tag_size_m = dn.number_in("tag_size_m", s.body.tag_size_m, 0.02, 2.0);
+    d.camera_phase = dn.number_in("camera_phase", d.camera_phase, 0.0, 1.0);
+    if (d.camera_phase >= 1.0) dn.fail("camera_phase", "must be < 1 (a fraction of the camera period)");
     if (auto tags = dn.optional_child("tags")) {
       for (std::size_t k = 0; k < tags->size(); ++k) {
         const Node tn = tags->at(k);

@@ -87,6 +87,8 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
     const double glare = c.backlit_glare_min + (c.backlit_glare_max - c.backlit_glare_min) * u01(init);
     v.glare = backlit ? glare : 0.0;
     camera_rngs_.emplace_back(derive_seed(scenario_.seed, kCamera * 1000 + i));
+    camera_ticks_.push_back(1);
+    camera_due_.push_back(0);
     for (const TagSpec& tag : d.tags) tag_ids.push_back(tag.id);
   }
   mocap_rng_.seed(derive_seed(scenario_.seed, kMocap));
@@ -132,6 +134,7 @@ CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_c
 StepReport World::step(double dt_s) {
   if (!std::isfinite(dt_s) || dt_s < 0.0) throw std::invalid_argument("World::step: dt_s must be finite and >= 0");
   StepReport report;
+  std::fill(camera_due_.begin(), camera_due_.end(), 0);
   const double rate = scenario_.physics_rate_hz;
   const double h = 1.0 / rate;
   pending_s_ += dt_s;
@@ -158,7 +161,15 @@ StepReport World::step(double dt_s) {
       sample_mocap();
       ++report.mocap_ticks;
     }
-    if (due(camera_ticks_, scenario_.camera.rate_hz)) ++report.camera_ticks;
+    for (std::size_t i = 0; i < camera_ticks_.size(); ++i) {
+      // Frame n of drone i is due at (n + phase_i) / rate.
+      const double phase = scenario_.drones[i].camera_phase;
+      if (t + 1e-9 >= (static_cast<double>(camera_ticks_[i]) + phase) / scenario_.camera.rate_hz) {
+        ++camera_ticks_[i];
+        if (!camera_due_[i]) ++report.camera_ticks;
+        camera_due_[i] = 1;
+      }
+    }
   }
   if (pending_s_ < 0.0) pending_s_ = 0.0;
   report.new_collisions = static_cast<int>(collisions_.size() - collisions_before);

@@ -124,6 +124,8 @@ TEST(Scenario, OutOfRangeValueIsNamedWithItsRange) {
   expect_error("dynamics:\n  tilt_max_rad: -0.1\n" + kDrones, "dynamics.tilt_max_rad", "must be in");
   expect_error("odometry:\n  rate_hz: .nan\n" + kDrones, "odometry.rate_hz", "must be a finite number");
   expect_error("camera:\n  width_px: 640.5\n" + kDrones, "camera.width_px", "integer");
+  expect_error("drones:\n  - camera_phase: 1\n", "drones[0].camera_phase", "must be < 1");
+  expect_error("drones:\n  - camera_phase: -0.25\n", "drones[0].camera_phase", "must be in");
 }
 
 TEST(Scenario, WrongTypesAndShapesAreNamed) {
@@ -176,6 +178,8 @@ TEST(Scenario, PerDroneTagsAndSizesAreRead) {
   EXPECT_EQ(s.drones[0].tags[0].face, Face::back);
   EXPECT_EQ(s.drones[1].name, "drone2");
   EXPECT_EQ(s.drones[1].tags[0].id, 4);
+  EXPECT_DOUBLE_EQ(s.drones[1].camera_phase, 0.0);  // default: all cameras tick together
+  EXPECT_DOUBLE_EQ(parse_scenario("drones:\n  - camera_phase: 0.5\n").drones[0].camera_phase, 0.5);
 }
 
 }  // namespace

@@ -83,10 +83,38 @@ TEST(World, SensorsTickAtTheirRatesWithExactStamps) {
   // Ticks at n / rate for n = 1 .. rate * 2.
   EXPECT_EQ(odo, 120);
   EXPECT_EQ(mocap, 200);
-  EXPECT_EQ(cam, 60);
+  EXPECT_EQ(cam, 60 * static_cast<int>(w.size()));  // every drone's camera, all at phase 0
   EXPECT_EQ(w.odometry(1).seq, 120u);
   EXPECT_EQ(w.mocap().seq, 200u);
   EXPECT_NEAR(w.mocap().stamp_s, 2.0, 1e-12);
+}
+
+TEST(World, CameraPhasesPutEachDronesFramesAtTheirOwnTimes) {
+  Scenario s = head_on_scenario(3);
+  s.drones[1].camera_phase = 0.5;  // half a period after drone1's
+  World w(s);
+  const double rate = s.camera.rate_hz;
+  std::vector<double> due0, due1;
+  int both = 0;
+  while (w.time() < 1.0) {
+    const StepReport r = w.step(1.0 / s.physics_rate_hz);
+    EXPECT_EQ(r.camera_ticks, static_cast<int>(w.camera_due(0)) + static_cast<int>(w.camera_due(1)));
+    if (w.camera_due(0)) due0.push_back(w.time());
+    if (w.camera_due(1)) due1.push_back(w.time());
+    both += w.camera_due(0) && w.camera_due(1);
+  }
+  ASSERT_EQ(due0.size(), 30u);
+  ASSERT_EQ(due1.size(), 29u);  // 1.5/30 .. 29.5/30 s
+  EXPECT_EQ(both, 0);
+  const double h = 1.0 / s.physics_rate_hz;  // a frame falls due at the first physics step at or after its time
+  for (std::size_t k = 0; k < due0.size(); ++k) {
+    EXPECT_GE(due0[k] + 1e-9, (k + 1.0) / rate);
+    EXPECT_LT(due0[k], (k + 1.0) / rate + h);
+  }
+  for (std::size_t k = 0; k < due1.size(); ++k) {
+    EXPECT_GE(due1[k] + 1e-9, (k + 1.5) / rate);
+    EXPECT_LT(due1[k], (k + 1.5) / rate + h);
+  }
 }
 
 TEST(World, FractionalStepsCarryTheRemainder) {

@@ -51,11 +51,18 @@ check "pilot exit code" 0 0 "$pilot_rc"
 check "image rate (Hz, stamps)" 28.5 31.5 "$(field image rate_hz)"
 check "image count" 60 100000 "$(field image count)"
 check "image stamp gaps off the 1/30 s grid (s)" 0 0.002 "$(field image worst_gap_error_s)"
-check "camera_info rate (Hz)" 28.5 31.5 "$(field camera_info rate_hz)"
+# camera_info is latched (status QoS) and sent with every 30th frame, with that frame's stamp:
+# about once a second, and its stamps 1 s apart exactly.
+check "camera_info rate (Hz, stamps)" 0.9 1.1 "$(field camera_info rate_hz)"
+frames=$(field image count)
+check "camera_info count (one per 30 of the $frames frames)" $((frames / 30 - 1)) $((frames / 30 + 2)) "$(field camera_info count)"
+check "camera_info stamp gaps off the 1 s grid (s)" 0 0.002 "$(field camera_info worst_gap_error_s)"
 check "odometry rate (Hz, stamps)" 57 63 "$(field odometry rate_hz)"
 check "odometry stamp gaps off the 1/60 s grid (s)" 0 0.002 "$(field odometry worst_gap_error_s)"
 check "mocap rate (Hz, stamps)" 95 105 "$(field mocap rate_hz)"
 check "mocap stamp gaps off the 1/100 s grid (s)" 0 0.002 "$(field mocap worst_gap_error_s)"
+check "mocap samples the sim dropped (each kept through a sensor-thread stall of 320 ms)" 0 0 \
+  "$(sed -n 's/.*mocap_dropped=\([^ ]*\).*/\1/p' "$out/sim.out")"
 dx=$(sed -n 's/.*drone1_dx=\([^ ]*\).*/\1/p' "$out/peer.out")
 check "drone1 moved forward under cmd_velocity (m)" 0.5 3.5 "$dx"
 check "preferred_velocity rate (Hz, stamps)" 15 25 "$(field preferred_velocity rate_hz)"

@@ -104,9 +104,10 @@ int main(int argc, char** argv) {
   auto cmd = participant.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity,
                                                                                 mesh::QosKind::control);
 
-  // Wait for the first odometry (discovery), then command forward for `seconds`.
+  // Wait for the first odometry and mocap (discovery; the two are separate readers, matched in
+  // either order), then command forward for `seconds`.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-  while (last_odom_stamp.load() == 0.0 && std::chrono::steady_clock::now() < give_up) {
+  while ((last_odom_stamp.load() == 0.0 || std::isnan(drone1_x.load())) && std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const double x0 = drone1_x.load();
@@ -136,7 +137,7 @@ int main(int argc, char** argv) {
     std::printf("drone1_speed_after_stop=%.3f\n", drone1_speed.load());
   }
   images.report("image", 30.0);
-  infos.report("camera_info", 30.0);
+  infos.report("camera_info", 1.0);  // latched: with the first frame, then every 30th
   odom.report("odometry", 60.0);
   mocap.report("mocap", 100.0);
   preferred.report("preferred_velocity", 20.0);

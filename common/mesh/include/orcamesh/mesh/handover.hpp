@@ -2,13 +2,17 @@
 // Hand-over from DDS callbacks to a service's worker thread. A reader's on_sample only puts
 // the sample here; the worker waits for it. No Fast DDS in here.
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace orcamesh::mesh {
 
@@ -115,6 +119,79 @@ class BoundedQueue {
   std::condition_variable cv_;
   std::deque<T> queue_;
   std::size_t dropped_ = 0;
+  bool closed_ = false;
+};
+
+/// The newest value of each of a fixed number of slots (e.g. one per camera), with one waiter
+/// for all of them: put(k, v) replaces an unread value of slot k (counted in overwritten())
+/// and never touches another slot, so a slow consumer loses old values, never other slots'.
+/// Thread-safe.
+template <class T>
+class LatestPerSlot {
+ public:
+  /// Throws std::invalid_argument when slots is 0.
+  explicit LatestPerSlot(std::size_t slots) : values_(slots), overwritten_(slots, 0) {
+    if (slots == 0) throw std::invalid_argument("LatestPerSlot: slots must be >= 1");
+  }
+  std::size_t slots() const { return values_.size(); }
+  /// Stores `value` in slot k (< slots(), else std::out_of_range).
+  void put(std::size_t k, T value) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::optional<T>& slot = values_.at(k);
+      if (slot) ++overwritten_[k];
+      slot = std::move(value);
+    }
+    cv_.notify_all();
+  }
+  /// Waits up to `timeout` until a slot holds an unread value, then takes every unread one
+  /// (in slot order). Empty on timeout, or after close() when nothing is unread.
+  template <class Rep, class Period>
+  std::vector<std::pair<std::size_t, T>> wait_take_all(std::chrono::duration<Rep, Period> timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    auto any = [&] {
+      for (const auto& v : values_) {
+        if (v) return true;
+      }
+      return false;
+    };
+    cv_.wait_for(lock, timeout, [&] { return closed_ || any(); });
+    std::vector<std::pair<std::size_t, T>> out;
+    for (std::size_t k = 0; k < values_.size(); ++k) {
+      if (values_[k]) {
+        out.emplace_back(k, std::move(*values_[k]));
+        values_[k].reset();
+      }
+    }
+    return out;
+  }
+  /// Wakes the waiter; later waits return at once.
+  void close() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+  bool closed() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return closed_;
+  }
+  /// Values replaced unread, in slots [first, last) (default: all).
+  std::size_t overwritten(std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::size_t end = std::min(last, overwritten_.size());
+    if (first >= end) return 0;
+    const auto begin = overwritten_.begin();
+    return std::accumulate(begin + static_cast<std::ptrdiff_t>(first), begin + static_cast<std::ptrdiff_t>(end),
+                           std::size_t{0});
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<std::optional<T>> values_;
+  std::vector<std::size_t> overwritten_;
   bool closed_ = false;
 };
 

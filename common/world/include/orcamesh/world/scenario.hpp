@@ -209,6 +209,10 @@ struct DroneSpec {
   /// paper's stationary non-cooperative drone. Read by the trial runner / launch files.
   bool cooperative = true;
   double tag_size_m = 0.2;          ///< black-square edge of this drone's tags (m)
+  /// When this drone's camera takes its frames, as a fraction of the camera period, [0, 1):
+  /// frame n is due at (n + camera_phase) / camera.rate_hz, n >= 1. Cameras of different drones
+  /// run on their own clocks; 0 for every drone (the default) makes them all tick together.
+  double camera_phase = 0.0;
   std::vector<TagSpec> tags;        ///< default: ids 4*index + face on all four faces
   PilotSpec pilot;
 };

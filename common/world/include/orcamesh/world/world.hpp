@@ -100,7 +100,7 @@ struct CollisionEvent {
 struct StepReport {
   int odometry_ticks = 0;  ///< new odometry samples (per drone)
   int mocap_ticks = 0;
-  int camera_ticks = 0;    ///< camera frames due: render now (stamp = time())
+  int camera_ticks = 0;    ///< drones whose camera frame is due (see World::camera_due): render them now (stamp = time())
   int new_collisions = 0;
 };
 
@@ -140,6 +140,9 @@ class World {
   CommandOutcome set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps);
   std::uint64_t rejected_commands() const { return rejected_commands_; }
 
+  /// Whether drone i's camera frame fell due in the last step() call (render it now). All
+  /// drones together when every camera_phase is the same.
+  bool camera_due(std::size_t i) const { return camera_due_.at(i) != 0; }
   /// Renders drone i's forward camera at the current time into out (CV_8UC1).
   /// Returns the stamp (time()).
   double render_camera(std::size_t i, cv::Mat& out_gray);
@@ -187,7 +190,8 @@ class World {
   // Index of the next tick of each sensor: tick n is due at n / rate, n >= 1.
   std::uint64_t odometry_ticks_ = 1;
   std::uint64_t mocap_ticks_ = 1;
-  std::uint64_t camera_ticks_ = 1;
+  std::vector<std::uint64_t> camera_ticks_;  // per drone
+  std::vector<char> camera_due_;             // per drone, set by the last step()
   std::uint64_t rejected_commands_ = 0;
 };
 
