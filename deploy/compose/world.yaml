@@ -26,6 +26,8 @@
 #                              drones' services take the same, see drone.yaml), default 0
 #   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
 #   ORCAMESH_SIM_NICE          the simulator's nice value, default -5 (it stands in for physics)
+#   ORCAMESH_SIM_RT_PRIORITY   SCHED_FIFO priority of the simulator's physics and camera threads,
+#                              default 20; 0 leaves them time-shared
 #
 # Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
 # fastdds-tools package) is the one address every participant is given. Shared memory: as in
@@ -117,8 +119,13 @@ services:
       - /etc/orcamesh/qos/orcamesh_qos.xml
       - --nice
       - ${ORCAMESH_SIM_NICE:--5}
+      - --rt-priority
+      - ${ORCAMESH_SIM_RT_PRIORITY:-20}
     # The world never waits for a CPU: the simulator runs ahead of the services under test on a
-    # busy machine (nice -5; CAP_SYS_NICE to lower it). ORCAMESH_SIM_NICE=0 turns this off.
+    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
+    # ticks and use a few percent of a core), the rest of it at nice -5; both need CAP_SYS_NICE,
+    # and without it (or where the container runtime gives no real-time budget) the simulator
+    # says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
     cap_add: [SYS_NICE]
     depends_on: [discovery]
 

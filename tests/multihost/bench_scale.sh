@@ -10,8 +10,10 @@
 # the monitor sees (reception minus stamp, which includes the monitor's own scheduling).
 # Real time is taken to hold when the simulator did not slip in flight (a slip in the first 2 s
 # of world time, while 30-odd processes start at once, is reported but not counted), every
-# drone's detections run within 10 % of 30 Hz, and the image stamp -> cmd_velocity p99 is under
-# one camera period (33 ms), the pipeline issue's target.
+# drone's detections run within 10 % of 30 Hz, and the pipeline issue's latency targets hold
+# for image stamp -> cmd_velocity: median within the detector's own time per frame plus 2 ms,
+# p99 under one camera period (33 ms). The drones' cameras are spread over the camera period
+# (drones[k].camera_phase = k/N): independent drones' cameras are not synchronised.
 #
 #   bench_scale.sh BUILD_DIR [N ...]      default N: 2 4 6 8        (root needed)
 #
@@ -45,6 +47,8 @@ for k in range(n):
     d["name"] = f"drone{k + 1}"
     d["start"] = {"position_m": [round(-x, 3), round(-y, 3), 2.0], "yaw_deg": round(math.degrees(a), 1)}
     d["pilot"] = dict(template["pilot"], direction=[round(math.cos(a), 4), round(math.sin(a), 4), 0])
+    # Independent drones' cameras are not synchronised: spread their frames over the period.
+    d["camera_phase"] = round(k / n, 4)
     d.pop("tags", None)
     drones.append(d)
 base["drones"] = drones
@@ -105,11 +109,21 @@ for f in glob.glob(run + "/*/status.json"):
     for s in json.load(open(f))["services"]:
         cpu += s.get("cpu_s", 0)
         wall = max(wall, s.get("wall_s", 0))
-realtime = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det) and cmd_p99 < 33
+# The pipeline issue's targets: median within the detector's time plus 2 ms (the detector's own
+# median wall time per frame, from its final line, median over drones), p99 under 33 ms.
+det_ms = []
+for f in glob.glob(run + "/drone*/detector.log"):
+    m = re.search(r"median_frame_ms=(\S+)", open(f, errors="replace").read())
+    if m:
+        det_ms.append(float(m.group(1)))
+det_ms = sorted(det_ms)[len(det_ms) // 2] if det_ms else float("nan")
+realtime = (flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det) and cmd_p99 < 33
+            and cmd_med <= det_ms + 2.0)
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
       f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): "
       f"sim slips {slips} ({startup_slips} at start-up), detections Hz {['%.1f' % d if d else '-' for d in det]}, "
-      f"image stamp->cmd_velocity written median {cmd_med:.1f} ms p99 {cmd_p99:.1f} ms ({cmd_n} frames; "
+      f"image stamp->cmd_velocity written median {cmd_med:.1f} ms (detector {det_ms:.1f} ms + 2 = target) "
+      f"p99 {cmd_p99:.1f} ms ({cmd_n} frames; "
       f"from image published: {pub_med:.1f} / {pub_p99:.1f} ms), cmd age at actuation {act_med:.1f} / {act_p99:.1f} ms; "
       f"cmd age at the monitor median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
       f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")

@@ -69,11 +69,11 @@ if [ "$mode" = kill_estimator ]; then
 fi
 
 # The monitor watches from the world host while the drones fly.
-# Nominal rates: the sim's camera (30 Hz, camera_info with each image), odometry (60 Hz) and
+# Nominal rates: the sim's camera (30 Hz; camera_info latched, once a second), odometry (60 Hz) and
 # motion capture (100 Hz); the pilots' 20 Hz; the detector publishes per frame (30 Hz); the
 # estimator after every detection frame and odometry sample (30 + 60 = 90 Hz); the avoidance
 # decides on every relative-states sample (90 Hz, command and status).
-expect=(--expect camera/image=30 --expect camera/camera_info=30 --expect odometry=60 --expect rt/world/mocap=100
+expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry=60 --expect rt/world/mocap=100
         --expect preferred_velocity=20 --expect detections=30 --expect relative_states=90 --expect cmd_velocity=90
         --expect avoidance/status=90)
 [ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")

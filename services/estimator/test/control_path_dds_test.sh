@@ -52,7 +52,7 @@ check "sim exit code" 0 0 "$sim_rc"
 check "detector exit code" 0 0 "$det_rc"
 check "estimator exit code" 0 0 "$est_rc"
 check "detector frames published (~30 Hz for ~5 s)" 90 200 "$(field det.out published)"
-check "detector camera_info samples compared with the scenario's camera" 10 1000 "$(field det.out camera_info_seen)"
+check "detector camera_info samples compared with the scenario's camera (latched, 1 Hz, 6 s)" 3 20 "$(field det.out camera_info_seen)"
 check "detector camera_info mismatches (sim's camera_info == scenario intrinsics within 1e-3 px)" 0 0 \
   "$(field det.out camera_info_mismatches)"
 check "detector bad images (size != the scenario's camera)" 0 0 "$(field det.out bad_images)"
