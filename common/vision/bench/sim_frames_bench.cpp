@@ -7,8 +7,8 @@
 // On the shared 2-core machine wall and even thread-CPU times of the two loops differ by tens
 // of percent from run to run whatever the order. The wrapper's own cost is better read as
 // instructions (repeatable):
-//   valgrind --tool=callgrind vision_sim_bench --benchmark_filter='BM_TagDetectorCoreSimFrames/1' \
-//            --benchmark_min_time=0.0001
+//   valgrind --tool=callgrind vision_sim_bench --benchmark_filter='BM_TagDetectorCoreSimFrames/1'
+//            --benchmark_min_time=0.0001   (one command line)
 //   callgrind_annotate --inclusive=yes callgrind.out.* | grep -E 'TagDetector::detect|apriltag_detector_detect'
 // (seen: 4,953,374,834 vs 4,953,175,358 over 271 frames: the wrapper adds 0.004 %).
 //

@@ -42,7 +42,9 @@ int main(int argc, char** argv) {
     for (const auto& t : reads) {
       mesh::ReaderHandlers<Twist> h;
       h.on_sample = [](const Twist&, const mesh::SampleMeta&) {};
-      readers.push_back(participant.make_reader<TwistPubSub>(t, mesh::QosKind::control, std::move(h), {.deadline_s = 1.0},
+      mesh::EndpointOptions deadline_1s;
+      deadline_1s.deadline_s = 1.0;
+      readers.push_back(participant.make_reader<TwistPubSub>(t, mesh::QosKind::control, std::move(h), deadline_1s,
                                                              read_ns));
     }
     std::cout << "peer " << participant.name() << " up" << std::endl;
