@@ -3,8 +3,10 @@
 // For each drone it reads rt/<d>/camera/camera_info, rt/<d>/detections, rt/<d>/relative_states
 // and rt/<d>/cmd_velocity (an observer: it writes nothing) and follows each camera frame:
 //   image stamp S    detections header.stamp (the detector copies the image's stamp); the sim
-//                    writes camera_info with the same stamp right after the image, so its DDS
-//                    source time is when the image was published
+//                    writes camera_info (latched) with every 30th frame, with that frame's stamp,
+//                    right after the image, so for those frames its DDS source time is when the
+//                    image was published: the "image published" figures are over those frames
+//                    only (no_camera_info counts the others)
 //   relative_states  the estimator's update for that frame: the first one written after the
 //                    detections were (the estimator works through its inbox in order; its
 //                    stamp is the filter time, which is the newest odometry when that is newer
