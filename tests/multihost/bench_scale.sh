@@ -14,6 +14,10 @@
 # for image stamp -> cmd_velocity: median within the detector's own time per frame plus 2 ms,
 # p99 under one camera period (33 ms). The drones' cameras are spread over the camera period
 # (drones[k].camera_phase = k/N): independent drones' cameras are not synchronised.
+# A SCHED_FIFO 99 probe (tests/pipeline/machine_stall_probe) records when the machine itself
+# stops (wake-ups >= 5 ms late: the hypervisor or the kernel, nothing a process can preempt);
+# the same targets are also judged over the frames no such stall touched, reported beside the
+# verdict over all frames.
 #
 #   bench_scale.sh BUILD_DIR [N ...]      default N: 2 4 6 8        (root needed)
 #
@@ -69,13 +73,20 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     # observer's own scheduling does not count (tests/pipeline/control_path_latency.cpp).
     observe=()
     for ((k = 1; k <= n; k++)); do observe+=(--observe "drone$k"); done
+    # When the machine itself stops (a SCHED_FIFO 99 thread's late wake-ups), so the frames
+    # those stalls hit can be told apart (tests/pipeline/machine_stall_probe.cpp).
+    "$MH_BUILD/tests/pipeline/machine_stall_probe" --duration 16 --threshold-ms 5 --out "$MH_RUN/stalls.txt" \
+      >"$MH_RUN/stall_probe.txt" 2>&1 &
+    probe_pid=$!
     netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
       --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup 4 --duration 10 \
+      --stalls "$MH_RUN/stalls.txt" \
       >"$MH_RUN/latency.txt" 2>&1 &
     latency_pid=$!
     mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
     wait "$latency_pid"
+    wait "$probe_pid"
     mh_wait_world 60
     mh_stop_all
     echo "=== $n drones"
@@ -99,6 +110,14 @@ m = re.search(r"^all: image_stamp->cmd_velocity_written\s+n=(\d+) median_ms=(\S+
 cmd_n, cmd_med, cmd_p99 = (int(m.group(1)), float(m.group(2)), float(m.group(3))) if m else (0, float("nan"), float("nan"))
 m = re.search(r"^all: image_published->cmd_velocity_written\s+n=(\d+) median_ms=(\S+) p99_ms=(\S+)", lat, re.M)
 pub_med, pub_p99 = (float(m.group(2)), float(m.group(3))) if m else (float("nan"), float("nan"))
+m = re.search(r"^all: image_stamp->cmd_velocity_outside_stalls\s+n=(\d+) median_ms=(\S+) p99_ms=(\S+)", lat, re.M)
+clear_n, clear_med, clear_p99 = (int(m.group(1)), float(m.group(2)), float(m.group(3))) if m else (0, float("nan"), float("nan"))
+m = re.search(r"^all: .*frames_in_machine_stalls=(\d+)", lat, re.M)
+in_stall = int(m.group(1)) if m else -1
+probe = open(run + "/stall_probe.txt", errors="replace").read() if os.path.exists(run + "/stall_probe.txt") else ""
+m = re.search(r"(SCHED_FIFO|time-shared) .*stalls=(\d+) stalled_ms=(\S+) max_late_ms=(\S+)", probe)
+stall_text = (f"{m.group(2)} machine stalls >= 5 ms ({m.group(3)} ms in all, longest {m.group(4)} ms; "
+              f"{m.group(1)} probe)") if m else "machine stalls not measured"
 t = {x["topic"]: x for x in j["topics"]}
 det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n + 1)]
 ages = [t.get(f"rt/drone{k}/cmd_velocity", {}).get("age_ms", {}) for k in range(1, n + 1)]
@@ -117,8 +136,11 @@ for f in glob.glob(run + "/drone*/detector.log"):
     if m:
         det_ms.append(float(m.group(1)))
 det_ms = sorted(det_ms)[len(det_ms) // 2] if det_ms else float("nan")
-realtime = (flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det) and cmd_p99 < 33
-            and cmd_med <= det_ms + 2.0)
+rates_ok = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det)
+realtime = rates_ok and cmd_p99 < 33 and cmd_med <= det_ms + 2.0
+# The same targets over the frames no machine stall touched: what the mesh does when the
+# machine runs it (the stalls stop every process at once; no scheduling of ours can avoid them).
+realtime_clear = rates_ok and clear_n > 0 and clear_p99 < 33 and clear_med <= det_ms + 2.0
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
       f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): "
       f"sim slips {slips} ({startup_slips} at start-up), detections Hz {['%.1f' % d if d else '-' for d in det]}, "
@@ -126,7 +148,9 @@ print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host 
       f"p99 {cmd_p99:.1f} ms ({cmd_n} frames; "
       f"from image published: {pub_med:.1f} / {pub_p99:.1f} ms), cmd age at actuation {act_med:.1f} / {act_p99:.1f} ms; "
       f"cmd age at the monitor median(max over drones) {med:.1f} ms p99 {p99:.1f} ms, total CPU {cpu:.1f} s over {wall:.1f} s, "
-      f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}")
+      f"isolation {'ok' if j['isolation']['ok'] else 'VIOLATED'}, real time: {'yes' if realtime else 'no'}; "
+      f"{stall_text}: {in_stall} frames touched, the other {clear_n}: median {clear_med:.1f} ms p99 {clear_p99:.1f} ms, "
+      f"real time outside machine stalls: {'yes' if realtime_clear else 'no'}")
 PY
     if [ "${BENCH_KEEP:-0}" = 1 ]; then echo "=== kept $MH_RUN"; else rm -rf "$MH_RUN"; fi
   )

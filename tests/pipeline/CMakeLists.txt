@@ -4,6 +4,10 @@
 add_executable(control_path_latency control_path_latency.cpp)
 target_link_libraries(control_path_latency PRIVATE orcamesh::mesh CLI11::CLI11)
 orcamesh_warnings(control_path_latency)
+# When the machine itself stops (a real-time thread's late wake-ups), for the benchmarks.
+add_executable(machine_stall_probe machine_stall_probe.cpp)
+target_link_libraries(machine_stall_probe PRIVATE CLI11::CLI11 Threads::Threads)
+orcamesh_warnings(machine_stall_probe)
 
 add_test(NAME pipeline.two_drones_head_on_pass_without_collision_resume_pilot_velocity_topics_isolated
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/head_on_test.sh ${CMAKE_BINARY_DIR})

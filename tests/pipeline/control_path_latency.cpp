@@ -26,13 +26,16 @@
 //
 //   control_path_latency --observe drone1 --observe drone2 --duration 12 [--warmup 3] [mesh options]
 // Prints, per drone and for all drones together, median and 99th percentile of each latency
-// in ms, and exits 1 when no frame could be followed to a command.
+// in ms, and exits 1 when no frame could be followed to a command. With --stalls FILE (the
+// machine_stall_probe's record of when the machine itself stopped), it also prints image
+// stamp -> cmd_velocity over the frames that no machine stall overlapped, and how many did.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -71,15 +74,39 @@ double percentile(std::vector<double> v, double q) {
 
 struct Result {
   std::vector<double> det_ms, rel_ms, cmd_ms, pub_det_ms, pub_cmd_ms, det_cmd_ms;
-  std::size_t frames = 0, unpaired_rel = 0, unpaired_cmd = 0, rel_stamp_equal = 0, no_info = 0;
+  std::vector<double> cmd_clear_ms;  // image stamp -> cmd of the frames no machine stall touched
+  std::size_t frames = 0, unpaired_rel = 0, unpaired_cmd = 0, rel_stamp_equal = 0, no_info = 0, in_stall = 0;
 };
+
+// Stalls of the machine itself (machine_stall_probe --out): wall-clock [start, end] intervals.
+struct Stall {
+  double start_s, end_s;
+};
+
+std::vector<Stall> read_stalls(const std::string& path) {
+  std::vector<Stall> v;
+  if (path.empty()) return v;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) throw std::runtime_error("--stalls " + path + ": cannot be read");
+  Stall s{};
+  while (std::fscanf(f, "%lf %lf", &s.start_s, &s.end_s) == 2) v.push_back(s);
+  std::fclose(f);
+  return v;
+}
+
+bool touched_by_stall(const std::vector<Stall>& stalls, double from_s, double to_s) {
+  for (const Stall& s : stalls) {
+    if (s.start_s < to_s && s.end_s > from_s) return true;
+  }
+  return false;
+}
 
 const Stamped* first_written_after(const std::vector<Stamped>& v, double t) {
   auto it = std::lower_bound(v.begin(), v.end(), t, [](const Stamped& a, double x) { return a.written_s < x; });
   return it == v.end() ? nullptr : &*it;
 }
 
-Result pair_up(Streams& s, double from_s) {
+Result pair_up(Streams& s, double from_s, const std::vector<Stall>& stalls) {
   std::lock_guard<std::mutex> lock(s.m);
   Result r;
   auto by_written = [](const Stamped& a, const Stamped& b) { return a.written_s < b.written_s; };
@@ -104,6 +131,11 @@ Result pair_up(Streams& s, double from_s) {
     r.det_ms.push_back(1e3 * (d.written_s - d.stamp_s));
     r.rel_ms.push_back(1e3 * (rel->written_s - d.stamp_s));
     r.cmd_ms.push_back(1e3 * (cmd->written_s - d.stamp_s));
+    if (touched_by_stall(stalls, d.stamp_s, cmd->written_s)) {
+      ++r.in_stall;
+    } else {
+      r.cmd_clear_ms.push_back(1e3 * (cmd->written_s - d.stamp_s));
+    }
     r.det_cmd_ms.push_back(1e3 * (cmd->written_s - d.written_s));
     if (auto it = info_written.find(d.stamp_s); it != info_written.end()) {
       r.pub_det_ms.push_back(1e3 * (d.written_s - it->second));
@@ -115,10 +147,12 @@ Result pair_up(Streams& s, double from_s) {
   return r;
 }
 
-void print(const std::string& who, const Result& r) {
+void print(const std::string& who, const Result& r, bool with_stalls) {
   std::printf("%s: frames=%zu followed_to_cmd=%zu no_relative_states=%zu no_cmd=%zu relative_states_stamp_equal_image=%zu "
-              "no_camera_info=%zu\n",
+              "no_camera_info=%zu",
               who.c_str(), r.frames, r.cmd_ms.size(), r.unpaired_rel, r.unpaired_cmd, r.rel_stamp_equal, r.no_info);
+  if (with_stalls) std::printf(" frames_in_machine_stalls=%zu", r.in_stall);
+  std::printf("\n");
   auto line = [&](const char* what, const std::vector<double>& v) {
     std::printf("%s: %-38s n=%zu median_ms=%.2f p99_ms=%.2f max_ms=%.2f\n", who.c_str(), what, v.size(),
                 percentile(v, 0.5), percentile(v, 0.99), v.empty() ? NAN : *std::max_element(v.begin(), v.end()));
@@ -129,6 +163,7 @@ void print(const std::string& who, const Result& r) {
   line("image_published->detections_written", r.pub_det_ms);
   line("image_published->cmd_velocity_written", r.pub_cmd_ms);
   line("detections_written->cmd_velocity_written", r.det_cmd_ms);
+  if (with_stalls) line("image_stamp->cmd_velocity_outside_stalls", r.cmd_clear_ms);
 }
 
 }  // namespace
@@ -140,6 +175,10 @@ int main(int argc, char** argv) {
   app.add_option("--observe", drones, "drone to observe (repeat)")->required();
   app.add_option("--duration", duration_s, "seconds to observe")->check(CLI::Range(0.5, 3600.0));
   app.add_option("--warmup", warmup_s, "ignore frames of the first S seconds")->check(CLI::Range(0.0, 3600.0));
+  std::string stalls_path;
+  app.add_option("--stalls", stalls_path,
+                 "stalls of the machine (machine_stall_probe --out, read at the end): also give image stamp -> "
+                 "cmd_velocity over the frames whose [stamp, cmd written] no stall overlaps, and count the others");
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -195,10 +234,15 @@ int main(int argc, char** argv) {
     det_readers.clear();
     rel_readers.clear();
     cmd_readers.clear();
+    const std::vector<Stall> stalls = read_stalls(stalls_path);
+    const bool with_stalls = !stalls_path.empty();
+    if (with_stalls) std::printf("machine stalls read: %zu\n", stalls.size());
     Result all;
     for (const std::string& d : drones) {
-      const Result r = pair_up(streams[d], from_s);
-      print(d, r);
+      const Result r = pair_up(streams[d], from_s, stalls);
+      print(d, r, with_stalls);
+      all.in_stall += r.in_stall;
+      all.cmd_clear_ms.insert(all.cmd_clear_ms.end(), r.cmd_clear_ms.begin(), r.cmd_clear_ms.end());
       all.frames += r.frames;
       all.unpaired_rel += r.unpaired_rel;
       all.unpaired_cmd += r.unpaired_cmd;
@@ -211,7 +255,7 @@ int main(int argc, char** argv) {
       all.rel_ms.insert(all.rel_ms.end(), r.rel_ms.begin(), r.rel_ms.end());
       all.cmd_ms.insert(all.cmd_ms.end(), r.cmd_ms.begin(), r.cmd_ms.end());
     }
-    print("all", all);
+    print("all", all, with_stalls);
     return all.cmd_ms.empty() ? 1 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "control_path_latency: %s\n", e.what());
