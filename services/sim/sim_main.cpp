@@ -167,13 +167,20 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority,
                  "real-time priority (SCHED_FIFO, 1..98) of the physics thread and, one below it (at least 1), the "
                  "sensor thread (every DDS write of the world's sensors); 0 (default) leaves them time-shared. They sleep between ticks and use a few percent of "
-                 "a core, so the world keeps its clock however busy the services under test are. Set after the DDS "
+                 "a core, so the world keeps its clock however busy the services under test are (ignored above rate "
+                 "factor 1, where the world is busy by design). Set after the DDS "
                  "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE; without it "
                  "the simulator says so and runs time-shared")
       ->check(CLI::Range(0, 98));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
+  if (rt_priority > 0 && rate_factor > 1.0) {
+    // Faster than real time the world is busy by design: at real-time priority it would take a
+    // core from the services it is testing.
+    std::fprintf(stderr, "orcamesh_sim: --rt-priority ignored at --rate-factor %.2f > 1: time-shared\n", rate_factor);
+    rt_priority = 0;
+  }
   // Before any thread exists (DDS threads inherit it; on Linux the nice value is per thread).
   if (nice_value != 0 && ::setpriority(PRIO_PROCESS, 0, nice_value) != 0) {
     std::fprintf(stderr, "orcamesh_sim: --nice %d not applied (%s): running at the default priority\n", nice_value,
