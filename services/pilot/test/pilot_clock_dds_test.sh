@@ -10,16 +10,8 @@ peer=$3
 scenario=$4  # noncooperative.yaml: drone2's pilot is stationary, drone1's straight
 # A fixed DDS domain of this test (70; the pid/RANDOM-based tests use 100..229), reproducible;
 # a concurrent run of it takes the next free one of 71..79 (flock).
-domain=""
-for d in $(seq 70 79); do
-  lock="/tmp/orcamesh-dds-domain-$d.lock"
-  [[ -e $lock ]] || { : >"$lock"; chmod a+r "$lock"; } 2>/dev/null || true
-  { exec {domain_lock}<"$lock"; } 2>/dev/null || continue
-  if flock -n "$domain_lock"; then domain=$d; break; fi
-  exec {domain_lock}<&-
-done
-[[ -n $domain ]] || { echo "FAIL no free DDS domain in 70..79"; exit 1; }
-echo "DDS domain $domain"
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 70 79
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${p1_pid:-0} ${p2_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 

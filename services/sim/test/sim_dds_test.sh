@@ -11,16 +11,8 @@ pilot=$4
 # A fixed DDS domain of this test (60; the pid/RANDOM-based tests use 100..229), so every run
 # is reproducible. A concurrent run of this test (another build dir, another user) holds the
 # lock of 60 and takes the next free one of 61..69 instead of talking to it.
-domain=""
-for d in $(seq 60 69); do
-  lock="/tmp/orcamesh-dds-domain-$d.lock"
-  [[ -e $lock ]] || { : >"$lock"; chmod a+r "$lock"; } 2>/dev/null || true
-  { exec {domain_lock}<"$lock"; } 2>/dev/null || continue  # read-only: works on another user's file
-  if flock -n "$domain_lock"; then domain=$d; break; fi
-  exec {domain_lock}<&-
-done
-[[ -n $domain ]] || { echo "FAIL no free DDS domain in 60..69 (locks in /tmp/orcamesh-dds-domain-*.lock)"; exit 1; }
-echo "DDS domain $domain"
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 60 69
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${pilot_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 
