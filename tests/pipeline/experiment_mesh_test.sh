@@ -149,16 +149,8 @@ check("1 trials failed" in summary and "| **Total** | 0 |" in summary,
 sys.exit(1 if bad else 0)
 PY
 
-sleep 1
-left=$(pgrep -af -- "$run" | grep -v pgrep || true)
-left+=$(pgrep -af -- "$build/services/" | grep -v pgrep | grep -E -- "--domain $domain( |$)" || true)
-if [ -n "$left" ]; then
-  echo "FAIL: processes of the run are left:"
-  echo "$left"
-  fails=$((fails + 1))
-else
-  echo "ok: no process of the run is left"
-fi
+source "$(dirname "$0")/../lib/leftovers.sh"
+no_process_left "$run" "$build" "$domain" || fails=$((fails + 1))
 
 if [ "$fails" -eq 0 ]; then
   rm -rf "$run"

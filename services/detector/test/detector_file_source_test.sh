@@ -27,13 +27,7 @@ none_rc=0
 "$detector" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" >/dev/null 2>"$out/none.err" || none_rc=$?
 cat "$out/none.err"
 fail=0
-check() { # name min max value
-  if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = '$4' not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { sed -n "s/.*[ ]$1=\([^ ]*\).*/\1/p" "$out/det.out" | head -1; }
 check "exit code" 0 0 "$rc"
 check "frames read" 30 30 "$(field frames_in)"

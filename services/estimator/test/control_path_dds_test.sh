@@ -40,13 +40,7 @@ echo "--- detector"; cat "$out/det.out" "$out/det.err"
 echo "--- estimator"; cat "$out/est.out" "$out/est.err"
 
 fail=0
-check() { # name min max value
-  if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = '$4' not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p" "$out/$1" | head -1; }
 check "sim exit code" 0 0 "$sim_rc"
 check "detector exit code" 0 0 "$det_rc"

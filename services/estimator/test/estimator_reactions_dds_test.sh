@@ -23,13 +23,7 @@ est_rc=0
 wait "$est_pid" || est_rc=$?
 cat "$out/peer.out" "$out/est.out" "$out/est.err"
 fail=0
-check() { # name min max value
-  if [[ -n "$4" ]] && awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = '$4' not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { grep "^phase $1 " "$out/peer.out" | sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p"; }
 check "estimator exit code" 0 0 "$est_rc"
 check "A: states (60 + 30 Hz for 1.6 s)" 60 200 "$(field A states)"

@@ -30,13 +30,7 @@ wait "$pilot_pid" || true
 cat "$out/logger.out" "$out/logger.err"
 
 fail=0
-check() { # name min max value
-  if awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = $4 not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 q() { sqlite3 "$out/run.db" "$1"; }
 check "logger exit code" 0 0 "$logger_rc"
 # About 3 s of 100 Hz mocap for each of the scenario's drones reached the logger.

@@ -30,13 +30,7 @@ rc=0
 for pid in "$sim_pid" "$p1_pid" "$p2_pid"; do wait "$pid" || rc=$?; done
 cat "$out/peer1.out" "$out/peer2.out" "$out/p1.out" "$out/p2.out"
 fail=0
-check() { # name min max value
-  if awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = $4 not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { sed -n "s/.* $2=\([^ ]*\).*/\1/p" "$out/$1"; }
 check "exit codes of sim and pilots" 0 0 "$rc"
 # 4 wall seconds at 20 Hz: about 80 samples each.

@@ -29,13 +29,7 @@ wait "$pilot_pid" || pilot_rc=$?
 cat "$out/peer.out"
 cat "$out/sim.out"
 fail=0
-check() { # name min max value
-  if awk -v v="$4" -v lo="$2" -v hi="$3" 'BEGIN { exit !(v >= lo && v <= hi) }'; then
-    echo "ok   $1 = $4 in [$2, $3]"
-  else
-    echo "FAIL $1 = $4 not in [$2, $3]"; fail=1
-  fi
-}
+source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { grep "^$1 " "$out/peer.out" | sed -n "s/.*$2=\([^ ]*\).*/\1/p"; }
 check "sim exit code" 0 0 "$sim_rc"
 check "deadline hovers counted by the sim" 1 100000 "$(sed -n 's/.*deadline_hovers=\([^ ]*\).*/\1/p' "$out/sim.out")"
