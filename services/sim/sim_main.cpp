@@ -281,16 +281,19 @@ int main(int argc, char** argv) {
       std::function<void()> write;
     };
     // Each sensor has `depth` slots used in turn: its newest `depth` samples wait, an older one
-    // is dropped. Images: 1 (230 KB, only the newest matters); odometry: 2; mocap: 32, so the
-    // truth the logger records survives a sensor-thread stall of 320 ms whole. (On the 2-core
-    // VM here, with the machine otherwise idle, single DDS writes were seen to take 15-50 ms
-    // now and then, and the thread to fall ~100 ms behind.)
+    // is dropped. Images and odometry: 100 ms of them (3 and 6), so a stall of the sensor thread
+    // up to that long delays samples (their stamps stay) but loses none; mocap: 32, so the
+    // truth the logger records survives 320 ms whole; camera_info: its own slot per camera, so a
+    // dropped frame does not take the second's camera_info with it. (On the 2-core VM here the
+    // machine itself stops for 5-130 ms tens of times in 10 s, and single DDS writes were seen
+    // to take 15-50 ms. With one slot per image and two per odometry, a host-per-drone flight
+    // lost 11 % of both.)
     struct SlotRing {
       std::size_t first = 0, depth = 1;
       std::uint64_t next = 0;
       std::size_t take() { return first + static_cast<std::size_t>(next++ % depth); }
     };
-    constexpr std::size_t kImageDepth = 1, kOdometryDepth = 2, kMocapDepth = 32;
+    constexpr std::size_t kImageDepth = 3, kOdometryDepth = 6, kMocapDepth = 32;
     std::vector<SlotRing> image_ring(n), odom_ring(n);
     for (std::size_t i = 0; i < n; ++i) {
       image_ring[i] = {i * kImageDepth, kImageDepth};
@@ -298,7 +301,8 @@ int main(int argc, char** argv) {
     }
     const std::size_t images_end = n * kImageDepth, odom_end = images_end + n * kOdometryDepth;
     SlotRing mocap_ring{odom_end, kMocapDepth};
-    mesh::LatestPerSlot<Outgoing> outbox(odom_end + kMocapDepth);
+    const std::size_t info_slot = odom_end + kMocapDepth;  // + drone index
+    mesh::LatestPerSlot<Outgoing> outbox(info_slot + n);
     std::vector<std::uint64_t> frames_taken(n, 0);  // physics thread: frame index per camera
     std::vector<double> camera_write_late_s;  // per written frame: wall time after its write - stamp
     const auto info_every = static_cast<std::uint64_t>(std::max(1.0, std::round(sc.camera.rate_hz)));
@@ -319,20 +323,22 @@ int main(int argc, char** argv) {
       }
     });
     auto send_frame = [&](std::size_t i, double stamp_s, cv::Mat image) {
-      const bool with_info = frames_taken[i]++ % info_every == 0;  // by frame index: on the 1 s grid
-      outbox.put(image_ring[i].take(), {stamp_s, [&, i, stamp_s, image, with_info] {
-                       sensor_msgs::msg::Image& img = images[i];
-                       img.header().stamp(mesh::from_seconds(stamp_s));
-                       img.height(static_cast<uint32_t>(image.rows));
-                       img.width(static_cast<uint32_t>(image.cols));
-                       img.step(static_cast<uint32_t>(image.cols));
-                       img.data().assign(image.datastart, image.dataend);
-                       image_writers[i].write(img);
-                       if (with_info) {
-                         infos[i].header().stamp(mesh::from_seconds(stamp_s));
-                         info_writers[i].write(infos[i]);
-                       }
-                     }});
+      outbox.put(image_ring[i].take(), {stamp_s, [&, i, stamp_s, image] {
+                   sensor_msgs::msg::Image& img = images[i];
+                   img.header().stamp(mesh::from_seconds(stamp_s));
+                   img.height(static_cast<uint32_t>(image.rows));
+                   img.width(static_cast<uint32_t>(image.cols));
+                   img.step(static_cast<uint32_t>(image.cols));
+                   img.data().assign(image.datastart, image.dataend);
+                   image_writers[i].write(img);
+                 }});
+      if (frames_taken[i]++ % info_every == 0) {  // by frame index: on the 1 s grid
+        // The same stamp sorts it right after its image.
+        outbox.put(info_slot + i, {stamp_s, [&, i, stamp_s] {
+                     infos[i].header().stamp(mesh::from_seconds(stamp_s));
+                     info_writers[i].write(infos[i]);
+                   }});
+      }
     };
     // Joined on every way out of this scope (the writers, messages and vectors it uses outlive it),
     // and explicitly after the loop, before the final line reads camera_write_late_s.
