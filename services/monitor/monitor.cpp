@@ -18,6 +18,10 @@
 //   --expect P=HZ     with --once: every topic matching P (relative "odometry" or full
 //                     "rt/drone1/odometry") must run within --rate-tolerance of HZ; exit 4
 //                     otherwise
+//   --stalls FILE     with --expect: the machine's own stalls (machine_stall_probe --out,
+//                     read at the report); a rate is judged over the time outside them, so a
+//                     virtual machine whose host stops it for a second does not fail a mesh
+//                     that kept its rate whenever it could run (see observe/stalls.hpp)
 // Discovery: in server mode the monitor is always a discovery-server SUPER_CLIENT
 // (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // Exit codes: 0 ok, 1 bad arguments or DDS error, 3 isolation violated (or nothing to
@@ -163,7 +167,7 @@ class Monitor {
 
   /// The whole report as JSON.
   json report(const observe::IsolationParams& iso, const std::vector<observe::RateExpectation>& expect,
-              double tolerance) {
+              double tolerance, const std::vector<observe::Stall>& stalls = {}) {
     const double now = mesh::wall_now_s();
     const observe::Graph g = graph();
     json j;
@@ -253,12 +257,15 @@ class Monitor {
                       {"warnings", r.warnings}};
     json rates = json::array();
     bool rates_ok = true;
-    for (const auto& x : observe::check_rates(snaps, expect, tolerance)) {
+    for (const auto& x : observe::check_rates(snaps, expect, tolerance, stalls)) {
       rates.push_back({{"pattern", x.pattern}, {"topic", x.topic}, {"expected_hz", x.expected_hz},
-                       {"measured_hz", x.measured_hz ? json(*x.measured_hz) : json(nullptr)}, {"ok", x.ok}});
+                       {"measured_hz", x.measured_hz ? json(*x.measured_hz) : json(nullptr)},
+                       {"stalled_s", x.stalled_s},
+                       {"outside_stalls_hz", x.outside_stalls_hz ? json(*x.outside_stalls_hz) : json(nullptr)},
+                       {"ok", x.ok}, {"why", x.why}});
       rates_ok = rates_ok && x.ok;
     }
-    j["rates"] = {{"tolerance", tolerance}, {"ok", rates_ok}, {"checks", rates}};
+    j["rates"] = {{"tolerance", tolerance}, {"ok", rates_ok}, {"machine_stalls", stalls.size()}, {"checks", rates}};
     return j;
   }
 
@@ -407,7 +414,7 @@ int main(int argc, char** argv) {
   mesh_options.add_to(app);
   bool once = false, check_isolation = false, plain = false, no_subscribe = false;
   double duration_s = 0.0, period_s = 1.0, warmup_s = 0.0, tolerance = 0.1;
-  std::string json_path;
+  std::string json_path, stalls_path;
   std::vector<std::string> expectations_text;
   std::vector<std::string> control_services = {"detector", "estimator", "avoidance"};
   app.add_flag("--once", once, "count for --duration s, print one report, exit");
@@ -422,6 +429,9 @@ int main(int argc, char** argv) {
   app.add_option("--control-services", control_services, "services forming a drone's control path")->capture_default_str();
   app.add_option("--expect", expectations_text, "PATTERN=HZ: with --once, exit 4 unless matching topics run at HZ");
   app.add_option("--rate-tolerance", tolerance, "relative tolerance of --expect")->capture_default_str();
+  app.add_option("--stalls", stalls_path,
+                 "machine stalls, one 'start_s end_s' line each (machine_stall_probe --out): --expect judges "
+                 "rates over the time outside them");
   app.add_flag("--no-subscribe", no_subscribe, "discovery only: do not subscribe to data topics");
   CLI11_PARSE(app, argc, argv);
 
@@ -457,16 +467,25 @@ int main(int argc, char** argv) {
         if (t >= warmup_s + duration_s || stop.requested()) break;
         stop.wait_for(std::chrono::milliseconds(100));
       }
-      const json j = monitor.report(iso, expectations, tolerance);
+      const std::vector<observe::Stall> stalls =
+          stalls_path.empty() ? std::vector<observe::Stall>{} : observe::read_stalls(stalls_path);
+      const json j = monitor.report(iso, expectations, tolerance, stalls);
       if (once) print_report(j, std::cout);
       print_isolation(j["isolation"], std::cout);
       if (!expectations.empty()) {
-        for (const auto& c : j["rates"]["checks"])
+        if (!stalls_path.empty()) std::cout << "machine stalls read: " << stalls.size() << "\n";
+        for (const auto& c : j["rates"]["checks"]) {
           std::cout << (c["ok"].get<bool>() ? "rate ok:   " : "rate FAIL: ")
-                    << (c["topic"].get<std::string>().empty() ? c["pattern"].get<std::string>() + " (no such topic)"
+                    << (c["topic"].get<std::string>().empty() ? c["pattern"].get<std::string>()
                                                                : c["topic"].get<std::string>())
-                    << " " << fmt(c["measured_hz"]) << " Hz, expected " << fmt(c["expected_hz"]) << " Hz +-"
-                    << tolerance * 100 << " %\n";
+                    << " " << fmt(c["measured_hz"]) << " Hz";
+          if (c["stalled_s"].get<double>() > 0.0)
+            std::cout << " (" << fmt(c["outside_stalls_hz"]) << " Hz outside " << fmt(c["stalled_s"], 2)
+                      << " s of machine stalls)";
+          std::cout << ", expected " << fmt(c["expected_hz"]) << " Hz +-" << tolerance * 100 << " %";
+          if (!c["ok"].get<bool>()) std::cout << ": " << c["why"].get<std::string>();
+          std::cout << "\n";
+        }
       }
       if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
       if (check_isolation && !j["isolation"]["ok"].get<bool>()) return 3;

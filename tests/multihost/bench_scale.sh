@@ -75,9 +75,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     for ((k = 1; k <= n; k++)); do observe+=(--observe "drone$k"); done
     # When the machine itself stops (a SCHED_FIFO 99 thread's late wake-ups), so the frames
     # those stalls hit can be told apart (tests/pipeline/machine_stall_probe.cpp).
-    "$MH_BUILD/tests/pipeline/machine_stall_probe" --duration 16 --threshold-ms 5 --out "$MH_RUN/stalls.txt" \
-      >"$MH_RUN/stall_probe.txt" 2>&1 &
-    probe_pid=$!
+    mh_stall_probe 16
     netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
       --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup 4 --duration 10 \
@@ -86,7 +84,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     latency_pid=$!
     mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
     wait "$latency_pid"
-    wait "$probe_pid"
+    mh_stall_probe_wait >/dev/null
     mh_wait_world 60
     mh_stop_all
     echo "=== $n drones"

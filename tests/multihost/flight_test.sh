@@ -77,11 +77,15 @@ expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry
         --expect preferred_velocity=20 --expect detections=30 --expect relative_states=90 --expect cmd_velocity=90
         --expect avoidance/status=90)
 [ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")
+# Rates are judged outside the machine's own stalls (mh_stall_probe): a VM whose host stops it
+# for a second stops every service with it, which says nothing of the mesh.
 monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
-[ "$mode" = head_on ] || [ "$mode" = crossing_4 ] && monitor_args+=("${expect[@]}")
+[ "$mode" = head_on ] || [ "$mode" = crossing_4 ] && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
+mh_stall_probe 16
 mh_monitor 1 "${monitor_args[@]}" >"$MH_RUN/monitor.txt" 2>&1
 rc=$?
 grep -v "^      " "$MH_RUN/monitor.txt"
+mh_stall_probe_wait
 if [ "$mode" = head_on ] || [ "$mode" = crossing_4 ]; then
   check "isolation holds and every topic runs at its nominal rate +-10 % (monitor rc $rc)" [ "$rc" -eq 0 ]
 else

@@ -8,6 +8,7 @@
 #   mh_start_drone 1; mh_start_drone 2   # drone.yaml with DRONE=drone1/2 on hosts 2/3
 #   mh_start_world [launcher args]       # world.yaml on host 1; ends when the sim ends
 #   mh_monitor HOST ARGS...              # orcamesh_monitor on a host (server discovery)
+#   mh_stall_probe SECONDS               # watch the machine's own stalls (for --stalls)
 #   mh_wait_world SECONDS                # wait for the world launcher (the flight) to end
 #   mh_stop_all                          # stop every launcher (bounded), remove namespaces
 #
@@ -111,6 +112,21 @@ mh_monitor() {
   netns_exec "$host" "${MH_MONITOR_WRAP[@]}" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
     --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" --transport "$MH_TRANSPORT" \
     --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" "$@"
+}
+
+# mh_stall_probe SECONDS: watches the machine itself for SECONDS in the background: a SCHED_FIFO
+# 99 thread's wake-ups 5 ms or more late are stalls of the whole machine (on a VM, the host
+# taking its cores away; tests/pipeline/machine_stall_probe.cpp). They go to $MH_RUN/stalls.txt
+# as they end, for the monitor's --stalls; mh_stall_probe_wait prints the probe's summary.
+mh_stall_probe() {
+  : >"$MH_RUN/stalls.txt"
+  "$MH_BUILD/tests/pipeline/machine_stall_probe" --duration "$1" --threshold-ms 5 --out "$MH_RUN/stalls.txt" \
+    >"$MH_RUN/stall_probe.txt" 2>&1 &
+  MH_PROBE_PID=$!
+}
+mh_stall_probe_wait() {
+  [ -n "${MH_PROBE_PID:-}" ] && wait "$MH_PROBE_PID"
+  cat "$MH_RUN/stall_probe.txt"
 }
 
 # mh_wait_world SECONDS: waits for the world launcher; returns its exit code (124 on timeout).

@@ -22,11 +22,15 @@ services=(discovery sim pilot_drone1 pilot_drone2 monitor)
 [ -x "$build/services/groundtruth_logger/orcamesh_groundtruth_logger" ] && services+=(groundtruth_logger)
 mh_start_world "${services[@]}"
 
-mh_monitor 2 --once --warmup 4 --duration 8 --json "$MH_RUN/report.json" \
+# Rates are judged outside the machine's own stalls: a VM whose host stops it for a second
+# stops the world's sensors with it (the sim slips), which says nothing of the mesh.
+mh_stall_probe 14
+mh_monitor 2 --once --warmup 4 --duration 8 --json "$MH_RUN/report.json" --stalls "$MH_RUN/stalls.txt" \
   --expect camera/image=30 --expect odometry=60 --expect rt/world/mocap=100 --expect preferred_velocity=20 \
   >"$MH_RUN/monitor.txt" 2>&1
 rc=$?
 cat "$MH_RUN/monitor.txt"
+mh_stall_probe_wait
 check "monitor on host 2 sees the world's streams at nominal rates over the bridge (rc $rc)" [ "$rc" -eq 0 ]
 check "... and sees the world's participants on host 1's host name" python3 - "$MH_RUN/report.json" <<'PY'
 import json, sys

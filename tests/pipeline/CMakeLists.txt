@@ -2,7 +2,7 @@
 # from deploy/compose/{world,drone}.yaml through orcamesh_launch by deploy/run-mesh.sh.
 # Serial: the flight loads both cores and runs in real time.
 add_executable(control_path_latency control_path_latency.cpp)
-target_link_libraries(control_path_latency PRIVATE orcamesh::mesh CLI11::CLI11)
+target_link_libraries(control_path_latency PRIVATE orcamesh::mesh orcamesh::observe CLI11::CLI11)
 orcamesh_warnings(control_path_latency)
 # When the machine itself stops (a real-time thread's late wake-ups), for the benchmarks.
 add_executable(machine_stall_probe machine_stall_probe.cpp)

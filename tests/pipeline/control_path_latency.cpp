@@ -43,8 +43,10 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/observe/stalls.hpp"
 
 namespace mesh = orcamesh::mesh;
+namespace observe = orcamesh::observe;
 
 namespace {
 
@@ -78,35 +80,12 @@ struct Result {
   std::size_t frames = 0, unpaired_rel = 0, unpaired_cmd = 0, rel_stamp_equal = 0, no_info = 0, in_stall = 0;
 };
 
-// Stalls of the machine itself (machine_stall_probe --out): wall-clock [start, end] intervals.
-struct Stall {
-  double start_s, end_s;
-};
-
-std::vector<Stall> read_stalls(const std::string& path) {
-  std::vector<Stall> v;
-  if (path.empty()) return v;
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) throw std::runtime_error("--stalls " + path + ": cannot be read");
-  Stall s{};
-  while (std::fscanf(f, "%lf %lf", &s.start_s, &s.end_s) == 2) v.push_back(s);
-  std::fclose(f);
-  return v;
-}
-
-bool touched_by_stall(const std::vector<Stall>& stalls, double from_s, double to_s) {
-  for (const Stall& s : stalls) {
-    if (s.start_s < to_s && s.end_s > from_s) return true;
-  }
-  return false;
-}
-
 const Stamped* first_written_after(const std::vector<Stamped>& v, double t) {
   auto it = std::lower_bound(v.begin(), v.end(), t, [](const Stamped& a, double x) { return a.written_s < x; });
   return it == v.end() ? nullptr : &*it;
 }
 
-Result pair_up(Streams& s, double from_s, const std::vector<Stall>& stalls) {
+Result pair_up(Streams& s, double from_s, const std::vector<observe::Stall>& stalls) {
   std::lock_guard<std::mutex> lock(s.m);
   Result r;
   auto by_written = [](const Stamped& a, const Stamped& b) { return a.written_s < b.written_s; };
@@ -234,7 +213,8 @@ int main(int argc, char** argv) {
     det_readers.clear();
     rel_readers.clear();
     cmd_readers.clear();
-    const std::vector<Stall> stalls = read_stalls(stalls_path);
+    const std::vector<observe::Stall> stalls =
+        stalls_path.empty() ? std::vector<observe::Stall>{} : observe::read_stalls(stalls_path);
     const bool with_stalls = !stalls_path.empty();
     if (with_stalls) std::printf("machine stalls read: %zu\n", stalls.size());
     Result all;

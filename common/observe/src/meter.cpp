@@ -119,7 +119,8 @@ bool matches(const RateExpectation& e, const std::string& dds_topic) {
 }
 
 std::vector<RateVerdict> check_rates(const std::vector<std::pair<std::string, MeterSnapshot>>& topics,
-                                     const std::vector<RateExpectation>& expectations, double tolerance) {
+                                     const std::vector<RateExpectation>& expectations, double tolerance,
+                                     const std::vector<Stall>& stalls) {
   std::vector<RateVerdict> out;
   for (const RateExpectation& e : expectations) {
     bool any = false;
@@ -131,13 +132,34 @@ std::vector<RateVerdict> check_rates(const std::vector<std::pair<std::string, Me
       v.pattern = e.pattern;
       v.expected_hz = e.rate_hz;
       v.measured_hz = snap.mean_rate_hz;
-      v.ok = snap.mean_rate_hz && std::abs(*snap.mean_rate_hz - e.rate_hz) <= tolerance * e.rate_hz;
+      if (!snap.mean_rate_hz) {
+        v.why = "fewer than 2 samples";
+        out.push_back(v);
+        continue;
+      }
+      const double span_s = snap.last_s - snap.first_s;
+      v.stalled_s = stalled_within(stalls, snap.first_s, snap.last_s);
+      if (v.stalled_s > kMaxStalledFraction * span_s) {
+        v.why = "the machine stalled for too much of the span to judge";
+        out.push_back(v);
+        continue;
+      }
+      // The true rate lies between the two: the mean counts stalled time the source could not
+      // make up, the rate outside stalls also drops the time it did make up (a short stall
+      // is followed by a burst of the samples it held back).
+      v.outside_stalls_hz = static_cast<double>(snap.samples - 1) / (span_s - v.stalled_s);
+      const bool too_slow = *v.outside_stalls_hz < (1.0 - tolerance) * e.rate_hz;
+      const bool too_fast = *snap.mean_rate_hz > (1.0 + tolerance) * e.rate_hz;
+      v.ok = !too_slow && !too_fast;
+      if (too_slow) v.why = v.stalled_s > 0.0 ? "too slow, also outside the machine stalls" : "too slow";
+      if (too_fast) v.why = "too fast";
       out.push_back(v);
     }
     if (!any) {
       RateVerdict v;
       v.pattern = e.pattern;
       v.expected_hz = e.rate_hz;
+      v.why = "no such topic";
       out.push_back(v);
     }
   }

@@ -100,6 +100,8 @@ TEST(RateExpectation, ParsesAndMatchesRelativeOrFullNames) {
 MeterSnapshot at_rate(double hz) {
   MeterSnapshot s;
   s.samples = 100;
+  s.first_s = 1000.0;
+  s.last_s = 1000.0 + 99.0 / hz;
   s.mean_rate_hz = hz;
   return s;
 }
@@ -126,6 +128,87 @@ TEST(CheckRates, TopicWithTooFewSamplesFails) {
   const auto v = check_rates({{"rt/drone1/odometry", one}}, {parse_rate_expectation("odometry=60")}, 0.1);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_FALSE(v[0].ok);
+}
+
+// A 30 Hz stream over 8 s whose source stops for [gap_from, gap_from + gap_s) and then goes on
+// where it was (as the sim does after a slip): what the monitor's meter records.
+MeterSnapshot thirty_hz_with_gap(double gap_from_s, double gap_s) {
+  TopicMeter m;
+  double t = 1000.0;
+  while (t < 1008.0) {
+    if (t >= 1000.0 + gap_from_s && t < 1000.0 + gap_from_s + gap_s) t += gap_s;
+    m.add(t, t, t);
+    t += 1.0 / 30.0;
+  }
+  return m.snapshot(1008.0);
+}
+
+TEST(CheckRates, GivenAMachineStallWhenTheStreamStopsInItThenTheRateOutsideTheStallIsJudged) {
+  // GIVEN the 1.4 s stop of every stream that a CI machine's stall caused (mean 25 Hz)
+  const MeterSnapshot s = thirty_hz_with_gap(3.0, 1.4);
+  ASSERT_LT(*s.mean_rate_hz, 27.0);
+  const std::vector<std::pair<std::string, MeterSnapshot>> topics = {{"rt/drone1/camera/image", s}};
+  // WHEN no stall is known THEN the mean rate fails
+  const auto plain = check_rates(topics, {parse_rate_expectation("camera/image=30")}, 0.1);
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_FALSE(plain[0].ok);
+  EXPECT_EQ(plain[0].stalled_s, 0.0);
+  // WHEN the probe saw the machine stop for that time THEN the rate outside it is 30 Hz
+  const auto judged = check_rates(topics, {parse_rate_expectation("camera/image=30")}, 0.1, {{1003.0, 1004.4}});
+  ASSERT_EQ(judged.size(), 1u);
+  EXPECT_TRUE(judged[0].ok) << judged[0].why;
+  EXPECT_NEAR(judged[0].stalled_s, 1.4, 1e-9);
+  EXPECT_NEAR(*judged[0].outside_stalls_hz, 30.0, 0.5);
+  EXPECT_NEAR(*judged[0].measured_hz, *s.mean_rate_hz, 1e-12);  // still reported as measured
+}
+
+TEST(CheckRates, AStallAtAnotherTimeDoesNotExcuseAGap) {
+  const MeterSnapshot s = thirty_hz_with_gap(3.0, 1.4);
+  // The stall is real but outside the stream's span: the gap stays unexplained.
+  const auto v = check_rates({{"rt/drone1/camera/image", s}}, {parse_rate_expectation("camera/image=30")}, 0.1,
+                             {{990.0, 991.4}});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_FALSE(v[0].ok);
+  EXPECT_EQ(v[0].stalled_s, 0.0);
+  EXPECT_EQ(v[0].why, "too slow");
+}
+
+TEST(CheckRates, GivenStallsTheSourceMadeUpWhenTheMeanIsNominalThenItPasses) {
+  // GIVEN a 30 Hz stream that kept its rate (each short stall followed by a burst) and 1.2 s
+  // of short stalls in its 8 s: outside the stalls it looks 17 % fast
+  MeterSnapshot s = at_rate(30.0);
+  s.samples = 241;
+  s.last_s = s.first_s + 8.0;
+  s.mean_rate_hz = 30.0;
+  std::vector<Stall> stalls;
+  for (int k = 0; k < 12; ++k) stalls.push_back({s.first_s + 0.5 + 0.6 * k, s.first_s + 0.6 + 0.6 * k});
+  const auto v = check_rates({{"rt/world/mocap", s}}, {parse_rate_expectation("rt/world/mocap=30")}, 0.1, stalls);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_GT(*v[0].outside_stalls_hz, 33.0);
+  EXPECT_TRUE(v[0].ok) << v[0].why;  // the mean is nominal
+}
+
+TEST(CheckRates, GivenStallsAStreamTooFastCountingThemOrTooSlowOutsideThemFails) {
+  std::vector<Stall> stalls = {{1001.0, 1001.5}};
+  MeterSnapshot fast = at_rate(40.0);
+  MeterSnapshot slow = at_rate(20.0);
+  const auto v = check_rates({{"rt/drone1/odometry", fast}, {"rt/drone2/odometry", slow}},
+                             {parse_rate_expectation("odometry=30")}, 0.1, stalls);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_FALSE(v[0].ok);
+  EXPECT_EQ(v[0].why, "too fast");
+  EXPECT_FALSE(v[1].ok);
+  EXPECT_EQ(v[1].why, "too slow, also outside the machine stalls");
+}
+
+TEST(CheckRates, AMachineStalledForMoreThanAQuarterOfTheSpanFailsTheCheck) {
+  const MeterSnapshot s = thirty_hz_with_gap(2.0, 2.5);
+  const auto v = check_rates({{"rt/drone1/camera/image", s}}, {parse_rate_expectation("camera/image=30")}, 0.1,
+                             {{1002.0, 1004.5}});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_FALSE(v[0].ok);
+  EXPECT_FALSE(v[0].outside_stalls_hz);
+  EXPECT_NEAR(v[0].stalled_s, 2.5, 1e-9);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "orcamesh/observe/stalls.hpp"
+
 namespace orcamesh::observe {
 
 /// Quantiles of a positive quantity from a fixed log-spaced histogram: 1 us .. 100 s, 40 bins
@@ -108,13 +110,28 @@ struct RateVerdict {
   std::string pattern;
   double expected_hz = 0.0;
   std::optional<double> measured_hz;  ///< mean rate; nullopt when fewer than 2 samples
+  /// Seconds of machine stalls between the topic's first and latest sample.
+  double stalled_s = 0.0;
+  /// (samples - 1) / (time between first and latest sample outside machine stalls): the rate
+  /// while the machine ran; equals measured_hz without stalls.
+  std::optional<double> outside_stalls_hz;
   bool ok = false;
+  std::string why;  ///< when not ok: what failed, in words
 };
 
-/// For every expectation, a verdict for each topic it matches (measured mean rate within
-/// tolerance * expected of expected), or one failing verdict with topic "" when it matches
-/// none: an expected topic that is absent is a failure, not a pass.
+/// Stalls may cover at most this fraction of a topic's measured span for its rate to be judged.
+inline constexpr double kMaxStalledFraction = 0.25;
+
+/// For every expectation, a verdict for each topic it matches, or one failing verdict with topic
+/// "" when it matches none: an expected topic that is absent is a failure, not a pass.
+/// A topic passes when its rate is within tolerance * expected of expected. With machine
+/// stalls in its span the rate is only known to lie between its mean rate (which counts
+/// stalled time the source could not make up) and its rate outside the stalls (which also
+/// drops the stalled time it made up with a burst afterwards): it passes when that range
+/// meets the tolerance band. Without stalls both are the mean rate. A machine that stalled
+/// for more than kMaxStalledFraction of the span fails the check: too little was measured.
 std::vector<RateVerdict> check_rates(const std::vector<std::pair<std::string, MeterSnapshot>>& topics,
-                                     const std::vector<RateExpectation>& expectations, double tolerance);
+                                     const std::vector<RateExpectation>& expectations, double tolerance,
+                                     const std::vector<Stall>& stalls = {});
 
 }  // namespace orcamesh::observe
