@@ -27,6 +27,11 @@
 #                              /etc/orcamesh/scenarios/head_on.yaml
 #   ORCAMESH_TRIAL             trial index of an experiment file (the world's sim and pilots
 #                              must fly the same trial), default 0 (the only one of a scenario)
+#   ORCAMESH_STATES_ON         inputs (default): the estimator publishes relative_states after
+#                              every detection frame and odometry sample, so the avoidance
+#                              commands at 90 Hz; frames: after every frame (30 Hz; on odometry
+#                              while frames are missing), a third of the control path's traffic
+#                              for many drones on one machine
 # --config is not passed: it would only carry a mesh: section, and every mesh setting is given
 # on the command line here.
 #
@@ -85,6 +90,8 @@ services:
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --trial
       - ${ORCAMESH_TRIAL:-0}
+      - --states-on
+      - ${ORCAMESH_STATES_ON:-inputs}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain

@@ -27,4 +27,10 @@ if(ORCAMESH_BUILD_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml)
   set_tests_properties(estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+  add_test(NAME estimator.states_on_frames_publishes_per_frame_and_on_odometry_while_frames_are_missing
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/estimator_reactions_dds_test.sh
+                   $<TARGET_FILE:orcamesh_estimator> $<TARGET_FILE:estimator_test_peer>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml frames)
+  set_tests_properties(estimator.states_on_frames_publishes_per_frame_and_on_odometry_while_frames_are_missing
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

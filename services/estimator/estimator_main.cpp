@@ -11,6 +11,11 @@
 //          rt/<drone>/cmd_velocity    geometry_msgs/TwistStamped    control QoS
 //   writes rt/<drone>/relative_states orcamesh_msgs/RelativeStates  control QoS, after every
 //                                     applied detection frame and odometry sample
+//                                     (--states-on inputs, the default: 90 Hz), or after
+//                                     every applied frame only (--states-on frames: 30 Hz;
+//                                     on odometry too while no frame came within the
+//                                     detections deadline, so a drone without its
+//                                     detector still gets states)
 // Only its own drone's topics: a drone knows of the others only through its camera.
 //
 // Threads: DDS callbacks only push the sample (or the event) into one bounded queue; one
@@ -30,6 +35,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -59,7 +65,10 @@ constexpr const char* kHelp =
     "         --odometry-deadline)\n"
     "         rt/<drone>/cmd_velocity (geometry_msgs/TwistStamped, world axes; control QoS)\n"
     "  writes rt/<drone>/relative_states (orcamesh_msgs/RelativeStates; control QoS) after every applied\n"
-    "         detection frame and odometry sample\n"
+    "         detection frame and odometry sample (--states-on inputs), or after every applied frame only\n"
+    "         (--states-on frames; on odometry too while no frame was applied within --detections-deadline:\n"
+    "         the avoidance decides on each, so this sets the command rate, 90 or 30 Hz, and a third of\n"
+    "         the control path's DDS traffic for many drones on one machine)\n"
     "Deadline misses: odometry -> relative_states are withheld until odometry returns (avoidance then\n"
     "  hovers on its own deadline); detections -> tracks coast and are dropped after drop_after_s;\n"
     "  cmd_velocity -> none (the model assumes hover after command_timeout_s). All counted.\n"
@@ -136,6 +145,12 @@ orcamesh_msgs::msg::RelativeStates to_message(const est::Snapshot& s, const std:
 int main(int argc, char** argv) {
   CLI::App app{kHelp};
   double odometry_deadline_s = 0.2, detections_deadline_s = 0.2, command_deadline_s = 0.5, duration_s = 0.0;
+  std::string states_on = "inputs";
+  app.add_option("--states-on", states_on,
+                 "when relative_states are published: inputs (every applied frame and odometry sample) or frames "
+                 "(every applied frame; odometry too while frames are missing)")
+      ->check(CLI::IsMember({"inputs", "frames"}))
+      ->capture_default_str();
   app.add_option("--odometry-deadline", odometry_deadline_s, "odometry deadline, s (>= 0.1, the writers' offer)")
       ->check(CLI::Range(0.1, 60.0));
   app.add_option("--detections-deadline", detections_deadline_s, "detections deadline, s (>= 0.1)")
@@ -194,6 +209,13 @@ int main(int argc, char** argv) {
                  params.other_accel_psd);
     std::map<std::string, int> last_tag;
     bool odometry_lost = false;
+    const bool states_on_frames = states_on == "frames";
+    std::optional<std::chrono::steady_clock::time_point> last_frame_applied;
+    auto frames_missing = [&] {
+      return !last_frame_applied || std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                                  *last_frame_applied).count() > detections_deadline_s;
+    };
+    std::uint64_t published_on_odometry = 0;
     std::uint64_t published = 0, publish_failures = 0, withheld = 0, odometry_misses = 0, detection_misses = 0,
                   command_misses = 0;
     const auto start = std::chrono::steady_clock::now();
@@ -214,14 +236,21 @@ int main(int argc, char** argv) {
       if (!in) continue;
       if (const auto* d = std::get_if<orcamesh_msgs::msg::Detections>(&*in)) {
         const est::FrameOutcome o = estimator.add_detections(to_frame(*d, tag_to_drone, last_tag));
-        if (o.frame == est::Outcome::kApplied) publish();
+        if (o.frame == est::Outcome::kApplied) {
+          last_frame_applied = std::chrono::steady_clock::now();
+          publish();
+        }
       } else if (const auto* odo = std::get_if<nav_msgs::msg::Odometry>(&*in)) {
         const est::Outcome o = estimator.add_odometry(to_odometry(*odo));
         if (o != est::Outcome::kRejectedNonFinite && o != est::Outcome::kRejectedStale) {
           if (odometry_lost) std::fprintf(stderr, "estimator %s: odometry back, publishing again\n", drone.c_str());
           odometry_lost = false;
         }
-        if (o == est::Outcome::kApplied) publish();
+        if (o == est::Outcome::kApplied && (!states_on_frames || frames_missing())) {
+          const std::uint64_t before = published;
+          publish();
+          published_on_odometry += published - before;
+        }
       } else if (const auto* c = std::get_if<geometry_msgs::msg::TwistStamped>(&*in)) {
         const auto& v = c->twist().linear();
         estimator.add_command({mesh::to_seconds(c->header().stamp()), est::Vec3(v.x(), v.y(), v.z())});
@@ -239,12 +268,13 @@ int main(int argc, char** argv) {
     }
     inbox.close();
     const est::Counters& k = estimator.counters();
-    std::printf("estimator %s: published=%llu withheld=%llu publish_failures=%llu odometry_applied=%llu "
+    std::printf("estimator %s: states_on=%s published=%llu published_on_odometry=%llu withheld=%llu publish_failures=%llu odometry_applied=%llu "
                 "frames_applied=%llu detections_applied=%llu commands_applied=%llu tracks_born=%llu "
                 "tracks_dropped=%llu rejected_gate=%llu rejected_non_finite=%llu rejected_stale=%llu no_attitude=%llu "
                 "deadline_misses_odometry=%llu deadline_misses_detections=%llu deadline_misses_cmd=%llu "
                 "inbox_dropped=%zu tracks_now=%zu\n",
-                drone.c_str(), (unsigned long long)published, (unsigned long long)withheld,
+                drone.c_str(), states_on.c_str(), (unsigned long long)published,
+                (unsigned long long)published_on_odometry, (unsigned long long)withheld,
                 (unsigned long long)publish_failures, (unsigned long long)k.odometry_applied,
                 (unsigned long long)k.frames_applied, (unsigned long long)k.detections_applied,
                 (unsigned long long)k.commands_applied, (unsigned long long)k.tracks_born,

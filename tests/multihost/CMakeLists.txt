@@ -15,6 +15,8 @@ orcamesh_multihost_test(multihost.two_drones_head_on_no_collision_isolated_topic
                         flight_test.sh 180 head_on)
 orcamesh_multihost_test(multihost.four_drones_crossing_no_collision_isolated_topics_at_nominal_rates
                         flight_test.sh 180 crossing_4)
+orcamesh_multihost_test(multihost.four_drones_crossing_with_states_on_frames_commands_at_30_hz_no_collision
+                        flight_test.sh 180 crossing_4_frames)
 orcamesh_multihost_test(multihost.estimator_killed_mid_flight_failsafe_holds_restart_brings_it_back
                         flight_test.sh 180 kill_estimator)
 orcamesh_multihost_test(multihost.ten_percent_loss_on_one_host_link_still_no_collision

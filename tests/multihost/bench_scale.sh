@@ -23,7 +23,9 @@
 #
 # Environment: MH_ONE_HOST=1 puts every drone on the world's host (one machine, images over
 # shared memory) instead of one host each; MH_DISCOVERY=peers (default) | server; NETNS_MTU
-# (default 9000) sets the links' MTU; BENCH_KEEP=1 keeps each run's folder (logs, status files).
+# (default 9000) sets the links' MTU; BENCH_KEEP=1 keeps each run's folder (logs, status files);
+# BENCH_STATES_ON=frames runs every estimator with --states-on frames (relative_states, and so the
+# avoidance's commands, at 30 Hz instead of 90: drone.yaml's ORCAMESH_STATES_ON).
 set -uo pipefail
 source "$(dirname "$0")/mesh_hosts.sh"
 build=${1:?usage: bench_scale.sh BUILD_DIR [N ...]}
@@ -59,7 +61,9 @@ base["drones"] = drones
 base["duration_s"] = 20
 yaml.safe_dump(base, open(sys.argv[3], "w"), sort_keys=False)
 PY
-    for ((k = 1; k <= n; k++)); do mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen"; done
+    for ((k = 1; k <= n; k++)); do
+      mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen" -e "ORCAMESH_STATES_ON=${BENCH_STATES_ON:-inputs}"
+    done
     world=(discovery sim groundtruth_logger)
     for ((k = 1; k <= n; k++)); do world+=("pilot_drone$k"); done
     mh_start_world -e "ORCAMESH_SCENARIO=$scen" --profile eight "${world[@]}"
@@ -140,7 +144,8 @@ realtime = rates_ok and cmd_p99 < 33 and cmd_med <= det_ms + 2.0
 # machine runs it (the stalls stop every process at once; no scheduling of ours can avoid them).
 realtime_clear = rates_ok and clear_n > 0 and clear_p99 < 33 and clear_med <= det_ms + 2.0
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
-      f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}): "
+      f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}, "
+      f"states on {os.environ.get('BENCH_STATES_ON', 'inputs')}): "
       f"sim slips {slips} ({startup_slips} at start-up), detections Hz {['%.1f' % d if d else '-' for d in det]}, "
       f"image stamp->cmd_velocity written median {cmd_med:.1f} ms (detector {det_ms:.1f} ms + 2 = target) "
       f"p99 {cmd_p99:.1f} ms ({cmd_n} frames; "

@@ -8,6 +8,8 @@
 #                   check on the true ellipsoids), the isolation check passes, every topic at its
 #                   nominal rate within 10 % in the monitor's report, no service restarted
 #   crossing_4      four drones crossing (deploy/scenarios/crossing_4.yaml, profile four): same
+#   crossing_4_frames  the same with every estimator on --states-on frames (ORCAMESH_STATES_ON):
+#                   relative_states, commands and status at 30 Hz, not 90
 #   kill_estimator  head-on; drone1's estimator hangs (SIGSTOP, 1 s) and is killed (SIGKILL) before the encounter: the
 #                   avoidance turns to its stale-relative-state failsafe, the restart policy
 #                   brings the estimator back (restarted once), and still no collision
@@ -22,9 +24,11 @@ mode=${2:?usage: flight_test.sh BUILD_DIR MODE}
 drones=2
 scenario=head_on.yaml
 profile=()
+states_on=inputs
 case "$mode" in
   head_on | kill_estimator | loss) ;;
   crossing_4) drones=4 scenario=crossing_4.yaml profile=(--profile four) ;;
+  crossing_4_frames) drones=4 scenario=crossing_4.yaml profile=(--profile four) states_on=frames ;;
   *) echo "unknown mode $mode"; exit 1 ;;
 esac
 for exe in detector/orcamesh_detector estimator/orcamesh_estimator avoidance/orcamesh_avoidance sim/orcamesh_sim \
@@ -42,7 +46,9 @@ check() {
 }
 
 scen="/etc/orcamesh/scenarios/$scenario"
-for ((k = 1; k <= drones; k++)); do mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen"; done
+for ((k = 1; k <= drones; k++)); do
+  mh_start_drone "$k" -e "ORCAMESH_SCENARIO=$scen" -e "ORCAMESH_STATES_ON=$states_on"
+done
 [ "$mode" = loss ] && netns_loss 3 10
 
 world_services=(discovery sim monitor)
@@ -72,21 +78,25 @@ fi
 # Nominal rates: the sim's camera (30 Hz; camera_info latched, once a second), odometry (60 Hz) and
 # motion capture (100 Hz); the pilots' 20 Hz; the detector publishes per frame (30 Hz); the
 # estimator after every detection frame and odometry sample (30 + 60 = 90 Hz); the avoidance
-# decides on every relative-states sample (90 Hz, command and status).
+# decides on every relative-states sample (90 Hz, command and status); with --states-on frames
+# the estimator publishes per frame only, so all three run at 30 Hz.
+rates_checked() { [ "$mode" = head_on ] || [ "$mode" = crossing_4 ] || [ "$mode" = crossing_4_frames ]; }
+control_hz=90
+[ "$states_on" = frames ] && control_hz=30
 expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry=60 --expect rt/world/mocap=100
-        --expect preferred_velocity=20 --expect detections=30 --expect relative_states=90 --expect cmd_velocity=90
-        --expect avoidance/status=90)
+        --expect preferred_velocity=20 --expect detections=30 --expect relative_states=$control_hz
+        --expect cmd_velocity=$control_hz --expect avoidance/status=$control_hz)
 [ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")
 # Rates are judged outside the machine's own stalls (mh_stall_probe): a VM whose host stops it
 # for a second stops every service with it, which says nothing of the mesh.
 monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
-[ "$mode" = head_on ] || [ "$mode" = crossing_4 ] && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
+rates_checked && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
 mh_stall_probe 16
 mh_monitor 1 "${monitor_args[@]}" >"$MH_RUN/monitor.txt" 2>&1
 rc=$?
 grep -v "^      " "$MH_RUN/monitor.txt"
 mh_stall_probe_wait
-if [ "$mode" = head_on ] || [ "$mode" = crossing_4 ]; then
+if rates_checked; then
   check "isolation holds and every topic runs at its nominal rate +-10 % (monitor rc $rc)" [ "$rc" -eq 0 ]
 else
   check "isolation holds (monitor rc $rc)" [ "$rc" -eq 0 ]
