@@ -4,6 +4,7 @@ orcamesh_library(mesh
     src/config.cpp
     src/discovery.cpp
     src/participant.cpp
+    src/realtime.cpp
     src/shutdown.cpp
     src/time.cpp
     src/topics.cpp

@@ -27,6 +27,8 @@
 #                              /etc/orcamesh/scenarios/head_on.yaml
 #   ORCAMESH_TRIAL             trial index of an experiment file (the world's sim and pilots
 #                              must fly the same trial), default 0 (the only one of a scenario)
+#   ORCAMESH_RT_PRIORITY       SCHED_FIFO priority of every thread of the detector, estimator
+#                              and avoidance (Fast DDS's too), default 10; 0 = time-shared
 #   ORCAMESH_STATES_ON         inputs (default): the estimator publishes relative_states after
 #                              every detection frame and odometry sample, so the avoidance
 #                              commands at 90 Hz; frames: after every frame (30 Hz; on odometry
@@ -57,12 +59,19 @@ x-orcamesh-service: &orcamesh-service
   restart: on-failure
   stop_signal: SIGTERM
   stop_grace_period: 5s
+  # The control path runs SCHED_FIFO (ORCAMESH_RT_PRIORITY, below the simulator's 20): a
+  # time-shared process woken by a frame may wait milliseconds for a CPU on a busy machine. Needs
+  # CAP_SYS_NICE; where it is refused (or the container runtime gives no real-time budget) each
+  # service says so and runs time-shared.
+  cap_add: [SYS_NICE]
 
 services:
   detector:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_detector
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --trial
@@ -86,6 +95,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_estimator
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --trial
@@ -112,6 +123,8 @@ services:
     <<: *orcamesh-service
     command:
       - /usr/local/bin/orcamesh_avoidance
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --trial

@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
       "exactly as the in-process trial runner uses them."};
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
+  int rt_priority = 0;
+  mesh::add_rt_priority_option(app, rt_priority);
   orcamesh::trial::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -132,6 +134,7 @@ int main(int argc, char** argv) {
     avoidance::AvoidanceCore core(setup.params.avoidance);
     const double period_s = setup.params.avoidance.time_step_s;
 
+    mesh::apply_rt_priority(rt_priority, std::string("avoidance ") + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "avoidance");
     mesh::BoundedQueue<Input> inbox(256);
 

@@ -183,6 +183,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
+  int rt_priority = 0;
+  mesh::add_rt_priority_option(app, rt_priority);
   orcamesh::trial::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -196,6 +198,7 @@ int main(int argc, char** argv) {
     const vision::TagDetectorParams& params = setup.params.detector;
     vision::TagDetector detector(params);
 
+    mesh::apply_rt_priority(rt_priority, std::string("detector ") + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "detector");
     auto writer = participant.make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
 

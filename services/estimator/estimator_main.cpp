@@ -160,6 +160,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
+  int rt_priority = 0;
+  mesh::add_rt_priority_option(app, rt_priority);
   orcamesh::trial::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -175,6 +177,7 @@ int main(int argc, char** argv) {
     const std::map<int, std::string>& tag_to_drone = setup.params.detector.tag_to_drone;
     est::RelativeEstimator estimator(params);
 
+    mesh::apply_rt_priority(rt_priority, std::string("estimator ") + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "estimator");
     auto writer = participant.make_writer<StatesT>(mesh::topics::relative_states, mesh::QosKind::control);
     mesh::BoundedQueue<Input> inbox(256);

@@ -63,11 +63,9 @@ namespace {
 // SCHED_FIFO at `priority` for the calling thread; a message (not an error) when refused.
 void make_realtime(int priority, const char* what) {
   if (priority <= 0) return;
-  sched_param sp{};
-  sp.sched_priority = priority;
-  if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0) {
+  if (const std::string why = mesh::make_thread_realtime(priority); !why.empty()) {
     std::fprintf(stderr, "orcamesh_sim: --rt-priority %d not applied to the %s thread (%s): it stays time-shared\n",
-                 priority, what, std::strerror(rc));
+                 priority, what, why.c_str());
   }
 }
 

@@ -107,6 +107,16 @@ iso = json.load(open(sys.argv[1]))["isolation"]
 assert iso["ok"] and iso["control_participants"] == 3 * int(sys.argv[2]), iso
 PY
 
+# drone.yaml runs the control path SCHED_FIFO (ORCAMESH_RT_PRIORITY, default 10): every thread
+# of each service, Fast DDS's included (they inherit it from the main thread).
+sched_of() { ps -L -o cls=,rtprio= -p "$1" | sort -u | tr -s ' ' | xargs; }
+for svc in detector estimator avoidance; do
+  pid=$(mh_service_pid drone1 "$svc")
+  classes=$(sched_of "${pid:-0}" 2>/dev/null)
+  check "drone1's $svc runs SCHED_FIFO 10 on every thread ($(ps -L -o tid= -p "${pid:-0}" | wc -l) threads: $classes)" \
+    [ "$classes" = "FF 10" ]
+done
+
 mh_wait_world 60
 rc=$?
 check "the world ends by itself when the scenario ends (launcher rc $rc)" [ "$rc" -eq 0 ]

@@ -3,6 +3,8 @@
 // errors a Participant raises. No traffic between processes (that is mesh_dds_test).
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -492,3 +494,55 @@ TEST(DeployMeshExamples, EveryExampleFileIsAValidMeshSection) {
   }
   EXPECT_GE(n, 3);
 }
+
+namespace orcamesh::mesh {
+namespace {
+
+int policy_of_this_thread(int* priority) {
+  int policy = 0;
+  sched_param sp{};
+  pthread_getschedparam(pthread_self(), &policy, &sp);
+  *priority = sp.sched_priority;
+  return policy;
+}
+
+TEST(Realtime, PrioritiesOutsideTheRangeAreRefusedAndLeaveTheThreadAlone) {
+  std::thread([] {
+    EXPECT_NE(make_thread_realtime(0), "");
+    EXPECT_NE(make_thread_realtime(kMaxRtPriority + 1), "");
+    int prio = -1;
+    EXPECT_EQ(policy_of_this_thread(&prio), SCHED_OTHER);
+  }).join();
+}
+
+TEST(Realtime, WhenGrantedTheThreadAndThreadsItCreatesRunFifo_OtherwiseItSaysWhyAndStaysTimeShared) {
+  // On its own thread, so the test process itself stays time-shared.
+  std::thread([] {
+    const std::string why = make_thread_realtime(7);
+    int prio = -1;
+    if (why.empty()) {
+      EXPECT_EQ(policy_of_this_thread(&prio), SCHED_FIFO);
+      EXPECT_EQ(prio, 7);
+      int child_policy = -1, child_prio = -1;  // a thread created later, as Fast DDS's are
+      std::thread([&] { child_policy = policy_of_this_thread(&child_prio); }).join();
+      EXPECT_EQ(child_policy, SCHED_FIFO);
+      EXPECT_EQ(child_prio, 7);
+    } else {
+      EXPECT_EQ(policy_of_this_thread(&prio), SCHED_OTHER) << why;  // refused: unchanged
+      EXPECT_FALSE(apply_rt_priority(7, "mesh_unit_test"));
+    }
+    EXPECT_FALSE(apply_rt_priority(0, "mesh_unit_test"));  // 0: nothing asked, nothing done
+  }).join();
+}
+
+TEST(Realtime, TheOptionRefusesAPriorityOutOfRange) {
+  CLI::App app;
+  int p = 0;
+  add_rt_priority_option(app, p);
+  EXPECT_THROW(app.parse(std::vector<std::string>{"99", "--rt-priority"}), CLI::ValidationError);
+  app.parse(std::vector<std::string>{"10", "--rt-priority"});
+  EXPECT_EQ(p, 10);
+}
+
+}  // namespace
+}  // namespace orcamesh::mesh

@@ -50,6 +50,7 @@
 #include "orcamesh/mesh/handover.hpp"
 #include "orcamesh/mesh/messages.hpp"
 #include "orcamesh/mesh/participant.hpp"
+#include "orcamesh/mesh/realtime.hpp"
 #include "orcamesh/mesh/shutdown.hpp"
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"
