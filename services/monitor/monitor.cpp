@@ -19,9 +19,10 @@
 //                     "rt/drone1/odometry") must run within --rate-tolerance of HZ; exit 4
 //                     otherwise
 //   --stalls FILE     with --expect: the machine's own stalls (machine_stall_probe --out,
-//                     read at the report); a rate is judged over the time outside them, so a
-//                     virtual machine whose host stops it for a second does not fail a mesh
-//                     that kept its rate whenever it could run (see observe/stalls.hpp)
+//                     read at the report): a topic passes when the range from its mean rate
+//                     to its rate outside them meets the tolerance band, so a virtual machine
+//                     whose host stops it for a second does not fail a mesh that kept its
+//                     rate whenever it could run (observe::check_rates, observe/stalls.hpp)
 // Discovery: in server mode the monitor is always a discovery-server SUPER_CLIENT
 // (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // Exit codes: 0 ok, 1 bad arguments or DDS error, 3 isolation violated (or nothing to
