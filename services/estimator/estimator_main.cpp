@@ -272,7 +272,8 @@ int main(int argc, char** argv) {
     inbox.close();
     const est::Counters& k = estimator.counters();
     std::printf("estimator %s: states_on=%s published=%llu published_on_odometry=%llu withheld=%llu "
-                "publish_failures=%llu odometry_applied=%llu frames_applied=%llu detections_applied=%llu commands_applied=%llu tracks_born=%llu "
+                "publish_failures=%llu odometry_applied=%llu frames_applied=%llu detections_applied=%llu "
+                "commands_applied=%llu tracks_born=%llu "
                 "tracks_dropped=%llu rejected_gate=%llu rejected_non_finite=%llu rejected_stale=%llu no_attitude=%llu "
                 "deadline_misses_odometry=%llu deadline_misses_detections=%llu deadline_misses_cmd=%llu "
                 "inbox_dropped=%zu tracks_now=%zu\n",
