@@ -32,8 +32,8 @@
 #   ORCAMESH_STATES_ON         inputs (default): the estimator publishes relative_states after
 #                              every detection frame and odometry sample, so the avoidance
 #                              commands at 90 Hz; frames: after every frame (30 Hz; on odometry
-#                              while frames are missing), a third of the control path's traffic
-#                              for many drones on one machine
+#                              while frames are missing): the control path writes 120 samples a
+#                              second instead of 300, for many drones on one machine
 # --config is not passed: it would only carry a mesh: section, and every mesh setting is given
 # on the command line here.
 #

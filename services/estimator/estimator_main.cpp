@@ -13,9 +13,10 @@
 //                                     applied detection frame and odometry sample
 //                                     (--states-on inputs, the default: 90 Hz), or after
 //                                     every applied frame only (--states-on frames: 30 Hz;
-//                                     on odometry too while no frame came within the
-//                                     detections deadline, so a drone without its
-//                                     detector still gets states)
+//                                     on odometry too while no frame came within three
+//                                     frame periods, so a drone without its detector
+//                                     still gets states, well within the avoidance's
+//                                     200 ms deadline)
 // Only its own drone's topics: a drone knows of the others only through its camera.
 //
 // Threads: DDS callbacks only push the sample (or the event) into one bounded queue; one
@@ -66,9 +67,9 @@ constexpr const char* kHelp =
     "         rt/<drone>/cmd_velocity (geometry_msgs/TwistStamped, world axes; control QoS)\n"
     "  writes rt/<drone>/relative_states (orcamesh_msgs/RelativeStates; control QoS) after every applied\n"
     "         detection frame and odometry sample (--states-on inputs), or after every applied frame only\n"
-    "         (--states-on frames; on odometry too while no frame was applied within --detections-deadline:\n"
-    "         the avoidance decides on each, so this sets the command rate, 90 or 30 Hz, and a third of\n"
-    "         the control path's DDS traffic for many drones on one machine)\n"
+    "         (--states-on frames; on odometry too while no frame was applied within three frame periods):\n"
+    "         the avoidance decides on each, so this sets the rate of relative_states, cmd_velocity and\n"
+    "         avoidance/status, 90 or 30 Hz each\n"
     "Deadline misses: odometry -> relative_states are withheld until odometry returns (avoidance then\n"
     "  hovers on its own deadline); detections -> tracks coast and are dropped after drop_after_s;\n"
     "  cmd_velocity -> none (the model assumes hover after command_timeout_s). All counted.\n"
@@ -214,9 +215,12 @@ int main(int argc, char** argv) {
     bool odometry_lost = false;
     const bool states_on_frames = states_on == "frames";
     std::optional<std::chrono::steady_clock::time_point> last_frame_applied;
+    // Frames count as missing after three frame periods (0.1 s at 30 Hz): soon enough that the
+    // avoidance's 200 ms relative_states deadline does not fire when the detector drops out.
+    const double frames_missing_after_s = 3.0 / setup.scenario.camera.rate_hz;
     auto frames_missing = [&] {
       return !last_frame_applied || std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                                  *last_frame_applied).count() > detections_deadline_s;
+                                                                  *last_frame_applied).count() > frames_missing_after_s;
     };
     std::uint64_t published_on_odometry = 0;
     std::uint64_t published = 0, publish_failures = 0, withheld = 0, odometry_misses = 0, detection_misses = 0,

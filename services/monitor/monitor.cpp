@@ -431,8 +431,10 @@ int main(int argc, char** argv) {
   app.add_option("--expect", expectations_text, "PATTERN=HZ: with --once, exit 4 unless matching topics run at HZ");
   app.add_option("--rate-tolerance", tolerance, "relative tolerance of --expect")->capture_default_str();
   app.add_option("--stalls", stalls_path,
-                 "machine stalls, one 'start_s end_s' line each (machine_stall_probe --out): --expect judges "
-                 "rates over the time outside them");
+                 "machine stalls, one 'start_s end_s' line each (machine_stall_probe --out), read at the report: "
+                 "an --expect topic passes when the range from its mean rate to its rate outside them meets the "
+                 "tolerance band")
+      ->check(CLI::ExistingFile);
   app.add_flag("--no-subscribe", no_subscribe, "discovery only: do not subscribe to data topics");
   CLI11_PARSE(app, argc, argv);
 

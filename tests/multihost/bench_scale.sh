@@ -79,7 +79,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     for ((k = 1; k <= n; k++)); do observe+=(--observe "drone$k"); done
     # When the machine itself stops (a SCHED_FIFO 99 thread's late wake-ups), so the frames
     # those stalls hit can be told apart (tests/pipeline/machine_stall_probe.cpp).
-    mh_stall_probe 16
+    mh_stall_probe $((4 + 10 + 5))  # the observers' warm-up + window, and their start-up
     netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
       --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup 4 --duration 10 \

@@ -119,6 +119,7 @@ mh_monitor() {
 # taking its cores away; tests/pipeline/machine_stall_probe.cpp). They go to $MH_RUN/stalls.txt
 # as they end, for the monitor's --stalls; mh_stall_probe_wait prints the probe's summary.
 mh_stall_probe() {
+  [ -x "$MH_BUILD/tests/pipeline/machine_stall_probe" ] || { echo "FAIL: machine_stall_probe is not built"; exit 1; }
   : >"$MH_RUN/stalls.txt"
   "$MH_BUILD/tests/pipeline/machine_stall_probe" --duration "$1" --threshold-ms 5 --out "$MH_RUN/stalls.txt" \
     >"$MH_RUN/stall_probe.txt" 2>&1 &
@@ -126,6 +127,7 @@ mh_stall_probe() {
 }
 mh_stall_probe_wait() {
   [ -n "${MH_PROBE_PID:-}" ] && wait "$MH_PROBE_PID"
+  MH_PROBE_PID=""
   cat "$MH_RUN/stall_probe.txt"
 }
 
@@ -155,6 +157,11 @@ mh_status() {
 # the namespaces (which kills anything left inside). Idempotent.
 mh_stop_all() {
   local label pid t
+  if [ -n "${MH_PROBE_PID:-}" ]; then  # an interrupted test: the probe would run to its end
+    kill -TERM "$MH_PROBE_PID" 2>/dev/null
+    wait "$MH_PROBE_PID" 2>/dev/null
+    MH_PROBE_PID=""
+  fi
   for label in "${!MH_LAUNCHER_PID[@]}"; do
     kill -TERM "${MH_LAUNCHER_PID[$label]}" 2>/dev/null
   done
@@ -178,6 +185,10 @@ mh_no_process_left() {
       left=1
     fi
   done
+  if pgrep -f "machine_stall_probe .*$MH_RUN/" >/dev/null; then
+    echo "still running: the machine stall probe of $MH_RUN" >&2
+    left=1
+  fi
   [ "$left" -eq 0 ]
 }
 

@@ -508,18 +508,21 @@ int policy_of_this_thread(int* priority) {
 
 TEST(Realtime, PrioritiesOutsideTheRangeAreRefusedAndLeaveTheThreadAlone) {
   std::thread([] {
+    int prio_before = -1, prio = -1;
+    const int before = policy_of_this_thread(&prio_before);
     EXPECT_NE(make_thread_realtime(0), "");
     EXPECT_NE(make_thread_realtime(kMaxRtPriority + 1), "");
-    int prio = -1;
-    EXPECT_EQ(policy_of_this_thread(&prio), SCHED_OTHER);
+    EXPECT_EQ(policy_of_this_thread(&prio), before);
+    EXPECT_EQ(prio, prio_before);
   }).join();
 }
 
 TEST(Realtime, WhenGrantedTheThreadAndThreadsItCreatesRunFifo_OtherwiseItSaysWhyAndStaysTimeShared) {
   // On its own thread, so the test process itself stays time-shared.
   std::thread([] {
+    int prio_before = -1, prio = -1;
+    const int before = policy_of_this_thread(&prio_before);
     const std::string why = make_thread_realtime(7);
-    int prio = -1;
     if (why.empty()) {
       EXPECT_EQ(policy_of_this_thread(&prio), SCHED_FIFO);
       EXPECT_EQ(prio, 7);
@@ -528,7 +531,8 @@ TEST(Realtime, WhenGrantedTheThreadAndThreadsItCreatesRunFifo_OtherwiseItSaysWhy
       EXPECT_EQ(child_policy, SCHED_FIFO);
       EXPECT_EQ(child_prio, 7);
     } else {
-      EXPECT_EQ(policy_of_this_thread(&prio), SCHED_OTHER) << why;  // refused: unchanged
+      EXPECT_EQ(policy_of_this_thread(&prio), before) << why;  // refused: unchanged
+      EXPECT_EQ(prio, prio_before);
       EXPECT_FALSE(apply_rt_priority(7, "mesh_unit_test"));
     }
     EXPECT_FALSE(apply_rt_priority(0, "mesh_unit_test"));  // 0: nothing asked, nothing done

@@ -14,6 +14,7 @@ std::vector<Stall> read_stalls(const std::string& path) {
   std::vector<Stall> out;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
+    if (in.eof()) break;  // a last line without its newline: the probe is still writing it
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::istringstream fields(line);
     Stall s;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -11,7 +13,7 @@ namespace orcamesh::observe {
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -22,6 +24,13 @@ TEST(ReadStalls, ReadsTheProbesLinesAndSkipsBlankOnes) {
   ASSERT_EQ(v.size(), 2u);
   EXPECT_DOUBLE_EQ(v[0].start_s, 1000.25);
   EXPECT_DOUBLE_EQ(v[1].end_s, 1001.4);
+}
+
+TEST(ReadStalls, ALastLineWithoutItsNewlineIsSkipped) {
+  const auto path = write_temp("stalls_partial.txt", "1000.0 1000.5\n1001.0 100");  // being written
+  const std::vector<Stall> v = read_stalls(path);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_DOUBLE_EQ(v[0].end_s, 1000.5);
 }
 
 TEST(ReadStalls, AnEmptyFileIsNoStalls) { EXPECT_TRUE(read_stalls(write_temp("stalls_empty.txt", "")).empty()); }

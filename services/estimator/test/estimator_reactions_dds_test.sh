@@ -9,7 +9,7 @@
 #   D: detections lost -> states keep coming, drone2 coasts, and is dropped after drop_after_s
 # STATES_ON (4th argument, default inputs) is the estimator's --states-on: inputs publishes after
 # every frame and odometry sample (30 + 60 Hz), frames after every frame only (30 Hz), and on
-# odometry while no frame came within the detections deadline (D: 60 Hz again).
+# odometry while no frame came within three frame periods (D: 60 Hz again).
 set -euo pipefail
 estimator=$1
 peer=$2
@@ -32,7 +32,7 @@ field() { grep "^phase $1 " "$out/peer.out" | sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p
 check "estimator exit code" 0 0 "$est_rc"
 if [ "$states_on" = frames ]; then
   check "A: states (30 Hz, frames only, for 1.6 s)" 25 70 "$(field A states)"
-  check "C: states after odometry is back (30 Hz)" 10 75 "$(field C states)"
+  check "C: states after odometry is back (30 Hz)" 10 35 "$(field C states)"
   check "estimator: states published on odometry (frames missing: D, and before the first frame)" 150 320 \
     "$(sed -n 's/.*published_on_odometry=\([0-9]*\).*/\1/p' "$out/est.out")"
 else
