@@ -122,10 +122,8 @@ services:
       - --rt-priority
       - ${ORCAMESH_SIM_RT_PRIORITY:-20}
     # The world never waits for a CPU: the simulator runs ahead of the services under test on a
-    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20 and 19; they sleep
-    # between ticks and use a few percent of a core), its Fast DDS threads, which take the drones'
-    # commands in, at 11 (above the drones' control path at 10: actuation is never starved by
-    # perception), all of it at nice -5 when time-shared; both need CAP_SYS_NICE,
+    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
+    # ticks and use a few percent of a core), the rest of it at nice -5; both need CAP_SYS_NICE,
     # and without it (or where the container runtime gives no real-time budget) the simulator
     # says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
     cap_add: [SYS_NICE]

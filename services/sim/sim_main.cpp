@@ -23,8 +23,7 @@
 // before a slip is older by the slip, as it is).
 //
 // Threads: the physics thread steps the world, samples odometry and mocap and renders each
-// camera's frame at its tick (optionally SCHED_FIFO, --rt-priority P; Fast DDS's threads, which
-// take the commands in, at P - 9, above the drones' control path at 10); a sensor thread does every
+// camera's frame at its tick (optionally SCHED_FIFO, --rt-priority); a sensor thread does every
 // DDS write of them, so that DDS never holds the world's clock. It sends each sensor's newest
 // sample (older unwritten ones are dropped and counted, as a sensor driver drops what it could
 // not send); stamps are the measurement times.
@@ -165,11 +164,11 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   app.add_option("--rt-priority", rt_priority,
                  "real-time priority (SCHED_FIFO, 1..98) of the physics thread and, one below it (at least 1), the "
-                 "sensor thread (every DDS write of the world's sensors), and P - 9 (at least 1) for Fast DDS's "
-                 "threads, which receive the commands; 0 (default) leaves them time-shared. They sleep between ticks "
-                 "and use a few percent of a core, so the world keeps its clock and takes every command however "
-                 "busy the services under test are (ignored above rate factor 1, where the world is busy by "
-                 "design). Needs CAP_SYS_NICE; without it the simulator says so and runs time-shared")
+                 "sensor thread (every DDS write of the world's sensors); 0 (default) leaves them time-shared. They sleep between ticks and use a few percent of "
+                 "a core, so the world keeps its clock however busy the services under test are (ignored above rate "
+                 "factor 1, where the world is busy by design). Set after the DDS "
+                 "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE; without it "
+                 "the simulator says so and runs time-shared")
       ->check(CLI::Range(0, 98));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
@@ -196,11 +195,6 @@ int main(int argc, char** argv) {
 
     mesh::MeshConfig cfg = mesh_options.resolve();
     cfg.drone = std::string(mesh::topics::world);
-    // Fast DDS's threads of the simulator receive the commands: they are the vehicles'
-    // actuation, so they must not wait behind the control path's real-time threads (priority
-    // 10 in drone.yaml). They inherit this thread's priority, P - 9 (11 for 20); the physics
-    // thread (this one) is raised to P once the world starts.
-    if (rt_priority > 0) make_realtime(std::max(1, rt_priority - 9), "DDS");
     mesh::Participant participant(cfg, "sim");
 
     const std::size_t n = w.size();

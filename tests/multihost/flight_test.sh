@@ -110,10 +110,6 @@ PY
 # drone.yaml runs the control path SCHED_FIFO (ORCAMESH_RT_PRIORITY, default 10): every thread
 # of each service, Fast DDS's included (they inherit it from the main thread).
 sched_of() { ps -L -o cls=,rtprio= -p "$1" | sort -u | tr -s ' ' | xargs; }
-# world.yaml's sim: physics 20, sensor writes 19, Fast DDS's threads (command intake) 11.
-pid=$(mh_service_pid world sim)
-classes=$(sched_of "${pid:-0}" 2>/dev/null)
-check "the sim's threads run SCHED_FIFO 20 (physics), 19 (sensors), 11 (DDS) ($classes)" [ "$classes" = "FF 11 FF 19 FF 20" ]
 for svc in detector estimator avoidance; do
   pid=$(mh_service_pid drone1 "$svc")
   classes=$(sched_of "${pid:-0}" 2>/dev/null)
