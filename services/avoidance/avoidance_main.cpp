@@ -9,8 +9,12 @@
 //          rt/<drone>/avoidance/status    orcamesh_msgs/AvoidanceStatus status per update
 // Only this drone's own topics: a drone knows of others only through its camera.
 //
-// When it decides: on every relative-states sample, and, when none arrives for 1.5 control
-// periods, on its own (so that a dead estimator turns into hover commands, not silence).
+// When it decides: on every relative-states sample, and, when none arrives for 0.15 s, on its
+// own (so that a dead estimator turns into hover commands, not silence). 0.15 s is after the
+// estimator's own fallback (with --states-on frames it publishes on odometry once no frame came
+// for three frame periods, 0.1 s at 30 Hz) and before the relative_states deadline (0.2 s):
+// a frame that is merely late does not cause a second decision, and at 30 Hz states one
+// period and a half (the threshold until then) was within the jitter of a busy machine.
 // Its clock is the newest input stamp plus the steady time elapsed since it arrived, so the
 // same core runs on wall-time stamps here and on simulated time in the trial runner.
 // Deadline misses (reactions, all by the core's stamp checks, see avoidance.hpp):
@@ -39,6 +43,9 @@ using orcamesh::geometry::Quat;
 using orcamesh::geometry::Vec3;
 
 namespace {
+
+// With no relative state for this long the service decides on its own (see the header).
+constexpr double kDecideAloneAfter_s = 0.15;
 
 using OdomT = nav_msgs::msg::OdometryPubSubType;
 using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
@@ -198,7 +205,7 @@ int main(int argc, char** argv) {
         }
       }
       const auto steady_now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(steady_now - last_decision).count() > 1.5 * period_s) decide = true;
+      if (std::chrono::duration<double>(steady_now - last_decision).count() > kDecideAloneAfter_s) decide = true;
       const std::optional<double> now_s = clock.now();
       if (!decide || !now_s) continue;
       last_decision = steady_now;
