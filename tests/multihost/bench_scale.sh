@@ -141,7 +141,7 @@ det_ms = sorted(det_ms)[len(det_ms) // 2] if det_ms else float("nan")
 rates_ok = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det)
 realtime = rates_ok and cmd_p99 < 33 and cmd_med <= det_ms + 2.0
 # The same targets over the frames no machine stall touched: what the mesh does when the
-# machine runs it (the stalls stop every process at once; no scheduling of ours can avoid them).
+# machine runs it (a stalled core runs nothing, whatever its priority; no scheduling of ours can avoid it).
 realtime_clear = rates_ok and clear_n > 0 and clear_p99 < 33 and clear_med <= det_ms + 2.0
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
       f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}, "

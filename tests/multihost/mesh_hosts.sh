@@ -115,8 +115,9 @@ mh_monitor() {
 }
 
 # mh_stall_probe SECONDS: watches the machine itself for SECONDS in the background: a SCHED_FIFO
-# 99 thread's wake-ups 5 ms or more late are stalls of the whole machine (on a VM, the host
-# taking its cores away; tests/pipeline/machine_stall_probe.cpp). They go to $MH_RUN/stalls.txt
+# 99 thread's wake-ups 5 ms or more late are stalls of the core it runs on (on a VM, the host
+# taking it away; here 60 % of such time both cores stop at once; see
+# common/observe/include/orcamesh/observe/stalls.hpp). They go to $MH_RUN/stalls.txt
 # as they end, for the monitor's --stalls; mh_stall_probe_wait prints the probe's summary.
 mh_stall_probe() {
   [ -x "$MH_BUILD/tests/pipeline/machine_stall_probe" ] || { echo "FAIL: machine_stall_probe is not built"; exit 1; }

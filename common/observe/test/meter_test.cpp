@@ -143,6 +143,13 @@ MeterSnapshot thirty_hz_with_gap(double gap_from_s, double gap_s) {
   return m.snapshot(1008.0);
 }
 
+// The one verdict for a drone1 camera stream expected at 30 Hz +-10 %.
+RateVerdict judge_camera(const MeterSnapshot& s, const std::vector<Stall>& stalls) {
+  const auto v = check_rates({{"rt/drone1/camera/image", s}}, {parse_rate_expectation("camera/image=30")}, 0.1, stalls);
+  EXPECT_EQ(v.size(), 1u);
+  return v.at(0);
+}
+
 TEST(CheckRates, GivenAMachineStallWhenTheStreamStopsInItThenTheRateOutsideTheStallIsJudged) {
   // GIVEN the 1.4 s stop of every stream that a CI machine's stall caused (mean 25 Hz)
   const MeterSnapshot s = thirty_hz_with_gap(3.0, 1.4);
@@ -165,12 +172,10 @@ TEST(CheckRates, GivenAMachineStallWhenTheStreamStopsInItThenTheRateOutsideTheSt
 TEST(CheckRates, AStallAtAnotherTimeDoesNotExcuseAGap) {
   const MeterSnapshot s = thirty_hz_with_gap(3.0, 1.4);
   // The stall is real but outside the stream's span: the gap stays unexplained.
-  const auto v = check_rates({{"rt/drone1/camera/image", s}}, {parse_rate_expectation("camera/image=30")}, 0.1,
-                             {{990.0, 991.4}});
-  ASSERT_EQ(v.size(), 1u);
-  EXPECT_FALSE(v[0].ok);
-  EXPECT_EQ(v[0].stalled_s, 0.0);
-  EXPECT_EQ(v[0].why, "too slow");
+  const RateVerdict v = judge_camera(s, {{990.0, 991.4}});
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.stalled_s, 0.0);
+  EXPECT_EQ(v.why, "too slow");
 }
 
 TEST(CheckRates, GivenStallsTheSourceMadeUpWhenTheMeanIsNominalThenItPasses) {
@@ -203,12 +208,10 @@ TEST(CheckRates, GivenStallsAStreamTooFastCountingThemOrTooSlowOutsideThemFails)
 
 TEST(CheckRates, AMachineStalledForMoreThanAQuarterOfTheSpanFailsTheCheck) {
   const MeterSnapshot s = thirty_hz_with_gap(2.0, 2.5);
-  const auto v = check_rates({{"rt/drone1/camera/image", s}}, {parse_rate_expectation("camera/image=30")}, 0.1,
-                             {{1002.0, 1004.5}});
-  ASSERT_EQ(v.size(), 1u);
-  EXPECT_FALSE(v[0].ok);
-  EXPECT_FALSE(v[0].outside_stalls_hz);
-  EXPECT_NEAR(v[0].stalled_s, 2.5, 1e-9);
+  const RateVerdict v = judge_camera(s, {{1002.0, 1004.5}});
+  EXPECT_FALSE(v.ok);
+  EXPECT_FALSE(v.outside_stalls_hz);
+  EXPECT_NEAR(v.stalled_s, 2.5, 1e-9);
 }
 
 }  // namespace
