@@ -1,0 +1,141 @@
+#include "orcamesh/node/avoidance_node.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+namespace orcamesh::node {
+
+namespace {
+std::size_t index(AvoidanceInput input) { return static_cast<std::size_t>(input); }
+}  // namespace
+
+void AvoidanceNodeParams::validate() const {
+  core.validate();
+  timing.validate();
+  if (!(timing.decide_alone_after_s < core.relative_deadline_s)) {
+    throw std::invalid_argument(
+        "AvoidanceNodeParams.timing.decide_alone_after_s: must be below core.relative_deadline_s (the node "
+        "decides before its states go stale)");
+  }
+}
+
+AvoidanceNode::AvoidanceNode(AvoidanceNodeParams params)
+    : params_((params.validate(), std::move(params))), core_(params_.core) {}
+
+double AvoidanceNode::clock(double now_s) {
+  if (!now_s_ || now_s > *now_s_) now_s_ = now_s;
+  if (!first_input_s_) first_input_s_ = *now_s_;
+  return *now_s_;
+}
+
+bool AvoidanceNode::stamp_ok(double stamp_s, double now_s) {
+  switch (timing::check_stamp(stamp_s, now_s, params_.timing.max_stamp_ahead_s, params_.timing.max_stamp_age_s)) {
+    case timing::StampCheck::kOk: return true;
+    case timing::StampCheck::kAhead: ++counters_.dropped_stamp_ahead; return false;
+    case timing::StampCheck::kTooOld:
+    case timing::StampCheck::kNotFinite: ++counters_.dropped_stamp_old; return false;
+  }
+  return false;
+}
+
+bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now_s) {
+  const double now = clock(now_s);
+  if (!stamp_ok(own.stamp_s, now)) return false;
+  if (!core_.on_odometry(own)) {
+    ++counters_.dropped_by_core;
+    return false;
+  }
+  arrived_s_[index(AvoidanceInput::kOdometry)] = now;
+  track_lost(now);
+  return true;
+}
+
+bool AvoidanceNode::on_preferred(const avoidance::VelocitySample& preferred, double now_s) {
+  const double now = clock(now_s);
+  if (!stamp_ok(preferred.stamp_s, now)) return false;
+  if (!core_.on_preferred(preferred)) {
+    ++counters_.dropped_by_core;
+    return false;
+  }
+  arrived_s_[index(AvoidanceInput::kPreferred)] = now;
+  track_lost(now);
+  return true;
+}
+
+std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance::RelativeStates& states,
+                                                                 double now_s) {
+  const double now = clock(now_s);
+  if (!stamp_ok(states.stamp_s, now)) return std::nullopt;
+  if (!core_.on_relative_states(states)) {
+    ++counters_.dropped_by_core;
+    return std::nullopt;
+  }
+  arrived_s_[index(AvoidanceInput::kRelativeStates)] = now;
+  track_lost(now);
+  ++counters_.decisions_on_states;
+  return decide(DecisionCause::kRelativeStates, now);
+}
+
+std::optional<double> AvoidanceNode::next_decision_due_s() const {
+  if (!first_input_s_) return std::nullopt;
+  return last_decision_s_.value_or(*first_input_s_) + params_.timing.decide_alone_after_s;
+}
+
+std::optional<AvoidanceOutput> AvoidanceNode::poll(double now_s) {
+  const double now = clock(now_s);
+  track_lost(now);
+  const std::optional<double> due = next_decision_due_s();
+  if (!due || now < *due) return std::nullopt;
+  ++counters_.decisions_alone;
+  return decide(DecisionCause::kAlone, now);
+}
+
+AvoidanceOutput AvoidanceNode::decide(DecisionCause cause, double now_s) {
+  last_decision_s_ = now_s;
+  AvoidanceOutput out;
+  out.cause = cause;
+  out.decision = core_.update(now_s);
+  return out;
+}
+
+void AvoidanceNode::track_lost(double now_s) {
+  for (AvoidanceInput input : {AvoidanceInput::kOdometry, AvoidanceInput::kPreferred, AvoidanceInput::kRelativeStates}) {
+    const std::size_t k = index(input);
+    // Never seen counts as lost only once the node has run for a deadline (start-up order).
+    const double since = arrived_s_[k] ? *arrived_s_[k] : first_input_s_.value_or(now_s);
+    const bool lost = now_s - since > params_.timing.control_deadline_s;
+    if (lost != lost_[k]) {
+      lost_[k] = lost;
+      if (lost) ++counters_.lost_episodes;
+      changes_.push_back({input, lost});
+    }
+  }
+}
+
+std::vector<InputChange> AvoidanceNode::take_input_changes() { return std::exchange(changes_, {}); }
+
+AvoidanceNodeCounters AvoidanceNode::counters() const {
+  AvoidanceNodeCounters c = counters_;
+  c.core = core_.counters();
+  return c;
+}
+
+const char* to_string(AvoidanceInput input) {
+  switch (input) {
+    case AvoidanceInput::kOdometry: return "odometry";
+    case AvoidanceInput::kPreferred: return "preferred_velocity";
+    case AvoidanceInput::kRelativeStates: return "relative_states";
+  }
+  return "?";
+}
+
+const char* to_string(DecisionCause cause) {
+  switch (cause) {
+    case DecisionCause::kRelativeStates: return "relative_states";
+    case DecisionCause::kAlone: return "alone";
+  }
+  return "?";
+}
+
+}  // namespace orcamesh::node

@@ -1,0 +1,51 @@
+#include "orcamesh/node/detector_node.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace orcamesh::node {
+
+void DetectorNodeParams::validate() const {
+  core.validate();
+  timing.validate();
+  if (!std::isfinite(max_image_age_s) || max_image_age_s <= 0.0 || max_image_age_s > timing.max_stamp_age_s) {
+    throw std::invalid_argument("DetectorNodeParams.max_image_age_s: must be in (0, timing.max_stamp_age_s]");
+  }
+  if (!std::isfinite(gap_reset_s) || gap_reset_s <= 0.0) {
+    throw std::invalid_argument("DetectorNodeParams.gap_reset_s: must be finite and > 0");
+  }
+}
+
+DetectorNode::DetectorNode(DetectorNodeParams params)
+    : params_((params.validate(), std::move(params))), detector_(params_.core) {}
+
+std::optional<vision::DetectionFrame> DetectorNode::on_image(const cv::Mat& grey, double stamp_s, double now_s) {
+  ++counters_.images_in;
+  switch (timing::check_stamp(stamp_s, now_s, params_.timing.max_stamp_ahead_s, params_.max_image_age_s)) {
+    case timing::StampCheck::kOk: break;
+    case timing::StampCheck::kAhead: ++counters_.skipped_stamp_ahead; return std::nullopt;
+    case timing::StampCheck::kTooOld:
+    case timing::StampCheck::kNotFinite: ++counters_.skipped_too_old; return std::nullopt;
+  }
+  if (last_stamp_s_ && stamp_s <= *last_stamp_s_) {
+    ++counters_.skipped_out_of_order;
+    return std::nullopt;
+  }
+  if (last_stamp_s_ && stamp_s - *last_stamp_s_ > params_.gap_reset_s) {
+    detector_.reset_tracking();
+    ++counters_.tracking_resets;
+  }
+  last_stamp_s_ = stamp_s;
+  vision::DetectionFrame f = detector_.detect(grey, stamp_s);
+  if (f.status != vision::FrameStatus::kOk) {
+    ++counters_.bad_images;
+    return std::nullopt;
+  }
+  ++counters_.detected;
+  counters_.detections += f.detections.size();
+  ++(f.search == vision::SearchMode::kWindows ? counters_.window_searches : counters_.full_frame_searches);
+  return f;
+}
+
+}  // namespace orcamesh::node
