@@ -41,6 +41,7 @@ bool AvoidanceNode::stamp_ok(double stamp_s, double now_s) {
 
 bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now_s) {
   const double now = clock(now_s);
+  ++counters_.odometry_in;
   if (!stamp_ok(own.stamp_s, now)) return false;
   if (!core_.on_odometry(own)) {
     ++counters_.dropped_by_core;
@@ -53,6 +54,7 @@ bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now
 
 bool AvoidanceNode::on_preferred(const avoidance::VelocitySample& preferred, double now_s) {
   const double now = clock(now_s);
+  ++counters_.preferred_in;
   if (!stamp_ok(preferred.stamp_s, now)) return false;
   if (!core_.on_preferred(preferred)) {
     ++counters_.dropped_by_core;
@@ -66,6 +68,7 @@ bool AvoidanceNode::on_preferred(const avoidance::VelocitySample& preferred, dou
 std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance::RelativeStates& states,
                                                                  double now_s) {
   const double now = clock(now_s);
+  ++counters_.states_in;
   if (!stamp_ok(states.stamp_s, now)) return std::nullopt;
   if (!core_.on_relative_states(states)) {
     ++counters_.dropped_by_core;

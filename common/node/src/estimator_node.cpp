@@ -44,6 +44,7 @@ std::optional<EstimatorOutput> EstimatorNode::publish(PublishCause cause, double
 
 std::optional<EstimatorOutput> EstimatorNode::on_detections(const vision::DetectionFrame& frame, double now_s) {
   const double now = clock(now_s);
+  ++counters_.frames_in;
   std::optional<EstimatorOutput> out;
   if (stamp_ok(frame.stamp_s, now) && core_.add_detections(frame).frame == estimation::Outcome::kApplied) {
     frame_at_s_ = now;
@@ -55,6 +56,7 @@ std::optional<EstimatorOutput> EstimatorNode::on_detections(const vision::Detect
 
 std::optional<EstimatorOutput> EstimatorNode::on_odometry(const estimation::OdometrySample& s, double now_s) {
   const double now = clock(now_s);
+  ++counters_.odometry_in;
   std::optional<EstimatorOutput> out;
   if (stamp_ok(s.stamp_s, now)) {
     const estimation::Outcome o = core_.add_odometry(s);
@@ -72,6 +74,7 @@ std::optional<EstimatorOutput> EstimatorNode::on_odometry(const estimation::Odom
 
 void EstimatorNode::on_command(const estimation::CommandSample& c, double now_s) {
   const double now = clock(now_s);
+  ++counters_.commands_in;
   if (stamp_ok(c.stamp_s, now)) core_.add_command(c);
 }
 

@@ -63,6 +63,7 @@ struct AvoidanceOutput {
 
 /// Every count of the node, with the core's. Printed by the service as its final line.
 struct AvoidanceNodeCounters {
+  std::uint64_t odometry_in = 0, preferred_in = 0, states_in = 0;  ///< every call, taken or not
   std::uint64_t decisions_on_states = 0;  ///< one per accepted relative-states sample
   std::uint64_t decisions_alone = 0;      ///< poll() decisions
   std::uint64_t dropped_stamp_ahead = 0;  ///< any input, stamp too far ahead of the clock

@@ -56,6 +56,7 @@ struct EstimatorOutput {
 };
 
 struct EstimatorNodeCounters {
+  std::uint64_t frames_in = 0, odometry_in = 0, commands_in = 0;  ///< every call, taken or not
   std::uint64_t published_on_frames = 0;    ///< states returned after an applied frame
   std::uint64_t published_on_odometry = 0;  ///< states returned after an applied odometry sample
   std::uint64_t withheld = 0;               ///< would have been published, odometry lost
