@@ -1,13 +1,21 @@
 #include "orcamesh/scoring/logdb.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -36,7 +44,8 @@ CREATE TABLE correction(stamp_s REAL, drone TEXT, target TEXT, ux REAL, uy REAL,
                         push_y REAL, push_z REAL, in_vo INTEGER, active INTEGER, point_x REAL, point_y REAL,
                         point_z REAL, normal_x REAL, normal_y REAL, normal_z REAL);
 CREATE TABLE event(stamp_s REAL, drone TEXT, topic TEXT, kind TEXT, detail TEXT);
-CREATE TABLE drops(table_name TEXT PRIMARY KEY, accepted INTEGER, dropped INTEGER, written INTEGER);
+CREATE TABLE drops(table_name TEXT PRIMARY KEY, accepted INTEGER, dropped INTEGER, written INTEGER,
+                   write_failed INTEGER);
 )sql";
 
 constexpr const char* kInsert[kTables] = {
@@ -56,8 +65,10 @@ struct Db {
   Db(Db&& o) noexcept : db(o.db), path(std::move(o.path)) { o.db = nullptr; }
   Db& operator=(Db&&) = delete;
   Db(const Db&) = delete;
-  ~Db() {
-    if (db != nullptr) sqlite3_close(db);
+  ~Db() { close(); }
+  void close() {
+    if (db != nullptr) sqlite3_close(db);  // every statement is finalized: never SQLITE_BUSY
+    db = nullptr;
   }
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("logdb " + path + ": " + what + ": " + (db ? sqlite3_errmsg(db) : "no database"));
@@ -154,6 +165,78 @@ Db open_read(const std::string& path) {
   return db;
 }
 
+// Runs body inside BEGIN IMMEDIATE ... COMMIT (IMMEDIATE: the write lock is taken first, so
+// a lock held elsewhere is waited for by the busy timeout, never met halfway through). On any
+// failure the transaction is rolled back, so the next one starts clean; returns the error.
+template <class Body>
+std::optional<std::string> transaction(const Db& db, Body&& body) {
+  try {
+    // A ROLLBACK that failed last time leaves the transaction open: never build on it.
+    if (sqlite3_get_autocommit(db.db) == 0) db.exec("ROLLBACK");
+    db.exec("BEGIN IMMEDIATE");
+    body();  // its statements are finalized when it returns or throws
+    db.exec("COMMIT");
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    // SQLite may have rolled back already (SQLITE_FULL, SQLITE_IOERR, ...); if not, do it.
+    if (sqlite3_get_autocommit(db.db) == 0) sqlite3_exec(db.db, "ROLLBACK", nullptr, nullptr, nullptr);
+    return std::string(e.what());
+  }
+}
+
+void write_drops(const Db& db, const std::array<TableStats, kTables>& snap) {
+  Stmt drops(db, "INSERT OR REPLACE INTO drops VALUES(?,?,?,?,?)");
+  for (std::size_t k = 0; k < kTables; ++k) {
+    drops.text(kNames[k])
+        .integer(static_cast<long long>(snap[k].accepted))
+        .integer(static_cast<long long>(snap[k].dropped))
+        .integer(static_cast<long long>(snap[k].written))
+        .integer(static_cast<long long>(snap[k].write_failed));
+    drops.run(db);
+  }
+}
+
+// Creates `path` exclusively (O_EXCL: atomic, so two writers never share a file). Returns
+// false when it exists; throws on any other error.
+bool create_exclusive(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) return false;
+    throw std::runtime_error("logdb " + path + ": cannot create: " + std::strerror(errno));
+  }
+  ::close(fd);
+  return true;
+}
+
+void remove_database_files(const std::string& path, bool with_database) {
+  std::error_code ec;
+  if (with_database) std::filesystem::remove(path, ec);
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) std::filesystem::remove(path + suffix, ec);
+}
+
+// <dir>/<prefix><UTC yyyymmddTHHMMSS.mmm>Z_<pid>[_<n>].db, created exclusively.
+std::string create_unique(const UniqueFileIn& where) {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t secs = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm utc{};
+  gmtime_r(&secs, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", &utc);
+  char frac[8];
+  std::snprintf(frac, sizeof frac, ".%03dZ", static_cast<int>(ms));
+  const std::string base = (std::filesystem::path(where.dir) /
+                            (where.prefix + stamp + frac + "_" + std::to_string(::getpid())))
+                               .string();
+  for (int n = 1; n <= 10000; ++n) {
+    std::string path = base;
+    if (n > 1) path.append(1, '_').append(std::to_string(n));
+    path.append(".db");
+    if (create_exclusive(path)) return path;
+  }
+  throw std::runtime_error("logdb " + base + "*.db: 10000 names taken");
+}
+
 }  // namespace
 
 const char* table_name(std::size_t k) { return k < kTables ? kNames[k] : "?"; }
@@ -179,49 +262,125 @@ void WriterParams::validate() const {
   if (!std::isfinite(max_batch_delay_s) || max_batch_delay_s <= 0.0) {
     throw std::invalid_argument("WriterParams.max_batch_delay_s: must be finite and > 0");
   }
+  if (!std::isfinite(busy_timeout_s) || busy_timeout_s < 0.0 || busy_timeout_s > 600.0) {
+    throw std::invalid_argument("WriterParams.busy_timeout_s: must be finite, 0 to 600");
+  }
+  if (close_attempts < 1) throw std::invalid_argument("WriterParams.close_attempts: must be >= 1");
+  if (!std::isfinite(close_retry_delay_s) || close_retry_delay_s < 0.0) {
+    throw std::invalid_argument("WriterParams.close_retry_delay_s: must be finite and >= 0");
+  }
+}
+
+std::string to_string(const WriterCounters& c) {
+  std::ostringstream o;
+  for (std::size_t k = 0; k < kTables; ++k) {
+    const TableStats& t = c.tables[k];
+    o << kNames[k] << ":accepted=" << t.accepted << ",written=" << t.written << ",dropped=" << t.dropped
+      << ",write_failed=" << t.write_failed << ' ';
+  }
+  o << "transactions:committed=" << c.transactions_committed << ",failed=" << c.transactions_failed;
+  o << " closing_row:" << (!c.closed ? "open" : c.closing_row_written ? "written" : "NOT_WRITTEN");
+  o << " close_attempts=" << c.close_attempts;
+  if (!c.last_error.empty()) o << " last_error=\"" << c.last_error << '"';
+  return o.str();
 }
 
 struct LogWriter::Impl {
   Db db;
   WriterParams params;
-  mutable std::mutex mutex;
+  mutable std::mutex mutex;  // queue, counters, closing
   std::condition_variable wake;
   std::vector<Row> queue;
-  std::array<TableStats, kTables> stats{};
+  WriterCounters counters;
   bool closing = false;
-  bool closed = false;
+  std::mutex close_mutex;  // held through close(): a second call waits, then returns its result
+  std::optional<WriterCounters> closed_result;
   std::thread thread;
-  std::string error;  // first write error of the writer thread
+
+  // `path` was just created (empty) by us: writes the schema and metadata, starts the writer.
+  // On failure removes the file and throws.
+  void start(const std::string& path, const RunMetadata& meta) {
+    db.path = path;
+    try {
+      remove_database_files(path, false);  // a -wal or -shm of this name is a deleted run's
+      open(meta);
+    } catch (...) {
+      db.close();
+      remove_database_files(path, true);
+      throw;
+    }
+    queue.reserve(1024);
+    thread = std::thread([this] { loop(); });
+  }
+
+  void open(const RunMetadata& meta) {
+    const std::string& path = db.path;
+    if (sqlite3_open_v2(path.c_str(), &db.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+      db.fail("open");
+    }
+    sqlite3_busy_timeout(db.db, static_cast<int>(std::lround(params.busy_timeout_s * 1000.0)));
+    db.exec(kSchema);
+    const auto err = transaction(db, [&] {
+      Stmt run(db, "INSERT INTO run VALUES(?,?)");
+      const std::pair<const char*, std::string> kv[] = {{"scenario", meta.scenario},
+                                                        {"seed", std::to_string(meta.seed)},
+                                                        {"versions", meta.versions},
+                                                        {"notes", meta.notes},
+                                                        {"started_unix_s", std::to_string(unix_now())}};
+      for (const auto& [k, v] : kv) {
+        run.text(k).text(v);
+        run.run(db);
+      }
+      Stmt drone(db, "INSERT INTO drone VALUES(?,?,?)");
+      for (const auto& [name, shape] : meta.drones) {
+        drone.text(name).num(shape.radius_xy_m).num(shape.half_height_m);
+        drone.run(db);
+      }
+      write_drops(db, counters.tables);
+    });
+    if (err) throw std::runtime_error(*err);
+  }
+
+  // The current counts with `extra` rows of each table counted as written (what the file will
+  // say if the transaction being built commits).
+  std::array<TableStats, kTables> snapshot(const std::array<std::uint64_t, kTables>& extra) const {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::array<TableStats, kTables> snap = counters.tables;
+    for (std::size_t k = 0; k < kTables; ++k) snap[k].written += extra[k];
+    return snap;
+  }
+
+  // Records the outcome of one transaction holding n[k] rows of table k.
+  void account(const std::optional<std::string>& err, const std::array<std::uint64_t, kTables>& n) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!err) {
+      ++counters.transactions_committed;
+      for (std::size_t k = 0; k < kTables; ++k) counters.tables[k].written += n[k];
+    } else {
+      ++counters.transactions_failed;
+      counters.last_error = *err;
+      for (std::size_t k = 0; k < kTables; ++k) {
+        counters.tables[k].write_failed += n[k];
+        counters.tables[k].dropped += n[k];
+      }
+    }
+  }
 
   void write_batch(std::vector<Row>& batch) {
-    if (params.before_transaction) params.before_transaction();
-    std::array<std::uint64_t, kTables> written{};
-    db.exec("BEGIN");
-    {
+    std::array<std::uint64_t, kTables> n{};
+    for (const Row& r : batch) ++n[r.index()];
+    const auto err = transaction(db, [&] {
+      if (params.in_transaction) params.in_transaction();
       std::vector<std::unique_ptr<Stmt>> st;
       for (std::size_t k = 0; k < kTables; ++k) st.push_back(std::make_unique<Stmt>(db, kInsert[k]));
       for (Row& r : batch) {
         const std::size_t k = r.index();
         std::visit([&](const auto& row) { bind(*st[k], row); }, r);
         st[k]->run(db);
-        ++written[k];
       }
-      std::array<TableStats, kTables> snap;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        for (std::size_t k = 0; k < kTables; ++k) stats[k].written += written[k];
-        snap = stats;
-      }
-      Stmt drops(db, "INSERT OR REPLACE INTO drops VALUES(?,?,?,?)");
-      for (std::size_t k = 0; k < kTables; ++k) {
-        drops.text(kNames[k])
-            .integer(static_cast<long long>(snap[k].accepted))
-            .integer(static_cast<long long>(snap[k].dropped))
-            .integer(static_cast<long long>(snap[k].written));
-        drops.run(db);
-      }
-    }
-    db.exec("COMMIT");
+      write_drops(db, snapshot(n));
+    });
+    account(err, n);
     batch.clear();
   }
 
@@ -239,8 +398,10 @@ struct LogWriter::Impl {
       try {
         write_batch(batch);  // also when empty: keeps the drops table current
       } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error.empty()) error = e.what();
+        // Outside the transaction (bad_alloc): the batch is lost all the same. Count it.
+        std::array<std::uint64_t, kTables> n{};
+        for (const Row& r : batch) ++n[r.index()];
+        account(std::string(e.what()), n);
         batch.clear();
       }
       if (last) {
@@ -249,6 +410,33 @@ struct LogWriter::Impl {
       }
     }
   }
+
+  // The final counts and closed_unix_s in one transaction, retried; then the file is closed.
+  void write_closing_row() {
+    for (int attempt = 1; attempt <= params.close_attempts; ++attempt) {
+      if (attempt > 1) std::this_thread::sleep_for(std::chrono::duration<double>(params.close_retry_delay_s));
+      std::optional<std::string> err;
+      try {
+        err = transaction(db, [&] {
+          if (params.in_transaction) params.in_transaction();
+          write_drops(db, snapshot({}));
+          Stmt run(db, "INSERT OR REPLACE INTO run VALUES(?,?)");
+          run.text("closed_unix_s").text(std::to_string(unix_now()));
+          run.run(db);
+        });
+      } catch (const std::exception& e) {
+        err = e.what();
+      }
+      account(err, {});
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        counters.close_attempts = attempt;
+        counters.closing_row_written = !err;
+      }
+      if (!err) break;
+    }
+    db.close();  // checkpoints the WAL into the file when the disk has room (else the WAL stays)
+  }
 };
 
 LogWriter::LogWriter(const std::string& path, const RunMetadata& meta, WriterParams params)
@@ -256,53 +444,32 @@ LogWriter::LogWriter(const std::string& path, const RunMetadata& meta, WriterPar
   params.validate();
   impl_->params = std::move(params);
   impl_->db.path = path;
-  if (std::filesystem::exists(path)) {
+  if (!create_exclusive(path)) {
     throw std::runtime_error("logdb " + path + ": exists (one database per run; choose a new file)");
   }
-  if (sqlite3_open_v2(path.c_str(), &impl_->db.db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
-    impl_->db.fail("create");
-  }
-  impl_->db.exec(kSchema);
-  {
-    impl_->db.exec("BEGIN");
-    Stmt run(impl_->db, "INSERT INTO run VALUES(?,?)");
-    const std::pair<const char*, std::string> kv[] = {{"scenario", meta.scenario},
-                                                      {"seed", std::to_string(meta.seed)},
-                                                      {"versions", meta.versions},
-                                                      {"notes", meta.notes},
-                                                      {"started_unix_s", std::to_string(unix_now())}};
-    for (const auto& [k, v] : kv) {
-      run.text(k).text(v);
-      run.run(impl_->db);
-    }
-    Stmt drone(impl_->db, "INSERT INTO drone VALUES(?,?,?)");
-    for (const auto& [name, shape] : meta.drones) {
-      drone.text(name).num(shape.radius_xy_m).num(shape.half_height_m);
-      drone.run(impl_->db);
-    }
-    impl_->db.exec("COMMIT");
-  }
-  impl_->queue.reserve(1024);
-  impl_->thread = std::thread([this] { impl_->loop(); });
+  impl_->start(path, meta);
 }
 
-LogWriter::~LogWriter() {
-  try {
-    close();
-  } catch (...) {
-  }
+LogWriter::LogWriter(const UniqueFileIn& where, const RunMetadata& meta, WriterParams params)
+    : impl_(std::make_unique<Impl>()) {
+  params.validate();
+  impl_->params = std::move(params);
+  impl_->start(create_unique(where), meta);
 }
+
+LogWriter::~LogWriter() { close(); }
+
+const std::string& LogWriter::path() const { return impl_->db.path; }
 
 bool LogWriter::push(Row row) {
   const std::size_t k = row.index();
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     if (impl_->closing || impl_->queue.size() >= impl_->params.queue_capacity) {
-      ++impl_->stats[k].dropped;
+      ++impl_->counters.tables[k].dropped;
       return false;
     }
-    ++impl_->stats[k].accepted;
+    ++impl_->counters.tables[k].accepted;
     impl_->queue.push_back(std::move(row));
     if (impl_->queue.size() != 4096) return true;
   }
@@ -310,25 +477,28 @@ bool LogWriter::push(Row row) {
   return true;
 }
 
-void LogWriter::close() {
+WriterCounters LogWriter::close() {
+  std::lock_guard<std::mutex> close_lock(impl_->close_mutex);
+  if (impl_->closed_result) return *impl_->closed_result;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
-    if (impl_->closed) return;
-    impl_->closed = true;
     impl_->closing = true;
   }
   impl_->wake.notify_all();
   if (impl_->thread.joinable()) impl_->thread.join();
-  Stmt run(impl_->db, "INSERT OR REPLACE INTO run VALUES(?,?)");
-  run.text("closed_unix_s").text(std::to_string(unix_now()));
-  run.run(impl_->db);
-  if (!impl_->error.empty()) throw std::runtime_error(impl_->error);
+  impl_->write_closing_row();
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->counters.closed = true;
+  impl_->closed_result = impl_->counters;
+  return impl_->counters;
 }
 
-std::array<TableStats, kTables> LogWriter::stats() const {
+WriterCounters LogWriter::counters() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->stats;
+  return impl_->counters;
 }
+
+std::array<TableStats, kTables> LogWriter::stats() const { return counters().tables; }
 
 std::vector<std::pair<std::string, std::string>> load_run_metadata(const std::string& path) {
   const Db db = open_read(path);
@@ -340,13 +510,21 @@ std::vector<std::pair<std::string, std::string>> load_run_metadata(const std::st
 
 std::vector<std::pair<std::string, TableStats>> load_drops(const std::string& path) {
   const Db db = open_read(path);
+  bool has_write_failed = false;
+  {
+    Stmt cols(db, "SELECT name FROM pragma_table_info('drops')");
+    while (cols.next()) has_write_failed = has_write_failed || cols.col_text(0) == "write_failed";
+  }
   std::vector<std::pair<std::string, TableStats>> out;
-  Stmt q(db, "SELECT table_name, accepted, dropped, written FROM drops ORDER BY table_name");
+  Stmt q(db, has_write_failed
+                 ? "SELECT table_name, accepted, dropped, written, write_failed FROM drops ORDER BY table_name"
+                 : "SELECT table_name, accepted, dropped, written, 0 FROM drops ORDER BY table_name");
   while (q.next()) {
     TableStats s;
     s.accepted = static_cast<std::uint64_t>(q.col_int(1));
     s.dropped = static_cast<std::uint64_t>(q.col_int(2));
     s.written = static_cast<std::uint64_t>(q.col_int(3));
+    s.write_failed = static_cast<std::uint64_t>(q.col_int(4));
     out.emplace_back(q.col_text(0), s);
   }
   return out;

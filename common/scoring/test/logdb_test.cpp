@@ -2,12 +2,19 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <future>
 #include <limits>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -67,17 +74,50 @@ void log_head_on(LogWriter& w) {
   w.push(EventRow{2.0, "drone1", "preferred_velocity", "deadline_missed", "period 0.1 s"});
 }
 
+// Polls `done` every 5 ms for up to timeout_s; true when it became true.
+bool wait_until(const std::function<bool()>& done, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+MocapRow mocap(double t, const std::string& drone) {
+  return MocapRow{t, drone, Vec3(0.1 + t, 0.2, 2.0), Vec3(1.0, 0.0, 0.0), Quat::Identity()};
+}
+
+// A second SQLite connection to the writer's file (as the sqlite3 shell would be).
+struct OtherConnection {
+  sqlite3* db = nullptr;
+  explicit OtherConnection(const std::string& path, int busy_timeout_ms) {
+    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+    sqlite3_busy_timeout(db, busy_timeout_ms);
+  }
+  ~OtherConnection() { sqlite3_close(db); }
+  OtherConnection(const OtherConnection&) = delete;
+  OtherConnection& operator=(const OtherConnection&) = delete;
+  int exec(const char* sql) { return sqlite3_exec(db, sql, nullptr, nullptr, nullptr); }
+};
+
 TEST_F(LogDb, RoundTripGivesTheSameScoreAsTheSeriesItRecorded) {
   {
     LogWriter w(path("run.db"), meta());
     log_head_on(w);
-    w.close();
+    const WriterCounters c = w.close();
     const auto st = w.stats();
     EXPECT_EQ(st[0].written, 2u * 801u);  // mocap
     for (const TableStats& s : st) {
       EXPECT_EQ(s.dropped, 0u);
+      EXPECT_EQ(s.write_failed, 0u);
       EXPECT_EQ(s.accepted, s.written);
     }
+    EXPECT_TRUE(c.closed);
+    EXPECT_TRUE(c.closing_row_written);
+    EXPECT_EQ(c.close_attempts, 1);
+    EXPECT_EQ(c.transactions_failed, 0u);
+    EXPECT_TRUE(c.last_error.empty());
   }
   const TrialRecord rec = load_trial_record(path("run.db"));
   EXPECT_EQ(rec.scenario, "head_on.yaml");
@@ -116,7 +156,7 @@ TEST_F(LogDb, StuckDiskDropsAndCountsRowsButNeverBlocksPush) {
   WriterParams wp;
   wp.queue_capacity = 100;
   wp.max_batch_delay_s = 0.01;
-  wp.before_transaction = [&, released] {
+  wp.in_transaction = [&, released] {
     if (transactions++ == 0) released.wait();  // the first transaction hangs like a dead disk
   };
   LogWriter w(path("stuck.db"), meta(), wp);
@@ -139,6 +179,53 @@ TEST_F(LogDb, StuckDiskDropsAndCountsRowsButNeverBlocksPush) {
     EXPECT_EQ(s.accepted, 100u);
   }
   EXPECT_TRUE(found);
+}
+
+TEST_F(LogDb, AFailureInsideATransactionIsRolledBackCountedAndTheNextBatchIsWritten) {
+  // SQLite rolls a transaction back by itself on a full disk; a failure it leaves open (here
+  // the hook throws between BEGIN and COMMIT) must be rolled back by the writer, or every later
+  // BEGIN fails.
+  std::mutex m;
+  std::condition_variable cv;
+  int calls = 0;
+  bool holding = false, released = false;
+  WriterParams wp;
+  wp.max_batch_delay_s = 0.02;
+  wp.in_transaction = [&] {
+    std::unique_lock<std::mutex> lock(m);
+    const int i = ++calls;
+    if (i == 3) {  // hold this (empty) transaction while the test queues the batch of call 4
+      holding = true;
+      cv.notify_all();
+      cv.wait(lock, [&] { return released; });
+    }
+    if (i == 4) throw std::runtime_error("injected failure");
+  };
+  LogWriter w(path("fail.db"), meta(), wp);
+  {
+    std::unique_lock<std::mutex> lock(m);
+    cv.wait(lock, [&] { return holding; });
+  }
+  for (int k = 0; k < 100; ++k) w.push(mocap(k * 0.01, "lost"));
+  {
+    std::lock_guard<std::mutex> lock(m);
+    released = true;
+  }
+  cv.notify_all();
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 100u; }, 5.0)) << to_string(w.counters());
+  for (int k = 0; k < 50; ++k) w.push(mocap(1.0 + k * 0.01, "drone1"));
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0)) << to_string(w.counters());
+  const WriterCounters c = w.close();
+  EXPECT_TRUE(c.closing_row_written) << to_string(c);
+  EXPECT_EQ(c.transactions_failed, 1u);
+  EXPECT_NE(c.last_error.find("injected failure"), std::string::npos);
+  EXPECT_EQ(c.tables[0].accepted, 150u);
+  EXPECT_EQ(c.tables[0].written, 50u);
+  EXPECT_EQ(c.tables[0].write_failed, 100u);
+  EXPECT_EQ(c.tables[0].dropped, 100u);
+  const TrialRecord rec = load_trial_record(path("fail.db"));
+  EXPECT_EQ(rec.drone("drone1").truth.samples().size(), 50u);
+  for (const DroneRecord& d : rec.drones) EXPECT_NE(d.name, "lost");
 }
 
 TEST_F(LogDb, ExistingFileIsRefusedOneDatabasePerRun) {
@@ -166,7 +253,136 @@ TEST_F(LogDb, BadWriterParamsThrow) {
   WriterParams wp;
   wp.queue_capacity = 0;
   EXPECT_THROW(LogWriter(path("b.db"), meta(), wp), std::invalid_argument);
+  wp = {};
+  wp.busy_timeout_s = -1.0;
+  EXPECT_THROW(wp.validate(), std::invalid_argument);
+  wp = {};
+  wp.close_attempts = 0;
+  EXPECT_THROW(wp.validate(), std::invalid_argument);
+  wp = {};
+  wp.close_retry_delay_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(wp.validate(), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path("b.db")));
   EXPECT_STREQ(table_name(2), "relative_state");
+}
+
+TEST_F(LogDb, CountersArePrintedAsOneLineOfTokensInTheDocumentedOrder) {
+  WriterCounters c;
+  c.tables[0] = TableStats{10, 3, 8, 2};
+  c.transactions_committed = 4;
+  c.transactions_failed = 1;
+  EXPECT_EQ(to_string(c),
+            "mocap:accepted=10,written=8,dropped=3,write_failed=2 "
+            "detection:accepted=0,written=0,dropped=0,write_failed=0 "
+            "relative_state:accepted=0,written=0,dropped=0,write_failed=0 "
+            "velocity:accepted=0,written=0,dropped=0,write_failed=0 "
+            "avoidance:accepted=0,written=0,dropped=0,write_failed=0 "
+            "correction:accepted=0,written=0,dropped=0,write_failed=0 "
+            "event:accepted=0,written=0,dropped=0,write_failed=0 "
+            "transactions:committed=4,failed=1 closing_row:open close_attempts=0");
+  c.closed = true;
+  c.close_attempts = 5;
+  c.last_error = "database or disk is full";
+  EXPECT_NE(to_string(c).find(" closing_row:NOT_WRITTEN close_attempts=5 last_error=\"database or disk is full\""),
+            std::string::npos);
+  c.closing_row_written = true;
+  EXPECT_NE(to_string(c).find(" closing_row:written "), std::string::npos);
+}
+
+TEST_F(LogDb, WritersOpenedInTheSameSecondInOneFolderGetDistinctFiles) {
+  std::vector<std::unique_ptr<LogWriter>> writers;
+  for (int i = 0; i < 5; ++i) writers.push_back(std::make_unique<LogWriter>(UniqueFileIn{dir_.string()}, meta()));
+  std::set<std::string> paths, seconds;
+  for (const auto& w : writers) {
+    paths.insert(w->path());
+    const std::string name = fs::path(w->path()).filename().string();
+    EXPECT_EQ(fs::path(w->path()).parent_path(), dir_);
+    EXPECT_EQ(name.rfind("groundtruth_", 0), 0u) << name;
+    EXPECT_EQ(fs::path(name).extension(), ".db") << name;
+    EXPECT_NE(name.find("_" + std::to_string(::getpid())), std::string::npos) << name;
+    seconds.insert(name.substr(0, std::string("groundtruth_yyyymmddTHHMMSS").size()));
+  }
+  EXPECT_EQ(paths.size(), writers.size());
+  EXPECT_LT(seconds.size(), writers.size());  // some of them did open in the same second
+  for (const auto& w : writers) {
+    w->push(EventRow{1.0, "drone1", "t", "k", w->path()});
+    EXPECT_TRUE(w->close().closing_row_written);
+    EXPECT_EQ(load_run_metadata(w->path()).size(), 6u);  // five at start, closed_unix_s
+  }
+}
+
+TEST_F(LogDb, ANameTakenInTheSameMillisecondGetsACounterSuffix) {
+  // Every name this process could be given in the next second is taken (as by a run of the
+  // same pid in the same millisecond), so the writer must add _2.
+  const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+  for (long long ms = now_ms; ms < now_ms + 1000; ++ms) {
+    const std::time_t secs = static_cast<std::time_t>(ms / 1000);
+    std::tm utc{};
+    gmtime_r(&secs, &utc);
+    char stamp[64];
+    std::strftime(stamp, sizeof stamp, "run_%Y%m%dT%H%M%S", &utc);
+    char name[128];
+    std::snprintf(name, sizeof name, "%s.%03dZ_%d.db", stamp, static_cast<int>(ms % 1000), static_cast<int>(::getpid()));
+    std::ofstream(dir_ / name) << "taken";
+  }
+  LogWriter w(UniqueFileIn{dir_.string(), "run_"}, meta());
+  const std::string name = fs::path(w.path()).filename().string();
+  EXPECT_NE(name.find("_" + std::to_string(::getpid()) + "_2.db"), std::string::npos) << name;
+  EXPECT_TRUE(w.close().closing_row_written);
+  EXPECT_EQ(load_run_metadata(w.path()).size(), 6u);
+}
+
+TEST_F(LogDb, AWriteLockHeldShorterThanTheBusyTimeoutDelaysTheBatchButLosesNothing) {
+  WriterParams wp;
+  wp.max_batch_delay_s = 0.02;
+  wp.busy_timeout_s = 5.0;
+  LogWriter w(path("busy.db"), meta(), wp);
+  OtherConnection other(path("busy.db"), 5000);
+  ASSERT_EQ(other.exec("BEGIN IMMEDIATE"), SQLITE_OK);  // the write lock, held for 1 s
+  for (int k = 0; k < 100; ++k) w.push(mocap(k * 0.01, "drone1"));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_EQ(w.stats()[0].written, 0u);  // the writer really waited for the lock
+  ASSERT_EQ(other.exec("COMMIT"), SQLITE_OK);
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 100u; }, 5.0));
+  const WriterCounters c = w.close();
+  EXPECT_EQ(c.transactions_failed, 0u) << c.last_error;
+  EXPECT_EQ(c.tables[0].write_failed, 0u);
+  EXPECT_EQ(c.tables[0].dropped, 0u);
+  EXPECT_TRUE(c.closing_row_written);
+  EXPECT_EQ(load_trial_record(path("busy.db")).drone("drone1").truth.samples().size(), 100u);
+}
+
+TEST_F(LogDb, ALockHeldLongerThanTheBusyTimeoutCostsThatBatchCountedAndTheNextIsWritten) {
+  WriterParams wp;
+  wp.max_batch_delay_s = 0.02;
+  wp.busy_timeout_s = 0.1;
+  LogWriter w(path("locked.db"), meta(), wp);
+  OtherConnection other(path("locked.db"), 5000);
+  ASSERT_EQ(other.exec("BEGIN IMMEDIATE"), SQLITE_OK);
+  for (int k = 0; k < 100; ++k) w.push(mocap(k * 0.01, "lost"));
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 100u; }, 5.0));
+  EXPECT_NE(w.counters().last_error.find("locked"), std::string::npos) << w.counters().last_error;
+  ASSERT_EQ(other.exec("COMMIT"), SQLITE_OK);
+  for (int k = 0; k < 50; ++k) w.push(mocap(1.0 + k * 0.01, "drone1"));
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0));
+  const WriterCounters c = w.close();
+  EXPECT_TRUE(c.closing_row_written);
+  EXPECT_GE(c.transactions_failed, 1u);
+  EXPECT_EQ(c.tables[0].accepted, 150u);
+  EXPECT_EQ(c.tables[0].written, 50u);
+  EXPECT_EQ(c.tables[0].write_failed, 100u);
+  EXPECT_EQ(c.tables[0].dropped, 100u);
+  const TrialRecord rec = load_trial_record(path("locked.db"));
+  EXPECT_EQ(rec.drone("drone1").truth.samples().size(), 50u);
+  for (const DroneRecord& d : rec.drones) EXPECT_NE(d.name, "lost");
+  for (const auto& [name, s] : load_drops(path("locked.db"))) {
+    if (name != "mocap") continue;
+    EXPECT_EQ(s.write_failed, 100u);
+    EXPECT_EQ(s.dropped, 100u);
+    EXPECT_EQ(s.written, 50u);
+  }
 }
 
 }  // namespace

@@ -12,6 +12,16 @@
 // last transaction; a crash of any other process costs nothing). The table `drops` holds the
 // running counts and is rewritten with every transaction and at close().
 //
+// ## Losing nothing it reports as kept
+// A transaction that fails (disk full, a lock held longer than the busy timeout, an I/O error)
+// is rolled back and its rows are counted per table as dropped (TableStats::write_failed); the
+// next batch starts a fresh transaction, so the writer recovers as soon as the disk does.
+// close() writes the final counts and closed_unix_s in one transaction, retried
+// (WriterParams::close_attempts); when every attempt fails, WriterCounters says so
+// (closing_row_written false, last_error). The file then holds every committed transaction.
+// Each file is created with O_EXCL: an existing file is never reused, and the unique-name
+// constructor never fails on a name taken by a run started in the same second.
+//
 // ## Schema (SI units; vectors as x, y, z columns; stamps are the samples' own stamps, s)
 //   run(key TEXT PRIMARY KEY, value TEXT)
 //       scenario, seed, versions, notes, started_unix_s, closed_unix_s
@@ -30,7 +40,8 @@
 //       (in_vo from the status: u points out of the obstacle, u · n > 0, exactly when the
 //       relative velocity is inside it — see orca::Constraint)
 //   event(stamp_s, drone, topic, kind, detail)     deadline misses, liveliness changes, ...
-//   drops(table_name TEXT PRIMARY KEY, accepted INTEGER, dropped INTEGER, written INTEGER)
+//   drops(table_name TEXT PRIMARY KEY, accepted INTEGER, dropped INTEGER, written INTEGER,
+//         write_failed INTEGER)                  as TableStats
 
 #include <array>
 #include <cstddef>
@@ -122,32 +133,82 @@ CorrectionRow correction_row(double stamp_s, const std::string& drone, const std
 struct WriterParams {
   std::size_t queue_capacity = 200000;  ///< rows waiting for the disk, >= 1
   double max_batch_delay_s = 0.2;       ///< the writer commits at least this often (wall), > 0
-  /// Test hook: called by the writer thread before each transaction (e.g. to simulate a slow
-  /// disk). Empty by default.
-  std::function<void()> before_transaction;
+  /// How long a transaction waits for a lock held by another connection (sqlite3_busy_timeout),
+  /// s, finite, 0 to 600. In WAL mode readers never block the writer: this covers a second
+  /// writer (the sqlite3 shell) and another process's checkpoint. Only the writer thread waits
+  /// (push() never does); at 5 s a 200000-row queue outlasts the wait at any rate the mesh makes.
+  double busy_timeout_s = 5.0;
+  /// Attempts at close() to write the final counts and closed_unix_s, >= 1, and the pause
+  /// between two attempts, s, finite, >= 0 (a full disk may get room back meanwhile).
+  int close_attempts = 5;
+  double close_retry_delay_s = 0.5;
+  /// Test hook: called inside each transaction, after BEGIN and before the rows (by the writer
+  /// thread; at close() by the closing thread), e.g. to simulate a slow disk. An exception from
+  /// it fails that transaction as a disk error would. Empty by default.
+  std::function<void()> in_transaction;
   void validate() const;
 };
 
+/// Rows of one table.
+///   accepted:     push() returned true (the row was queued)
+///   written:      committed to the file
+///   dropped:      lost: refused by push() (queue full, or after close) + write_failed
+///   write_failed: accepted, then lost with a transaction that failed and was rolled back
+/// After close(): accepted == written + write_failed (nothing accepted is left unaccounted).
 struct TableStats {
-  std::uint64_t accepted = 0, dropped = 0, written = 0;
+  std::uint64_t accepted = 0, dropped = 0, written = 0, write_failed = 0;
+};
+
+/// The writer's account of a run, for status and final lines (printed by to_string()).
+struct WriterCounters {
+  std::array<TableStats, kTables> tables{};  ///< index = variant alternative
+  std::uint64_t transactions_committed = 0;
+  std::uint64_t transactions_failed = 0;  ///< rolled back; their rows are in write_failed
+  bool closed = false;                    ///< close() has finished
+  bool closing_row_written = false;       ///< closed_unix_s and the final counts are in the file
+  int close_attempts = 0;                 ///< transactions close() tried, 0 before close()
+  std::string last_error;                 ///< SQLite's message of the last failure; "" if none
+};
+/// The one printed form of WriterCounters, one line, space-separated tokens in this order:
+///   <table>:accepted=N,written=N,dropped=N,write_failed=N     for every table, schema order
+///   transactions:committed=N,failed=N
+///   closing_row:open | closing_row:written | closing_row:NOT_WRITTEN    (open: before close())
+///   close_attempts=N
+///   last_error="..."                                          only when there was a failure
+std::string to_string(const WriterCounters& c);
+
+/// Where the unique-name constructor creates its file:
+/// <dir>/<prefix><UTC yyyymmddTHHMMSS.mmm>Z_<pid>[_<n>].db, n = 2, 3, ... when taken.
+struct UniqueFileIn {
+  std::string dir = ".";
+  std::string prefix = "groundtruth_";
 };
 
 /// Owns the database file and the writer thread. Thread-safe: push() from any thread.
 class LogWriter {
  public:
-  /// Creates `path` (throws std::runtime_error naming it when it exists or cannot be created:
-  /// one database per run), writes the schema and the run metadata, starts the writer.
+  /// Creates `path` (O_EXCL; throws std::runtime_error naming it when it exists or cannot be
+  /// created: one database per run), writes the schema and the run metadata, starts the writer.
+  /// On failure nothing is left behind.
   LogWriter(const std::string& path, const RunMetadata& meta, WriterParams params = {});
+  /// As above in a new file named as UniqueFileIn says (never fails on a taken name).
+  LogWriter(const UniqueFileIn& where, const RunMetadata& meta, WriterParams params = {});
   ~LogWriter();
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
 
+  /// The database file.
+  const std::string& path() const;
   /// Queues a row; false when the queue is full (the row is dropped and counted). Non-finite
   /// numbers are stored as NULL. Never waits for the disk. After close(): false, counted.
   bool push(Row row);
-  /// Writes what is queued, the drop counts and the close time; joins the writer. Idempotent.
-  void close();
-  /// Per table (index = variant alternative).
+  /// Writes what is queued, then the final counts and the close time (retried as
+  /// WriterParams says), closes the file. Never throws: the outcome is in the counters.
+  /// Idempotent: a second call returns the first call's counters.
+  WriterCounters close();
+  /// Now (live; refused pushes after close() keep counting).
+  WriterCounters counters() const;
+  /// Per table (index = variant alternative); counters().tables.
   std::array<TableStats, kTables> stats() const;
 
  private:
@@ -160,7 +221,7 @@ class LogWriter {
 TrialRecord load_trial_record(const std::string& path);
 /// The run table as key/value pairs.
 std::vector<std::pair<std::string, std::string>> load_run_metadata(const std::string& path);
-/// The drops table (name, accepted, dropped, written).
+/// The drops table (write_failed is 0 in a file written before that column existed).
 std::vector<std::pair<std::string, TableStats>> load_drops(const std::string& path);
 
 }  // namespace orcamesh::scoring::logdb
