@@ -77,7 +77,7 @@ std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance
   arrived_s_[index(AvoidanceInput::kRelativeStates)] = now;
   track_lost(now);
   ++counters_.decisions_on_states;
-  return decide(DecisionCause::kRelativeStates, now);
+  return decide(DecisionCause::kRelativeStates, now, std::min(states.stamp_s, now));
 }
 
 std::optional<double> AvoidanceNode::next_decision_due_s() const {
@@ -91,13 +91,14 @@ std::optional<AvoidanceOutput> AvoidanceNode::poll(double now_s) {
   const std::optional<double> due = next_decision_due_s();
   if (!due || now < *due) return std::nullopt;
   ++counters_.decisions_alone;
-  return decide(DecisionCause::kAlone, now);
+  return decide(DecisionCause::kAlone, now, now);
 }
 
-AvoidanceOutput AvoidanceNode::decide(DecisionCause cause, double now_s) {
+AvoidanceOutput AvoidanceNode::decide(DecisionCause cause, double now_s, double data_stamp_s) {
   last_decision_s_ = now_s;
   AvoidanceOutput out;
   out.cause = cause;
+  out.stamp_s = data_stamp_s;
   out.decision = core_.update(now_s);
   return out;
 }

@@ -127,6 +127,7 @@ TEST(AvoidanceNode, GivenAStampAtInt32MaxWhenReceivedThenDroppedAndTheNextGenuin
   ASSERT_TRUE(f.relative(t + 0.01, t + 0.012));
   EXPECT_EQ(f.decisions.back().decision.mode, avoidance::Mode::kAvoiding);
   EXPECT_NEAR(f.decisions.back().decision.stamp_s, t + 0.012, 1e-9);  // the clock stayed the node's
+  EXPECT_NEAR(f.decisions.back().stamp_s, t + 0.01, 1e-9);            // stamped with its data's time
 }
 
 TEST(AvoidanceNode, GivenABurstStamped60sAheadWhenReceivedThenAllDroppedAndGenuineInputStillCommands) {

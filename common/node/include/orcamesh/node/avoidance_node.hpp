@@ -58,7 +58,12 @@ struct InputChange {
 
 struct AvoidanceOutput {
   DecisionCause cause = DecisionCause::kRelativeStates;
-  avoidance::Decision decision;  ///< what to command (cmd_velocity) and report (status)
+  /// The measurement time of the data decided on, what cmd_velocity and status are stamped
+  /// with (every sample carries the time its data was measured): the relative states' stamp
+  /// (never later than the node's clock), or the node's clock for a decision alone. The
+  /// vehicle ages the command from it (image capture -> actuation).
+  double stamp_s = 0.0;
+  avoidance::Decision decision;  ///< what to command (cmd_velocity) and report (status); decided at now_s
 };
 
 /// Every count of the node, with the core's. Printed by the service as its final line.
@@ -99,7 +104,7 @@ class AvoidanceNode {
  private:
   bool stamp_ok(double stamp_s, double now_s);
   double clock(double now_s);
-  AvoidanceOutput decide(DecisionCause cause, double now_s);
+  AvoidanceOutput decide(DecisionCause cause, double now_s, double data_stamp_s);
   void track_lost(double now_s);
 
   AvoidanceNodeParams params_;
