@@ -15,7 +15,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -271,18 +270,23 @@ void WriterParams::validate() const {
   }
 }
 
-std::string to_string(const WriterCounters& c) {
-  std::ostringstream o;
+std::vector<std::pair<std::string, double>> counter_fields(const WriterCounters& c) {
+  std::vector<std::pair<std::string, double>> f;
+  auto add = [&f](std::string key, double v) { f.emplace_back(std::move(key), v); };
   for (std::size_t k = 0; k < kTables; ++k) {
     const TableStats& t = c.tables[k];
-    o << kNames[k] << ":accepted=" << t.accepted << ",written=" << t.written << ",dropped=" << t.dropped
-      << ",write_failed=" << t.write_failed << ' ';
+    const std::string name = kNames[k];
+    add(name + "_accepted", static_cast<double>(t.accepted));
+    add(name + "_written", static_cast<double>(t.written));
+    add(name + "_dropped", static_cast<double>(t.dropped));
+    add(name + "_write_failed", static_cast<double>(t.write_failed));
   }
-  o << "transactions:committed=" << c.transactions_committed << ",failed=" << c.transactions_failed;
-  o << " closing_row:" << (!c.closed ? "open" : c.closing_row_written ? "written" : "NOT_WRITTEN");
-  o << " close_attempts=" << c.close_attempts;
-  if (!c.last_error.empty()) o << " last_error=\"" << c.last_error << '"';
-  return o.str();
+  add("transactions_committed", static_cast<double>(c.transactions_committed));
+  add("transactions_failed", static_cast<double>(c.transactions_failed));
+  add("closed", c.closed ? 1.0 : 0.0);
+  add("closing_row_written", c.closing_row_written ? 1.0 : 0.0);
+  add("close_attempts", c.close_attempts);
+  return f;
 }
 
 struct LogWriter::Impl {

@@ -35,6 +35,13 @@ namespace fs = std::filesystem;
 
 constexpr unsigned long kDiskBytes = 256 * 1024;
 
+// The counters as the failure message of an assertion.
+std::string describe(const WriterCounters& c) {
+  std::string s;
+  for (const auto& [k, v] : counter_fields(c)) s += k + "=" + std::to_string(static_cast<long long>(v)) + " ";
+  return s + "last_error=" + c.last_error;
+}
+
 bool wait_until(const std::function<bool()>& done, double timeout_s) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!done()) {
@@ -164,7 +171,7 @@ TEST_F(FullDisk, ABatchThatMeetsAFullDiskIsRolledBackCountedAsDroppedAndTheWrite
   gate.resume();
 
   // THEN the batch is lost, counted per table as dropped, with SQLite's reason
-  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 10000u; }, 10.0)) << to_string(w.counters());
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 10000u; }, 10.0)) << describe(w.counters());
   WriterCounters c = w.counters();
   EXPECT_EQ(c.tables[0].dropped, 10000u);
   EXPECT_EQ(c.tables[0].written, 20u);
@@ -184,11 +191,11 @@ TEST_F(FullDisk, ABatchThatMeetsAFullDiskIsRolledBackCountedAsDroppedAndTheWrite
   // WHEN room is made again, later rows are written
   free_space();
   for (int k = 0; k < 30; ++k) w.push(mocap(1.0 + k * 0.01, "drone1"));
-  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0)) << to_string(w.counters());
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0)) << describe(w.counters());
   c = w.close();
 
   // THEN the counters add up, the closing row is there, and the file says the same
-  EXPECT_TRUE(c.closing_row_written) << to_string(c);
+  EXPECT_TRUE(c.closing_row_written) << describe(c);
   EXPECT_EQ(c.close_attempts, 1);
   EXPECT_EQ(c.tables[0].accepted, 10050u);
   EXPECT_EQ(c.tables[0].accepted, c.tables[0].written + c.tables[0].write_failed);
@@ -224,8 +231,6 @@ TEST_F(FullDisk, ADiskStillFullAtCloseIsReportedAsTheClosingRowNotWritten) {
   EXPECT_FALSE(c.closing_row_written);
   EXPECT_EQ(c.close_attempts, 3);
   EXPECT_NE(c.last_error.find("full"), std::string::npos) << c.last_error;
-  EXPECT_NE(to_string(c).find(" closing_row:NOT_WRITTEN close_attempts=3 last_error="), std::string::npos)
-      << to_string(c);
   EXPECT_EQ(c.tables[0].written, 20u);
   EXPECT_EQ(c.tables[0].write_failed, 0u);
   EXPECT_EQ(w.close().close_attempts, 3);  // idempotent: the same account, no new attempts
@@ -258,7 +263,7 @@ TEST_F(FullDisk, TheClosingRowIsRetriedUntilTheDiskHasRoomAgain) {
   const WriterCounters c = w.close();
   writer = nullptr;
   EXPECT_TRUE(freed);
-  EXPECT_TRUE(c.closing_row_written) << to_string(c);
+  EXPECT_TRUE(c.closing_row_written) << describe(c);
   EXPECT_EQ(c.close_attempts, 2);
   EXPECT_GE(c.transactions_failed, 1u);
   EXPECT_TRUE(has_closed_row(path("full.db")));

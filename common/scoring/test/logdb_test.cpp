@@ -74,6 +74,13 @@ void log_head_on(LogWriter& w) {
   w.push(EventRow{2.0, "drone1", "preferred_velocity", "deadline_missed", "period 0.1 s"});
 }
 
+// The counters as the failure message of an assertion.
+std::string describe(const WriterCounters& c) {
+  std::string s;
+  for (const auto& [k, v] : counter_fields(c)) s += k + "=" + std::to_string(static_cast<long long>(v)) + " ";
+  return s + "last_error=" + c.last_error;
+}
+
 // Polls `done` every 5 ms for up to timeout_s; true when it became true.
 bool wait_until(const std::function<bool()>& done, double timeout_s) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -212,11 +219,11 @@ TEST_F(LogDb, AFailureInsideATransactionIsRolledBackCountedAndTheNextBatchIsWrit
     released = true;
   }
   cv.notify_all();
-  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 100u; }, 5.0)) << to_string(w.counters());
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].write_failed == 100u; }, 5.0)) << describe(w.counters());
   for (int k = 0; k < 50; ++k) w.push(mocap(1.0 + k * 0.01, "drone1"));
-  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0)) << to_string(w.counters());
+  ASSERT_TRUE(wait_until([&] { return w.stats()[0].written == 50u; }, 5.0)) << describe(w.counters());
   const WriterCounters c = w.close();
-  EXPECT_TRUE(c.closing_row_written) << to_string(c);
+  EXPECT_TRUE(c.closing_row_written) << describe(c);
   EXPECT_EQ(c.transactions_failed, 1u);
   EXPECT_NE(c.last_error.find("injected failure"), std::string::npos);
   EXPECT_EQ(c.tables[0].accepted, 150u);
@@ -266,27 +273,28 @@ TEST_F(LogDb, BadWriterParamsThrow) {
   EXPECT_STREQ(table_name(2), "relative_state");
 }
 
-TEST_F(LogDb, CountersArePrintedAsOneLineOfTokensInTheDocumentedOrder) {
+TEST_F(LogDb, CounterFieldsNameEveryTableInSchemaOrderThenTheTransactionsAndTheClose) {
   WriterCounters c;
   c.tables[0] = TableStats{10, 3, 8, 2};
+  c.tables[6] = TableStats{1, 0, 1, 0};
   c.transactions_committed = 4;
   c.transactions_failed = 1;
-  EXPECT_EQ(to_string(c),
-            "mocap:accepted=10,written=8,dropped=3,write_failed=2 "
-            "detection:accepted=0,written=0,dropped=0,write_failed=0 "
-            "relative_state:accepted=0,written=0,dropped=0,write_failed=0 "
-            "velocity:accepted=0,written=0,dropped=0,write_failed=0 "
-            "avoidance:accepted=0,written=0,dropped=0,write_failed=0 "
-            "correction:accepted=0,written=0,dropped=0,write_failed=0 "
-            "event:accepted=0,written=0,dropped=0,write_failed=0 "
-            "transactions:committed=4,failed=1 closing_row:open close_attempts=0");
   c.closed = true;
   c.close_attempts = 5;
-  c.last_error = "database or disk is full";
-  EXPECT_NE(to_string(c).find(" closing_row:NOT_WRITTEN close_attempts=5 last_error=\"database or disk is full\""),
-            std::string::npos);
-  c.closing_row_written = true;
-  EXPECT_NE(to_string(c).find(" closing_row:written "), std::string::npos);
+  const auto f = counter_fields(c);
+  ASSERT_EQ(f.size(), 4 * kTables + 5);
+  const std::vector<std::pair<std::string, double>> head = {
+      {"mocap_accepted", 10}, {"mocap_written", 8}, {"mocap_dropped", 3}, {"mocap_write_failed", 2},
+      {"detection_accepted", 0}};
+  for (std::size_t i = 0; i < head.size(); ++i) EXPECT_EQ(f[i], head[i]);
+  EXPECT_EQ(f[4 * 6], (std::pair<std::string, double>{"event_accepted", 1}));
+  const std::vector<std::pair<std::string, double>> tail = {{"transactions_committed", 4},
+                                                            {"transactions_failed", 1},
+                                                            {"closed", 1},
+                                                            {"closing_row_written", 0},
+                                                            {"close_attempts", 5}};
+  for (std::size_t i = 0; i < tail.size(); ++i) EXPECT_EQ(f[4 * kTables + i], tail[i]);
+  for (std::size_t k = 0; k < kTables; ++k) EXPECT_EQ(f[4 * k].first, std::string(table_name(k)) + "_accepted");
 }
 
 TEST_F(LogDb, WritersOpenedInTheSameSecondInOneFolderGetDistinctFiles) {

@@ -49,6 +49,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -159,7 +160,7 @@ struct TableStats {
   std::uint64_t accepted = 0, dropped = 0, written = 0, write_failed = 0;
 };
 
-/// The writer's account of a run, for status and final lines (printed by to_string()).
+/// The writer's account of a run: the logger's final counters line (counter_fields()).
 struct WriterCounters {
   std::array<TableStats, kTables> tables{};  ///< index = variant alternative
   std::uint64_t transactions_committed = 0;
@@ -169,13 +170,12 @@ struct WriterCounters {
   int close_attempts = 0;                 ///< transactions close() tried, 0 before close()
   std::string last_error;                 ///< SQLite's message of the last failure; "" if none
 };
-/// The one printed form of WriterCounters, one line, space-separated tokens in this order:
-///   <table>:accepted=N,written=N,dropped=N,write_failed=N     for every table, schema order
-///   transactions:committed=N,failed=N
-///   closing_row:open | closing_row:written | closing_row:NOT_WRITTEN    (open: before close())
-///   close_attempts=N
-///   last_error="..."                                          only when there was a failure
-std::string to_string(const WriterCounters& c);
+/// The counters as (key, value) fields for the project's counters line
+/// (orcamesh/node/counters.hpp), in this order, booleans as 0/1; last_error is text and not
+/// among them:
+///   <table>_accepted <table>_written <table>_dropped <table>_write_failed   each table, schema order
+///   transactions_committed transactions_failed closed closing_row_written close_attempts
+std::vector<std::pair<std::string, double>> counter_fields(const WriterCounters& c);
 
 /// Where the unique-name constructor creates its file:
 /// <dir>/<prefix><UTC yyyymmddTHHMMSS.mmm>Z_<pid>[_<n>].db, n = 2, 3, ... when taken.
