@@ -2,15 +2,15 @@
 # orcamesh::scoring_db). Observer only: it writes no topic.
 add_executable(groundtruth_logger groundtruth_logger_main.cpp)
 set_target_properties(groundtruth_logger PROPERTIES OUTPUT_NAME orcamesh_groundtruth_logger)
-target_link_libraries(groundtruth_logger PRIVATE orcamesh::scoring_db orcamesh::world orcamesh::trial orcamesh::mesh CLI11::CLI11)
+target_link_libraries(groundtruth_logger PRIVATE orcamesh::scoring_db orcamesh::world orcamesh::trial orcamesh::node orcamesh::mesh CLI11::CLI11)
 orcamesh_warnings(groundtruth_logger)
 install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
-  add_test(NAME groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite
+  add_test(NAME groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite_restarts_into_a_new_file
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/logger_dds_test.sh
                    $<TARGET_FILE:groundtruth_logger> $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_pilot>
                    $<TARGET_FILE:orcamesh_score_log> ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml)
-  set_tests_properties(groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite
+  set_tests_properties(groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite_restarts_into_a_new_file
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

@@ -13,13 +13,21 @@
 // Reader callbacks only convert a sample to rows and push them into the writer's bounded
 // queue (never waiting for the disk); the writer thread commits them. Deadline misses and
 // liveliness changes of every reader become `event` rows (stamped with the wall clock), so a
-// crashed service shows in the log, and the logger keeps running. Rows dropped because the
-// disk is too slow are counted per table in `drops`. SIGINT/SIGTERM: flush, close, exit 0.
+// crashed service shows in the log, and the logger keeps running. Rows lost because the disk
+// is too slow, full or locked are counted per table in `drops` (logdb.hpp says how).
+//
+// stdout: every 5 s `groundtruth_logger: status <line>`, and as the last line at a stop the
+// final counters line (orcamesh/node/counters.hpp) of logdb::counter_fields:
+//   counters groundtruth_logger <--drone>: mocap_accepted=N mocap_written=N mocap_dropped=N
+//            mocap_write_failed=N ... transactions_failed=N closing_row_written=1 ...
+// stderr: a line whenever transactions failed since the last status (their rows are dropped,
+// with SQLite's reason), and one if the closing row could not be written.
+// SIGINT/SIGTERM: flush, close, exit 0; exit 1 when the closing row (closed_unix_s) could not
+// be written (the file holds every committed transaction; the final line is the account).
 // Score the database afterwards with `orcamesh_score_log DB`.
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <algorithm>
 #include <map>
 #include <exception>
@@ -30,6 +38,7 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/node/counters.hpp"
 #include "orcamesh/scoring/logdb.hpp"
 #include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/scenario.hpp"
@@ -62,6 +71,15 @@ mesh::EndpointEvents events_for(logdb::LogWriter& log, const std::string& drone,
   return ev;
 }
 
+// The writer's counters as the project's counters line.
+std::string counters_line(const std::string& ns, const logdb::WriterCounters& c) {
+  orcamesh::node::CountersLine line;
+  line.service = "groundtruth_logger";
+  line.drone = ns;
+  for (auto& [key, value] : logdb::counter_fields(c)) line.add(std::move(key), value);
+  return orcamesh::node::format_counters_line(line);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,7 +92,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> drones;
   std::uint64_t seed = 0;
   std::size_t queue_capacity = 200000;
-  app.add_option("--db", db_path, "database file to create (default groundtruth_<utc>.db; must not exist)");
+  app.add_option("--db", db_path,
+                 "database file to create (must not exist; default a new groundtruth_<utc ms>Z_<pid>.db in the "
+                 "working folder)");
   std::size_t trial = 0;
   app.add_option("--scenario", scenario_path,
                  "scenario or experiment file: drone names, contact shapes and tag ids");
@@ -112,15 +132,11 @@ int main(int argc, char** argv) {
       for (const std::string& d : drones) meta.drones.emplace_back(d, orcamesh::world::BodyParams{}.contact);
     }
     if (drones.empty()) throw std::invalid_argument("--drones or --scenario must name at least one drone");
-    if (db_path.empty()) {
-      char buf[64];
-      const std::time_t now = std::time(nullptr);
-      std::strftime(buf, sizeof buf, "groundtruth_%Y%m%dT%H%M%SZ.db", std::gmtime(&now));
-      db_path = buf;
-    }
     logdb::WriterParams wp;
     wp.queue_capacity = queue_capacity;
-    logdb::LogWriter log(db_path, meta, wp);
+    logdb::LogWriter log = db_path.empty() ? logdb::LogWriter(logdb::UniqueFileIn{".", "groundtruth_"}, meta, wp)
+                                           : logdb::LogWriter(db_path, meta, wp);
+    db_path = log.path();
 
     mesh::Participant participant(cfg, "groundtruth_logger");
     mesh::EndpointOptions control_opt;
@@ -199,16 +215,20 @@ int main(int argc, char** argv) {
     std::printf("groundtruth_logger: recording %zu drone(s) into %s\n", drones.size(), db_path.c_str());
     std::fflush(stdout);
 
+    std::uint64_t failed_before = 0;
     while (!stop.requested()) {
       stop.wait_for(std::chrono::seconds(5));
-      std::uint64_t written = 0, dropped = 0;
-      for (const auto& s : log.stats()) {
-        written += s.written;
-        dropped += s.dropped;
-      }
-      std::printf("groundtruth_logger: %llu rows written, %llu dropped\n", static_cast<unsigned long long>(written),
-                  static_cast<unsigned long long>(dropped));
+      const logdb::WriterCounters c = log.counters();
+      std::printf("groundtruth_logger: status %s\n", counters_line(cfg.drone, c).c_str());
       std::fflush(stdout);
+      if (c.transactions_failed > failed_before) {
+        std::fprintf(stderr,
+                     "groundtruth_logger: %llu transaction(s) failed writing %s since the last status; their rows "
+                     "are counted as dropped (write_failed): %s\n",
+                     static_cast<unsigned long long>(c.transactions_failed - failed_before), db_path.c_str(),
+                     c.last_error.c_str());
+        failed_before = c.transactions_failed;
+      }
     }
     // Readers first (no more callbacks), then the log.
     status_readers.clear();
@@ -216,9 +236,21 @@ int main(int argc, char** argv) {
     rel_readers.clear();
     det_readers.clear();
     mocap_reader = {};
-    log.close();
+    const logdb::WriterCounters c = log.close();
     std::printf("groundtruth_logger: closed %s\n", db_path.c_str());
-    return 0;
+    if (!c.closing_row_written) {
+      std::fprintf(stderr,
+                   "groundtruth_logger: could NOT write the closing row (closed_unix_s) and the final counts to %s "
+                   "after %d attempts: %s. The file holds every committed transaction; the counters line on "
+                   "stdout is the true account.\n",
+                   db_path.c_str(), c.close_attempts, c.last_error.c_str());
+    } else if (c.transactions_failed > failed_before) {
+      std::fprintf(stderr, "groundtruth_logger: %llu transaction(s) failed since the last status: %s\n",
+                   static_cast<unsigned long long>(c.transactions_failed - failed_before), c.last_error.c_str());
+    }
+    std::printf("%s\n", counters_line(cfg.drone, c).c_str());
+    std::fflush(stdout);
+    return c.closing_row_written ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "groundtruth_logger: %s\n", e.what());
     return 1;
