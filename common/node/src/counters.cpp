@@ -91,6 +91,8 @@ void add_fields(CountersLine& line, const DetectorNodeCounters& c) {
   ORCAMESH_FIELD(c, detections);
   ORCAMESH_FIELD(c, full_frame_searches);
   ORCAMESH_FIELD(c, window_searches);
+  ORCAMESH_FIELD(c, camera_info_seen);
+  ORCAMESH_FIELD(c, camera_info_mismatches);
 }
 
 void add_fields(CountersLine& line, const EstimatorNodeCounters& c) {

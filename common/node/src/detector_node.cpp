@@ -48,4 +48,27 @@ std::optional<vision::DetectionFrame> DetectorNode::on_image(const cv::Mat& grey
   return f;
 }
 
+namespace {
+bool same_camera(const vision::CameraModel& a, const vision::CameraModel& b) {
+  constexpr double tol_px = 1e-3;  // the simulator sends the scenario's numbers as doubles
+  return a.width_px == b.width_px && a.height_px == b.height_px && std::abs(a.fx_px - b.fx_px) <= tol_px &&
+         std::abs(a.fy_px - b.fy_px) <= tol_px && std::abs(a.cx_px - b.cx_px) <= tol_px &&
+         std::abs(a.cy_px - b.cy_px) <= tol_px;
+}
+bool same_report(const std::optional<vision::CameraModel>& a, const std::optional<vision::CameraModel>& b) {
+  return a.has_value() == b.has_value() && (!a || same_camera(*a, *b));
+}
+}  // namespace
+
+CameraInfoCheck DetectorNode::on_camera_info(const std::optional<vision::CameraModel>& received) {
+  ++counters_.camera_info_seen;
+  if (received && same_camera(*received, params_.core.camera)) return CameraInfoCheck::kSame;
+  ++counters_.camera_info_mismatches;
+  for (const auto& seen : mismatches_seen_) {
+    if (same_report(seen, received)) return CameraInfoCheck::kKnownMismatch;
+  }
+  mismatches_seen_.push_back(received);
+  return CameraInfoCheck::kNewMismatch;
+}
+
 }  // namespace orcamesh::node

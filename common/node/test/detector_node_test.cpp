@@ -68,5 +68,20 @@ TEST(DetectorNode, GivenAnImageOfTheWrongSizeThenCountedBadAndNothingReturned) {
   EXPECT_EQ(node.counters().bad_images, 1u);
 }
 
+TEST(DetectorNode, GivenCameraInfoThatDiffersThenReportedOnceKeptCountedAndNeverApplied) {
+  DetectorNode node(params());
+  const vision::CameraModel same = params().core.camera;
+  vision::CameraModel other = same;
+  other.fx_px += 5.0;
+  EXPECT_EQ(node.on_camera_info(same), CameraInfoCheck::kSame);
+  EXPECT_EQ(node.on_camera_info(other), CameraInfoCheck::kNewMismatch);
+  EXPECT_EQ(node.on_camera_info(other), CameraInfoCheck::kKnownMismatch);
+  EXPECT_EQ(node.on_camera_info(std::nullopt), CameraInfoCheck::kNewMismatch);
+  EXPECT_EQ(node.on_camera_info(std::nullopt), CameraInfoCheck::kKnownMismatch);
+  EXPECT_EQ(node.counters().camera_info_seen, 5u);
+  EXPECT_EQ(node.counters().camera_info_mismatches, 4u);
+  EXPECT_EQ(node.detector().params().camera.fx_px, same.fx_px);
+}
+
 }  // namespace
 }  // namespace orcamesh::node

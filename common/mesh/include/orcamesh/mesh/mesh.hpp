@@ -48,6 +48,7 @@
 #include "orcamesh/mesh/discovery.hpp"
 #include "orcamesh/mesh/events.hpp"
 #include "orcamesh/mesh/handover.hpp"
+#include "orcamesh/mesh/inbox.hpp"
 #include "orcamesh/mesh/messages.hpp"
 #include "orcamesh/mesh/participant.hpp"
 #include "orcamesh/mesh/realtime.hpp"

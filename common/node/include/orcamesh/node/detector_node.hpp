@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -44,6 +45,14 @@ struct DetectorNodeCounters {
   std::uint64_t tracking_resets = 0;    ///< gaps longer than gap_reset_s
   std::uint64_t detections = 0;         ///< tags in the returned frames
   std::uint64_t full_frame_searches = 0, window_searches = 0;
+  std::uint64_t camera_info_seen = 0, camera_info_mismatches = 0;
+};
+
+/// What a received camera_info says against the detector's camera (the scenario's).
+enum class CameraInfoCheck {
+  kSame,           ///< size and K within 1e-3 px
+  kNewMismatch,    ///< differs, in a way not seen before (the shell logs it once)
+  kKnownMismatch,  ///< differs as an earlier one did
 };
 
 class DetectorNode {
@@ -55,6 +64,10 @@ class DetectorNode {
   /// or refused (see above; counted).
   std::optional<vision::DetectionFrame> on_image(const cv::Mat& grey, double stamp_s, double now_s);
 
+  /// A received camera_info, decoded (nullopt: it was invalid). Never applied: the detector,
+  /// the estimator and the runner use one camera model, the scenario's. Counted.
+  CameraInfoCheck on_camera_info(const std::optional<vision::CameraModel>& received);
+
   const DetectorNodeParams& params() const { return params_; }
   const vision::TagDetector& detector() const { return detector_; }
   const DetectorNodeCounters& counters() const { return counters_; }
@@ -64,6 +77,7 @@ class DetectorNode {
   vision::TagDetector detector_;
   DetectorNodeCounters counters_;
   std::optional<double> last_stamp_s_;
+  std::vector<std::optional<vision::CameraModel>> mismatches_seen_;
 };
 
 }  // namespace orcamesh::node
