@@ -13,6 +13,8 @@ std_msgs::msg::Header header(std::int32_t seq, const std::string& frame) {
   h.frame_id(frame);
   return h;
 }
+// The other drone a sample names: never the observer itself (the validator refuses that).
+std::string other_than(const std::string& drone) { return drone == "drone2" ? "drone3" : "drone2"; }
 geometry_msgs::msg::Vector3 vec(double x, double y, double z) {
   geometry_msgs::msg::Vector3 v;
   v.x(x);
@@ -79,6 +81,7 @@ orcamesh_msgs::msg::Detections detections(const std::string& drone, std::int32_t
   for (int i = 0; i < n_tags; ++i) {
     orcamesh_msgs::msg::TagDetection d;
     d.tag_id(i + 2);
+    d.other_drone(other_than(drone));  // every tag on one other drone (one tag per hull face)
     d.family("tag36h11");
     d.center().x_px(320.0 + i);
     d.center().y_px(180.0);
@@ -98,7 +101,7 @@ orcamesh_msgs::msg::RelativeStates relative_states(const std::string& drone, std
   m.header(header(seq, "world"));
   m.drone(drone);
   orcamesh_msgs::msg::RelativeState s;
-  s.other_drone("drone2");
+  s.other_drone(other_than(drone));
   s.other_tag_id(2);
   s.p_rel_world(vec(4.0, 0.1, 0.0));
   s.v_rel_world(vec(-1.0, 0.0, 0.0));
@@ -122,11 +125,12 @@ orcamesh_msgs::msg::AvoidanceStatus avoidance_status(const std::string& drone, s
   m.header(header(seq, "world"));
   m.drone(drone);
   m.mode(orcamesh_msgs::msg::AvoidanceStatus_Constants::MODE_NORMAL);
+  m.mode_reason("avoiding");  // avoidance::to_string(Mode::kAvoiding)
   m.v_pref_world(vec(1, 0, 0));
   m.v_cmd_world(vec(0.9, 0.2, 0));
   m.feasible(true);
   orcamesh_msgs::msg::NeighbourConstraint c;
-  c.other_drone("drone2");
+  c.other_drone(other_than(drone));
   c.other_tag_id(2);
   c.u(vec(-0.1, 0.2, 0));
   c.plane_point(vec(0.9, 0.2, 0));
