@@ -1,4 +1,9 @@
 # The mesh layer: the only code of the project that includes Fast DDS.
+# Its wire conversions (generated types <-> core values, no participant code) are their own
+# targets, orcamesh::wire and orcamesh::wire_world (wire/); the validator and the time stamps
+# below use them, so each range and conversion is written once.
+add_subdirectory(wire)
+
 orcamesh_library(mesh
   SOURCES
     src/config.cpp
@@ -9,7 +14,7 @@ orcamesh_library(mesh
     src/time.cpp
     src/topics.cpp
     src/validate.cpp
-  DEPS orcamesh::config orcamesh::msgs fastrtps fastcdr CLI11::CLI11 Threads::Threads)
+  DEPS orcamesh::config orcamesh::msgs orcamesh::wire fastrtps fastcdr CLI11::CLI11 Threads::Threads)
 # Last-resort place of deploy/qos/orcamesh_qos.xml (see find_qos_file in src/participant.cpp).
 target_compile_definitions(orcamesh_mesh PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

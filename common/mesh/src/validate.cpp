@@ -1,9 +1,14 @@
 #include "orcamesh/mesh/validate.hpp"
 
 #include <cmath>
+#include <set>
 #include <string>
+#include <string_view>
 
 #include "orcamesh/mesh/topics.hpp"
+#include "orcamesh/wire/bounds.hpp"
+#include "orcamesh/wire/image.hpp"
+#include "orcamesh/wire/time.hpp"
 
 namespace orcamesh::mesh {
 namespace {
@@ -32,60 +37,64 @@ Rejection unit_quaternion(const geometry_msgs::msg::Quaternion& q, const std::st
   return std::nullopt;
 }
 
+// A received string shown in a reason: at most 40 characters (a hostile one may be huge).
+std::string shown(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 40) + "..."; }
+
 Rejection header(const std_msgs::msg::Header& h, const std::string& expected_frame) {
-  if (h.stamp().sec() < 0) return "header.stamp.sec negative";
-  if (h.stamp().nanosec() >= 1000000000u) return "header.stamp.nanosec >= 1e9";
+  if (auto r = wire::check_stamp(h.stamp(), "header.stamp")) return r;
   if (h.frame_id() != expected_frame) {
-    return "header.frame_id '" + h.frame_id() + "' is not the expected '" + expected_frame + "'";
+    return "header.frame_id '" + shown(h.frame_id()) + "' is not the expected '" + expected_frame + "'";
   }
   return std::nullopt;
 }
 
-Rejection drone_field(const std::string& drone, const ValidationContext& ctx) {
-  if (drone != ctx.drone) return "drone '" + drone + "' is not the topic's namespace '" + ctx.drone + "'";
+// `count` elements of `what` within the IDL's bound.
+Rejection bounded(std::size_t count, std::size_t bound, const char* what) {
+  if (count > bound) return std::string(what) + ": " + std::to_string(count) + " elements, more than " + std::to_string(bound);
   return std::nullopt;
 }
 
-int bytes_per_pixel(const std::string& encoding) {
-  if (encoding == "mono8") return 1;
-  if (encoding == "mono16") return 2;
-  if (encoding == "rgb8" || encoding == "bgr8") return 3;
-  if (encoding == "rgba8" || encoding == "bgra8") return 4;
-  return 0;
+// The drone another drone's field names: "" (unknown) or a valid drone name, never the observer.
+Rejection other_drone(const std::string& other, const ValidationContext& ctx, const std::string& at) {
+  if (other.empty()) return std::nullopt;
+  if (!wire::is_valid_drone_name(other)) return at + "other_drone '" + shown(other) + "' is not a valid drone name";
+  if (other == ctx.drone) return at + "other_drone is the observer itself";
+  return std::nullopt;
+}
+
+bool image_size_ok(std::uint32_t w, std::uint32_t h) {
+  return w >= 1 && h >= 1 && w <= wire::kCameraImageBounds.max_width_px && h <= wire::kCameraImageBounds.max_height_px;
+}
+
+Rejection drone_field(const std::string& drone, const ValidationContext& ctx) {
+  if (drone != ctx.drone) return "drone '" + shown(drone) + "' is not the topic's namespace '" + ctx.drone + "'";
+  return std::nullopt;
 }
 
 }  // namespace
 
 Rejection check(const sensor_msgs::msg::Image& m, const ValidationContext& ctx) {
   if (auto r = header(m.header(), ctx.drone + "/camera_optical")) return r;
-  if (m.width() < 1 || m.width() > 16384 || m.height() < 1 || m.height() > 16384) {
-    return "image size " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " outside [1, 16384]";
-  }
-  const int bpp = bytes_per_pixel(m.encoding());
-  if (bpp == 0) return "unknown encoding '" + m.encoding() + "'";
-  if (m.is_bigendian() > 1) return "is_bigendian not 0 or 1";
-  if (static_cast<std::uint64_t>(m.step()) < static_cast<std::uint64_t>(m.width()) * static_cast<std::uint64_t>(bpp)) {
-    return "step " + std::to_string(m.step()) + " < width * bytes per pixel";
-  }
-  const std::uint64_t expected = static_cast<std::uint64_t>(m.step()) * m.height();
-  if (m.data().size() != expected) {
-    return "data size " + std::to_string(m.data().size()) + " != step * height = " + std::to_string(expected);
-  }
-  return std::nullopt;
+  return wire::check_image_layout(m, wire::kCameraImageBounds);
 }
 
 Rejection check(const sensor_msgs::msg::CameraInfo& m, const ValidationContext& ctx) {
   if (auto r = header(m.header(), ctx.drone + "/camera_optical")) return r;
-  if (m.width() < 1 || m.height() < 1) return "camera size is zero";
+  if (!image_size_ok(m.width(), m.height())) {
+    return "camera size " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " outside [1, 4096]";
+  }
   if (!finite(m.k()) || !finite(m.r()) || !finite(m.p()) || !finite(m.d())) return "calibration not finite";
   if (!(m.k()[0] > 0.0) || !(m.k()[4] > 0.0)) return "focal lengths k[0], k[4] must be > 0";
+  if (!(m.k()[2] >= 0.0 && m.k()[2] <= m.width() && m.k()[5] >= 0.0 && m.k()[5] <= m.height())) {
+    return "principal point k[2], k[5] outside [0, width] x [0, height]";
+  }
   const std::string& model = m.distortion_model();
   std::size_t n = 0;
   if (model.empty()) n = 0;
   else if (model == "plumb_bob") n = 5;
   else if (model == "rational_polynomial") n = 8;
   else if (model == "equidistant") n = 4;
-  else return "unknown distortion_model '" + model + "'";
+  else return "unknown distortion_model '" + shown(model) + "'";
   if (m.d().size() != n) {
     return "distortion_model '" + model + "' needs " + std::to_string(n) + " coefficients, got " + std::to_string(m.d().size());
   }
@@ -95,7 +104,7 @@ Rejection check(const sensor_msgs::msg::CameraInfo& m, const ValidationContext& 
 Rejection check(const nav_msgs::msg::Odometry& m, const ValidationContext& ctx) {
   if (auto r = header(m.header(), ctx.drone + "/odom")) return r;
   if (m.child_frame_id() != ctx.drone + "/base_link") {
-    return "child_frame_id '" + m.child_frame_id() + "' is not '" + ctx.drone + "/base_link'";
+    return "child_frame_id '" + shown(m.child_frame_id()) + "' is not '" + ctx.drone + "/base_link'";
   }
   if (!finite(m.pose().pose().position())) return "position not finite";
   if (auto r = unit_quaternion(m.pose().pose().orientation(), "orientation")) return r;
@@ -113,10 +122,19 @@ Rejection check(const geometry_msgs::msg::TwistStamped& m, const ValidationConte
 Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext& ctx) {
   if (auto r = header(m.header(), ctx.drone + "/camera_optical")) return r;
   if (auto r = drone_field(m.drone(), ctx)) return r;
+  if (!image_size_ok(m.image_width_px(), m.image_height_px())) {
+    return "image size " + std::to_string(m.image_width_px()) + "x" + std::to_string(m.image_height_px()) +
+           " outside [1, 4096]";
+  }
+  if (auto r = bounded(m.detections().size(), wire::kMaxDetections, "detections")) return r;
   for (std::size_t i = 0; i < m.detections().size(); ++i) {
     const auto& d = m.detections()[i];
     const std::string at = "detections[" + std::to_string(i) + "]: ";
     if (d.tag_id() < 0) return at + "tag_id negative";
+    if (d.hamming() < 0) return at + "hamming negative";
+    if (!wire::is_valid_family_name(d.family())) return at + "family '" + shown(d.family()) + "' is not a valid family name";
+    if (d.family() != m.detections()[0].family()) return at + "family differs from detections[0]'s";
+    if (auto r = other_drone(d.other_drone(), ctx, at)) return r;
     bool ok = finite(d.center().x_px()) && finite(d.center().y_px()) && finite(d.decision_margin());
     for (const auto& c : d.corners()) ok = ok && finite(c.x_px()) && finite(c.y_px());
     if (!ok) return at + "pixel values not finite";
@@ -128,9 +146,12 @@ Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext
 Rejection check(const orcamesh_msgs::msg::RelativeStates& m, const ValidationContext& ctx) {
   if (auto r = header(m.header(), "world")) return r;
   if (auto r = drone_field(m.drone(), ctx)) return r;
+  if (auto r = bounded(m.states().size(), wire::kMaxStates, "states")) return r;
   for (std::size_t i = 0; i < m.states().size(); ++i) {
     const auto& s = m.states()[i];
     const std::string at = "states[" + std::to_string(i) + "]: ";
+    if (auto r = other_drone(s.other_drone(), ctx, at)) return r;
+    if (s.other_tag_id() < -1) return at + "other_tag_id below -1 (unknown)";
     if (!finite(s.p_rel_world()) || !finite(s.v_rel_world())) return at + "p_rel/v_rel not finite";
     if (!finite(s.covariance())) return at + "covariance not finite";
     for (int k = 0; k < 6; ++k) {
@@ -149,11 +170,15 @@ Rejection check(const orcamesh_msgs::msg::AvoidanceStatus& m, const ValidationCo
   if (m.mode() != C::MODE_NORMAL && m.mode() != C::MODE_HOVER_FAILSAFE && m.mode() != C::MODE_PASSTHROUGH) {
     return "unknown mode " + std::to_string(m.mode());
   }
+  if (m.mode_reason().size() > wire::kMaxModeReason) return "mode_reason longer than 128 characters";
   if (!finite(m.v_pref_world()) || !finite(m.v_cmd_world())) return "velocities not finite";
   if (!finite(m.largest_violation_mps()) || m.largest_violation_mps() < 0.0) return "largest_violation_mps must be finite and >= 0";
+  if (auto r = bounded(m.neighbours().size(), wire::kMaxNeighbours, "neighbours")) return r;
   for (std::size_t i = 0; i < m.neighbours().size(); ++i) {
     const auto& c = m.neighbours()[i];
     const std::string at = "neighbours[" + std::to_string(i) + "]: ";
+    if (auto r = other_drone(c.other_drone(), ctx, at)) return r;
+    if (c.other_tag_id() < -1) return at + "other_tag_id below -1 (unknown)";
     if (!finite(c.u()) || !finite(c.plane_point()) || !finite(c.plane_normal()) || !finite(c.violation_mps())) {
       return at + "not finite";
     }
@@ -166,10 +191,14 @@ Rejection check(const orcamesh_msgs::msg::AvoidanceStatus& m, const ValidationCo
 
 Rejection check(const orcamesh_msgs::msg::MocapFrame& m, const ValidationContext&) {
   if (auto r = header(m.header(), "world")) return r;
+  if (m.source().size() > wire::kMaxSourceName) return "source longer than 32 characters";
+  if (auto r = bounded(m.bodies().size(), wire::kMaxMocapBodies, "bodies")) return r;
+  std::set<std::string_view> names;
   for (std::size_t i = 0; i < m.bodies().size(); ++i) {
     const auto& b = m.bodies()[i];
     const std::string at = "bodies[" + std::to_string(i) + "]: ";
-    if (!topics::is_valid_namespace(b.name())) return at + "name '" + b.name() + "' is not a valid drone name";
+    if (!wire::is_valid_drone_name(b.name())) return at + "name '" + shown(b.name()) + "' is not a valid drone name";
+    if (!names.insert(b.name()).second) return at + "name '" + b.name() + "' repeated";
     if (!finite(b.pose_world_body().position()) || !finite(b.v_world()) || !finite(b.omega_body())) {
       return at + "not finite";
     }
@@ -179,7 +208,7 @@ Rejection check(const orcamesh_msgs::msg::MocapFrame& m, const ValidationContext
 }
 
 Rejection check(const orcamesh_msgs::msg::MeshStats& m, const ValidationContext&) {
-  if (!topics::is_valid_namespace(m.drone())) return "drone '" + m.drone() + "' is not a valid namespace";
+  if (!topics::is_valid_namespace(m.drone())) return "drone '" + shown(m.drone()) + "' is not a valid namespace";
   return std::nullopt;
 }
 

@@ -249,6 +249,17 @@ TEST(Time, NonFiniteOrNegative_Throws) {
   EXPECT_THROW(mesh::from_seconds(std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
 
+TEST(Time, ReceivePaths_NeitherConversionThrowsOnAnyStamp) {
+  builtin_interfaces::msg::Time top;
+  top.sec(std::numeric_limits<std::int32_t>::max());
+  top.nanosec(999999999u);
+  EXPECT_EQ(mesh::to_seconds(top), 2147483648.0);
+  EXPECT_FALSE(mesh::try_from_seconds(mesh::to_seconds(top)).has_value());
+  EXPECT_FALSE(mesh::try_from_seconds(kNaN).has_value());
+  EXPECT_FALSE(mesh::try_from_seconds(-1e300).has_value());
+  EXPECT_EQ(mesh::try_from_seconds(12.25)->nanosec(), 250000000u);
+}
+
 // ---- validation --------------------------------------------------------------------------------
 class Validation : public ::testing::Test {
  protected:
