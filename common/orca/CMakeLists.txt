@@ -11,7 +11,7 @@ foreach(tool orca_conformance orca_sphere)
 endforeach()
 
 orcamesh_test(orca_test
-  SOURCES test/orca_test.cpp test/neighbors_test.cpp test/conformance_test.cpp
+  SOURCES test/orca_test.cpp test/neighbors_test.cpp test/conformance_test.cpp test/lp_optimality_test.cpp
   DEPS orcamesh::orca LABELS core)
 if(TARGET orca_test)
   target_compile_definitions(orca_test PRIVATE

@@ -163,26 +163,37 @@ struct HalfSpace {
 // Below these the line is taken as parallel to a plane / two planes as parallel.
 constexpr double kParallelDenSq = 1e-14;
 constexpr double kParallelCrossSq = 1e-14;
+// Round-off slack of the programs, m/s per max(1, r): a half-space counts as met when it is
+// violated by at most slack = kSlackPerSpeed * max(1, r). Many planes can pass through one
+// point exactly (every cone-branch plane of a static neighbour taken at responsibility 1/2 is
+// n·v >= n·v_i / 2, so they all contain v_i / 2), and that point is often the optimum. Without
+// a slack, round-off there turns "on the plane" into "violated by 1e-17" and a one-point
+// interval into an empty one, and the program reports a false infeasibility (issue 13).
+// 1e-10 m/s is far above double round-off of unit-scale velocities (1e-15) and far below
+// anything a vehicle can act on.
+constexpr double kSlackPerSpeed = 1e-10;
 
 enum class Goal { kClosestTo, kFurthestAlong };
 
-// On the line x(t) = p0 + t d (|d| = 1) inside the ball and half-spaces [0, count): the
-// best point for the goal. False when that set is empty.
+// On the line x(t) = p0 + t d (|d| = 1) inside the ball and half-spaces [0, count), each met
+// to within `slack`: the best point for the goal. False when that set is empty.
+template <Goal goal>
 bool solve_on_line(const HalfSpace* hs, std::size_t count, const Vec3& p0, const Vec3& d, double r,
-                   const Vec3& target, Goal goal, Vec3& result) {
+                   double slack, const Vec3& target, Vec3& result) {
   const double pd = p0.dot(d);
   const double disc = pd * pd + r * r - p0.squaredNorm();
-  if (disc < 0.0) {
+  // Line tangent to the ball within slack: distance from the origin <= r + slack.
+  if (disc < -slack * (2.0 * r + slack)) {
     return false;  // the line misses the speed ball
   }
-  const double root = std::sqrt(disc);
+  const double root = std::sqrt(std::max(0.0, disc));
   double t_lo = -pd - root;
   double t_hi = -pd + root;
   for (std::size_t k = 0; k < count; ++k) {
     const double den = hs[k].n.dot(d);
-    const double num = hs[k].b - hs[k].n.dot(p0);
+    const double num = hs[k].b - hs[k].n.dot(p0);  // violation of k along the whole line if parallel
     if (den * den <= kParallelDenSq) {
-      if (num > 0.0) {
+      if (num > slack) {
         return false;  // parallel and the whole line is outside
       }
       continue;
@@ -193,32 +204,52 @@ bool solve_on_line(const HalfSpace* hs, std::size_t count, const Vec3& p0, const
     } else {
       t_hi = std::min(t_hi, t);
     }
-    if (t_lo > t_hi) {
-      return false;
-    }
   }
   double t = 0.0;
-  if (goal == Goal::kFurthestAlong) {
+  const bool crossed = t_lo > t_hi;
+  if (crossed) {
+    // Crossed bounds. Either the set is empty or it is a single point (several planes through
+    // one point of the line) that round-off has split: take the middle and keep it only if it
+    // meets everything within slack.
+    t = 0.5 * (t_lo + t_hi);
+    const Vec3 x = p0 + t * d;
+    if (x.squaredNorm() > (r + slack) * (r + slack)) {
+      return false;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      if (hs[k].b - hs[k].n.dot(x) > slack) {
+        return false;
+      }
+    }
+  } else if constexpr (goal == Goal::kFurthestAlong) {
     t = target.dot(d) > 0.0 ? t_hi : t_lo;
   } else {
     t = std::clamp(d.dot(target - p0), t_lo, t_hi);
   }
   result = p0 + t * d;
+  if (disc < 0.0 || crossed) {
+    // Accepted within slack of the ball: the speed limit itself is kept exactly.
+    const double len_sq = result.squaredNorm();
+    if (len_sq > r * r) {
+      result *= r / std::sqrt(len_sq);
+    }
+  }
   return true;
 }
 
-// On the boundary plane of half-space i, inside the ball and half-spaces [0, i).
-bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, const Vec3& target, Goal goal,
+// On the boundary plane of half-space i, inside the ball and half-spaces [0, i) (within slack).
+template <Goal goal>
+bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, double slack, const Vec3& target,
                     Vec3& result) {
   const Vec3& n = hs[i].n;
   const double b = hs[i].b;
-  if (b * b > r * r) {
-    return false;  // the plane misses the speed ball
+  if (b > r + slack) {
+    return false;  // the plane misses the speed ball (b < -r: the ball is inside, never violated)
   }
-  const Vec3 centre = b * n;
-  const double disc_r_sq = r * r - b * b;  // squared radius of the disc plane ∩ ball
+  const Vec3 centre = std::min(b, r) * n;  // b in (r, r + slack]: the tangent point
+  const double disc_r_sq = std::max(0.0, r * r - b * b);  // squared radius of the disc plane ∩ ball
   Vec3 x;
-  if (goal == Goal::kFurthestAlong) {
+  if constexpr (goal == Goal::kFurthestAlong) {
     const Vec3 along = target - target.dot(n) * n;
     const double along_sq = along.squaredNorm();
     x = along_sq > kTinySq ? Vec3(centre + std::sqrt(disc_r_sq / along_sq) * along) : centre;
@@ -230,7 +261,7 @@ bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, const Vec3& ta
     }
   }
   for (std::size_t k = 0; k < i; ++k) {
-    if (hs[k].n.dot(x) >= hs[k].b) {
+    if (hs[k].n.dot(x) >= hs[k].b - slack) {
       continue;
     }
     // x violates k: the optimum is on the line where planes i and k meet.
@@ -243,7 +274,7 @@ bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, const Vec3& ta
     const Vec3 in_plane = d.cross(n);  // in plane i, orthogonal to the line
     const double lambda = (hs[k].b - hs[k].n.dot(centre)) / hs[k].n.dot(in_plane);
     const Vec3 p0 = centre + lambda * in_plane;
-    if (!solve_on_line(hs, k, p0, d, r, target, goal, x)) {
+    if (!solve_on_line<goal>(hs, k, p0, d, r, slack, target, x)) {
       return false;
     }
   }
@@ -251,11 +282,15 @@ bool solve_on_plane(const HalfSpace* hs, std::size_t i, double r, const Vec3& ta
   return true;
 }
 
-// Incremental 3-D program over hs[0, count). Returns the index of the first half-space that
-// made it infeasible (result then satisfies [0, index)), or count on success.
-std::size_t solve_3d(const HalfSpace* hs, std::size_t count, double r, const Vec3& target, Goal goal,
+// Incremental 3-D program over hs[0, count), half-spaces met within slack. Returns the index of
+// the first half-space that made it infeasible (result then satisfies [0, index)), or count on
+// success.
+// (The goal is a template parameter so that each program is a separate function with one
+// caller, inlined there: the feasible path is the hot one.)
+template <Goal goal>
+std::size_t solve_3d(const HalfSpace* hs, std::size_t count, double r, double slack, const Vec3& target,
                      Vec3& result) {
-  if (goal == Goal::kFurthestAlong) {
+  if constexpr (goal == Goal::kFurthestAlong) {
     result = r * target;  // target is a unit direction here
   } else if (target.squaredNorm() > r * r) {
     result = target.normalized() * r;
@@ -263,11 +298,11 @@ std::size_t solve_3d(const HalfSpace* hs, std::size_t count, double r, const Vec
     result = target;
   }
   for (std::size_t i = 0; i < count; ++i) {
-    if (hs[i].n.dot(result) >= hs[i].b) {
+    if (hs[i].n.dot(result) >= hs[i].b - slack) {
       continue;
     }
     Vec3 x = result;
-    if (!solve_on_plane(hs, i, r, target, goal, x)) {
+    if (!solve_on_plane<goal>(hs, i, r, slack, target, x)) {
       return i;
     }
     result = x;
@@ -279,11 +314,11 @@ std::size_t solve_3d(const HalfSpace* hs, std::size_t count, double r, const Vec
 // [0, begin). For each half-space i more violated than the current worst, the new optimum
 // has i as the most violated one: maximise n_i·v subject to "k no more violated than i",
 // (n_k - n_i)·v >= b_k - b_i, for every k < i.
-void solve_min_violation(const HalfSpace* hs, std::size_t count, std::size_t begin, double r,
+void solve_min_violation(const HalfSpace* hs, std::size_t count, std::size_t begin, double r, double slack,
                          std::vector<HalfSpace>& scratch, Vec3& result) {
   double worst = 0.0;
   for (std::size_t i = begin; i < count; ++i) {
-    if (hs[i].b - hs[i].n.dot(result) <= worst) {
+    if (hs[i].b - hs[i].n.dot(result) <= worst + slack) {
       continue;
     }
     scratch.clear();
@@ -296,12 +331,12 @@ void solve_min_violation(const HalfSpace* hs, std::size_t count, std::size_t beg
       scratch.push_back({m / m_len, (hs[k].b - hs[i].b) / m_len});
     }
     Vec3 x = result;
-    if (solve_3d(scratch.data(), scratch.size(), r, hs[i].n, Goal::kFurthestAlong, x) == scratch.size()) {
+    if (solve_3d<Goal::kFurthestAlong>(scratch.data(), scratch.size(), r, slack, hs[i].n, x) == scratch.size()) {
       result = x;
     }
     // else: floating-point failure of a program that is feasible in exact arithmetic (the
     // current result is in its feasible set); keep the current result.
-    worst = hs[i].b - hs[i].n.dot(result);
+    worst = std::max(worst, hs[i].b - hs[i].n.dot(result));
   }
 }
 
@@ -318,10 +353,11 @@ LpScratch& lp_scratch() {
 LpResult solve_halfspaces(const std::vector<HalfSpace>& hs, double r, const Vec3& preferred,
                           std::vector<HalfSpace>& projected) {
   LpResult out;
-  const std::size_t fail = solve_3d(hs.data(), hs.size(), r, preferred, Goal::kClosestTo, out.velocity_mps);
+  const double slack = kSlackPerSpeed * std::max(1.0, r);
+  const std::size_t fail = solve_3d<Goal::kClosestTo>(hs.data(), hs.size(), r, slack, preferred, out.velocity_mps);
   out.feasible = fail == hs.size();
   if (!out.feasible) {
-    solve_min_violation(hs.data(), hs.size(), fail, r, projected, out.velocity_mps);
+    solve_min_violation(hs.data(), hs.size(), fail, r, slack, projected, out.velocity_mps);
   }
   return out;
 }

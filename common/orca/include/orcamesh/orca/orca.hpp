@@ -172,6 +172,11 @@ struct LpResult {
 /// The linear programs alone: the velocity closest to preferred_mps in |v| <= max_speed_mps and
 /// every half-space, or (infeasible) the one minimising the largest violation. Inputs must be
 /// finite, normals unit length, max_speed_mps >= 0.
+/// Round-off: a half-space counts as met when violated by at most 1e-10 m/s · max(1,
+/// max_speed_mps) (many planes through one point, as the cone planes of static neighbours at
+/// responsibility 1/2 all are through v_i/2, must not read as infeasible); |v| <= max_speed_mps
+/// holds to rounding (a tangency accepted within the slack is pulled back onto the ball). Both answers equal the exact optimum within 1e-6 m/s for well-conditioned
+/// inputs (orca_test's OrcaLpOptimality tests, against independent solutions).
 LpResult solve_velocity(std::span<const Plane> planes, double max_speed_mps, const Vec3& preferred_mps);
 
 /// The side direction s(p) of the head-on rule (unit, odd in p; see the header comment).
