@@ -1,5 +1,6 @@
 #include "orcamesh/config/config.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -167,5 +168,31 @@ void Node::reject_duplicate_keys(const YAML::Node& node, const std::string& path
 }
 
 void Node::reject_unknown_keys() const { check_read(node_, path_); }
+
+void Node::pass_over(std::string_view key) const {
+  const std::optional<YAML::Node> n = lookup(key, false);  // marks the key itself
+  if (!n) return;
+  auto mark_below = [this](auto&& self, const YAML::Node& node, const std::string& path) -> void {
+    if (node.IsMap()) {
+      for (const auto& kv : node) {
+        const std::string child = path + "." + kv.first.as<std::string>();
+        mark(child);
+        self(self, kv.second, child);
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) self(self, node[i], path + "[" + std::to_string(i) + "]");
+    }
+  };
+  mark_below(mark_below, *n, key_path(key));
+}
+
+std::string exact_number(double v) {
+  if (!std::isfinite(v)) throw std::invalid_argument("exact_number: not a finite number");
+  char buf[64];
+  // Shortest round-trip form (std::to_chars without a precision).
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  if (ec != std::errc()) throw std::invalid_argument("exact_number: cannot format");
+  return std::string(buf, end);
+}
 
 }  // namespace orcamesh::config

@@ -97,5 +97,28 @@ TEST(Config, NonFiniteNumberIsRejected) {
   EXPECT_THROW((void)root.get_or<double>("b", 1.0), ConfigError);
 }
 
+TEST(Config, PassedOverSectionCountsAsReadWhileUnknownKeysElsewhereStillFail) {
+  const Node root = Node::parse("a: 1\nother:\n  x: 1\n  y: [1, {z: 2}]\n");
+  (void)root.get<int>("a");
+  root.pass_over("other");
+  root.pass_over("absent");  // nothing to mark
+  EXPECT_NO_THROW(root.reject_unknown_keys());
+  const Node typo = Node::parse("a: 1\nb: 2\nother: {x: 1}\n");
+  (void)typo.get<int>("a");
+  typo.pass_over("other");
+  EXPECT_THROW(typo.reject_unknown_keys(), ConfigError);
+}
+
+TEST(Config, ExactNumberIsShortestAndReadsBackToTheSameDouble) {
+  EXPECT_EQ(exact_number(0.7), "0.7");
+  EXPECT_EQ(exact_number(2.0), "2");
+  EXPECT_EQ(exact_number(-4.0), "-4");
+  for (double v : {0.1 + 0.2, 1.0 / 3.0, 1e-6, -3.956, 123456789.125, 1e300, M_PI / 180.0}) {
+    const Node n = Node::parse("v: " + exact_number(v) + "\n");
+    EXPECT_EQ(n.get<double>("v"), v) << exact_number(v);
+  }
+  EXPECT_THROW((void)exact_number(std::nan("")), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace orcamesh::config

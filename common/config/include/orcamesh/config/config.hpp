@@ -89,6 +89,10 @@ class Node {
 
   /// Throws ConfigError for the first map key anywhere below this node that was never read.
   void reject_unknown_keys() const;
+  /// Marks `key` and every key below it as read without reading them (nothing when absent): for
+  /// a section of the file that another reader owns and checks, e.g. a scenario file's
+  /// `pipeline:`, which the world passes over and the drone setup reads (common/drone).
+  void pass_over(std::string_view key) const;
 
   /// An error for `key` below this node (for checks a core does itself).
   [[noreturn]] void fail(std::string_view key, const std::string& reason) const;
@@ -126,6 +130,11 @@ class Node {
   std::string path_;
   std::shared_ptr<State> state_;
 };
+
+/// The shortest decimal text that YAML (and strtod) reads back as exactly `v` (finite), e.g.
+/// 0.7 -> "0.7", 1e-06 -> "1e-06": for writers whose files must read back to equal values.
+/// Throws std::invalid_argument for NaN or infinity.
+std::string exact_number(double v);
 
 template <typename T>
 std::string Node::type_name() {
