@@ -1,8 +1,15 @@
+# The scenario description alone: the Scenario (world, drones, pilots) with its file reader and
+# writer, and the camera / tag-cube geometry (camera_geometry.hpp). No renderer, no dynamics, no
+# OpenCV or AprilTag: what the on-board setup (common/drone) reads.
+orcamesh_library(world_scenario
+  SOURCES src/scenario.cpp src/camera_geometry.cpp
+  DEPS orcamesh::geometry orcamesh::config Eigen3::Eigen)
+
 # The simulated world: quadrotor dynamics, cameras with real AprilTags, odometry, motion
-# capture, collisions, pilots and scenario files. No DDS.
+# capture, collisions and pilots, on the scenario description. No DDS.
 orcamesh_library(world
-  SOURCES src/scenario.cpp src/renderer.cpp src/world.cpp src/pilot.cpp
-  DEPS orcamesh::geometry orcamesh::config Eigen3::Eigen opencv_core
+  SOURCES src/renderer.cpp src/world.cpp src/pilot.cpp
+  DEPS orcamesh::world_scenario orcamesh::geometry orcamesh::config Eigen3::Eigen opencv_core
   PRIVATE_DEPS opencv_imgproc apriltag::apriltag)
 
 orcamesh_test(world_test

@@ -1,6 +1,7 @@
 #include "orcamesh/world/scenario.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -295,7 +296,9 @@ void read_pilot(const Node& n, PilotSpec& p) {
   p.speed_mps = num(n, "speed_mps", p.speed_mps, 0.0, 5.0);
   p.direction = read_vec3(n, "direction", p.direction);
   if (p.direction.norm() < 1e-9) n.fail("direction", "must be a non-zero vector");
-  p.direction.normalize();
+  // A direction already unit to rounding is kept as it is, so that a written (normalised)
+  // direction reads back bit for bit (scenario_to_yaml); normalising it again may move it by an ulp.
+  if (std::abs(p.direction.norm() - 1.0) > 4.0 * std::numeric_limits<double>::epsilon()) p.direction.normalize();
   p.altitude_m = num(n, "altitude_m", p.altitude_m, -1.0, 100.0);
   p.altitude_gain_per_s = num(n, "altitude_gain_per_s", p.altitude_gain_per_s, 0.0, 5.0);
   p.start_time_s = num(n, "start_time_s", p.start_time_s, 0.0, 1e4);
@@ -319,6 +322,13 @@ void read_pilot(const Node& n, PilotSpec& p) {
 Scenario scenario_from_yaml(const Node& root) {
   Scenario s;
   if (!root.is_map()) root.fail("", "a scenario must be a map");
+  if (root.has("experiment")) {
+    root.fail("experiment", "this is an experiment file, not a scenario: `orcamesh_experiments FILE --write-trial K "
+                            "--out SCENARIO.yaml` writes its trial K as a scenario");
+  }
+  // The drones' on-board section (drone::PipelineConfig), read and checked by the drone setup
+  // (common/drone, drone::load_drone_setup); the world has no use for it.
+  root.pass_over("pipeline");
   const double seed = root.number_in("seed", 1.0, 0.0, 9007199254740992.0);
   if (seed != std::floor(seed)) root.fail("seed", "must be a non-negative integer");
   s.seed = static_cast<std::uint64_t>(seed);
@@ -382,6 +392,167 @@ Scenario load_scenario_file(const std::string& path) { return scenario_from_yaml
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   return scenario_from_yaml(config::Node::parse(text, source));
+}
+
+namespace {
+
+std::string exact(double v) { return config::exact_number(v); }
+
+// The yaw_deg whose reading (yaw_deg * M_PI / 180, as scenario_from_yaml computes it) gives
+// exactly `yaw_rad`: found next to yaw_rad * 180 / M_PI for every yaw that came from a file,
+// since that file's own yaw_deg is one; otherwise the nearest (an ulp away at most). A yaw
+// beyond the file's +-360 deg (only a scenario built in code has one) is written as the same
+// heading within +-180 deg.
+double yaw_deg_reading_back_as(double yaw_rad) {
+  if (std::abs(yaw_rad) > 2.0 * M_PI) yaw_rad = std::remainder(yaw_rad, 2.0 * M_PI);
+  const double d0 = yaw_rad * 180.0 / M_PI;
+  double up = d0, down = d0;
+  for (int k = 0; k < 16; ++k) {
+    if (up * M_PI / 180.0 == yaw_rad) return up;
+    if (down * M_PI / 180.0 == yaw_rad) return down;
+    up = std::nextafter(up, std::numeric_limits<double>::infinity());
+    down = std::nextafter(down, -std::numeric_limits<double>::infinity());
+  }
+  return d0;
+}
+
+void emit_vec3(YAML::Emitter& out, const Vec3& v) {
+  out << YAML::Flow << YAML::BeginSeq << exact(v.x()) << exact(v.y()) << exact(v.z()) << YAML::EndSeq;
+}
+
+template <typename T>
+void emit_key(YAML::Emitter& out, const char* key, const T& value) {
+  out << YAML::Key << key << YAML::Value << value;
+}
+
+}  // namespace
+
+std::string scenario_to_yaml(const Scenario& s) {
+  s.validate();
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  emit_key(out, "seed", std::to_string(s.seed));
+  emit_key(out, "duration_s", exact(s.duration_s));
+  emit_key(out, "physics_rate_hz", exact(s.physics_rate_hz));
+
+  const DynamicsParams& dy = s.dynamics;
+  out << YAML::Key << "dynamics" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "tilt_max_rad", exact(dy.tilt_max_rad));
+  emit_key(out, "attitude_time_constant_s", exact(dy.attitude_time_constant_s));
+  emit_key(out, "drag_per_s", exact(dy.drag_per_s));
+  emit_key(out, "velocity_gain_per_s", exact(dy.velocity_gain_per_s));
+  emit_key(out, "vertical_time_constant_s", exact(dy.vertical_time_constant_s));
+  emit_key(out, "vz_max_mps", exact(dy.vz_max_mps));
+  emit_key(out, "max_speed_mps", exact(dy.max_speed_mps));
+  emit_key(out, "command_timeout_s", exact(dy.command_timeout_s));
+  emit_key(out, "gravity_mps2", exact(dy.gravity_mps2));
+  out << YAML::EndMap;
+
+  out << YAML::Key << "gusts" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "sigma_mps", exact(s.gusts.sigma_mps));
+  emit_key(out, "correlation_time_s", exact(s.gusts.correlation_time_s));
+  out << YAML::EndMap;
+
+  const BodyParams& b = s.body;
+  out << YAML::Key << "body" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "contact_radius_xy_m", exact(b.contact.radius_xy_m));
+  emit_key(out, "contact_half_height_m", exact(b.contact.half_height_m));
+  emit_key(out, "tag_size_m", exact(b.tag_size_m));
+  emit_key(out, "frame_span_m", exact(b.frame_span_m));
+  emit_key(out, "frame_thickness_m", exact(b.frame_thickness_m));
+  emit_key(out, "body_albedo", exact(b.body_albedo));
+  emit_key(out, "frame_albedo", exact(b.frame_albedo));
+  emit_key(out, "tag_white_albedo", exact(b.tag_white_albedo));
+  emit_key(out, "tag_black_albedo", exact(b.tag_black_albedo));
+  out << YAML::EndMap;
+
+  const CameraParams& c = s.camera;
+  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "width_px", std::to_string(c.width_px));
+  emit_key(out, "height_px", std::to_string(c.height_px));
+  emit_key(out, "hfov_deg", exact(c.hfov_deg));
+  emit_key(out, "rate_hz", exact(c.rate_hz));
+  out << YAML::Key << "position_body_m" << YAML::Value;
+  emit_vec3(out, c.position_body_m);
+  emit_key(out, "exposure_gain", exact(c.exposure_gain));
+  emit_key(out, "blur_sigma_px", exact(c.blur_sigma_px));
+  emit_key(out, "noise_sigma", exact(c.noise_sigma));
+  emit_key(out, "exposure_time_s", exact(c.exposure_time_s));
+  emit_key(out, "background_top", exact(c.background_top));
+  emit_key(out, "background_horizon", exact(c.background_horizon));
+  emit_key(out, "background_floor", exact(c.background_floor));
+  emit_key(out, "backlit_probability", exact(c.backlit_probability));
+  emit_key(out, "backlit_glare_min", exact(c.backlit_glare_min));
+  emit_key(out, "backlit_glare_max", exact(c.backlit_glare_max));
+  out << YAML::EndMap;
+
+  const OdometryParams& o = s.odometry;
+  out << YAML::Key << "odometry" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "rate_hz", exact(o.rate_hz));
+  emit_key(out, "velocity_noise_mps", exact(o.velocity_noise_mps));
+  emit_key(out, "velocity_bias_sigma_mps", exact(o.velocity_bias_sigma_mps));
+  emit_key(out, "velocity_bias_time_s", exact(o.velocity_bias_time_s));
+  emit_key(out, "velocity_scale_sigma", exact(o.velocity_scale_sigma));
+  emit_key(out, "vertical_noise_mps", exact(o.vertical_noise_mps));
+  emit_key(out, "attitude_noise_rad", exact(o.attitude_noise_rad));
+  emit_key(out, "yaw_bias_sigma_rad", exact(o.yaw_bias_sigma_rad));
+  emit_key(out, "yaw_bias_time_s", exact(o.yaw_bias_time_s));
+  emit_key(out, "altitude_noise_m", exact(o.altitude_noise_m));
+  emit_key(out, "magnetic_heading_error_rad", exact(o.magnetic_heading_error_rad));
+  emit_key(out, "magnetic_wavelength_m", exact(o.magnetic_wavelength_m));
+  out << YAML::EndMap;
+
+  out << YAML::Key << "mocap" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "rate_hz", exact(s.mocap.rate_hz));
+  emit_key(out, "position_noise_m", exact(s.mocap.position_noise_m));
+  emit_key(out, "velocity_noise_mps", exact(s.mocap.velocity_noise_mps));
+  out << YAML::EndMap;
+
+  out << YAML::Key << "drones" << YAML::Value << YAML::BeginSeq;
+  for (const DroneSpec& d : s.drones) {
+    out << YAML::BeginMap;
+    emit_key(out, "name", d.name);
+    out << YAML::Key << "start" << YAML::Value << YAML::BeginMap << YAML::Key << "position_m" << YAML::Value;
+    emit_vec3(out, d.start_position_m);
+    emit_key(out, "yaw_deg", exact(yaw_deg_reading_back_as(d.start_yaw_rad)));
+    out << YAML::EndMap;
+    emit_key(out, "cooperative", d.cooperative);
+    emit_key(out, "tag_size_m", exact(d.tag_size_m));
+    emit_key(out, "camera_phase", exact(d.camera_phase));
+    out << YAML::Key << "tags" << YAML::Value << YAML::BeginSeq;
+    for (const TagSpec& t : d.tags) {
+      out << YAML::Flow << YAML::BeginMap;
+      emit_key(out, "id", std::to_string(t.id));
+      emit_key(out, "face", std::string(face_name(t.face)));
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+    const PilotSpec& p = d.pilot;
+    out << YAML::Key << "pilot" << YAML::Value << YAML::BeginMap;
+    emit_key(out, "type", std::string(pilot_type_name(p.type)));
+    emit_key(out, "speed_mps", exact(p.speed_mps));
+    out << YAML::Key << "direction" << YAML::Value;
+    emit_vec3(out, p.direction);
+    emit_key(out, "altitude_m", exact(p.altitude_m));
+    emit_key(out, "altitude_gain_per_s", exact(p.altitude_gain_per_s));
+    emit_key(out, "start_time_s", exact(p.start_time_s));
+    emit_key(out, "reaction_time_s", exact(p.reaction_time_s));
+    emit_key(out, "jitter_sigma_mps", exact(p.jitter_sigma_mps));
+    emit_key(out, "jitter_time_s", exact(p.jitter_time_s));
+    if (!p.target.empty()) emit_key(out, "target", p.target);
+    emit_key(out, "lead_time_s", exact(p.lead_time_s));
+    emit_key(out, "device_index", std::to_string(p.device_index));
+    emit_key(out, "deadzone", exact(p.deadzone));
+    emit_key(out, "expo", exact(p.expo));
+    emit_key(out, "max_speed_mps", exact(p.max_speed_mps));
+    emit_key(out, "max_vz_mps", exact(p.max_vz_mps));
+    out << YAML::EndMap;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error(std::string("scenario_to_yaml: ") + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
 }
 
 Scenario head_on_scenario(std::uint64_t seed) {

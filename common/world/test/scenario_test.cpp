@@ -182,5 +182,139 @@ TEST(Scenario, PerDroneTagsAndSizesAreRead) {
   EXPECT_DOUBLE_EQ(parse_scenario("drones:\n  - camera_phase: 0.5\n").drones[0].camera_phase, 0.5);
 }
 
+// Every field of two scenarios, compared exactly (a written scenario must read back bit for bit).
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.duration_s, b.duration_s);
+  EXPECT_EQ(a.physics_rate_hz, b.physics_rate_hz);
+  const DynamicsParams &da = a.dynamics, &db = b.dynamics;
+  EXPECT_EQ(da.tilt_max_rad, db.tilt_max_rad);
+  EXPECT_EQ(da.attitude_time_constant_s, db.attitude_time_constant_s);
+  EXPECT_EQ(da.drag_per_s, db.drag_per_s);
+  EXPECT_EQ(da.velocity_gain_per_s, db.velocity_gain_per_s);
+  EXPECT_EQ(da.vertical_time_constant_s, db.vertical_time_constant_s);
+  EXPECT_EQ(da.vz_max_mps, db.vz_max_mps);
+  EXPECT_EQ(da.max_speed_mps, db.max_speed_mps);
+  EXPECT_EQ(da.command_timeout_s, db.command_timeout_s);
+  EXPECT_EQ(da.gravity_mps2, db.gravity_mps2);
+  EXPECT_EQ(a.gusts.sigma_mps, b.gusts.sigma_mps);
+  EXPECT_EQ(a.gusts.correlation_time_s, b.gusts.correlation_time_s);
+  const BodyParams &ba = a.body, &bb = b.body;
+  EXPECT_EQ(ba.contact.radius_xy_m, bb.contact.radius_xy_m);
+  EXPECT_EQ(ba.contact.half_height_m, bb.contact.half_height_m);
+  EXPECT_EQ(ba.tag_size_m, bb.tag_size_m);
+  EXPECT_EQ(ba.frame_span_m, bb.frame_span_m);
+  EXPECT_EQ(ba.frame_thickness_m, bb.frame_thickness_m);
+  EXPECT_EQ(ba.body_albedo, bb.body_albedo);
+  EXPECT_EQ(ba.frame_albedo, bb.frame_albedo);
+  EXPECT_EQ(ba.tag_white_albedo, bb.tag_white_albedo);
+  EXPECT_EQ(ba.tag_black_albedo, bb.tag_black_albedo);
+  const CameraParams &ca = a.camera, &cb = b.camera;
+  EXPECT_EQ(ca.width_px, cb.width_px);
+  EXPECT_EQ(ca.height_px, cb.height_px);
+  EXPECT_EQ(ca.hfov_deg, cb.hfov_deg);
+  EXPECT_EQ(ca.rate_hz, cb.rate_hz);
+  EXPECT_EQ(ca.position_body_m, cb.position_body_m);
+  EXPECT_EQ(ca.exposure_gain, cb.exposure_gain);
+  EXPECT_EQ(ca.blur_sigma_px, cb.blur_sigma_px);
+  EXPECT_EQ(ca.noise_sigma, cb.noise_sigma);
+  EXPECT_EQ(ca.exposure_time_s, cb.exposure_time_s);
+  EXPECT_EQ(ca.background_top, cb.background_top);
+  EXPECT_EQ(ca.background_horizon, cb.background_horizon);
+  EXPECT_EQ(ca.background_floor, cb.background_floor);
+  EXPECT_EQ(ca.backlit_probability, cb.backlit_probability);
+  EXPECT_EQ(ca.backlit_glare_min, cb.backlit_glare_min);
+  EXPECT_EQ(ca.backlit_glare_max, cb.backlit_glare_max);
+  const OdometryParams &oa = a.odometry, &ob = b.odometry;
+  EXPECT_EQ(oa.rate_hz, ob.rate_hz);
+  EXPECT_EQ(oa.velocity_noise_mps, ob.velocity_noise_mps);
+  EXPECT_EQ(oa.velocity_bias_sigma_mps, ob.velocity_bias_sigma_mps);
+  EXPECT_EQ(oa.velocity_bias_time_s, ob.velocity_bias_time_s);
+  EXPECT_EQ(oa.velocity_scale_sigma, ob.velocity_scale_sigma);
+  EXPECT_EQ(oa.vertical_noise_mps, ob.vertical_noise_mps);
+  EXPECT_EQ(oa.attitude_noise_rad, ob.attitude_noise_rad);
+  EXPECT_EQ(oa.yaw_bias_sigma_rad, ob.yaw_bias_sigma_rad);
+  EXPECT_EQ(oa.yaw_bias_time_s, ob.yaw_bias_time_s);
+  EXPECT_EQ(oa.altitude_noise_m, ob.altitude_noise_m);
+  EXPECT_EQ(oa.magnetic_heading_error_rad, ob.magnetic_heading_error_rad);
+  EXPECT_EQ(oa.magnetic_wavelength_m, ob.magnetic_wavelength_m);
+  EXPECT_EQ(a.mocap.rate_hz, b.mocap.rate_hz);
+  EXPECT_EQ(a.mocap.position_noise_m, b.mocap.position_noise_m);
+  EXPECT_EQ(a.mocap.velocity_noise_mps, b.mocap.velocity_noise_mps);
+  ASSERT_EQ(a.drones.size(), b.drones.size());
+  for (std::size_t i = 0; i < a.drones.size(); ++i) {
+    SCOPED_TRACE("drone " + std::to_string(i));
+    const DroneSpec &x = a.drones[i], &y = b.drones[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.start_position_m, y.start_position_m);
+    EXPECT_EQ(x.start_yaw_rad, y.start_yaw_rad);
+    EXPECT_EQ(x.cooperative, y.cooperative);
+    EXPECT_EQ(x.tag_size_m, y.tag_size_m);
+    EXPECT_EQ(x.camera_phase, y.camera_phase);
+    ASSERT_EQ(x.tags.size(), y.tags.size());
+    for (std::size_t k = 0; k < x.tags.size(); ++k) {
+      EXPECT_EQ(x.tags[k].id, y.tags[k].id);
+      EXPECT_EQ(x.tags[k].face, y.tags[k].face);
+    }
+    const PilotSpec &p = x.pilot, &q = y.pilot;
+    EXPECT_EQ(p.type, q.type);
+    EXPECT_EQ(p.speed_mps, q.speed_mps);
+    EXPECT_EQ(p.direction, q.direction);
+    EXPECT_EQ(p.altitude_m, q.altitude_m);
+    EXPECT_EQ(p.altitude_gain_per_s, q.altitude_gain_per_s);
+    EXPECT_EQ(p.start_time_s, q.start_time_s);
+    EXPECT_EQ(p.reaction_time_s, q.reaction_time_s);
+    EXPECT_EQ(p.jitter_sigma_mps, q.jitter_sigma_mps);
+    EXPECT_EQ(p.jitter_time_s, q.jitter_time_s);
+    EXPECT_EQ(p.target, q.target);
+    EXPECT_EQ(p.lead_time_s, q.lead_time_s);
+    EXPECT_EQ(p.device_index, q.device_index);
+    EXPECT_EQ(p.deadzone, q.deadzone);
+    EXPECT_EQ(p.expo, q.expo);
+    EXPECT_EQ(p.max_speed_mps, q.max_speed_mps);
+    EXPECT_EQ(p.max_vz_mps, q.max_vz_mps);
+  }
+}
+
+TEST(Scenario, WrittenScenarioReadsBackBitForBit) {
+  for (const char* f : {"head_on.yaml", "crossing_4.yaml", "noncooperative.yaml", "malicious.yaml",
+                        "experiments/head_on.scenario.yaml", "experiments/noncooperative.scenario.yaml",
+                        "experiments/error_vs_distance.scenario.yaml"}) {
+    SCOPED_TRACE(f);
+    Scenario s = load_scenario_file(kDir + "/" + f);
+    // As a trial perturbs it: start offsets and speeds that are no short decimals.
+    s.seed = 1000000000000007ULL;
+    s.drones[0].start_position_m += Vec3(0.1234567890123, -1.0 / 3.0, 1e-7);
+    s.drones[0].pilot.speed_mps = 0.7 + 0.0123456789;
+    const std::string text = scenario_to_yaml(s);
+    const Scenario back = parse_scenario(text, std::string("written ") + f);
+    expect_same(s, back);
+    EXPECT_EQ(scenario_to_yaml(back), text);
+  }
+  // Yaws and directions computed, not read from a file: the heading the same, the rest exact.
+  Scenario c = circle_scenario(5, 3.0, 9);
+  c.camera.backlit_probability = 0.25;
+  c.drones[2].cooperative = false;
+  c.drones[3].pilot.type = PilotSpec::Type::malicious;
+  c.drones[3].pilot.target = "drone1";
+  c.drones[4].tags = {{300, Face::back}};
+  const Scenario back = parse_scenario(scenario_to_yaml(c));
+  for (std::size_t i = 0; i < c.drones.size(); ++i) {  // the same heading (396 deg is written as 36)
+    EXPECT_NEAR(std::cos(back.drones[i].start_yaw_rad), std::cos(c.drones[i].start_yaw_rad), 1e-14);
+    EXPECT_NEAR(std::sin(back.drones[i].start_yaw_rad), std::sin(c.drones[i].start_yaw_rad), 1e-14);
+    EXPECT_LE(std::abs(back.drones[i].start_yaw_rad), 2.0 * kPi);
+  }
+  Scenario same_yaw = back;
+  for (std::size_t i = 0; i < c.drones.size(); ++i) same_yaw.drones[i].start_yaw_rad = c.drones[i].start_yaw_rad;
+  expect_same(c, same_yaw);
+}
+
+TEST(Scenario, PipelineSectionIsPassedOverAndAnExperimentFileIsRefusedWithTheWayOut) {
+  const Scenario s = parse_scenario("drones:\n  - {}\npipeline:\n  time_horizon_s: 2\n  anything: [1, 2]\n");
+  EXPECT_EQ(s.drones.size(), 1u);
+  expect_error("drones:\n  - {}\npipelin: {}\n", "pipelin", "unknown key");
+  expect_error("experiment: {name: x}\ndrones:\n  - {}\n", "experiment", "--write-trial");
+}
+
 }  // namespace
 }  // namespace orcamesh::world

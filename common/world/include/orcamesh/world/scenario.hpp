@@ -240,10 +240,21 @@ std::vector<TagSpec> default_tags(std::size_t index);
 
 /// Reads a scenario from YAML. Every key is optional except `drones`; unknown keys, values out
 /// of range and inconsistent drones (duplicate names or tag ids, unknown malicious target)
-/// throw config::ConfigError naming the key and the reason.
+/// throw config::ConfigError naming the key and the reason. A top-level `pipeline:` section is
+/// the drones' on-board settings (drone::PipelineConfig, read and checked by common/drone's
+/// drone::load_drone_setup): the world passes over it. An experiment file (root key
+/// `experiment:`) is refused with the command that writes one of its trials as a scenario.
 Scenario scenario_from_yaml(const config::Node& root);
 Scenario load_scenario_file(const std::string& path);
 Scenario parse_scenario(const std::string& text, const std::string& source = "<string>");
+
+/// The scenario as a scenario file that scenario_from_yaml reads back to an equal Scenario:
+/// every field written, numbers in their shortest exact form (config::exact_number), every
+/// drone's tags listed; the start yaw as the yaw_deg that reads back to the same radians (for
+/// any yaw that came from a file; others within an ulp, and a yaw beyond +-360 deg, which no
+/// file has, as the same heading within +-180 deg). Throws std::invalid_argument for an
+/// invalid scenario.
+std::string scenario_to_yaml(const Scenario& s);
 
 /// The paper's head-on pair: drone1 at x = -4 m and drone2 at x = +4 m, 2 m up, facing each
 /// other, straight pilots at 0.7 m/s along x. Used by tests and benchmarks.
