@@ -19,11 +19,14 @@
 #
 # Per trial K, everything from scratch and on loopback (ORCAMESH_DISCOVERY=localhost, the
 # batch's own DDS domain):
+#   0. trial K as a plain scenario file: `orcamesh_experiments EXPERIMENT --write-trial K --out
+#      RUN/trial_K/scenario.yaml` (trial K's seed, start offsets and pilot speeds, and the
+#      experiment's pipeline: section: exactly the trial, and the drones' core parameters, the
+#      in-process runner flies as trial K);
 #   1. each cooperative drone's detector, estimator and avoidance from drone.yaml, then the
 #      ground-truth logger, the simulator and the pilots from deploy/compose/world.yaml, every
-#      one through orcamesh_launch with ORCAMESH_SCENARIO=EXPERIMENT and ORCAMESH_TRIAL=K (so
-#      every process flies trial K's seed, start offsets and pilot speeds, exactly the trial the
-#      in-process runner flies as trial K); the logger writes RUN/trial_K/db/groundtruth_*.db;
+#      one through orcamesh_launch with ORCAMESH_SCENARIO=RUN/trial_K/scenario.yaml (no process
+#      reads the experiment file); the logger writes RUN/trial_K/db/groundtruth_*.db;
 #   2. the world's launcher ends when the simulator ends (--exit-code-from sim) or after the
 #      scenario's duration + 30 s (a timeout); then the drones are stopped;
 #   3. the trial is recorded in RUN/trial_K/trial.txt: ok, or failed with the reason (the sim
@@ -119,7 +122,6 @@ fi
 
 export ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY=localhost ORCAMESH_TRANSPORT=$transport
 export ORCAMESH_DISCOVERY_PORT=$((30000 + $$ % 20000))
-export ORCAMESH_SCENARIO=$exp
 # one block per invocation (a run folder may be extended with more trials)
 cat >>"$run/batch.txt" <<EOF
 experiment=$name
@@ -142,8 +144,9 @@ tdir=$1 k=$2
 if [ "$USE_NS" = 1 ]; then
   mount -t tmpfs -o mode=1777 orcamesh_trial_shm /dev/shm || { echo "no private /dev/shm" >"$tdir/body_error.txt"; exit 90; }
 fi
+# Every process of the trial reads the trial's plain scenario (written before the body ran).
 common=(--bin-dir "$BUILD/services" --map "/etc/orcamesh=$ROOT/deploy" --map "/var/lib/orcamesh=$tdir/db"
-        -e ORCAMESH_TRIAL=$k)
+        -e "ORCAMESH_SCENARIO=$tdir/scenario.yaml")
 pids=()
 for d in ${COOP_DRONES//,/ }; do
   mkdir -p "$tdir/$d"
@@ -213,6 +216,12 @@ for ((k = first; k <= last; k++)); do
   tdir=$(printf "%s/trial_%03d" "$run" "$k")
   rm -rf "$tdir"
   mkdir -p "$tdir/db" "$tdir/world"
+  # Trial K as the plain scenario every process reads (a failure here is the experiment's, not
+  # the trial's: the same for every trial, so the batch stops).
+  if ! "$experiments" "$exp" --write-trial "$k" --out "$tdir/scenario.yaml" --quiet >"$tdir/write_trial.log" 2>&1; then
+    echo "run-experiment-mesh: cannot write trial $k's scenario: $(cat "$tdir/write_trial.log")" >&2
+    exit 2
+  fi
   t0=$(date +%s.%N)
   if [ "$use_ns" = 1 ]; then
     timeout -s TERM -k 5 "$trial_limit" unshare --mount --pid --fork --kill-child --mount-proc --propagation private \

@@ -1,18 +1,22 @@
 # The in-process experiment runner: the world and each drone's detector, estimator and
 # avoidance cores wired together without DDS, on simulated time; batches over a thread pool.
+# An experiment's trial k becomes the plain scenario file the mesh's processes read
+# (write_trial_scenario; orcamesh_experiments --write-trial K --out FILE).
 orcamesh_library(trial
-  SOURCES src/pipeline_config.cpp src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp
-          src/report.cpp src/drone_setup.cpp
-  DEPS orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca orcamesh::scoring
-       orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
+  SOURCES src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp src/report.cpp
+  DEPS orcamesh::drone orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca
+       orcamesh::scoring orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
 
 orcamesh_test(trial_test
-  SOURCES test/trial_test.cpp
+  SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp
   DEPS orcamesh::trial
   LABELS core
   TIMEOUT 600)
-target_compile_definitions(trial_test PRIVATE
-  ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+if(TARGET trial_test)
+  target_compile_definitions(trial_test PRIVATE
+    ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+  target_include_directories(trial_test PRIVATE ${PROJECT_SOURCE_DIR}/common/drone/test)  # expect_same_params.hpp
+endif()
 
 # A batch flown through the mesh, read back from the ground-truth logger's databases
 # (deploy/run-experiment-mesh.sh) and scored like an in-process batch; needs SQLite.
@@ -31,10 +35,3 @@ endif()
 orcamesh_warnings(orcamesh_experiments)
 target_compile_definitions(orcamesh_experiments PRIVATE
   ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-orcamesh_test(drone_setup_test
-  SOURCES test/drone_setup_test.cpp
-  DEPS orcamesh::trial
-  LABELS core)
-target_compile_definitions(drone_setup_test PRIVATE
-  ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")

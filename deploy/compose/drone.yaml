@@ -18,15 +18,15 @@
 #                              service), default 127.0.0.1:11811
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_SCENARIO          scenario (or experiment) file every service of this file takes
-#                              its core parameters from, exactly as the in-process trial runner
-#                              does (trial::load_drone_setup): detector (camera intrinsics, tag
-#                              map and sizes, decimate, margin), estimator (camera mount, vehicle
-#                              lag, noise, track lifetimes), avoidance (ORCA ellipsoid, horizon,
-#                              max speed, deadlines). The same file the world runs; default
-#                              /etc/orcamesh/scenarios/head_on.yaml
-#   ORCAMESH_TRIAL             trial index of an experiment file (the world's sim and pilots
-#                              must fly the same trial), default 0 (the only one of a scenario)
+#   ORCAMESH_SCENARIO          plain scenario file, with an optional pipeline: section, every
+#                              service of this file takes its core parameters from, exactly as
+#                              the in-process trial runner does (drone::load_drone_setup):
+#                              detector (camera intrinsics, tag map and sizes, decimate, margin),
+#                              estimator (camera mount, vehicle lag, noise, track lifetimes),
+#                              avoidance (ORCA ellipsoid, horizon, max speed, deadlines). The same
+#                              file the world runs; default /etc/orcamesh/scenarios/head_on.yaml.
+#                              Trial K of an experiment: `orcamesh_experiments EXPERIMENT
+#                              --write-trial K --out FILE` writes it (deploy/run-experiment-mesh.sh)
 #   ORCAMESH_RT_PRIORITY       SCHED_FIFO priority of every thread of the detector, estimator
 #                              and avoidance (Fast DDS's too), default 10; 0 = time-shared
 #   ORCAMESH_STATES_ON         inputs (default): the estimator publishes relative_states after
@@ -74,8 +74,6 @@ services:
       - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain
@@ -99,8 +97,6 @@ services:
       - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --states-on
       - ${ORCAMESH_STATES_ON:-inputs}
       - --drone
@@ -127,8 +123,6 @@ services:
       - ${ORCAMESH_RT_PRIORITY:-10}
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
       - --domain

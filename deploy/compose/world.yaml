@@ -19,11 +19,11 @@
 #   ORCAMESH_DISCOVERY         server (default) | peers | localhost (then no server is used)
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
-#   ORCAMESH_SCENARIO          scenario (or experiment) file, default
-#                              /etc/orcamesh/scenarios/head_on.yaml
-#   ORCAMESH_TRIAL             trial index of an experiment file for the sim, the pilots and the
-#                              logger (its seed goes into the database's run metadata; the
-#                              drones' services take the same, see drone.yaml), default 0
+#   ORCAMESH_SCENARIO          plain scenario file for the sim, the pilots and the logger (its
+#                              seed goes into the database's run metadata; the drones' services
+#                              take the same file, see drone.yaml), default
+#                              /etc/orcamesh/scenarios/head_on.yaml. Trial K of an experiment:
+#                              `orcamesh_experiments EXPERIMENT --write-trial K --out FILE`
 #   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
 #   ORCAMESH_SIM_NICE          the simulator's nice value, default -5 (it stands in for physics)
 #   ORCAMESH_SIM_RT_PRIORITY   SCHED_FIFO priority of the simulator's physics and camera threads,
@@ -70,8 +70,6 @@ services:
       - /usr/local/bin/orcamesh_groundtruth_logger
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - world
       - --domain
@@ -101,8 +99,6 @@ services:
       - /usr/local/bin/orcamesh_sim
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - world
       - --domain
@@ -135,8 +131,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone1
       - --domain
@@ -159,8 +153,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone2
       - --domain
@@ -184,8 +176,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone3
       - --domain
@@ -209,8 +199,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone4
       - --domain
@@ -234,8 +222,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone5
       - --domain
@@ -259,8 +245,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone6
       - --domain
@@ -284,8 +268,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone7
       - --domain
@@ -309,8 +291,6 @@ services:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
-      - --trial
-      - ${ORCAMESH_TRIAL:-0}
       - --drone
       - drone8
       - --domain

@@ -2,7 +2,7 @@
 # The target is avoidance_service (orcamesh_avoidance is the core library's target name).
 add_executable(avoidance_service avoidance_main.cpp)
 set_target_properties(avoidance_service PROPERTIES OUTPUT_NAME orcamesh_avoidance)
-target_link_libraries(avoidance_service PRIVATE orcamesh::avoidance orcamesh::trial orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(avoidance_service PRIVATE orcamesh::avoidance orcamesh::drone orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(avoidance_service)
 install(TARGETS avoidance_service RUNTIME DESTINATION bin)
 

@@ -1,6 +1,6 @@
 // orcamesh_avoidance: one drone's 3-D ORCA avoidance on the mesh (thin shell over
-// orcamesh::avoidance::AvoidanceCore, parameters from the same scenario/experiment file as the
-// trial runner via trial::load_drone_setup).
+// orcamesh::avoidance::AvoidanceCore, parameters from the same plain scenario file as the
+// trial runner via drone::load_drone_setup).
 //
 //   reads  rt/<drone>/odometry            nav_msgs/Odometry           sensor   own velocity v_i
 //          rt/<drone>/preferred_velocity  geometry_msgs/TwistStamped  control  the pilot
@@ -35,7 +35,7 @@
 
 #include "orcamesh/avoidance/avoidance.hpp"
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
+#include "orcamesh/drone/drone_setup.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace avoidance = orcamesh::avoidance;
@@ -123,13 +123,14 @@ int main(int argc, char** argv) {
   CLI::App app{
       "orcamesh_avoidance: 3-D ORCA on one drone. Reads rt/<drone>/odometry, rt/<drone>/preferred_velocity, "
       "rt/<drone>/relative_states; writes rt/<drone>/cmd_velocity and rt/<drone>/avoidance/status. "
-      "Parameters (ORCA ellipsoid, horizon, max speed, deadlines) come from the scenario or experiment file, "
+      "Parameters (ORCA ellipsoid, horizon, max speed, deadlines) come from the plain scenario file and its "
+      "pipeline: section (trial K of an experiment: orcamesh_experiments EXP --write-trial K --out FILE), "
       "exactly as the in-process trial runner uses them."};
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   int rt_priority = 0;
   mesh::add_rt_priority_option(app, rt_priority);
-  orcamesh::trial::DroneSetupOptions setup_options;
+  orcamesh::drone::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
 
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
-    const orcamesh::trial::DroneSetup setup = setup_options.load(cfg.drone);
+    const orcamesh::drone::DroneSetup setup = setup_options.load(cfg.drone);
     avoidance::AvoidanceCore core(setup.params.avoidance);
     const double period_s = setup.params.avoidance.time_step_s;
 
@@ -173,8 +174,8 @@ int main(int argc, char** argv) {
 
     auto cmd_writer = participant.make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
     auto status_writer = participant.make_writer<StatusT>(mesh::topics::avoidance_status, mesh::QosKind::status);
-    spdlog::info("avoidance[{}]: up ({}, trial {}), ellipsoid r={} m h={} m, tau={} s, vmax={} m/s", cfg.drone,
-                 setup.source, setup.trial, setup.params.avoidance.shape.radius_xy_m,
+    spdlog::info("avoidance[{}]: up ({}, seed {}), ellipsoid r={} m h={} m, tau={} s, vmax={} m/s", cfg.drone,
+                 setup.source, setup.scenario.seed, setup.params.avoidance.shape.radius_xy_m,
                  setup.params.avoidance.shape.half_height_m, setup.params.avoidance.time_horizon_s,
                  setup.params.avoidance.max_speed_mps);
 

@@ -1,6 +1,6 @@
 // orcamesh_detector: one drone's AprilTag detector, a thin shell over orcamesh::vision, with
-// its core parameters from the same scenario/experiment file as the in-process trial runner
-// (trial::load_drone_setup(--scenario, drone, --trial).params.detector: family, decimate,
+// its core parameters from the same plain scenario file (and its pipeline: section) as the
+// in-process trial runner (drone::load_drone_setup(--scenario, drone).params.detector: family, decimate,
 // quad_sigma, min_decision_margin, camera intrinsics, tag id -> drone and tag sizes of every
 // drone of the scenario). --config only carries the `mesh:` section.
 //
@@ -41,7 +41,7 @@
 
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
+#include "orcamesh/drone/drone_setup.hpp"
 #include "orcamesh/vision/frame_source.hpp"
 #include "orcamesh/vision/tag_detector.hpp"
 
@@ -62,9 +62,10 @@ constexpr const char* kHelp =
     "         device or a file\n"
     "  writes rt/<drone>/detections (orcamesh_msgs/Detections; control QoS), one per processed frame,\n"
     "         also when empty; header.stamp = the image's stamp\n"
-    "Parameters (--scenario FILE [--trial K], required): the scenario or experiment file the simulator\n"
-    "  and the in-process trial runner read; the core's parameters are exactly the runner's\n"
-    "  (trial::load_drone_setup -> make_pipeline_params: the experiment's pipeline: detector_decimate,\n"
+    "Parameters (--scenario FILE, required): the plain scenario file the simulator reads, with its\n"
+    "  pipeline: section (trial K of an experiment: orcamesh_experiments EXP --write-trial K --out FILE);\n"
+    "  the core's parameters are exactly the in-process runner's\n"
+    "  (drone::load_drone_setup -> make_pipeline_params: the pipeline section's detector_decimate,\n"
     "  detector_full_frame_period (windowed search between full-frame ones; 1 = whole image always),\n"
     "  detector_quad_sigma, detector_min_margin; the scenario's camera and every drone's tags and tag size).\n"
     "  --config FILE carries only the mesh: section (any other key is refused).\n"
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
   mesh_options.add_to(app);
   int rt_priority = 0;
   mesh::add_rt_priority_option(app, rt_priority);
-  orcamesh::trial::DroneSetupOptions setup_options;
+  orcamesh::drone::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
 
@@ -194,7 +195,7 @@ int main(int argc, char** argv) {
     const mesh::MeshConfig cfg = mesh_options.resolve();
     const std::string drone = cfg.drone;
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
-    const orcamesh::trial::DroneSetup setup = setup_options.load(drone);
+    const orcamesh::drone::DroneSetup setup = setup_options.load(drone);
     const vision::TagDetectorParams& params = setup.params.detector;
     vision::TagDetector detector(params);
 
@@ -224,9 +225,9 @@ int main(int argc, char** argv) {
     }
 
     std::fprintf(stderr,
-                 "detector %s: %s (trial %zu), source %s, family %s, decimate %.1f, min margin %.1f, full-frame "
+                 "detector %s: %s (seed %llu), source %s, family %s, decimate %.1f, min margin %.1f, full-frame "
                  "period %d, %zu mapped tags, camera %dx%d fx=%.3f fy=%.3f cx=%.3f cy=%.3f px\n",
-                 drone.c_str(), setup.source.c_str(), setup.trial, source.c_str(), params.family.c_str(),
+                 drone.c_str(), setup.source.c_str(), static_cast<unsigned long long>(setup.scenario.seed), source.c_str(), params.family.c_str(),
                  params.decimate, params.min_decision_margin, params.full_frame_period, params.tag_to_drone.size(), params.camera.width_px,
                  params.camera.height_px, params.camera.fx_px, params.camera.fy_px, params.camera.cx_px,
                  params.camera.cy_px);

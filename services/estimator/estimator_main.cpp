@@ -1,7 +1,7 @@
 // orcamesh_estimator: one drone's relative-state estimator, a thin shell over
 // orcamesh::estimation::RelativeEstimator (the paper's Kalman filter), with its core parameters
-// from the same scenario/experiment file as the in-process trial runner
-// (trial::load_drone_setup(--scenario, drone, --trial).params.estimator: camera intrinsics and
+// from the same plain scenario file (and its pipeline: section) as the in-process trial runner
+// (drone::load_drone_setup(--scenario, drone).params.estimator: camera intrinsics and
 // mount, vehicle velocity gain and command timeout, hull offset, the experiment's noise and
 // track-lifetime settings) and the tag id -> drone map of that setup's detector parameters.
 // --config only carries the `mesh:` section.
@@ -45,7 +45,7 @@
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/estimation/relative_estimator.hpp"
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
+#include "orcamesh/drone/drone_setup.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace est = orcamesh::estimation;
@@ -73,10 +73,11 @@ constexpr const char* kHelp =
     "Deadline misses: odometry -> relative_states are withheld until odometry returns (avoidance then\n"
     "  hovers on its own deadline); detections -> tracks coast and are dropped after drop_after_s;\n"
     "  cmd_velocity -> none (the model assumes hover after command_timeout_s). All counted.\n"
-    "Parameters (--scenario FILE [--trial K], required): the scenario or experiment file the simulator\n"
-    "  and the in-process trial runner read; the core's parameters are exactly the runner's\n"
-    "  (trial::load_drone_setup -> make_pipeline_params: the scenario's camera, camera mount, dynamics\n"
-    "  and tag layout; the experiment's pipeline: pixel_sigma_px, distance_sigma_abs_m,\n"
+    "Parameters (--scenario FILE, required): the plain scenario file the simulator reads, with its\n"
+    "  pipeline: section (trial K of an experiment: orcamesh_experiments EXP --write-trial K --out FILE);\n"
+    "  the core's parameters are exactly the in-process runner's\n"
+    "  (drone::load_drone_setup -> make_pipeline_params: the scenario's camera, camera mount, dynamics\n"
+    "  and tag layout; the pipeline section's pixel_sigma_px, distance_sigma_abs_m,\n"
     "  distance_sigma_rel, other_accel_psd, coast_after_s, drop_after_s; core defaults otherwise).\n"
     "  The tag id -> drone map is the same setup's (every drone of the scenario).\n"
     "  --config FILE carries only the mesh: section (any other key is refused).\n"
@@ -163,7 +164,7 @@ int main(int argc, char** argv) {
   mesh_options.add_to(app);
   int rt_priority = 0;
   mesh::add_rt_priority_option(app, rt_priority);
-  orcamesh::trial::DroneSetupOptions setup_options;
+  orcamesh::drone::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
 
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
     const mesh::MeshConfig cfg = mesh_options.resolve();
     const std::string drone = cfg.drone;
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
-    const orcamesh::trial::DroneSetup setup = setup_options.load(drone);
+    const orcamesh::drone::DroneSetup setup = setup_options.load(drone);
     const est::EstimatorParams& params = setup.params.estimator;  // own_drone == drone
     // The Detections message carries tag ids only: the map is the setup's detector map.
     const std::map<int, std::string>& tag_to_drone = setup.params.detector.tag_to_drone;
@@ -205,9 +206,9 @@ int main(int argc, char** argv) {
     auto cmd_reader = participant.make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(hc), oc);
 
     std::fprintf(stderr,
-                 "estimator %s: %s (trial %zu), %zu mapped tags, hull offset %.3f m, camera %dx%d fx=%.3f px at "
+                 "estimator %s: %s (seed %llu), %zu mapped tags, hull offset %.3f m, camera %dx%d fx=%.3f px at "
                  "[%.3f, %.3f, %.3f] m, velocity gain %.3f /s, other accel psd %.3f\n",
-                 drone.c_str(), setup.source.c_str(), setup.trial, tag_to_drone.size(), params.hull_offset_m,
+                 drone.c_str(), setup.source.c_str(), static_cast<unsigned long long>(setup.scenario.seed), tag_to_drone.size(), params.hull_offset_m,
                  params.camera.width_px, params.camera.height_px, params.camera.fx_px, params.t_body_camera_m.x(),
                  params.t_body_camera_m.y(), params.t_body_camera_m.z(), params.velocity_gain_per_s,
                  params.other_accel_psd);

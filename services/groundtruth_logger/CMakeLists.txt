@@ -2,7 +2,7 @@
 # orcamesh::scoring_db). Observer only: it writes no topic.
 add_executable(groundtruth_logger groundtruth_logger_main.cpp)
 set_target_properties(groundtruth_logger PROPERTIES OUTPUT_NAME orcamesh_groundtruth_logger)
-target_link_libraries(groundtruth_logger PRIVATE orcamesh::scoring_db orcamesh::world orcamesh::trial orcamesh::node orcamesh::mesh CLI11::CLI11)
+target_link_libraries(groundtruth_logger PRIVATE orcamesh::scoring_db orcamesh::world_scenario orcamesh::node orcamesh::mesh CLI11::CLI11)
 orcamesh_warnings(groundtruth_logger)
 install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
 

@@ -40,7 +40,6 @@
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/node/counters.hpp"
 #include "orcamesh/scoring/logdb.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/scenario.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -95,10 +94,9 @@ int main(int argc, char** argv) {
   app.add_option("--db", db_path,
                  "database file to create (must not exist; default a new groundtruth_<utc ms>Z_<pid>.db in the "
                  "working folder)");
-  std::size_t trial = 0;
   app.add_option("--scenario", scenario_path,
-                 "scenario or experiment file: drone names, contact shapes and tag ids");
-  app.add_option("--trial", trial, "trial index of an experiment file (its seed is recorded; 0 for a scenario file)");
+                 "scenario file (a mesh trial's: orcamesh_experiments EXP --write-trial K --out FILE): drone names, "
+                 "contact shapes, tag ids and the seed");
   app.add_option("--drones", drones, "drone names to record (default: the scenario's)")->delimiter(',');
   app.add_option("--seed", seed, "seed of the run (metadata; default: the scenario's)");
   app.add_option("--notes", notes, "free text stored with the run");
@@ -115,8 +113,8 @@ int main(int argc, char** argv) {
     meta.versions = "orcamesh groundtruth_logger";
     std::map<int, std::string> tag_to_drone;
     if (!scenario_path.empty()) {
-      // An experiment file flies trial K's scenario (the sim's and pilots' --trial): the same loader.
-      const orcamesh::world::Scenario sc = orcamesh::trial::load_trial_scenario(scenario_path, trial);
+      // The same plain scenario file the sim and the pilots fly (a mesh trial's carries its seed).
+      const orcamesh::world::Scenario sc = orcamesh::world::load_scenario_file(scenario_path);
       if (seed == 0) meta.seed = sc.seed;
       for (std::size_t i = 0; i < sc.drones.size(); ++i) {
         const auto& d = sc.drones[i];

@@ -25,7 +25,6 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/pilot.hpp"
 #ifdef ORCAMESH_HAVE_GAMEPAD
 #include "orcamesh/gamepad/gamepad.hpp"
@@ -58,10 +57,10 @@ int main(int argc, char** argv) {
   double view_timeout_s = 0.5;
   bool use_gamepad = false;
   int gamepad_index = -1;
-  std::size_t trial = 0;
-  app.add_option("--scenario", scenario_path, "scenario or experiment YAML file: the pilot of --drone is taken from it")
+  app.add_option("--scenario", scenario_path,
+                 "scenario YAML file (trial K of an experiment: orcamesh_experiments EXP --write-trial K --out FILE): "
+                 "the pilot of --drone is taken from it")
       ->required();
-  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario file), as orcamesh_sim --trial");
   app.add_option("--rate", rate_hz, "publication rate, Hz (>= 10)")->check(CLI::Range(10.0, 1000.0));
   app.add_option("--view-timeout", view_timeout_s, "a mocap view older than this (s) counts as lost: publish zero")
       ->check(CLI::Range(0.05, 10.0));
@@ -74,7 +73,7 @@ int main(int argc, char** argv) {
   try {
     auto& stop = mesh::ShutdownSignal::install();
     mesh::MeshConfig cfg = mesh_options.resolve();
-    const world::Scenario sc = orcamesh::trial::load_drone_setup(scenario_path, cfg.drone, trial).scenario;
+    const world::Scenario sc = world::load_scenario_file(scenario_path);
     const std::size_t self = sc.index_of(cfg.drone);
     world::PilotSpec spec = sc.drones[self].pilot;
     if (use_gamepad) spec.type = world::PilotSpec::Type::gamepad;

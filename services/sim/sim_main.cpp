@@ -28,9 +28,10 @@
 // sample (older unwritten ones are dropped and counted, as a sensor driver drops what it could
 // not send); stamps are the measurement times.
 //
-// --scenario may also be an experiment file (root key `experiment:`): then --trial K flies
-// exactly trial K of the in-process runner (trial::trial_scenario(): its seed, start offsets
-// and pilot speeds), as the drone services do through trial::load_drone_setup.
+// --scenario is a plain scenario file; trial K of an experiment is flown from the file
+// `orcamesh_experiments EXPERIMENT --write-trial K --out FILE` writes (trial::trial_scenario():
+// its seed, start offsets and pilot speeds, and the pipeline: section the drone services read
+// through drone::load_drone_setup; the world passes over that section).
 #include <pthread.h>
 #include <sched.h>
 #include <sys/resource.h>
@@ -52,7 +53,6 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/trial/drone_setup.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -145,9 +145,10 @@ int main(int argc, char** argv) {
   double rate_factor = 1.0;
   double duration_s = -1.0;
   double cmd_deadline_s = -1.0;
-  std::size_t trial = 0;
-  app.add_option("--scenario", scenario_path, "scenario or experiment YAML file (see deploy/scenarios/)")->required();
-  app.add_option("--trial", trial, "trial index of an experiment file (0 for a scenario file)");
+  app.add_option("--scenario", scenario_path,
+                 "scenario YAML file (see deploy/scenarios/; trial K of an experiment: orcamesh_experiments EXP "
+                 "--write-trial K --out FILE)")
+      ->required();
   app.add_option("--rate-factor", rate_factor, "simulated seconds per wall second (1 = real time)")
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--duration", duration_s, "stop after this simulated time, s (default: the scenario's; 0: run until "
@@ -187,7 +188,7 @@ int main(int argc, char** argv) {
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
-    world::World w(orcamesh::trial::load_trial_scenario(scenario_path, trial));
+    world::World w(world::load_scenario_file(scenario_path));
     const world::Scenario& sc = w.scenario();
     if (duration_s < 0.0) duration_s = sc.duration_s;
     if (cmd_deadline_s < 0.0) cmd_deadline_s = std::max(0.1, sc.dynamics.command_timeout_s);
@@ -249,8 +250,8 @@ int main(int argc, char** argv) {
     mocap_msg.bodies().resize(n);
     for (std::size_t i = 0; i < n; ++i) mocap_msg.bodies()[i].name(w.name(i));
 
-    std::fprintf(stderr, "orcamesh_sim: %zu drones from %s (trial %zu, seed %llu), rate factor %.2f, %s\n", n,
-                 scenario_path.c_str(), trial, static_cast<unsigned long long>(sc.seed), rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
+    std::fprintf(stderr, "orcamesh_sim: %zu drones from %s (seed %llu), rate factor %.2f, %s\n", n,
+                 scenario_path.c_str(), static_cast<unsigned long long>(sc.seed), rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
                                                 : "until stopped");
 
     make_realtime(rt_priority, "physics");  // this thread from here on; every DDS thread exists already

@@ -73,37 +73,39 @@ check "world.yaml: discovery, sim, pilots, logger, monitor; restart, host networ
 check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
 
 # One source of core parameters: every drone service (detector, estimator, avoidance) and the
-# world's sim and pilots read the same scenario/experiment file and trial, as the in-process
-# trial runner does; no drone service is given a parameter file of its own (--config).
+# world's sim, pilots and logger read the same plain scenario file (a mesh trial's is written by
+# orcamesh_experiments --write-trial), as the in-process trial runner does; none is given a trial
+# index or experiment file (--trial), and no drone service a parameter file of its own (--config).
 same_params=$(cat <<'PY'
 import sys, yaml
 doc = yaml.safe_load(open(sys.argv[1]))
 names = sys.argv[2].split(",")
-scenario, trial = sys.argv[3], sys.argv[4]
+scenario = sys.argv[3]
 bad = []
 for name in names:
     cmd = [str(a) for a in doc["services"][name]["command"]]
-    for opt, want in (("--scenario", scenario), ("--trial", trial)):
-        if cmd.count(opt) != 1 or cmd[cmd.index(opt) + 1] != want:
-            bad.append("%s: %s should be %s once in %s" % (name, opt, want, cmd))
+    if cmd.count("--scenario") != 1 or cmd[cmd.index("--scenario") + 1] != scenario:
+        bad.append("%s: --scenario should be %s once in %s" % (name, scenario, cmd))
+    if "--trial" in cmd:
+        bad.append(name + ": has --trial (a trial is a plain scenario file of its own)")
     if "--config" in cmd:
         bad.append(name + ": has --config (core parameters must come from the scenario)")
 if bad: print("\n".join(bad))
 sys.exit(1 if bad else 0)
 PY
 )
-check "drone.yaml: detector, estimator, avoidance default to --scenario head_on.yaml --trial 0, no --config" \
-  python3 -c "$same_params" "$tmp/drone.yaml" detector,estimator,avoidance /etc/orcamesh/scenarios/head_on.yaml 0
-DRONE=drone2 ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/experiments/x.yaml ORCAMESH_TRIAL=7 \
+check "drone.yaml: detector, estimator, avoidance default to --scenario head_on.yaml, no --trial, no --config" \
+  python3 -c "$same_params" "$tmp/drone.yaml" detector,estimator,avoidance /etc/orcamesh/scenarios/head_on.yaml
+DRONE=drone2 ORCAMESH_SCENARIO=/var/lib/orcamesh/trial_007.yaml \
   docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/drone_trial.yaml"
-check "drone.yaml: ORCAMESH_SCENARIO and ORCAMESH_TRIAL reach all three drone services" \
-  python3 -c "$same_params" "$tmp/drone_trial.yaml" detector,estimator,avoidance /etc/orcamesh/scenarios/experiments/x.yaml 7
-ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/experiments/x.yaml ORCAMESH_TRIAL=7 \
+check "drone.yaml: ORCAMESH_SCENARIO reaches all three drone services" \
+  python3 -c "$same_params" "$tmp/drone_trial.yaml" detector,estimator,avoidance /var/lib/orcamesh/trial_007.yaml
+ORCAMESH_SCENARIO=/var/lib/orcamesh/trial_007.yaml \
   docker-compose -f "$compose_dir/world.yaml" --profile eight config >"$tmp/world_trial.yaml"
-check "world.yaml: the same ORCAMESH_SCENARIO and ORCAMESH_TRIAL reach the sim, every pilot and the logger" \
+check "world.yaml: the same ORCAMESH_SCENARIO reaches the sim, every pilot and the logger" \
   python3 -c "$same_params" "$tmp/world_trial.yaml" \
   sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger \
-  /etc/orcamesh/scenarios/experiments/x.yaml 7
+  /var/lib/orcamesh/trial_007.yaml
 
 # The launcher reads the same files to the same services and commands as docker-compose.
 cmp_services() {  # file profile-args... : same service names and argv as docker-compose config

@@ -2,9 +2,9 @@
 # One trial of an experiment flown twice: in process (orcamesh_experiments, simulated time) and
 # through the mesh on this host (every service a process; the drones' detector, estimator and
 # avoidance from deploy/compose/drone.yaml through orcamesh_launch, the logger from world.yaml;
-# orcamesh_sim and the pilots started directly with --scenario EXPERIMENT --trial K, which
-# world.yaml does not pass). Prints both results side by side: they are not identical (the mesh
-# runs on wall-clock timing, threads and DDS), only close.
+# orcamesh_sim and the pilots started directly), every process reading trial K's plain scenario
+# (orcamesh_experiments EXPERIMENT --write-trial K). Prints both results side by side: they are
+# not identical (the mesh runs on wall-clock timing, threads and DDS), only close.
 #
 #   tests/pipeline/compare_trial.sh BUILD_DIR [EXPERIMENT] [K]
 #   default: deploy/scenarios/experiments/ci_head_on_small.yaml, trial 0
@@ -14,11 +14,13 @@ root=$(cd "$here/../.." && pwd)
 build=$(cd "${1:?usage: compare_trial.sh BUILD_DIR [EXPERIMENT] [K]}" && pwd)
 exp=$(cd "$(dirname "${2:-$root/deploy/scenarios/experiments/ci_head_on_small.yaml}")" && pwd)/$(basename "${2:-ci_head_on_small.yaml}")
 k=${3:-0}
-base=$(python3 -c 'import sys, yaml; print(yaml.safe_load(open(sys.argv[1]))["experiment"]["scenario"])' "$exp")
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/pipeline_trial.XXXXXX")
 domain=$((100 + $$ % 100))
-echo "compare: trial $k of $exp (base scenario $base); run folder $run, DDS domain $domain"
+scenario=$run/scenario.yaml
+"$build/common/trial/orcamesh_experiments" "$exp" --write-trial "$k" --out "$scenario" --quiet ||
+  { echo "compare: cannot write trial $k of $exp"; exit 1; }
+echo "compare: trial $k of $exp (as $scenario); run folder $run, DDS domain $domain"
 
 # In process: the first K+1 trials, trial K's row.
 "$build/common/trial/orcamesh_experiments" "$exp" --limit $((k + 1)) --threads 1 --out "$run/inproc" --no-plots --quiet \
@@ -26,10 +28,9 @@ echo "compare: trial $k of $exp (base scenario $base); run folder $run, DDS doma
 
 # Through the mesh.
 launch="$build/common/launcher/orcamesh_launch"
-rel=${exp#"$root/deploy/"}
 common=(--bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
         -e ORCAMESH_DISCOVERY=localhost -e ORCAMESH_DOMAIN=$domain
-        -e "ORCAMESH_SCENARIO=/etc/orcamesh/$(dirname "$rel")/$base" --duration 60)
+        -e "ORCAMESH_SCENARIO=$scenario" --duration 60)
 mkdir -p "$run/db" "$run/world" "$run/drone1" "$run/drone2"
 pids=()
 for d in drone1 drone2; do
@@ -43,11 +44,11 @@ pids+=($!)
 sleep 2
 mesh_args=(--discovery localhost --domain "$domain")
 for d in drone1 drone2; do
-  "$build/services/pilot/orcamesh_pilot" --scenario "$exp" --trial "$k" --drone "$d" "${mesh_args[@]}" \
+  "$build/services/pilot/orcamesh_pilot" --scenario "$scenario" --drone "$d" "${mesh_args[@]}" \
     >"$run/world/pilot_$d.log" 2>&1 &
   pids+=($!)
 done
-timeout -s TERM 60 "$build/services/sim/orcamesh_sim" --scenario "$exp" --trial "$k" "${mesh_args[@]}" >"$run/world/sim.log" 2>&1
+timeout -s TERM 60 "$build/services/sim/orcamesh_sim" --scenario "$scenario" "${mesh_args[@]}" >"$run/world/sim.log" 2>&1
 for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
 

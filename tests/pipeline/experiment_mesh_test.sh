@@ -12,6 +12,7 @@
 #     number of trials run; its header says "through the mesh"
 #   - mesh_vs_in_process.csv: one row per trial with both outcomes scored and both minimum
 #     separations; each mesh trial's smallest centre distance within TOL of the in-process one
+#   - every process flew the trial's plain scenario RUN/trial_K/scenario.yaml (--write-trial)
 #   - every trial recorded processes_left=0 and shm_left=0, and no process of the run is left
 #     on the machine
 #   - a trial that does not run (a simulator that ends at once) is recorded as failed with its
@@ -105,6 +106,15 @@ for r in cmp_rows:
 print(f"info: same outcome in {same} of {len(cmp_rows)} trials (not asserted: wall-clock timing)")
 
 for t in sorted(glob.glob(os.path.join(run, "trial_*", "trial.txt"))):
+    tdir = os.path.dirname(t)
+    # Every process flew the trial's plain scenario (orcamesh_experiments --write-trial), not the
+    # experiment file: the sim and each drone's services name it at start-up.
+    sc = os.path.join(tdir, "scenario.yaml")
+    logs = [os.path.join(tdir, "world", "sim.log")] + sorted(glob.glob(os.path.join(tdir, "drone*", "*.log")))
+    logs = [l for l in logs if os.path.basename(l) != "launcher.log"]
+    named = [l for l in logs if os.path.exists(l) and sc in open(l, errors="replace").read()]
+    check(os.path.exists(sc) and len(named) == len(logs) and len(logs) >= 4,
+          f"{os.path.basename(tdir)}: sim and drone services read {sc} ({len(named)} of {len(logs)} logs name it)")
     kv = dict(l.rstrip("\n").split("=", 1) for l in open(t) if "=" in l)
     check(kv.get("processes_left") == "0" and kv.get("shm_left") == "0",
           f"{os.path.basename(os.path.dirname(t))}: nothing left at its end (processes_left="

@@ -1,4 +1,4 @@
-#include "orcamesh/trial/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "orcamesh/config/config.hpp"
 
-namespace orcamesh::trial {
+namespace orcamesh::drone {
 namespace {
 
 void check(bool ok, const char* field, const char* why) {
@@ -60,4 +60,31 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   return c;
 }
 
-}  // namespace orcamesh::trial
+std::string pipeline_config_to_yaml(const PipelineConfig& c) {
+  c.validate();
+  YAML::Emitter out;
+  auto key = [&out](const char* k, const std::string& v) { out << YAML::Key << k << YAML::Value << v; };
+  auto num = [&key](const char* k, double v) { key(k, config::exact_number(v)); };
+  out << YAML::BeginMap;
+  num("detector_decimate", c.detector_decimate);
+  num("detector_quad_sigma", c.detector_quad_sigma);
+  num("detector_min_margin", c.detector_min_margin);
+  key("detector_full_frame_period", std::to_string(c.detector_full_frame_period));
+  num("pixel_sigma_px", c.pixel_sigma_px);
+  num("distance_sigma_abs_m", c.distance_sigma_abs_m);
+  num("distance_sigma_rel", c.distance_sigma_rel);
+  num("other_accel_psd", c.other_accel_psd);
+  num("coast_after_s", c.coast_after_s);
+  num("drop_after_s", c.drop_after_s);
+  num("orca_radius_m", c.orca_shape.radius_xy_m);
+  num("orca_half_height_m", c.orca_shape.half_height_m);
+  num("time_horizon_s", c.time_horizon_s);
+  num("max_speed_mps", c.max_speed_mps);
+  num("responsibility", c.responsibility);
+  num("latency_s", c.latency_s);
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error(std::string("pipeline_config_to_yaml: ") + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace orcamesh::drone

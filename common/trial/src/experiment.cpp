@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 #include "orcamesh/config/config.hpp"
+#include "orcamesh/drone/drone_setup.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace orcamesh::trial {
@@ -77,7 +79,7 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
   }
   if (e.has("duration_s")) s.scenario.duration_s = e.number_in("duration_s", 1e-3, 1e4);
 
-  if (const auto p = root.optional_child("pipeline")) s.pipeline = pipeline_config_from_yaml(*p);
+  if (const auto p = root.optional_child("pipeline")) s.pipeline = drone::pipeline_config_from_yaml(*p);
   if (const auto sc = root.optional_child("scoring")) {
     if (const auto o = sc->optional_child("outcome")) {
       s.outcome.min_measured_estimates =
@@ -135,6 +137,21 @@ world::Scenario trial_scenario(const ExperimentSpec& spec, std::size_t k) {
     }
   }
   return s;
+}
+
+std::string trial_scenario_yaml(const ExperimentSpec& spec, std::size_t k) {
+  std::string text = "# Trial " + std::to_string(k) + " of experiment " + spec.name + " (seed " +
+                     std::to_string(spec.first_seed + k) + "), written by orcamesh_experiments --write-trial:\n" +
+                     "# the plain scenario every process of a mesh trial reads.\n";
+  return text + drone::scenario_file_yaml(trial_scenario(spec, k), spec.pipeline);
+}
+
+void write_trial_scenario(const ExperimentSpec& spec, std::size_t k, const std::string& path) {
+  const std::string text = trial_scenario_yaml(spec, k);
+  std::ofstream out(path, std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("write_trial_scenario: cannot write " + path);
 }
 
 }  // namespace orcamesh::trial

@@ -33,57 +33,6 @@ TrialOptions fast_options() {
   return o;
 }
 
-TEST(PipelineConfig, DefaultsAreValidAndBadFieldsThrowNamingThem) {
-  EXPECT_NO_THROW(PipelineConfig{}.validate());
-  PipelineConfig c;
-  c.drop_after_s = c.coast_after_s;
-  try {
-    c.validate();
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("drop_after_s"), std::string::npos);
-  }
-  c = {};
-  c.responsibility = 0.0;
-  EXPECT_THROW(c.validate(), std::invalid_argument);
-}
-
-TEST(PipelineConfig, YamlReadsKeysAndLeavesUnknownOnesForRejection) {
-  const config::Node n = config::Node::parse("detector_decimate: 2\norca_radius_m: 0.7\nbogus: 1\n");
-  const PipelineConfig c = pipeline_config_from_yaml(n);
-  EXPECT_DOUBLE_EQ(c.detector_decimate, 2.0);
-  EXPECT_DOUBLE_EQ(c.orca_shape.radius_xy_m, 0.7);
-  EXPECT_THROW(n.reject_unknown_keys(), config::ConfigError);
-  EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("latency_s: 3\n")), config::ConfigError);
-}
-
-TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetector) {
-  EXPECT_EQ(PipelineConfig{}.detector_full_frame_period, 3);
-  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("detector_full_frame_period: 5\n")).detector_full_frame_period,
-            5);
-  for (const char* bad : {"detector_full_frame_period: 0\n", "detector_full_frame_period: 31\n",
-                          "detector_full_frame_period: 2.5\n"}) {
-    try {
-      pipeline_config_from_yaml(config::Node::parse(bad));
-      ADD_FAILURE() << "no throw for " << bad;
-    } catch (const config::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
-    }
-  }
-  PipelineConfig c;
-  c.detector_full_frame_period = 0;
-  try {
-    c.validate();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
-  }
-  c.detector_full_frame_period = 7;
-  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 7);
-  c.detector_full_frame_period = 1;
-  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 1);
-}
-
 TEST(Experiment, ShippedExperimentFilesLoadWithThePapersSetUp) {
   const ExperimentSpec t1 = load_experiment_file(kExperiments + "/table1_head_on.yaml");
   EXPECT_EQ(t1.trials, 108u);

@@ -4,6 +4,7 @@
 //
 //   orcamesh_experiments [EXPERIMENT.yaml ...] [--out DIR] [--threads N] [--limit N]
 //                        [--no-plots] [--readme README.md]
+//   orcamesh_experiments EXPERIMENT.yaml --write-trial K --out FILE.yaml
 //
 // Without experiment files it runs the three shipped ones under
 // deploy/scenarios/experiments/ (table1_head_on, noncooperative, error_vs_distance).
@@ -14,6 +15,13 @@
 // files, marked "through the mesh"; --compare-in-process also runs the same trials in process
 // (DIR/<name>_in_process/) and writes DIR/<name>/mesh_vs_in_process.csv and a side-by-side
 // table. --score-trial K prints trial K's scored line only (the driver's running tally).
+//
+// Trial K as a plain scenario file (what every process of a mesh trial reads: the sim, pilots
+// and logger, and the drone services through drone::load_drone_setup):
+//   orcamesh_experiments EXPERIMENT.yaml --write-trial K --out FILE.yaml
+// writes trial K's scenario (its seed, start offsets and pilot speeds) with the experiment's
+// `pipeline:` section (trial::write_trial_scenario); the drones then fly exactly the core
+// parameters the in-process runner gives trial K.
 
 #include <chrono>
 #include <cstdio>
@@ -242,7 +250,8 @@ int main(int argc, char** argv) {
   std::string readme;
   std::string python = "/usr/bin/python3";
   app.add_option("experiments", files, "experiment files (default: the three shipped ones)");
-  app.add_option("--out", out_dir, "output folder (one sub-folder per experiment)");
+  CLI::Option* out_option =
+      app.add_option("--out", out_dir, "output folder (one sub-folder per experiment); with --write-trial, the file");
   app.add_option("--threads", threads, "worker threads (0: all cores)");
   app.add_option("--limit", limit, "run only the first N trials of each experiment (0: all)");
   app.add_flag("--no-plots", no_plots, "do not call the matplotlib script");
@@ -261,7 +270,30 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-in-process", compare_in_process,
                "with --from-logs: also run the same trials in process and write them side by side");
   app.add_option("--score-trial", score_trial, "with --from-logs: print trial K's scored line and exit");
+  long write_trial = -1;
+  app.add_option("--write-trial", write_trial,
+                 "run nothing: write trial K of the (one) experiment as a plain scenario file (--out FILE), with "
+                 "the experiment's pipeline: section, for the mesh's processes")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
+  if (write_trial >= 0) {
+    if (files.size() != 1 || out_option->count() == 0 || !from_logs.empty()) {
+      std::cerr << "orcamesh_experiments: --write-trial K needs exactly one experiment file and --out FILE\n";
+      return 2;
+    }
+    try {
+      const trial::ExperimentSpec spec = trial::load_experiment_file(files.front());
+      trial::write_trial_scenario(spec, static_cast<std::size_t>(write_trial), out_dir);
+      if (!quiet) {
+        std::cout << "wrote trial " << write_trial << " of " << spec.name << " (seed " << spec.first_seed + write_trial
+                  << ") to " << out_dir << "\n";
+      }
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "orcamesh_experiments: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (!from_logs.empty()) {
 #ifndef ORCAMESH_HAVE_MESH_LOGS
     std::cerr << "orcamesh_experiments: built without SQLite: --from-logs is not available\n";

@@ -23,7 +23,7 @@ trap 'kill -9 ${sim_pid:-0} ${det_pid:-0} ${est_pid:-0} 2>/dev/null || true; rm 
 sim_pid=$!
 "$detector" --scenario "$scenario" --drone drone1 --domain "$domain" >"$out/det.out" 2>"$out/det.err" &
 det_pid=$!
-"$estimator" --scenario "$scenario" --trial 0 --drone drone1 --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
+"$estimator" --scenario "$scenario" --drone drone1 --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
 est_pid=$!
 sleep 6
 kill -INT "$sim_pid"

@@ -1,58 +1,65 @@
 #pragma once
-// What one drone's on-board services need to know, from the same file the trial runner reads,
-// so the DDS mesh and the in-process runner run one drone with identical core parameters.
+// What one drone's on-board services need to know, read from a plain scenario file: the world
+// scenario (common/world format) with an optional `pipeline:` section (PipelineConfig keys,
+// pipeline_config.hpp; its defaults when absent). The in-process trial runner builds its cores
+// from the same make_pipeline_params, so the DDS mesh and the runner fly one drone with
+// identical core parameters.
 //
-// `path` is either an experiment file (root key `experiment:`, see experiment.hpp) or a plain
-// world scenario file (common/world format). For an experiment, trial k's scenario is used
-// (trial_scenario(): its seed and start offsets) with the experiment's `pipeline:` section; for
-// a scenario, the scenario as it is with PipelineConfig's defaults.
+// An experiment's trial k becomes such a file with `orcamesh_experiments EXPERIMENT
+// --write-trial K --out FILE` (trial::write_trial_scenario: trial k's seed, start offsets and
+// pilot speeds, and the experiment's pipeline section); the drone services never read
+// experiment files (an experiment file is refused, naming that command).
+//
+// Encode and decode side by side: scenario_file_yaml() writes what drone_setup_from_yaml() reads.
 
 #include <cstddef>
 #include <string>
 
-#include "orcamesh/trial/pipeline.hpp"
-#include "orcamesh/trial/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_params.hpp"
 #include "orcamesh/world/scenario.hpp"
 
 namespace CLI {
 class App;
 }
 
-namespace orcamesh::trial {
+namespace orcamesh::config {
+class Node;
+}
+
+namespace orcamesh::drone {
 
 struct DroneSetup {
-  std::string source;          ///< the file it came from
-  bool from_experiment = false;
-  std::size_t trial = 0;       ///< trial index used (0 for a scenario file)
-  world::Scenario scenario;    ///< the (trial's) scenario
-  PipelineConfig pipeline;
-  std::size_t drone_index = 0; ///< index of `drone` in scenario.drones
+  std::string source;          ///< the file (or text source) it came from
+  world::Scenario scenario;    ///< the scenario as the world flies it
+  PipelineConfig pipeline;     ///< the file's `pipeline:` section (defaults when absent)
+  std::size_t drone_index = 0; ///< index of the drone in scenario.drones
   PipelineParams params;       ///< make_pipeline_params(scenario, drone_index, pipeline)
 };
 
-/// The scenario `path` names: trial `trial` of an experiment file (trial_scenario()), or a plain
-/// scenario file (then trial must be 0). Sets *from_experiment / *pipeline when given.
-/// Throws config::ConfigError for a bad file, std::invalid_argument for a bad trial.
-world::Scenario load_trial_scenario(const std::string& path, std::size_t trial, bool* from_experiment = nullptr,
-                                    PipelineConfig* pipeline = nullptr);
+/// Reads a plain scenario with an optional `pipeline:` section for drone `drone`. Strict: an
+/// unknown key anywhere (in the pipeline section too) throws config::ConfigError naming it, as
+/// does an experiment file; throws std::invalid_argument when `drone` is not in the scenario.
+DroneSetup drone_setup_from_yaml(const config::Node& root, const std::string& drone);
+DroneSetup load_drone_setup(const std::string& path, const std::string& drone);
 
-/// Throws config::ConfigError naming the key for a bad file, std::invalid_argument when `drone`
-/// is not in the scenario or `trial` is out of range (or non-zero for a scenario file).
-DroneSetup load_drone_setup(const std::string& path, const std::string& drone, std::size_t trial = 0);
+/// The plain scenario file text for `scenario` and `pipeline` (world::scenario_to_yaml plus a
+/// `pipeline:` section, pipeline_config_to_yaml): drone_setup_from_yaml of it gives back an
+/// equal scenario, pipeline and so equal params. Throws std::invalid_argument for invalid inputs.
+std::string scenario_file_yaml(const world::Scenario& scenario, const PipelineConfig& pipeline);
 
-/// The drone services' standard options: --scenario FILE (required) and --trial K.
+/// The drone services' standard option: --scenario FILE (required).
 ///   DroneSetupOptions setup_options;
 ///   setup_options.add_to(app);           // before CLI11_PARSE
 ///   DroneSetup setup = setup_options.load(drone);
 class DroneSetupOptions {
  public:
   void add_to(CLI::App& app);
-  /// load_drone_setup(--scenario, drone, --trial); throws as it does.
-  DroneSetup load(const std::string& drone) const { return load_drone_setup(path_, drone, trial_); }
+  /// load_drone_setup(--scenario, drone); throws as it does.
+  DroneSetup load(const std::string& drone) const { return load_drone_setup(path_, drone); }
 
  private:
   std::string path_;
-  std::size_t trial_ = 0;
 };
 
-}  // namespace orcamesh::trial
+}  // namespace orcamesh::drone

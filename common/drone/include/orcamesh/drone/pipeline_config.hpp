@@ -1,7 +1,8 @@
 #pragma once
-// The per-drone control-path settings an experiment may change (YAML section `pipeline:`),
-// with documented defaults. Everything else of the cores' Params comes from the scenario
-// (camera intrinsics, camera mount, tag ids and sizes, vehicle lag), see make_pipeline_params.
+// The per-drone control-path settings (YAML section `pipeline:` of a scenario or experiment
+// file), with documented defaults. Everything else of the cores' Params comes from the scenario
+// (camera intrinsics, camera mount, tag ids and sizes, vehicle lag), see make_pipeline_params
+// (pipeline_params.hpp).
 
 #include <string>
 
@@ -11,7 +12,7 @@ namespace orcamesh::config {
 class Node;
 }
 
-namespace orcamesh::trial {
+namespace orcamesh::drone {
 
 struct PipelineConfig {
   // Detector (vision::TagDetectorParams)
@@ -54,4 +55,9 @@ struct PipelineConfig {
 /// reject_unknown_keys()). Throws config::ConfigError naming the key.
 PipelineConfig pipeline_config_from_yaml(const config::Node& node);
 
-}  // namespace orcamesh::trial
+/// The `pipeline:` section's body (a block map, keys at column 0) that pipeline_config_from_yaml
+/// reads back to an equal PipelineConfig: every key written, numbers in their shortest exact form.
+/// Throws std::invalid_argument (validate()) for a bad config.
+std::string pipeline_config_to_yaml(const PipelineConfig& config);
+
+}  // namespace orcamesh::drone

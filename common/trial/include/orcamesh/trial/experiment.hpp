@@ -18,7 +18,7 @@
 //     duration_s: 14              # optional: overrides the scenario's duration (0, 1e4]
 //     stop_after_pass_s: 1.5      # optional: end a trial this long after every pair's closest
 //                                 # approach once they are > 3 m apart (0: full duration)
-//   pipeline: {...}               # optional: trial::PipelineConfig keys (pipeline.hpp)
+//   pipeline: {...}               # optional: drone::PipelineConfig keys (drone/pipeline_config.hpp)
 //   scoring:
 //     outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
 //               min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
@@ -32,7 +32,7 @@
 #include <string>
 
 #include "orcamesh/scoring/scoring.hpp"
-#include "orcamesh/trial/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
 #include "orcamesh/world/scenario.hpp"
 
 namespace orcamesh::config {
@@ -54,7 +54,7 @@ struct ExperimentSpec {
   world::Vec3 start_offset_sigma_m = world::Vec3::Zero();
   double speed_sigma_mps = 0.0;
   double stop_after_pass_s = 0.0;
-  PipelineConfig pipeline;
+  drone::PipelineConfig pipeline;
   scoring::OutcomeParams outcome;
   scoring::ErrorBinParams error_bins;
   /// Throws std::invalid_argument naming the field.
@@ -69,5 +69,14 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
 /// The scenario of trial k: the base scenario with seed first_seed + k and that seed's
 /// start offsets and pilot speeds. Throws std::out_of_range when k >= trials.
 world::Scenario trial_scenario(const ExperimentSpec& spec, std::size_t k);
+
+/// Trial k as the plain scenario file the mesh flies it from: trial_scenario(spec, k) with the
+/// experiment's `pipeline:` section (drone::scenario_file_yaml). Every process of a mesh trial
+/// reads it (the sim, pilots and logger as a world::Scenario, the drone services through
+/// drone::load_drone_setup, which gives exactly the runner's make_pipeline_params of trial k).
+/// Written by `orcamesh_experiments EXPERIMENT --write-trial K --out FILE`.
+/// Throws std::out_of_range when k >= trials, std::runtime_error when the file cannot be written.
+std::string trial_scenario_yaml(const ExperimentSpec& spec, std::size_t k);
+void write_trial_scenario(const ExperimentSpec& spec, std::size_t k, const std::string& path);
 
 }  // namespace orcamesh::trial

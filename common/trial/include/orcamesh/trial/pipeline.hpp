@@ -25,26 +25,19 @@
 #include <opencv2/core.hpp>
 
 #include "orcamesh/avoidance/avoidance.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_params.hpp"
 #include "orcamesh/estimation/relative_estimator.hpp"
 #include "orcamesh/orca/orca.hpp"
-#include "orcamesh/trial/pipeline_config.hpp"
 #include "orcamesh/vision/tag_detector.hpp"
 #include "orcamesh/world/scenario.hpp"
 
 namespace orcamesh::trial {
 
-/// Every core's parameters for one drone.
-struct PipelineParams {
-  std::string drone;
-  vision::TagDetectorParams detector;
-  estimation::EstimatorParams estimator;
-  avoidance::Params avoidance;
-  void validate() const;
-};
-
-/// The parameters of drone `index` of `scenario`: camera intrinsics and mount, tag ids and
-/// sizes of every drone, the vehicle's velocity gain, from the scenario; the rest from config.
-PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t index, const PipelineConfig& config);
+// The on-board setup lives in common/drone (the services read it too); the runner uses it as is.
+using drone::make_pipeline_params;
+using drone::PipelineConfig;
+using drone::PipelineParams;
 
 /// What the avoidance decided for one neighbour (what the status topic carries).
 struct NeighbourDecision {

@@ -105,7 +105,7 @@ struct TagDetectorParams {
   /// Search the whole image every full_frame_period-th frame and only windows around the
   /// previous frame's tags in between (see "Region-of-interest tracking" above), in [1, 30].
   /// 1 (default here) = the whole image every frame, the output of a detector without tracking.
-  /// The experiment pipeline's default is 3 (trial::PipelineConfig::detector_full_frame_period).
+  /// The experiment pipeline's default is 3 (drone::PipelineConfig::detector_full_frame_period).
   int full_frame_period = 1;
   /// Window margin around a tracked tag's corner bounding box, as a fraction of the box's
   /// larger side, in [0, 4] (default 0.5: a 0.2 m tag moving sideways at 3 m/s at 30 Hz).

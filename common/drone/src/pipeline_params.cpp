@@ -1,0 +1,84 @@
+#include "orcamesh/drone/pipeline_params.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "orcamesh/world/camera_geometry.hpp"
+
+namespace orcamesh::drone {
+
+void PipelineParams::validate() const {
+  if (drone.empty()) throw std::invalid_argument("PipelineParams.drone: must not be empty");
+  detector.validate();
+  estimator.validate();
+  avoidance.validate();
+}
+
+PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t index, const PipelineConfig& config) {
+  config.validate();
+  const world::DroneSpec& self = scenario.drones.at(index);
+  PipelineParams p;
+  p.drone = self.name;
+
+  // The camera as the simulator renders it (the camera-info topic carries the same numbers).
+  const world::CameraIntrinsics k = world::CameraIntrinsics::from_hfov(
+      scenario.camera.width_px, scenario.camera.height_px, scenario.camera.hfov_deg * M_PI / 180.0);
+  vision::CameraModel cam;
+  cam.fx_px = k.fx_px;
+  cam.fy_px = k.fy_px;
+  cam.cx_px = k.cx_px;
+  cam.cy_px = k.cy_px;
+  cam.width_px = k.width_px;
+  cam.height_px = k.height_px;
+
+  p.detector.family = "tag36h11";
+  p.detector.decimate = config.detector_decimate;
+  p.detector.quad_sigma = config.detector_quad_sigma;
+  p.detector.min_decision_margin = config.detector_min_margin;
+  p.detector.full_frame_period = config.detector_full_frame_period;
+  p.detector.camera = cam;
+  p.detector.drop_unmapped_tags = true;
+  double hull_offset_m = 0.0;
+  int others = 0;
+  for (std::size_t j = 0; j < scenario.drones.size(); ++j) {
+    const world::DroneSpec& d = scenario.drones[j];
+    const std::vector<world::TagSpec> tags = d.tags.empty() ? world::default_tags(j) : d.tags;
+    for (const world::TagSpec& t : tags) {
+      p.detector.tag_sizes_m[t.id] = d.tag_size_m;
+      p.detector.tag_to_drone[t.id] = d.name;
+    }
+    if (j != index) {
+      hull_offset_m += world::TagCubeGeometry::tag_centre_body(world::Face::front, d.tag_size_m).norm();
+      ++others;
+    }
+  }
+  if (others > 0) hull_offset_m /= others;
+
+  estimation::EstimatorParams& e = p.estimator;
+  e.own_drone = self.name;
+  e.camera = cam;
+  e.t_body_camera_m = scenario.camera.position_body_m;
+  // The vehicle's closed loop: a = k_v (v* - v_est) + drag v* - drag v = (k_v + drag)(v* - v).
+  e.velocity_gain_per_s = scenario.dynamics.velocity_gain_per_s + scenario.dynamics.drag_per_s;
+  e.command_timeout_s = scenario.dynamics.command_timeout_s;
+  e.pixel_sigma_px = config.pixel_sigma_px;
+  e.distance_sigma_abs_m = config.distance_sigma_abs_m;
+  e.distance_sigma_rel = config.distance_sigma_rel;
+  e.other_accel_psd = config.other_accel_psd;
+  e.hull_offset_m = hull_offset_m;
+  e.coast_after_s = config.coast_after_s;
+  e.drop_after_s = config.drop_after_s;
+
+  avoidance::Params& a = p.avoidance;
+  a.shape = config.orca_shape;
+  a.other_shape = config.orca_shape;
+  a.max_speed_mps = config.max_speed_mps;
+  a.time_horizon_s = config.time_horizon_s;
+  a.time_step_s = 1.0 / scenario.camera.rate_hz;
+  a.responsibility = config.responsibility;
+  p.validate();
+  return p;
+}
+
+}  // namespace orcamesh::drone

@@ -1,0 +1,108 @@
+// The pipeline section: defaults, range checks naming the field, its reader and writer side by
+// side, and what make_pipeline_params passes on to the cores.
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
+#include "orcamesh/drone/pipeline_params.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::drone {
+namespace {
+
+TEST(PipelineConfig, DefaultsAreValidAndBadFieldsThrowNamingThem) {
+  EXPECT_NO_THROW(PipelineConfig{}.validate());
+  PipelineConfig c;
+  c.drop_after_s = c.coast_after_s;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("drop_after_s"), std::string::npos);
+  }
+  c = {};
+  c.responsibility = 0.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(PipelineConfig, YamlReadsKeysAndLeavesUnknownOnesForRejection) {
+  const config::Node n = config::Node::parse("detector_decimate: 2\norca_radius_m: 0.7\nbogus: 1\n");
+  const PipelineConfig c = pipeline_config_from_yaml(n);
+  EXPECT_DOUBLE_EQ(c.detector_decimate, 2.0);
+  EXPECT_DOUBLE_EQ(c.orca_shape.radius_xy_m, 0.7);
+  EXPECT_THROW(n.reject_unknown_keys(), config::ConfigError);
+  EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("latency_s: 3\n")), config::ConfigError);
+}
+
+TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetector) {
+  EXPECT_EQ(PipelineConfig{}.detector_full_frame_period, 3);
+  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("detector_full_frame_period: 5\n")).detector_full_frame_period,
+            5);
+  for (const char* bad : {"detector_full_frame_period: 0\n", "detector_full_frame_period: 31\n",
+                          "detector_full_frame_period: 2.5\n"}) {
+    try {
+      pipeline_config_from_yaml(config::Node::parse(bad));
+      ADD_FAILURE() << "no throw for " << bad;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
+    }
+  }
+  PipelineConfig c;
+  c.detector_full_frame_period = 0;
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
+  }
+  c.detector_full_frame_period = 7;
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 7);
+  c.detector_full_frame_period = 1;
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 1);
+}
+
+TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
+  PipelineConfig c;
+  c.detector_decimate = 2.0;
+  c.detector_quad_sigma = 0.8;
+  c.detector_min_margin = 1.0 / 3.0 * 60.0;
+  c.detector_full_frame_period = 5;
+  c.pixel_sigma_px = 1.7;
+  c.distance_sigma_abs_m = 0.031;
+  c.distance_sigma_rel = 0.07;
+  c.other_accel_psd = 2.5;
+  c.coast_after_s = 0.3;
+  c.drop_after_s = 2.2;
+  c.orca_shape = {0.55, 0.85};
+  c.time_horizon_s = 2.75;
+  c.max_speed_mps = 1.9;
+  c.responsibility = 0.6;
+  c.latency_s = 0.012;
+  const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
+  const PipelineConfig back = pipeline_config_from_yaml(n);
+  EXPECT_NO_THROW(n.reject_unknown_keys());
+  EXPECT_EQ(back.detector_decimate, c.detector_decimate);
+  EXPECT_EQ(back.detector_quad_sigma, c.detector_quad_sigma);
+  EXPECT_EQ(back.detector_min_margin, c.detector_min_margin);
+  EXPECT_EQ(back.detector_full_frame_period, c.detector_full_frame_period);
+  EXPECT_EQ(back.pixel_sigma_px, c.pixel_sigma_px);
+  EXPECT_EQ(back.distance_sigma_abs_m, c.distance_sigma_abs_m);
+  EXPECT_EQ(back.distance_sigma_rel, c.distance_sigma_rel);
+  EXPECT_EQ(back.other_accel_psd, c.other_accel_psd);
+  EXPECT_EQ(back.coast_after_s, c.coast_after_s);
+  EXPECT_EQ(back.drop_after_s, c.drop_after_s);
+  EXPECT_EQ(back.orca_shape.radius_xy_m, c.orca_shape.radius_xy_m);
+  EXPECT_EQ(back.orca_shape.half_height_m, c.orca_shape.half_height_m);
+  EXPECT_EQ(back.time_horizon_s, c.time_horizon_s);
+  EXPECT_EQ(back.max_speed_mps, c.max_speed_mps);
+  EXPECT_EQ(back.responsibility, c.responsibility);
+  EXPECT_EQ(back.latency_s, c.latency_s);
+  c.responsibility = 0.0;
+  EXPECT_THROW((void)pipeline_config_to_yaml(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orcamesh::drone
