@@ -3,8 +3,8 @@
 # An experiment's trial k becomes the plain scenario file the mesh's processes read
 # (write_trial_scenario; orcamesh_experiments --write-trial K --out FILE).
 orcamesh_library(trial
-  SOURCES src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp src/report.cpp
-  DEPS orcamesh::drone orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca
+  SOURCES src/delivery.cpp src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp src/report.cpp
+  DEPS orcamesh::drone orcamesh::node orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca
        orcamesh::scoring orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
 
 orcamesh_test(trial_test

@@ -1,8 +1,9 @@
-# orcamesh_avoidance: one drone's ORCA avoidance on the mesh (thin shell over orcamesh::avoidance).
+# orcamesh_avoidance: one drone's ORCA avoidance on the mesh (a shell over node::AvoidanceNode).
 # The target is avoidance_service (orcamesh_avoidance is the core library's target name).
 add_executable(avoidance_service avoidance_main.cpp)
 set_target_properties(avoidance_service PROPERTIES OUTPUT_NAME orcamesh_avoidance)
-target_link_libraries(avoidance_service PRIVATE orcamesh::avoidance orcamesh::drone orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(avoidance_service PRIVATE orcamesh::node orcamesh::drone orcamesh::wire orcamesh::mesh CLI11::CLI11
+                                                spdlog::spdlog)
 orcamesh_warnings(avoidance_service)
 install(TARGETS avoidance_service RUNTIME DESTINATION bin)
 

@@ -1,7 +1,7 @@
-# orcamesh_estimator: one drone's relative-state estimator (thin shell over orcamesh::estimation;
+# orcamesh_estimator: one drone's relative-state estimator (a shell over node::EstimatorNode;
 # parameters from the plain scenario file through orcamesh::drone's load_drone_setup).
 add_executable(orcamesh_estimator estimator_main.cpp)
-target_link_libraries(orcamesh_estimator PRIVATE orcamesh::estimation orcamesh::vision orcamesh::drone orcamesh::mesh
+target_link_libraries(orcamesh_estimator PRIVATE orcamesh::node orcamesh::drone orcamesh::wire orcamesh::mesh spdlog::spdlog
                                                  CLI11::CLI11)
 orcamesh_warnings(orcamesh_estimator)
 install(TARGETS orcamesh_estimator RUNTIME DESTINATION bin)

@@ -162,8 +162,11 @@ int main(int argc, char** argv) {
       det_h.on_sample = [&log, d, &tag_to_drone](const orcamesh_msgs::msg::Detections& m, const mesh::SampleMeta&) {
         const double t = mesh::to_seconds(m.header().stamp());
         for (const auto& x : m.detections()) {
+          // The detector names the drone (other_drone); older writers left it empty: then the map.
           const auto it = tag_to_drone.find(x.tag_id());
-          log.push(logdb::DetectionRow{t, d, it == tag_to_drone.end() ? std::string() : it->second, x.tag_id(),
+          const std::string target = !x.other_drone().empty() ? x.other_drone()
+                                     : it == tag_to_drone.end() ? std::string() : it->second;
+          log.push(logdb::DetectionRow{t, d, target, x.tag_id(),
                                        x.center().x_px(), x.center().y_px(), x.distance_m(), x.decision_margin()});
         }
       };

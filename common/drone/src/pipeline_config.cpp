@@ -34,7 +34,8 @@ void PipelineConfig::validate() const {
   check(in(time_horizon_s, 1e-9, 60.0), "time_horizon_s", "must be in (0, 60]");
   check(in(max_speed_mps, 1e-9, 10.0), "max_speed_mps", "must be in (0, 10]");
   check(in(responsibility, 1e-9, 1.0), "responsibility", "must be in (0, 1]");
-  check(in(latency_s, 0.0, 0.5), "latency_s", "must be in [0, 0.5]");
+  check(states_on == node::StatesOn::kInputs || states_on == node::StatesOn::kFrames, "states_on",
+        "must be inputs or frames");
 }
 
 PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
@@ -56,7 +57,11 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.time_horizon_s = n.number_in("time_horizon_s", c.time_horizon_s, 1e-3, 60.0);
   c.max_speed_mps = n.number_in("max_speed_mps", c.max_speed_mps, 1e-3, 10.0);
   c.responsibility = n.number_in("responsibility", c.responsibility, 1e-3, 1.0);
-  c.latency_s = n.number_in("latency_s", c.latency_s, 0.0, 0.5);
+  if (n.has("states_on")) {
+    const std::string on = n.get<std::string>("states_on");
+    if (on != "inputs" && on != "frames") n.fail("states_on", "must be inputs or frames (got '" + on + "')");
+    c.states_on = on == "frames" ? node::StatesOn::kFrames : node::StatesOn::kInputs;
+  }
   return c;
 }
 
@@ -81,7 +86,7 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("time_horizon_s", c.time_horizon_s);
   num("max_speed_mps", c.max_speed_mps);
   num("responsibility", c.responsibility);
-  num("latency_s", c.latency_s);
+  key("states_on", node::to_string(c.states_on));
   out << YAML::EndMap;
   if (!out.good()) throw std::logic_error(std::string("pipeline_config_to_yaml: ") + out.GetLastError());
   return std::string(out.c_str()) + "\n";

@@ -51,7 +51,7 @@ TEST(DroneSetup, PipelineSectionOfAPlainScenarioSetsTheCoresParameters) {
 
 TEST(DroneSetup, UnknownKeysInThePipelineOrTheScenarioAreNamed) {
   expect_config_error("drones:\n  - {}\npipeline:\n  time_horizon: 2\n", "pipeline.time_horizon", "unknown key");
-  expect_config_error("drones:\n  - {}\npipeline:\n  latency_s: 3\n", "pipeline.latency_s", "must be in");
+  expect_config_error("drones:\n  - {}\npipeline:\n  states_on: sideways\n", "pipeline.states_on", "must be inputs or frames");
   expect_config_error("drones:\n  - {}\ncamra: {}\n", "camra", "unknown key");
 }
 

@@ -34,7 +34,8 @@ TEST(PipelineConfig, YamlReadsKeysAndLeavesUnknownOnesForRejection) {
   EXPECT_DOUBLE_EQ(c.detector_decimate, 2.0);
   EXPECT_DOUBLE_EQ(c.orca_shape.radius_xy_m, 0.7);
   EXPECT_THROW(n.reject_unknown_keys(), config::ConfigError);
-  EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("latency_s: 3\n")), config::ConfigError);
+  EXPECT_THROW(pipeline_config_from_yaml(config::Node::parse("states_on: sideways\n")), config::ConfigError);
+  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("states_on: frames\n")).states_on, node::StatesOn::kFrames);
 }
 
 TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetector) {
@@ -80,7 +81,7 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.time_horizon_s = 2.75;
   c.max_speed_mps = 1.9;
   c.responsibility = 0.6;
-  c.latency_s = 0.012;
+  c.states_on = node::StatesOn::kFrames;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
@@ -99,7 +100,7 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   EXPECT_EQ(back.time_horizon_s, c.time_horizon_s);
   EXPECT_EQ(back.max_speed_mps, c.max_speed_mps);
   EXPECT_EQ(back.responsibility, c.responsibility);
-  EXPECT_EQ(back.latency_s, c.latency_s);
+  EXPECT_EQ(back.states_on, c.states_on);
   c.responsibility = 0.0;
   EXPECT_THROW((void)pipeline_config_to_yaml(c), std::invalid_argument);
 }

@@ -119,6 +119,7 @@ BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options) {
 
   TrialOptions topt;
   topt.pipeline = spec.pipeline;
+  topt.delivery = spec.delivery;
   topt.outcome = spec.outcome;
   topt.stop_after_pass_s = spec.stop_after_pass_s;
   topt.validate();

@@ -80,6 +80,7 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
   if (e.has("duration_s")) s.scenario.duration_s = e.number_in("duration_s", 1e-3, 1e4);
 
   if (const auto p = root.optional_child("pipeline")) s.pipeline = drone::pipeline_config_from_yaml(*p);
+  if (const auto d = root.optional_child("delivery")) s.delivery = delivery_params_from_yaml(*d);
   if (const auto sc = root.optional_child("scoring")) {
     if (const auto o = sc->optional_child("outcome")) {
       s.outcome.min_measured_estimates =

@@ -1,93 +1,125 @@
 #include "orcamesh/trial/pipeline.hpp"
 
-#include <cmath>
-#include <stdexcept>
+#include <algorithm>
 #include <utility>
 
+#include "orcamesh/node/relative_states.hpp"
 #include "orcamesh/scoring/series.hpp"
 
 namespace orcamesh::trial {
 
 using geometry::Vec3;
 
-avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate) {
-  avoidance::RelativeStates r;
-  r.stamp_s = estimate.stamp_s;
-  r.tracks.reserve(estimate.tracks.size());
-  for (const estimation::RelativeState& t : estimate.tracks) {
-    avoidance::RelativeTrack a;
-    a.drone = t.drone;
-    a.p_rel_world_m = t.p_rel_world_m;
-    a.v_rel_world_mps = t.v_rel_world_mps;
-    a.covariance = t.covariance;
-    a.coasting = t.status == estimation::TrackStatus::kCoasting;
-    a.age_s = t.age_s;
-    r.tracks.push_back(std::move(a));
-  }
-  return r;
+DroneControlPath::DroneControlPath(const PipelineParams& params, const drone::NodeParams& nodes,
+                                   DeliveryParams delivery, std::uint64_t seed)
+    : nodes_((params.validate(), nodes)),
+      delivery_(delivery, seed),
+      detector_(nodes_.detector),
+      estimator_(nodes_.estimator),
+      avoidance_(nodes_.avoidance) {}
+
+void DroneControlPath::send(double arrival_s, Payload p) {
+  double& last = last_arrival_[p.index()];
+  arrival_s = std::max(arrival_s, last);
+  last = arrival_s;
+  queue_.push({arrival_s, seq_++, std::move(p)});
 }
 
-DronePipeline::DronePipeline(PipelineParams params)
-    : params_((params.validate(), std::move(params))),
-      detector_(params_.detector),
-      estimator_(params_.estimator),
-      avoidance_(params_.avoidance) {}
-
-void DronePipeline::on_preferred(const Vec3& v_world_mps, double stamp_s) {
-  avoidance_.on_preferred({stamp_s, v_world_mps});  // bad samples are counted by the core
+void DroneControlPath::image(const cv::Mat& grey, double stamp_s) {
+  send(stamp_s + delivery_.delay(delivery_.params().image), ImageIn{grey.clone(), stamp_s});
 }
 
-PipelineUpdate DronePipeline::finish(PipelineUpdate u, double stamp_s) {
-  u.estimate = estimator_.snapshot();
-  u.measured.assign(u.estimate.tracks.size(), false);
-  for (std::size_t k = 0; k < u.estimate.tracks.size(); ++k) {
-    const estimation::RelativeState& t = u.estimate.tracks[k];
-    bool found = false;
-    for (auto& [name, count] : updates_) {
-      if (name != t.drone) continue;
-      found = true;
-      u.measured[k] = t.updates > count;
-      count = t.updates;
-    }
-    if (!found) {
-      updates_.emplace_back(t.drone, t.updates);
-      u.measured[k] = t.updates > 0;
-    }
-  }
-  if (!estimator_.time_s()) return u;  // the estimator publishes nothing before its first sample
-  avoidance_.on_relative_states(to_relative_states(u.estimate));
-  const avoidance::Decision d = avoidance_.update(stamp_s);
-  estimator_.add_command({stamp_s, d.cmd_velocity_mps});
-  AvoidanceDecision out;
-  out.stamp_s = d.stamp_s;
-  out.mode = d.mode;
-  out.v_preferred_mps = d.preferred_velocity_mps;
-  out.v_command_mps = d.cmd_velocity_mps;
-  out.feasible = d.feasible;
+void DroneControlPath::odometry(const estimation::OdometrySample& s) {
+  const DeliveryParams& d = delivery_.params();
+  send(s.stamp_s + delivery_.delay(d.odometry), OdometryAtEstimator{s});
+  send(s.stamp_s + delivery_.delay(d.odometry), OdometryAtAvoidance{{s.stamp_s, s.v_world_mps}});
+}
+
+void DroneControlPath::preferred(const Vec3& v_world_mps, double stamp_s) {
+  send(stamp_s + delivery_.delay(delivery_.params().preferred), PreferredIn{{stamp_s, v_world_mps}});
+}
+
+void DroneControlPath::decided(const node::AvoidanceOutput& out, double now_s, ControlPathEvents& events) {
+  const avoidance::Decision& d = out.decision;
+  AvoidanceDecision a;
+  a.stamp_s = out.stamp_s;
+  a.mode = d.mode;
+  a.cause = out.cause;
+  a.v_preferred_mps = d.preferred_velocity_mps;
+  a.v_command_mps = d.cmd_velocity_mps;
+  a.feasible = d.feasible;
   for (const avoidance::NeighborStatus& n : d.neighbors) {
     NeighbourDecision nd;
     nd.drone = n.drone;
     nd.constraint = n.constraint;
-    nd.push_mps = scoring::correction_push(n.constraint.plane.point_mps, n.constraint.plane.normal,
-                                           d.preferred_velocity_mps);
-    out.neighbours.push_back(std::move(nd));
+    nd.push_mps =
+        scoring::correction_push(n.constraint.plane.point_mps, n.constraint.plane.normal, d.preferred_velocity_mps);
+    a.neighbours.push_back(std::move(nd));
   }
-  u.decision = std::move(out);
-  return u;
+  events.decisions.push_back(std::move(a));
+  const DeliveryParams& p = delivery_.params();
+  send(now_s + delivery_.delay(p.command), CommandAtVehicle{out.stamp_s, d.cmd_velocity_mps});
+  send(now_s + delivery_.delay(p.command), CommandAtEstimator{out.stamp_s, d.cmd_velocity_mps});
 }
 
-PipelineUpdate DronePipeline::on_image(const cv::Mat& grey, double stamp_s) {
-  PipelineUpdate u;
-  u.detections = detector_.detect(grey, stamp_s);
-  u.frame_outcome = estimator_.add_detections(*u.detections);
-  return finish(std::move(u), stamp_s);
+void DroneControlPath::deliver(Pending p, ControlPathEvents& events) {
+  const double now = p.arrival_s;
+  const DeliveryParams& d = delivery_.params();
+  if (auto* img = std::get_if<ImageIn>(&p.payload)) {
+    if (std::optional<vision::DetectionFrame> f = detector_.on_image(img->grey, img->stamp_s, now)) {
+      events.frames.push_back(*f);
+      send(now + d.detect_s + delivery_.delay(d.detections), FrameIn{std::move(*f)});
+    }
+  } else if (auto* fr = std::get_if<FrameIn>(&p.payload)) {
+    if (auto out = estimator_.on_detections(fr->frame, now)) {
+      send(now + delivery_.delay(d.states), StatesIn{out->states});
+      ControlPathEvents::Estimate e{std::move(out->states), {}};
+      events.estimates.push_back(std::move(e));
+    }
+  } else if (auto* oe = std::get_if<OdometryAtEstimator>(&p.payload)) {
+    if (auto out = estimator_.on_odometry(oe->s, now)) {
+      send(now + delivery_.delay(d.states), StatesIn{out->states});
+      events.estimates.push_back({std::move(out->states), {}});
+    }
+  } else if (auto* ce = std::get_if<CommandAtEstimator>(&p.payload)) {
+    estimator_.on_command({ce->stamp_s, ce->v}, now);
+  } else if (auto* st = std::get_if<StatesIn>(&p.payload)) {
+    if (auto out = avoidance_.on_relative_states(node::to_relative_states(st->states), now)) decided(*out, now, events);
+  } else if (auto* oa = std::get_if<OdometryAtAvoidance>(&p.payload)) {
+    avoidance_.on_odometry(oa->s, now);
+  } else if (auto* pr = std::get_if<PreferredIn>(&p.payload)) {
+    avoidance_.on_preferred(pr->s, now);
+  } else if (auto* cv = std::get_if<CommandAtVehicle>(&p.payload)) {
+    events.commands_at_vehicle.emplace_back(cv->stamp_s, cv->v);
+  }
+  // The service wakes on every input, and checks whether it must decide on its own.
+  if (auto out = avoidance_.poll(now)) decided(*out, now, events);
 }
 
-PipelineUpdate DronePipeline::on_odometry(const estimation::OdometrySample& s) {
-  PipelineUpdate u;
-  u.odometry_outcome = estimator_.add_odometry(s);
-  avoidance_.on_odometry({s.stamp_s, s.v_world_mps});
-  return finish(std::move(u), s.stamp_s);
+ControlPathEvents DroneControlPath::run_until(double t_s) {
+  ControlPathEvents events;
+  while (!queue_.empty() && queue_.top().arrival_s <= t_s + 1e-12) {
+    Pending p = queue_.top();
+    queue_.pop();
+    deliver(std::move(p), events);
+  }
+  if (auto out = avoidance_.poll(t_s)) decided(*out, t_s, events);
+  // Which tracks a detection updated since the previous publication (the logger's `measured`).
+  for (ControlPathEvents::Estimate& e : events.estimates) {
+    e.measured.assign(e.states.tracks.size(), false);
+    for (std::size_t k = 0; k < e.states.tracks.size(); ++k) {
+      const estimation::RelativeState& t = e.states.tracks[k];
+      auto it = std::find_if(updates_.begin(), updates_.end(), [&](const auto& u) { return u.first == t.drone; });
+      if (it == updates_.end()) {
+        updates_.emplace_back(t.drone, t.updates);
+        e.measured[k] = t.updates > 0;
+      } else {
+        e.measured[k] = t.updates > it->second;
+        it->second = t.updates;
+      }
+    }
+  }
+  return events;
 }
 
 }  // namespace orcamesh::trial

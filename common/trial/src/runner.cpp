@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -15,6 +14,7 @@ using geometry::Vec3;
 
 void TrialOptions::validate() const {
   pipeline.validate();
+  delivery.validate();
   outcome.validate();
   if (!std::isfinite(preferred_rate_hz) || preferred_rate_hz <= 0.0 || preferred_rate_hz > 1000.0) {
     throw std::invalid_argument("TrialOptions.preferred_rate_hz: must be in (0, 1000]");
@@ -29,31 +29,25 @@ void TrialOptions::validate() const {
 
 namespace {
 
-struct PendingCommand {
-  double apply_s;
-  double stamp_s;
-  Vec3 v_mps;
-};
-
-// Records what the mesh's logger would record of one pipeline update, and queues its command.
-void take(const PipelineUpdate& u, double latency_s, scoring::DroneRecord& rec, std::deque<PendingCommand>& pending,
-          TrialStats& stats) {
-  if (u.detections) {
+// Records what the mesh's logger would record of one drone's control path.
+void record(const ControlPathEvents& e, scoring::DroneRecord& rec, TrialStats& stats) {
+  for (const vision::DetectionFrame& f : e.frames) {
     ++stats.frames;
-    stats.detections += u.detections->detections.size();
+    stats.detections += f.detections.size();
   }
-  for (std::size_t k = 0; k < u.estimate.tracks.size(); ++k) {
-    const estimation::RelativeState& t = u.estimate.tracks[k];
-    rec.estimates.push_back({u.estimate.stamp_s, t.drone, t.p_rel_world_m, t.v_rel_world_mps, u.measured[k]});
+  for (const ControlPathEvents::Estimate& est : e.estimates) {
+    for (std::size_t k = 0; k < est.states.tracks.size(); ++k) {
+      const estimation::RelativeState& t = est.states.tracks[k];
+      rec.estimates.push_back({est.states.stamp_s, t.drone, t.p_rel_world_m, t.v_rel_world_mps, est.measured[k]});
+    }
   }
-  if (!u.decision) return;
-  const AvoidanceDecision& d = *u.decision;
-  rec.commands.push_back({d.stamp_s, d.v_preferred_mps, d.v_command_mps});
-  for (const NeighbourDecision& n : d.neighbours) {
-    rec.corrections.push_back({d.stamp_s, n.drone, n.constraint.u_mps, n.push_mps, n.constraint.in_velocity_obstacle});
+  for (const AvoidanceDecision& d : e.decisions) {
+    rec.commands.push_back({d.stamp_s, d.v_preferred_mps, d.v_command_mps});
+    for (const NeighbourDecision& n : d.neighbours) {
+      rec.corrections.push_back({d.stamp_s, n.drone, n.constraint.u_mps, n.push_mps, n.constraint.in_velocity_obstacle});
+    }
   }
-  pending.push_back({d.stamp_s + latency_s, d.stamp_s, d.v_command_mps});
-  ++stats.commands;
+  stats.commands += e.commands_at_vehicle.size();
 }
 
 }  // namespace
@@ -67,15 +61,18 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
   const std::size_t n = w.size();
 
   std::vector<std::unique_ptr<world::Pilot>> pilots;
-  std::vector<std::unique_ptr<DronePipeline>> pipes(n);
-  std::vector<std::deque<PendingCommand>> pending(n);
+  std::vector<std::unique_ptr<DroneControlPath>> paths(n);
   std::vector<std::vector<scoring::TruthSample>> truth(n);
   result.record.seed = scenario.seed;
   result.record.drones.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     pilots.push_back(world::make_scripted_pilot(scenario, i));
     if (scenario.drones[i].cooperative) {
-      pipes[i] = std::make_unique<DronePipeline>(make_pipeline_params(scenario, i, options.pipeline));
+      const PipelineParams params = make_pipeline_params(scenario, i, options.pipeline);
+      const drone::NodeParams nodes = drone::make_node_params(params, options.pipeline.states_on, scenario.camera.rate_hz);
+      // Each drone's delivery jitter is its own seeded stream (the scenario's seed, the drone).
+      const std::uint64_t seed = scenario.seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull * (i + 1);
+      paths[i] = std::make_unique<DroneControlPath>(params, nodes, options.delivery, seed);
     }
     result.record.drones[i].name = scenario.drones[i].name;
     result.record.drones[i].shape = scenario.body.contact;
@@ -84,7 +81,6 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
   const double h = 1.0 / scenario.physics_rate_hz;
   const double pilot_period = 1.0 / options.preferred_rate_hz;
   double next_pilot_s = 0.0;
-  const double latency = options.pipeline.latency_s;
   cv::Mat image;
   // Early stop bookkeeping per pair (i < j): closest distance and when.
   std::vector<double> closest(n * n, std::numeric_limits<double>::infinity());
@@ -121,13 +117,13 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
 
     if (rep.odometry_ticks > 0) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!pipes[i]) continue;
+        if (!paths[i]) continue;
         const world::OdometrySample& o = w.odometry(i);
         estimation::OdometrySample s;
         s.stamp_s = o.stamp_s;
         s.v_world_mps = o.v_world_est_mps;
         s.q_world_body = o.q_world_body_est;
-        take(pipes[i]->on_odometry(s), latency, result.record.drones[i], pending[i], result.stats);
+        paths[i]->odometry(s);
       }
     }
 
@@ -140,8 +136,8 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
       view.bodies = &w.mocap().bodies;
       for (std::size_t i = 0; i < n; ++i) {
         const Vec3 v = pilots[i]->preferred_velocity(view);
-        if (pipes[i]) {
-          pipes[i]->on_preferred(v, t);
+        if (paths[i]) {
+          paths[i]->preferred(v, t);
         } else {
           // Non-cooperative: the pilot's velocity goes to the vehicle unchanged.
           w.set_command(i, t, v);
@@ -152,17 +148,17 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
 
     if (rep.camera_ticks > 0) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!pipes[i] || !w.camera_due(i)) continue;
+        if (!paths[i] || !w.camera_due(i)) continue;
         const double stamp = w.render_camera(i, image);
-        take(pipes[i]->on_image(image, stamp), latency, result.record.drones[i], pending[i], result.stats);
+        paths[i]->image(image, stamp);
       }
     }
 
     for (std::size_t i = 0; i < n; ++i) {
-      while (!pending[i].empty() && pending[i].front().apply_s <= t + 1e-12) {
-        w.set_command(i, pending[i].front().stamp_s, pending[i].front().v_mps);
-        pending[i].pop_front();
-      }
+      if (!paths[i]) continue;
+      const ControlPathEvents e = paths[i]->run_until(t);
+      record(e, result.record.drones[i], result.stats);
+      for (const auto& [stamp_s, v] : e.commands_at_vehicle) w.set_command(i, stamp_s, v);
     }
   }
 

@@ -28,10 +28,10 @@ none_rc=0
 cat "$out/none.err"
 fail=0
 source "$(dirname "$0")/../../../tests/lib/range_check.sh"
-field() { sed -n "s/.*[ ]$1=\([^ ]*\).*/\1/p" "$out/det.out" | head -1; }
+field() { python3 "$(dirname "$0")/../../../tests/lib/counters.py" --get "$1" "$out/det.out"; }
 check "exit code" 0 0 "$rc"
-check "frames read" 30 30 "$(field frames_in)"
-check "frames published (also the empty ones)" 30 30 "$(field published)"
+check "frames read" 30 30 "$(field images_in)"
+check "frames published (also the empty ones)" 30 30 "$(field written)"
 check "detections (one per even frame)" 15 15 "$(field detections)"
 check "exit code with a detector: section in --config" 1 1 "$old_rc"
 grep -q "detector" "$out/old.err" && echo "ok   ... and the message names the key" \

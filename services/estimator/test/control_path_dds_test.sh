@@ -41,26 +41,26 @@ echo "--- estimator"; cat "$out/est.out" "$out/est.err"
 
 fail=0
 source "$(dirname "$0")/../../../tests/lib/range_check.sh"
-field() { sed -n "s/.*[ ]$2=\([^ ]*\).*/\1/p" "$out/$1" | head -1; }
+field() { python3 "$(dirname "$0")/../../../tests/lib/counters.py" --get "$2" "$out/$1"; }
 check "sim exit code" 0 0 "$sim_rc"
 check "detector exit code" 0 0 "$det_rc"
 check "estimator exit code" 0 0 "$est_rc"
-check "detector frames published (~30 Hz for ~5 s)" 90 200 "$(field det.out published)"
+check "detector frames published (~30 Hz for ~5 s)" 90 200 "$(field det.out written)"
 check "detector camera_info samples compared with the scenario's camera (latched, 1 Hz, 6 s)" 3 20 "$(field det.out camera_info_seen)"
 check "detector camera_info mismatches (sim's camera_info == scenario intrinsics within 1e-3 px)" 0 0 \
   "$(field det.out camera_info_mismatches)"
 check "detector bad images (size != the scenario's camera)" 0 0 "$(field det.out bad_images)"
 check "detections (drone2's front tag in about every frame)" 80 400 "$(field det.out detections)"
 check "estimator tracks born" 1 1 "$(field est.out tracks_born)"
-check "estimator states published" 200 2000 "$(field est.out published)"
+check "estimator states published" 200 2000 "$(field est.out written)"
 check "estimator detections applied" 80 400 "$(field est.out detections_applied)"
-check "estimator odometry deadline misses after the sim stopped" 1 100 "$(field est.out deadline_misses_odometry)"
+check "estimator: inputs lost after the sim stopped (episodes: odometry, detections)" 1 2 "$(field est.out lost_episodes)"
 track=$(grep "^track drone2 " "$out/est.out" || true)
 p=$(sed -n 's/.*p_rel=\([^ ]*\).*/\1/p' <<<"$track")
 check "p_rel x of drone2 (m, truth 4.0)" 3.8 4.2 "$(cut -d, -f1 <<<"$p")"
 check "p_rel y of drone2 (m, truth 0.0)" -0.15 0.15 "$(cut -d, -f2 <<<"$p")"
 check "p_rel z of drone2 (m, truth 0.0)" -0.15 0.15 "$(cut -d, -f3 <<<"$p")"
-grep -q "odometry deadline missed, withholding states" "$out/est.err" \
+grep -q "odometry lost, withholding states" "$out/est.err" \
   && echo "ok   estimator withholds states on the odometry deadline miss" \
   || { echo "FAIL no odometry-deadline reaction logged"; fail=1; }
 exit $fail

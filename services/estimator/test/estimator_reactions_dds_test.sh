@@ -34,7 +34,7 @@ if [ "$states_on" = frames ]; then
   check "A: states (30 Hz, frames only, for 1.6 s)" 25 70 "$(field A states)"
   check "C: states after odometry is back (30 Hz)" 10 35 "$(field C states)"
   check "estimator: states published on odometry (frames missing: D, and before the first frame)" 150 320 \
-    "$(sed -n 's/.*published_on_odometry=\([0-9]*\).*/\1/p' "$out/est.out")"
+    "$(python3 "$(dirname "$0")/../../../tests/lib/counters.py" --get published_on_odometry "$out/est.out")"
 else
   check "A: states (60 + 30 Hz for 1.6 s)" 80 200 "$(field A states)"
   check "C: states after odometry is back" 20 150 "$(field C states)"
@@ -45,6 +45,6 @@ check "B: states while odometry is lost" 0 0 "$(field B states)"
 check "C: drone2 tracked" 1 1 "$(field C drone2_tracked)"
 check "D: states while detections are lost (odometry only)" 150 300 "$(field D states)"
 check "D: drone2 dropped at the end (tracks in the last state)" 0 0 "$(field D tracks)"
-grep -q "odometry deadline missed, withholding states" "$out/est.err" \
+grep -q "odometry lost, withholding states" "$out/est.err" \
   && echo "ok   withholding logged" || { echo "FAIL withholding not logged"; fail=1; }
 exit $fail

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   det.image_height_px(360);
   orcamesh_msgs::msg::TagDetection tag;
   tag.tag_id(4);
+  tag.other_drone("drone2");  // the detector names the drone a tag belongs to (its tag id -> drone map)
   tag.family("tag36h11");
   tag.center().x_px(319.5);
   tag.center().y_px(179.5);

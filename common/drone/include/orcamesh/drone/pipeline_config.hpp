@@ -7,6 +7,7 @@
 #include <string>
 
 #include "orcamesh/geometry/geometry.hpp"
+#include "orcamesh/node/estimator_node.hpp"
 
 namespace orcamesh::config {
 class Node;
@@ -42,9 +43,11 @@ struct PipelineConfig {
   double max_speed_mps = 2.0;            ///< speed ball, (0, 10]
   double responsibility = 0.5;           ///< share of the avoidance, (0, 1]: 0.5 reciprocal
 
-  /// Control-path latency: image stamp -> command at the vehicle (s), [0, 0.5]. The mesh's
-  /// detector + estimator + avoidance + transport take a few ms (issue 5's latency target).
-  double latency_s = 0.01;
+  /// When the estimator publishes relative states (node/estimator_node.hpp): inputs (after
+  /// every applied frame and odometry sample: 90 Hz with the paper's sensors) or frames (after
+  /// every applied frame, and on odometry only while frames are missing: 30 Hz). YAML
+  /// `states_on: inputs | frames`. The mesh's estimator and the in-process runner both read it.
+  node::StatesOn states_on = node::StatesOn::kInputs;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;

@@ -19,6 +19,10 @@
 //     stop_after_pass_s: 1.5      # optional: end a trial this long after every pair's closest
 //                                 # approach once they are > 3 m apart (0: full duration)
 //   pipeline: {...}               # optional: drone::PipelineConfig keys (drone/pipeline_config.hpp)
+//   delivery: {...}               # optional, in process only: the modelled delivery between a
+//                                 # drone's processes (trial/delivery.hpp: image, detections,
+//                                 # states, command, odometry, preferred: {latency_s, jitter_s};
+//                                 # detect_s); defaults measured on the mesh
 //   scoring:
 //     outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
 //               min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
@@ -33,6 +37,7 @@
 
 #include "orcamesh/scoring/scoring.hpp"
 #include "orcamesh/drone/pipeline_config.hpp"
+#include "orcamesh/trial/delivery.hpp"
 #include "orcamesh/world/scenario.hpp"
 
 namespace orcamesh::config {
@@ -55,6 +60,8 @@ struct ExperimentSpec {
   double speed_sigma_mps = 0.0;
   double stop_after_pass_s = 0.0;
   drone::PipelineConfig pipeline;
+  /// How the in-process runner models the mesh's delivery (`delivery:` section, delivery.hpp).
+  DeliveryParams delivery;
   scoring::OutcomeParams outcome;
   scoring::ErrorBinParams error_bins;
   /// Throws std::invalid_argument naming the field.

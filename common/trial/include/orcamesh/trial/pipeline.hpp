@@ -1,40 +1,39 @@
 #pragma once
-// One drone's control path, as the paper's block diagram and the mesh's three services:
+// One drone's control path in process: the three nodes the mesh's services run
+// (node::DetectorNode, node::EstimatorNode, node::AvoidanceNode, built by
+// drone::make_node_params exactly as the services build them), with the mesh's delivery
+// between them modelled (delivery.hpp):
 //
-//   camera image --detector--> detections --estimator--> relative states --avoidance--> command
-//                                  odometry ----^  ^---- command (v_i*)      ^-- preferred velocity
+//   image --[image hop]--> detector --(detect_s)--[detections hop]--> estimator
+//         odometry --[odometry hop]--> estimator, avoidance
+//         estimator --[states hop]--> avoidance --[command hop]--> vehicle, estimator
+//         pilot --[preferred hop]--> avoidance;   avoidance polled on every step (decide alone)
 //
-// DronePipeline owns one instance of each core (vision::TagDetector,
-// estimation::RelativeEstimator, avoidance::AvoidanceCore) and calls them in the order the
-// mesh's data flows; the service shells call the same core functions, one core per process:
-//   detector service   : TagDetector::detect(image, stamp)                       (on_image)
-//   estimator service  : RelativeEstimator::add_detections / add_odometry / add_command,
-//                        snapshot() published as relative states at every update
-//   avoidance service  : AvoidanceCore::on_odometry / on_preferred / on_relative_states,
-//                        update(stamp) on every relative-states sample -> cmd_velocity, status
-//   flight controller  : the command, fed back to the estimator (add_command) as v_i*
-// The only code of its own is the conversion estimation::Snapshot -> avoidance::RelativeStates
-// (to_relative_states, what the relative_states topic carries) and the status' push.
-// Thread-compatible: one pipeline per drone per trial; pipelines share nothing.
+// Every sample is handed to its node at its arrival time, which is also the node's clock: the
+// nodes decide about time as they do in the services (same code), on simulated time.
+// Thread-compatible: one DroneControlPath per drone per trial; they share nothing.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <queue>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "orcamesh/avoidance/avoidance.hpp"
+#include "orcamesh/drone/node_params.hpp"
 #include "orcamesh/drone/pipeline_config.hpp"
 #include "orcamesh/drone/pipeline_params.hpp"
-#include "orcamesh/estimation/relative_estimator.hpp"
+#include "orcamesh/node/avoidance_node.hpp"
+#include "orcamesh/node/detector_node.hpp"
+#include "orcamesh/node/estimator_node.hpp"
 #include "orcamesh/orca/orca.hpp"
-#include "orcamesh/vision/tag_detector.hpp"
-#include "orcamesh/world/scenario.hpp"
+#include "orcamesh/trial/delivery.hpp"
 
 namespace orcamesh::trial {
 
-// The on-board setup lives in common/drone (the services read it too); the runner uses it as is.
 using drone::make_pipeline_params;
 using drone::PipelineConfig;
 using drone::PipelineParams;
@@ -46,56 +45,83 @@ struct NeighbourDecision {
   geometry::Vec3 push_mps = geometry::Vec3::Zero();  ///< scoring::correction_push of the plane
 };
 
-/// One avoidance step (the avoidance service's cmd_velocity + status).
+/// One avoidance decision (the avoidance service's cmd_velocity + status).
 struct AvoidanceDecision {
   double stamp_s = 0.0;
   avoidance::Mode mode = avoidance::Mode::kHoverNoPreferred;
+  node::DecisionCause cause = node::DecisionCause::kRelativeStates;
   geometry::Vec3 v_preferred_mps = geometry::Vec3::Zero();
   geometry::Vec3 v_command_mps = geometry::Vec3::Zero();
   bool feasible = false;
   std::vector<NeighbourDecision> neighbours;
 };
 
-/// The estimator's snapshot as the relative_states topic carries it to the avoidance.
-avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate);
-
-/// Result of one input sample through the rest of the path (the estimator publishes relative
-/// states at every update, and the avoidance service decides on every relative-states sample).
-struct PipelineUpdate {
-  std::optional<vision::DetectionFrame> detections;  ///< for camera frames
-  estimation::FrameOutcome frame_outcome;            ///< for camera frames
-  estimation::Outcome odometry_outcome = estimation::Outcome::kApplied;  ///< for odometry
-  estimation::Snapshot estimate;
-  /// Per track of `estimate`: true when this sample's detections updated it.
-  std::vector<bool> measured;
-  /// Present when the estimator has started (the avoidance service runs on its output).
-  std::optional<AvoidanceDecision> decision;
+/// What one drone's control path produced during a delivery (what the logger would record).
+struct ControlPathEvents {
+  struct Estimate {
+    estimation::Snapshot states;
+    std::vector<bool> measured;  ///< per track: updated by a detection since the last publication
+  };
+  std::vector<vision::DetectionFrame> frames;
+  std::vector<Estimate> estimates;
+  std::vector<AvoidanceDecision> decisions;
+  /// Commands that reached the vehicle: (command stamp, velocity).
+  std::vector<std::pair<double, geometry::Vec3>> commands_at_vehicle;
 };
 
-class DronePipeline {
+class DroneControlPath {
  public:
-  explicit DronePipeline(PipelineParams params);
+  /// Throws std::invalid_argument for bad params.
+  DroneControlPath(const PipelineParams& params, const drone::NodeParams& nodes, DeliveryParams delivery,
+                   std::uint64_t seed);
 
-  /// Camera frame: detect, estimate, avoid. The returned decision's command is what the
-  /// drone flies (also fed back to the estimator as v_i*).
-  PipelineUpdate on_image(const cv::Mat& grey, double stamp_s);
-  /// On-board odometry (velocity in world-aligned axes with the drone's yaw estimate):
-  /// estimate, avoid.
-  PipelineUpdate on_odometry(const estimation::OdometrySample& s);
-  /// The pilot's preferred velocity.
-  void on_preferred(const geometry::Vec3& v_world_mps, double stamp_s);
+  /// The sensors and the pilot, stamped with their measurement time (the sim's and the
+  /// pilot's stamps), queued for delivery after their hop.
+  void image(const cv::Mat& grey, double stamp_s);
+  void odometry(const estimation::OdometrySample& s);
+  void preferred(const geometry::Vec3& v_world_mps, double stamp_s);
 
-  const PipelineParams& params() const { return params_; }
-  const estimation::RelativeEstimator& estimator() const { return estimator_; }
-  const avoidance::AvoidanceCore& avoidance() const { return avoidance_; }
+  /// Delivers every queued sample that arrives at or before t_s, in arrival order (each node
+  /// at the arrival time), polls the avoidance at t_s, and returns what happened.
+  ControlPathEvents run_until(double t_s);
+
+  const drone::NodeParams& node_params() const { return nodes_; }
+  const node::EstimatorNode& estimator() const { return estimator_; }
+  const node::AvoidanceNode& avoidance() const { return avoidance_; }
+  const node::DetectorNode& detector() const { return detector_; }
 
  private:
-  PipelineParams params_;
-  vision::TagDetector detector_;
-  estimation::RelativeEstimator estimator_;
-  avoidance::AvoidanceCore avoidance_;
-  std::vector<std::pair<std::string, std::uint64_t>> updates_;  // per drone: last seen update count
-  PipelineUpdate finish(PipelineUpdate u, double stamp_s);
+  struct ImageIn { cv::Mat grey; double stamp_s; };
+  struct FrameIn { vision::DetectionFrame frame; };
+  struct StatesIn { estimation::Snapshot states; };
+  struct CommandAtVehicle { double stamp_s; geometry::Vec3 v; };
+  struct CommandAtEstimator { double stamp_s; geometry::Vec3 v; };
+  struct OdometryAtEstimator { estimation::OdometrySample s; };
+  struct OdometryAtAvoidance { avoidance::VelocitySample s; };
+  struct PreferredIn { avoidance::VelocitySample s; };
+  using Payload = std::variant<ImageIn, FrameIn, StatesIn, CommandAtVehicle, CommandAtEstimator, OdometryAtEstimator,
+                               OdometryAtAvoidance, PreferredIn>;
+  struct Pending {
+    double arrival_s;
+    std::uint64_t seq;  // FIFO among equal arrival times
+    Payload payload;
+    bool operator>(const Pending& o) const { return arrival_s != o.arrival_s ? arrival_s > o.arrival_s : seq > o.seq; }
+  };
+
+  void send(double arrival_s, Payload p);
+  void decided(const node::AvoidanceOutput& out, double now_s, ControlPathEvents& events);
+  void deliver(Pending p, ControlPathEvents& events);
+
+  drone::NodeParams nodes_;
+  Delivery delivery_;
+  node::DetectorNode detector_;
+  node::EstimatorNode estimator_;
+  node::AvoidanceNode avoidance_;
+  std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue_;
+  std::uint64_t seq_ = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> updates_;  // per drone: update count at the last publication
+  // Per hop, the newest arrival: a hop never reorders (reliable, in-order topics).
+  double last_arrival_[8] = {};
 };
 
 }  // namespace orcamesh::trial

@@ -1,20 +1,20 @@
 #pragma once
 // One trial, in process, on simulated time: the world (dynamics, cameras, odometry, motion
-// capture, pilots) and one DronePipeline per drone (detector, estimator, avoidance cores),
-// wired as the mesh wires the services, with no DDS. Faster than real time; deterministic for
+// capture, pilots) and one DroneControlPath per drone (the detector, estimator and avoidance
+// nodes the mesh's services run), wired as the mesh wires the services, with no DDS. Faster than real time; deterministic for
 // the scenario (its seed) and the pipeline configuration.
 //
-// Event order within one physics step of the world (the mesh's data flow, at zero transport
-// delay, plus the configured control-path latency):
+// Within one physics step of the world (at time t):
 //   1. world.step(1 / physics_rate_hz): dynamics; sensor ticks due at the new time.
 //   2. motion capture tick  -> truth recorded (never shown to a drone).
-//   3. odometry tick        -> DronePipeline::on_odometry (estimator and avoidance).
+//   3. odometry tick        -> each drone's DroneControlPath::odometry (queued for delivery).
 //   4. pilot tick (preferred_rate_hz, from the first motion-capture frame on: a pilot watches
-//      motion capture) -> each pilot's preferred velocity -> DronePipeline::on_preferred.
-//   5. camera tick          -> world.render_camera -> DronePipeline::on_image (detector ->
-//                              estimator -> avoidance) -> the command is handed to the world
-//                              latency_s later (world.set_command), stamped with the image's
-//                              stamp (the mesh stamps cmd_velocity with its data's time).
+//      motion capture) -> each pilot's preferred velocity, queued.
+//   5. camera tick          -> world.render_camera -> DroneControlPath::image, queued.
+//   6. per drone: DroneControlPath::run_until(t) delivers every sample due by t to its node
+//      (detector, estimator, avoidance: the mesh services' nodes) at its arrival time, after
+//      the mesh's modelled delivery (delivery.hpp); the commands that reached the vehicle are
+//      handed to the world (world.set_command, stamped with their data's measurement time).
 // A non-cooperative drone (DroneSpec::cooperative == false) runs no pipeline: its pilot's
 // velocity goes to the vehicle unchanged, and it never sees (tracks) anybody.
 
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "orcamesh/scoring/scoring.hpp"
+#include "orcamesh/trial/delivery.hpp"
 #include "orcamesh/trial/pipeline.hpp"
 #include "orcamesh/world/scenario.hpp"
 #include "orcamesh/world/world.hpp"
@@ -31,10 +32,12 @@ namespace orcamesh::trial {
 
 struct TrialOptions {
   PipelineConfig pipeline;
+  /// The mesh's delivery between a drone's processes, as modelled (defaults: measured).
+  DeliveryParams delivery;
   scoring::OutcomeParams outcome;  ///< for TrialResult::pairs
   /// Rate of the pilots' preferred velocity (Hz), (0, 1000]; the mesh's pilot publishes at
-  /// >= 10 Hz, the runner uses the camera rate by default.
-  double preferred_rate_hz = 30.0;
+  /// 20 Hz (orcamesh_pilot --rate default), and so does the runner by default.
+  double preferred_rate_hz = 20.0;
   /// Stop early once every pair is past its closest approach by this many seconds and farther
   /// apart than stop_distance_m (0: run the scenario's full duration).
   double stop_after_pass_s = 0.0;
