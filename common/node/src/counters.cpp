@@ -104,7 +104,8 @@ void add_fields(CountersLine& line, const EstimatorNodeCounters& c) {
   ORCAMESH_FIELD(c, withheld);
   ORCAMESH_FIELD(c, dropped_stamp_ahead);
   ORCAMESH_FIELD(c, dropped_stamp_old);
-  ORCAMESH_FIELD(c, lost_episodes);
+  ORCAMESH_FIELD(c, odometry_lost_episodes);
+  ORCAMESH_FIELD(c, detections_lost_episodes);
   ORCAMESH_FIELD(c.core, odometry_applied);
   ORCAMESH_FIELD(c.core, commands_applied);
   ORCAMESH_FIELD(c.core, frames_applied);

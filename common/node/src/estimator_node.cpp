@@ -88,7 +88,7 @@ void EstimatorNode::track_lost(double now_s) {
     const bool lost = now_s - since > params_.timing.control_deadline_s;
     if (lost != lost_[k]) {
       lost_[k] = lost;
-      if (lost) ++counters_.lost_episodes;
+      if (lost) ++(input == EstimatorInput::kOdometry ? counters_.odometry_lost_episodes : counters_.detections_lost_episodes);
       changes_.push_back({input, lost});
     }
   }

@@ -54,7 +54,7 @@ check "detections (drone2's front tag in about every frame)" 80 400 "$(field det
 check "estimator tracks born" 1 1 "$(field est.out tracks_born)"
 check "estimator states published" 200 2000 "$(field est.out written)"
 check "estimator detections applied" 80 400 "$(field est.out detections_applied)"
-check "estimator: inputs lost after the sim stopped (episodes: odometry, detections)" 1 2 "$(field est.out lost_episodes)"
+check "estimator: odometry lost once, after the sim stopped (episodes)" 1 1 "$(field est.out odometry_lost_episodes)"
 track=$(grep "^track drone2 " "$out/est.out" || true)
 p=$(sed -n 's/.*p_rel=\([^ ]*\).*/\1/p' <<<"$track")
 check "p_rel x of drone2 (m, truth 4.0)" 3.8 4.2 "$(cut -d, -f1 <<<"$p")"

@@ -62,7 +62,8 @@ struct EstimatorNodeCounters {
   std::uint64_t withheld = 0;               ///< would have been published, odometry lost
   std::uint64_t dropped_stamp_ahead = 0;
   std::uint64_t dropped_stamp_old = 0;
-  std::uint64_t lost_episodes = 0;
+  std::uint64_t odometry_lost_episodes = 0;    ///< odometry became lost (states withheld)
+  std::uint64_t detections_lost_episodes = 0;  ///< detections became lost (tracks coast)
   estimation::Counters core;
 };
 
