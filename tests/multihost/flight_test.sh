@@ -5,16 +5,19 @@
 #
 # Usage: flight_test.sh BUILD_DIR MODE
 #   head_on         two drones head-on: no collision in ground truth (the sim's own collision
-#                   check on the true ellipsoids), the isolation check passes, every topic at its
-#                   nominal rate within 10 % in the monitor's report, no service restarted
+#                   check on the true ellipsoids), the isolation check passes, every topic the
+#                   world writes at its nominal rate within 10 % in the monitor's report (outside
+#                   machine stalls), every drone's control path one output per input from its
+#                   services' own counters (chain_check.py), no service restarted
 #   crossing_4      four drones crossing (deploy/scenarios/crossing_4.yaml, profile four): same
 #   crossing_4_frames  the same with every estimator on --states-on frames (ORCAMESH_STATES_ON):
-#                   relative_states, commands and status at 30 Hz, not 90
+#                   one state per applied frame (odometry only while frames are missing), so
+#                   relative_states, commands and status follow the camera, not camera + odometry
 #   kill_estimator  head-on; drone1's estimator hangs (SIGSTOP, 1 s) and is killed (SIGKILL) before the encounter: the
 #                   avoidance turns to its stale-relative-state failsafe, the restart policy
 #                   brings the estimator back (restarted once), and still no collision
 #   loss            head-on with 10 % random packet loss on drone2's host link: no collision,
-#                   isolation holds
+#                   isolation holds, the control path's chain as above
 # Exit 0 pass, 1 fail, 77 skipped (namespaces cannot be made here; the reason is printed).
 set -uo pipefail
 source "$(dirname "$0")/mesh_hosts.sh"
@@ -74,21 +77,17 @@ if [ "$mode" = kill_estimator ]; then
   fi
 fi
 
-# The monitor watches from the world host while the drones fly.
-# Nominal rates: the sim's camera (30 Hz; camera_info latched, once a second), odometry (60 Hz) and
-# motion capture (100 Hz); the pilots' 20 Hz; the detector publishes per frame (30 Hz); the
-# estimator after every detection frame and odometry sample (30 + 60 = 90 Hz); the avoidance
-# decides on every relative-states sample (90 Hz, command and status); with --states-on frames
-# the estimator publishes per frame only, so all three run at 30 Hz.
+# The monitor watches from the world host while the drones fly. It judges the rates of what
+# the world produces against its nominal rate (+-10 %, outside machine stalls): the sim's camera
+# (30 Hz; camera_info latched, once a second), odometry (60 Hz) and motion capture (100 Hz), the
+# pilots' 20 Hz. The control path's own topics (detections, relative_states, cmd_velocity,
+# avoidance/status) are derived from those inputs: what they mean is "one detection per image,
+# one state per applied frame (and odometry sample), one command per state", so they are judged
+# from the services' own counters after the flight (chain_check.py), not by a wall-clock rate
+# that a busy machine moves.
 rates_checked() { [ "$mode" = head_on ] || [ "$mode" = crossing_4 ] || [ "$mode" = crossing_4_frames ]; }
-control_hz=90
-[ "$states_on" = frames ] && control_hz=30
 expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry=60 --expect rt/world/mocap=100
-        --expect preferred_velocity=20 --expect detections=30 --expect relative_states=$control_hz
-        --expect cmd_velocity=$control_hz --expect avoidance/status=$control_hz)
-[ -n "${ORCAMESH_EXPECT_EXTRA:-}" ] && read -r -a extra <<<"$ORCAMESH_EXPECT_EXTRA" && expect+=("${extra[@]}")
-# Rates are judged outside the machine's own stalls (mh_stall_probe): a VM whose host stops it
-# for a second stops every service with it, which says nothing of the mesh.
+        --expect preferred_velocity=20)
 monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
 rates_checked && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
 mh_stall_probe $((4 + 10 + 5))  # the monitor's warm-up + window, and its start-up
@@ -148,6 +147,11 @@ case "$mode" in
     done
     ;;
 esac
+if [ "$mode" != kill_estimator ]; then
+  # Every service printed its counters at its clean stop (mh_stop_all): the chain, per drone.
+  python3 "$(dirname "$0")/chain_check.py" "$MH_RUN" "$drones" "$states_on"
+  check "every drone's control path kept one output per input (chain_check.py above)" [ $? -eq 0 ]
+fi
 python3 "$(dirname "$0")/resources.py" "$MH_RUN"
 [ "$fails" -eq 0 ] || mh_dump
 check "no namespace of the test is left" netns_none_left

@@ -77,6 +77,8 @@ std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance
   arrived_s_[index(AvoidanceInput::kRelativeStates)] = now;
   track_lost(now);
   ++counters_.decisions_on_states;
+  if (counters_.decisions_on_states > 1) counters_.decisions_alone_between_states += alone_since_states_;
+  alone_since_states_ = 0;
   return decide(DecisionCause::kRelativeStates, now, std::min(states.stamp_s, now));
 }
 
@@ -91,6 +93,7 @@ std::optional<AvoidanceOutput> AvoidanceNode::poll(double now_s) {
   const std::optional<double> due = next_decision_due_s();
   if (!due || now < *due) return std::nullopt;
   ++counters_.decisions_alone;
+  ++alone_since_states_;
   return decide(DecisionCause::kAlone, now, now);
 }
 

@@ -125,6 +125,7 @@ void add_fields(CountersLine& line, const AvoidanceNodeCounters& c) {
   ORCAMESH_FIELD(c, states_in);
   ORCAMESH_FIELD(c, decisions_on_states);
   ORCAMESH_FIELD(c, decisions_alone);
+  ORCAMESH_FIELD(c, decisions_alone_between_states);
   ORCAMESH_FIELD(c, dropped_stamp_ahead);
   ORCAMESH_FIELD(c, dropped_stamp_old);
   ORCAMESH_FIELD(c, dropped_by_core);

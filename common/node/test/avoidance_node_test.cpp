@@ -114,6 +114,8 @@ TEST(AvoidanceNode, GivenTheEstimatorDiesWhenStatesStopThenLostOnceHoverAloneAnd
   EXPECT_EQ(f.decisions.back().cause, DecisionCause::kRelativeStates);
   EXPECT_EQ(f.decisions.back().decision.mode, avoidance::Mode::kAvoiding);
   EXPECT_EQ(f.count(DecisionCause::kAlone), alone);
+  // The gap's decisions count as between states; none came before the first states.
+  EXPECT_EQ(f.node.counters().decisions_alone_between_states, alone);
 }
 
 TEST(AvoidanceNode, GivenAStampAtInt32MaxWhenReceivedThenDroppedAndTheNextGenuineStateDecides) {

@@ -71,6 +71,9 @@ struct AvoidanceNodeCounters {
   std::uint64_t odometry_in = 0, preferred_in = 0, states_in = 0;  ///< every call, taken or not
   std::uint64_t decisions_on_states = 0;  ///< one per accepted relative-states sample
   std::uint64_t decisions_alone = 0;      ///< poll() decisions
+  /// Of those, the ones followed by relative states again: made in a gap of the states
+  /// within a flight, not before the first or after the last (start-up, shutdown).
+  std::uint64_t decisions_alone_between_states = 0;
   std::uint64_t dropped_stamp_ahead = 0;  ///< any input, stamp too far ahead of the clock
   std::uint64_t dropped_stamp_old = 0;    ///< any input, stamp too far behind (or not finite)
   std::uint64_t dropped_by_core = 0;      ///< refused by AvoidanceCore (bad values, out of order)
@@ -115,6 +118,7 @@ class AvoidanceNode {
   std::optional<double> first_input_s_;    // clock of the first input of any kind
   std::optional<double> arrived_s_[3];     // clock of the newest accepted sample per input
   bool lost_[3] = {false, false, false};
+  std::uint64_t alone_since_states_ = 0;   // alone decisions since the newest accepted states
   std::vector<InputChange> changes_;
 };
 

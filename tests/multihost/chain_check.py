@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Judges each drone's control path from its services' own counters lines (not from
+wall-clock rates, which a loaded machine moves): every image the detector took is detected,
+the estimator applies what the detector sends, publishes one state per applied frame (and per
+applied odometry sample with --states-on inputs; on odometry only while frames are missing
+with frames), the avoidance decides once per state it receives and rarely on its own.
+
+    chain_check.py RUN_DIR DRONES STATES_ON
+
+RUN_DIR/droneK/{detector,estimator,avoidance}.log hold each service's output (the launcher's
+logs). Prints one line per check ("ok: ..." or "FAIL: ..."); exit 1 if any failed.
+"""
+import collections
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
+import counters  # noqa: E402
+
+# A second of the camera: frames that may fall between a writer's start and its reader's
+# match, or after the reader stopped first at shutdown.
+EDGE = 30
+# Odometry samples per camera frame in the flight scenarios (60 Hz odometry, 30 Hz camera).
+ODOM_PER_FRAME = 2
+
+
+def main(run, drones, states_on):
+    fails = 0
+
+    def check(what, ok):
+        nonlocal fails
+        print(("ok: " if ok else "FAIL: ") + what)
+        fails += 0 if ok else 1
+
+    for k in range(1, drones + 1):
+        d = "drone%d" % k
+        got = {}
+        for svc in ("detector", "estimator", "avoidance"):
+            path = os.path.join(run, d, svc + ".log")
+            p = counters.last_in(path) if os.path.exists(path) else None
+            check("%s/%s printed its counters line" % (d, svc), p is not None and p[0] == svc and p[1] == d)
+            # A key a service did not print reads as NaN: every comparison with it fails.
+            got[svc] = collections.defaultdict(lambda: float("nan"), p[2] if p else {})
+        det, est, avo = got["detector"], got["estimator"], got["avoidance"]
+        if not all(len(x) for x in (det, est, avo)):
+            continue
+        taken = det["images_in"] + det["images_overwritten"]
+        check("%s: the detector detected every image it took and kept up with its camera "
+              "(%d detected of %d taken, %d arrived; >= 90 %% of arrivals)"
+              % (d, det["detected"], det["images_in"], taken),
+              det["detected"] == det["images_in"] - det["bad_images"] - det["skipped_stamp_ahead"]
+              - det["skipped_too_old"] - det["skipped_out_of_order"] and det["detected"] >= 0.9 * taken
+              and det["detected"] > 5 * EDGE)
+        check("%s: every detection frame written reached the estimator (%d written, %d received)"
+              % (d, det["written"], est["frames_in"]),
+              est["frames_in"] >= det["written"] - EDGE and est["frames_in"] <= det["written"])
+        check("%s: the estimator applied the frames it received (%d of %d; >= 95 %%)"
+              % (d, est["frames_applied"], est["frames_in"]),
+              est["frames_applied"] >= 0.95 * est["frames_in"])
+        check("%s: one state per applied frame (%d states on frames, %d frames applied, %d withheld)"
+              % (d, est["published_on_frames"], est["frames_applied"], est["withheld"]),
+              est["published_on_frames"] >= 0.95 * est["frames_applied"])
+        if states_on == "inputs":
+            check("%s: one state per applied odometry sample (%d states on odometry, %d applied)"
+                  % (d, est["published_on_odometry"], est["odometry_applied"]),
+                  est["published_on_odometry"] >= 0.95 * est["odometry_applied"])
+        else:
+            # Odometry publishes only while no frame was applied for 0.1 s: at most the odometry
+            # samples not covered by a frame's two odometry periods (odometry at ODOM_PER_FRAME
+            # times the camera rate), e.g. before the camera stream starts.
+            bound = est["odometry_applied"] - ODOM_PER_FRAME * est["frames_applied"] + 0.03 * est["odometry_applied"]
+            check("%s: states on odometry only while frames were missing (%d on odometry, %d odometry applied, "
+                  "%d frames; <= %d)" % (d, est["published_on_odometry"], est["odometry_applied"],
+                                         est["frames_applied"], bound),
+                  est["published_on_odometry"] <= bound)
+        states = est["published_on_frames"] + est["published_on_odometry"]
+        check("%s: every state written reached the avoidance (%d written, %d received)"
+              % (d, est["written"], avo["states_in"]),
+              est["written"] == states and avo["states_in"] >= states - 3 * EDGE and avo["states_in"] <= states)
+        check("%s: the avoidance decided once per state received (%d decisions on %d states)"
+              % (d, avo["decisions_on_states"], avo["states_in"]),
+              avo["decisions_on_states"] >= 0.98 * avo["states_in"])
+        # Alone decisions before the first states and after the last (start-up, the world's end)
+        # are what they are for; between states, only a gap of 0.15 s makes one.
+        check("%s: the avoidance rarely decided on its own between states (%d of %d alone; %d on states; <= 3 %%)"
+              % (d, avo["decisions_alone_between_states"], avo["decisions_alone"], avo["decisions_on_states"]),
+              avo["decisions_alone_between_states"] <= 0.03 * avo["decisions_on_states"])
+        check("%s: one command and one status written per decision (%d decisions, %d commands, %d statuses)"
+              % (d, avo["decisions_on_states"] + avo["decisions_alone"], avo["commands_written"], avo["status_written"]),
+              avo["commands_written"] == avo["decisions_on_states"] + avo["decisions_alone"]
+              and avo["status_written"] == avo["commands_written"])
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    sys.exit(main(sys.argv[1], int(sys.argv[2]), sys.argv[3]))
