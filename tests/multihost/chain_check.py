@@ -46,22 +46,22 @@ def main(run, drones, states_on):
             continue
         taken = det["images_in"] + det["images_overwritten"]
         check("%s: the detector detected every image it took and kept up with its camera "
-              "(%d detected of %d taken, %d arrived; >= 90 %% of arrivals)"
+              "(%.0f detected of %.0f taken, %.0f arrived; >= 90 %% of arrivals)"
               % (d, det["detected"], det["images_in"], taken),
               det["detected"] == det["images_in"] - det["bad_images"] - det["skipped_stamp_ahead"]
               - det["skipped_too_old"] - det["skipped_out_of_order"] and det["detected"] >= 0.9 * taken
               and det["detected"] > 5 * EDGE)
-        check("%s: every detection frame written reached the estimator (%d written, %d received)"
+        check("%s: every detection frame written reached the estimator (%.0f written, %.0f received)"
               % (d, det["written"], est["frames_in"]),
               est["frames_in"] >= det["written"] - EDGE and est["frames_in"] <= det["written"])
-        check("%s: the estimator applied the frames it received (%d of %d; >= 95 %%)"
+        check("%s: the estimator applied the frames it received (%.0f of %.0f; >= 95 %%)"
               % (d, est["frames_applied"], est["frames_in"]),
               est["frames_applied"] >= 0.95 * est["frames_in"])
-        check("%s: one state per applied frame (%d states on frames, %d frames applied, %d withheld)"
+        check("%s: one state per applied frame (%.0f states on frames, %.0f frames applied, %.0f withheld)"
               % (d, est["published_on_frames"], est["frames_applied"], est["withheld"]),
               est["published_on_frames"] >= 0.95 * est["frames_applied"])
         if states_on == "inputs":
-            check("%s: one state per applied odometry sample (%d states on odometry, %d applied)"
+            check("%s: one state per applied odometry sample (%.0f states on odometry, %.0f applied)"
                   % (d, est["published_on_odometry"], est["odometry_applied"]),
                   est["published_on_odometry"] >= 0.95 * est["odometry_applied"])
         else:
@@ -69,23 +69,23 @@ def main(run, drones, states_on):
             # samples not covered by a frame's two odometry periods (odometry at ODOM_PER_FRAME
             # times the camera rate), e.g. before the camera stream starts.
             bound = est["odometry_applied"] - ODOM_PER_FRAME * est["frames_applied"] + 0.03 * est["odometry_applied"]
-            check("%s: states on odometry only while frames were missing (%d on odometry, %d odometry applied, "
-                  "%d frames; <= %d)" % (d, est["published_on_odometry"], est["odometry_applied"],
+            check("%s: states on odometry only while frames were missing (%.0f on odometry, %.0f odometry applied, "
+                  "%.0f frames; <= %.0f)" % (d, est["published_on_odometry"], est["odometry_applied"],
                                          est["frames_applied"], bound),
                   est["published_on_odometry"] <= bound)
         states = est["published_on_frames"] + est["published_on_odometry"]
-        check("%s: every state written reached the avoidance (%d written, %d received)"
+        check("%s: every state written reached the avoidance (%.0f written, %.0f received)"
               % (d, est["written"], avo["states_in"]),
               est["written"] == states and avo["states_in"] >= states - 3 * EDGE and avo["states_in"] <= states)
-        check("%s: the avoidance decided once per state received (%d decisions on %d states)"
+        check("%s: the avoidance decided once per state received (%.0f decisions on %.0f states)"
               % (d, avo["decisions_on_states"], avo["states_in"]),
               avo["decisions_on_states"] >= 0.98 * avo["states_in"])
         # Alone decisions before the first states and after the last (start-up, the world's end)
         # are what they are for; between states, only a gap of 0.15 s makes one.
-        check("%s: the avoidance rarely decided on its own between states (%d of %d alone; %d on states; <= 3 %%)"
+        check("%s: the avoidance rarely decided on its own between states (%.0f of %.0f alone; %.0f on states; <= 3 %%)"
               % (d, avo["decisions_alone_between_states"], avo["decisions_alone"], avo["decisions_on_states"]),
               avo["decisions_alone_between_states"] <= 0.03 * avo["decisions_on_states"])
-        check("%s: one command and one status written per decision (%d decisions, %d commands, %d statuses)"
+        check("%s: one command and one status written per decision (%.0f decisions, %.0f commands, %.0f statuses)"
               % (d, avo["decisions_on_states"] + avo["decisions_alone"], avo["commands_written"], avo["status_written"]),
               avo["commands_written"] == avo["decisions_on_states"] + avo["decisions_alone"]
               and avo["status_written"] == avo["commands_written"])
