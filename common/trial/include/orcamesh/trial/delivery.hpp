@@ -5,11 +5,14 @@
 // lost and nothing is reordered within a hop (reliable, in-order topics; the camera's
 // best-effort stream loses nothing on one host at these rates).
 //
-// Defaults: this 2-core machine's mesh with two drones on one host (README "Scale", and
-// tests/pipeline/latency_bench.sh): image stamp -> cmd_velocity written 2.7 ms median, of which
-// the detector's own time per 640x360 frame is 1.8 ms (the rest: the sim's render and write,
-// and three SHM hops of a few hundred microseconds each); command age when the simulator
-// applies it 1.7 ms median. The jitter of each hop is of the order of its latency.
+// Defaults: measured on this 2-core machine's mesh (deploy/run-experiment-mesh.sh, 4 trials of
+// table1_head_on, two drones on one host, 2026-12-16; the figures are the services' own final
+// lines): the simulator writes an image 1.4-1.5 ms after its stamp (camera_write_late, median;
+// render + write), the detector takes 1.6-1.7 ms per frame (median_detect_ms), and the command
+// takes effect at the vehicle 3.3 ms after the image's stamp (cmd_age, median). That leaves
+// about 0.1 ms for each of the three SHM hops in between (detections, states, command).
+// Odometry and the pilot's velocity go through the same writer paths as the image's
+// (sensor thread; a time-shared pilot): a few tenths of a millisecond.
 // Every hop's numbers are configurable (trial options, experiment `delivery:` section).
 
 #include <cstdint>
@@ -27,13 +30,13 @@ struct Hop {
 };
 
 struct DeliveryParams {
-  Hop image{0.0006, 0.0004};       ///< sim (stamp: measurement) -> detector takes it
-  double detect_s = 0.0018;        ///< detector's own time per frame, [0, 0.5]
-  Hop detections{0.0002, 0.0002};  ///< detector -> estimator
-  Hop states{0.0002, 0.0002};      ///< estimator -> avoidance
-  Hop command{0.0002, 0.0002};     ///< avoidance -> vehicle (sim) and -> estimator
-  Hop odometry{0.0003, 0.0002};    ///< sim (stamp: measurement) -> estimator, avoidance
-  Hop preferred{0.0003, 0.0003};   ///< pilot (stamp: when written) -> avoidance
+  Hop image{0.0012, 0.0004};       ///< sim (stamp: measurement) -> detector takes it
+  double detect_s = 0.00165;       ///< detector's own time per frame, [0, 0.5]
+  Hop detections{0.0001, 0.0001};  ///< detector -> estimator
+  Hop states{0.0001, 0.0001};      ///< estimator -> avoidance
+  Hop command{0.0001, 0.0001};     ///< avoidance -> vehicle (sim) and -> estimator
+  Hop odometry{0.0003, 0.0003};    ///< sim (stamp: measurement) -> estimator, avoidance
+  Hop preferred{0.0005, 0.0005};   ///< pilot (stamp: when written) -> avoidance
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
