@@ -53,6 +53,7 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/world/pacing.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -256,10 +257,11 @@ int main(int argc, char** argv) {
 
     make_realtime(rt_priority, "physics");  // this thread from here on; every DDS thread exists already
     using clock = std::chrono::steady_clock;
-    auto t0 = clock::now();
-    epoch_s.store(mesh::wall_now_s() - w.time());
     const double h = 1.0 / sc.physics_rate_hz;
-    std::uint64_t slips = 0, deadline_hovers = 0;
+    auto steady_s = [] { return std::chrono::duration<double>(clock::now().time_since_epoch()).count(); };
+    world::Pacer pacer({rate_factor, 0.25, h}, steady_s(), w.time());
+    epoch_s.store(mesh::wall_now_s() - w.time());
+    std::uint64_t deadline_hovers = 0;
     std::vector<double> command_ages_s;  // cooperative drones' cmd_velocity, at the step that applies it
     std::vector<double> frame_lateness_s, camera_render_s;  // per camera tick: physics behind schedule; render the due
     std::size_t collisions_reported = 0;
@@ -287,19 +289,14 @@ int main(int argc, char** argv) {
     // machine itself stops for 5-130 ms tens of times in 10 s, and single DDS writes were seen
     // to take 15-50 ms. With one slot per image and two per odometry, a host-per-drone flight
     // lost 11 % of both.)
-    struct SlotRing {
-      std::size_t first = 0, depth = 1;
-      std::uint64_t next = 0;
-      std::size_t take() { return first + static_cast<std::size_t>(next++ % depth); }
-    };
     constexpr std::size_t kImageDepth = 3, kOdometryDepth = 6, kMocapDepth = 32;
-    std::vector<SlotRing> image_ring(n), odom_ring(n);
+    std::vector<world::SlotRing> image_ring(n), odom_ring(n);
     for (std::size_t i = 0; i < n; ++i) {
       image_ring[i] = {i * kImageDepth, kImageDepth};
       odom_ring[i] = {n * kImageDepth + i * kOdometryDepth, kOdometryDepth};
     }
     const std::size_t images_end = n * kImageDepth, odom_end = images_end + n * kOdometryDepth;
-    SlotRing mocap_ring{odom_end, kMocapDepth};
+    world::SlotRing mocap_ring{odom_end, kMocapDepth};
     const std::size_t info_slot = odom_end + kMocapDepth;  // + drone index
     mesh::LatestPerSlot<Outgoing> outbox(info_slot + n);
     std::vector<std::uint64_t> frames_taken(n, 0);  // physics thread: frame index per camera
@@ -350,22 +347,19 @@ int main(int argc, char** argv) {
       ~OnExit() { f(); }
     } sensor_joined{join_sensor};
     while (!stop.requested() && (duration_s <= 0.0 || w.time() + 0.5 * h < duration_s)) {
-      // Real-time pacing: the world may not run ahead of (wall elapsed) * rate factor.
-      const double wall_elapsed = std::chrono::duration<double>(clock::now() - t0).count();
-      const double target = wall_elapsed * rate_factor;
-      if (w.time() + h > target) {
-        const auto wake = t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>((w.time() + h) / rate_factor));
-        std::this_thread::sleep_until(wake);
+      // Real-time pacing (world::Pacer): wait for the next step, or note a slip and go on.
+      const world::Pacer::Next next = pacer.next(steady_s(), w.time());
+      if (!next.step) {
+        std::this_thread::sleep_until(
+            clock::time_point(std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(next.wake_s))));
         continue;
       }
-      if (target - w.time() > 0.25) {  // fell behind (machine too busy): do not try to catch up
-        ++slips;
-        if (slips <= 10) {  // when and how much: a slip at start-up is not one in flight
+      if (next.slipped_s > 0.0) {  // fell behind (machine too busy): not caught up
+        if (pacer.slips() <= 10) {  // when and how much: a slip at start-up is not one in flight
           std::fprintf(stderr, "orcamesh_sim: slip %llu at t=%.3f s: %.3f s behind, not caught up\n",
-                       static_cast<unsigned long long>(slips), w.time(), target - w.time());
+                       static_cast<unsigned long long>(pacer.slips()), w.time(), next.slipped_s);
         }
-        t0 = clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(w.time() / rate_factor));
-        epoch_s.store(epoch_s.load() + (target - w.time()));  // where the stamps would be without the slip
+        epoch_s.store(epoch_s.load() + next.slipped_s);  // where the stamps would be without the slip
       }
       for (std::size_t i = 0; i < n; ++i) {
         if (std::optional<Command> c = commands[i]->try_take()) {
@@ -446,7 +440,7 @@ int main(int argc, char** argv) {
                 "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f frame_late_median_ms=%.1f "
                 "frame_late_p99_ms=%.1f camera_render_median_ms=%.1f camera_render_p99_ms=%.1f "
                 "camera_write_late_median_ms=%.1f camera_write_late_p99_ms=%.1f camera_frames_dropped=%zu odometry_dropped=%zu mocap_dropped=%zu\n",
-                w.time(), w.collisions().size(), static_cast<unsigned long long>(slips),
+                w.time(), w.collisions().size(), static_cast<unsigned long long>(pacer.slips()),
                 static_cast<unsigned long long>(w.rejected_commands()), static_cast<unsigned long long>(deadline_hovers),
                 command_ages_s.size(), pct_ms(command_ages_s, 0.5), pct_ms(command_ages_s, 0.99),
                 pct_ms(frame_lateness_s, 0.5), pct_ms(frame_lateness_s, 0.99), pct_ms(camera_render_s, 0.5),
