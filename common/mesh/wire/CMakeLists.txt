@@ -28,7 +28,7 @@ if(ORCAMESH_BUILD_TESTS)
   # Round trips and refusals of every conversion, with the mesh's validator (no DDS traffic).
   # The mesh tests' sample messages (../test) are checked to decode too.
   orcamesh_test(wire_test
-    SOURCES test/wire_test.cpp test/wire_world_test.cpp ../test/sample_messages.cpp
-    DEPS orcamesh::wire orcamesh::wire_world orcamesh::mesh LABELS mesh)
+    SOURCES test/wire_test.cpp test/wire_world_test.cpp test/wire_handover_test.cpp ../test/sample_messages.cpp
+    DEPS orcamesh::wire orcamesh::wire_world orcamesh::mesh orcamesh::node LABELS mesh)
   target_include_directories(wire_test PRIVATE ../test)
 endif()
