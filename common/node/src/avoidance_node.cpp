@@ -23,20 +23,10 @@ void AvoidanceNodeParams::validate() const {
 AvoidanceNode::AvoidanceNode(AvoidanceNodeParams params)
     : params_((params.validate(), std::move(params))), core_(params_.core) {}
 
-double AvoidanceNode::clock(double now_s) {
-  if (!now_s_ || now_s > *now_s_) now_s_ = now_s;
-  if (!first_input_s_) first_input_s_ = *now_s_;
-  return *now_s_;
-}
+double AvoidanceNode::clock(double now_s) { return clock_.advance(now_s); }
 
 bool AvoidanceNode::stamp_ok(double stamp_s, double now_s) {
-  switch (timing::check_stamp(stamp_s, now_s, params_.timing.max_stamp_ahead_s, params_.timing.max_stamp_age_s)) {
-    case timing::StampCheck::kOk: return true;
-    case timing::StampCheck::kAhead: ++counters_.dropped_stamp_ahead; return false;
-    case timing::StampCheck::kTooOld:
-    case timing::StampCheck::kNotFinite: ++counters_.dropped_stamp_old; return false;
-  }
-  return false;
+  return timing::admit_stamp(stamp_s, now_s, params_.timing, counters_.dropped_stamp_ahead, counters_.dropped_stamp_old);
 }
 
 bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now_s) {
@@ -83,8 +73,8 @@ std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance
 }
 
 std::optional<double> AvoidanceNode::next_decision_due_s() const {
-  if (!first_input_s_) return std::nullopt;
-  return last_decision_s_.value_or(*first_input_s_) + params_.timing.decide_alone_after_s;
+  if (!clock_.first_s()) return std::nullopt;
+  return last_decision_s_.value_or(*clock_.first_s()) + params_.timing.decide_alone_after_s;
 }
 
 std::optional<AvoidanceOutput> AvoidanceNode::poll(double now_s) {
@@ -110,7 +100,7 @@ void AvoidanceNode::track_lost(double now_s) {
   for (AvoidanceInput input : {AvoidanceInput::kOdometry, AvoidanceInput::kPreferred, AvoidanceInput::kRelativeStates}) {
     const std::size_t k = index(input);
     // Never seen counts as lost only once the node has run for a deadline (start-up order).
-    const double since = arrived_s_[k] ? *arrived_s_[k] : first_input_s_.value_or(now_s);
+    const double since = arrived_s_[k] ? *arrived_s_[k] : clock_.first_s().value_or(now_s);
     const bool lost = now_s - since > params_.timing.control_deadline_s;
     if (lost != lost_[k]) {
       lost_[k] = lost;

@@ -13,20 +13,10 @@ void EstimatorNodeParams::validate() const {
 EstimatorNode::EstimatorNode(EstimatorNodeParams params)
     : params_((params.validate(), std::move(params))), core_(params_.core) {}
 
-double EstimatorNode::clock(double now_s) {
-  if (!now_s_ || now_s > *now_s_) now_s_ = now_s;
-  if (!first_input_s_) first_input_s_ = *now_s_;
-  return *now_s_;
-}
+double EstimatorNode::clock(double now_s) { return clock_.advance(now_s); }
 
 bool EstimatorNode::stamp_ok(double stamp_s, double now_s) {
-  switch (timing::check_stamp(stamp_s, now_s, params_.timing.max_stamp_ahead_s, params_.timing.max_stamp_age_s)) {
-    case timing::StampCheck::kOk: return true;
-    case timing::StampCheck::kAhead: ++counters_.dropped_stamp_ahead; return false;
-    case timing::StampCheck::kTooOld:
-    case timing::StampCheck::kNotFinite: ++counters_.dropped_stamp_old; return false;
-  }
-  return false;
+  return timing::admit_stamp(stamp_s, now_s, params_.timing, counters_.dropped_stamp_ahead, counters_.dropped_stamp_old);
 }
 
 bool EstimatorNode::odometry_lost(double now_s) const {
@@ -84,7 +74,7 @@ void EstimatorNode::track_lost(double now_s) {
   const std::optional<double>* at[2] = {&odometry_at_s_, &frame_at_s_};
   for (EstimatorInput input : {EstimatorInput::kOdometry, EstimatorInput::kDetections}) {
     const auto k = static_cast<std::size_t>(input);
-    const double since = *at[k] ? **at[k] : first_input_s_.value_or(now_s);
+    const double since = *at[k] ? **at[k] : clock_.first_s().value_or(now_s);
     const bool lost = now_s - since > params_.timing.control_deadline_s;
     if (lost != lost_[k]) {
       lost_[k] = lost;

@@ -41,4 +41,20 @@ StampCheck check_stamp(double stamp_s, double now_s, double max_ahead_s, double 
   return StampCheck::kOk;
 }
 
+bool admit_stamp(double stamp_s, double now_s, const NodeTiming& t, std::uint64_t& ahead, std::uint64_t& old) {
+  switch (check_stamp(stamp_s, now_s, t.max_stamp_ahead_s, t.max_stamp_age_s)) {
+    case StampCheck::kOk: return true;
+    case StampCheck::kAhead: ++ahead; return false;
+    case StampCheck::kTooOld:
+    case StampCheck::kNotFinite: ++old; return false;
+  }
+  return false;
+}
+
+double NodeClock::advance(double now_s) {
+  if (!now_s_ || now_s > *now_s_) now_s_ = now_s;
+  if (!first_s_) first_s_ = *now_s_;
+  return *now_s_;
+}
+
 }  // namespace orcamesh::node::timing

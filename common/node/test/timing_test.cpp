@@ -63,5 +63,22 @@ TEST(Timing, StampChecksPlaceHostileStampsOutside) {
             StampCheck::kNotFinite);
 }
 
+TEST(Timing, TheNodeClockNeverStepsBackAndAdmittedStampsAreCountedOnce) {
+  NodeClock c;
+  EXPECT_FALSE(c.first_s());
+  EXPECT_EQ(c.advance(10.0), 10.0);
+  EXPECT_EQ(c.advance(9.0), 10.0);  // a clock stepped back is held
+  EXPECT_EQ(c.advance(10.5), 10.5);
+  EXPECT_EQ(c.first_s(), 10.0);
+  std::uint64_t ahead = 0, old = 0;
+  const NodeTiming t;
+  EXPECT_TRUE(admit_stamp(10.4, 10.5, t, ahead, old));
+  EXPECT_FALSE(admit_stamp(70.5, 10.5, t, ahead, old));
+  EXPECT_FALSE(admit_stamp(std::nan(""), 10.5, t, ahead, old));
+  EXPECT_FALSE(admit_stamp(1.0, 10.5, t, ahead, old));
+  EXPECT_EQ(ahead, 1u);
+  EXPECT_EQ(old, 2u);
+}
+
 }  // namespace
 }  // namespace orcamesh::node::timing

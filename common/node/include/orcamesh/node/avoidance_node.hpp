@@ -113,9 +113,8 @@ class AvoidanceNode {
   AvoidanceNodeParams params_;
   avoidance::AvoidanceCore core_;
   AvoidanceNodeCounters counters_;
-  std::optional<double> now_s_;            // newest clock value seen
+  timing::NodeClock clock_;
   std::optional<double> last_decision_s_;  // clock of the newest decision
-  std::optional<double> first_input_s_;    // clock of the first input of any kind
   std::optional<double> arrived_s_[3];     // clock of the newest accepted sample per input
   bool lost_[3] = {false, false, false};
   std::uint64_t alone_since_states_ = 0;   // alone decisions since the newest accepted states

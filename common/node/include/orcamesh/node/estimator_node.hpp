@@ -95,7 +95,8 @@ class EstimatorNode {
   EstimatorNodeParams params_;
   estimation::RelativeEstimator core_;
   EstimatorNodeCounters counters_;
-  std::optional<double> now_s_, first_input_s_, odometry_at_s_, frame_at_s_;
+  timing::NodeClock clock_;
+  std::optional<double> odometry_at_s_, frame_at_s_;
   bool lost_[2] = {false, false};
   std::vector<EstimatorInputChange> changes_;
 };

@@ -36,6 +36,9 @@
 //   kMaxStampAge_s: a control-path sample this old is useless (every consumer's stale bound
 //   is shorter); a replay of old samples is refused before it reaches a core.
 
+#include <cstdint>
+#include <optional>
+
 namespace orcamesh::node::timing {
 
 /// The camera period the defaults are written for (the paper's AR.Drone: 30 Hz), s.
@@ -97,5 +100,21 @@ enum class StampCheck { kOk, kAhead, kTooOld, kNotFinite };
 /// kNotFinite for a NaN or infinite stamp, kAhead when stamp_s > now_s + max_ahead_s, kTooOld
 /// when stamp_s < now_s - max_age_s, else kOk.
 StampCheck check_stamp(double stamp_s, double now_s, double max_ahead_s, double max_age_s);
+
+/// check_stamp against t's bounds, counting a refusal in `ahead` (kAhead) or `old` (kTooOld,
+/// kNotFinite). True when the stamp is admitted.
+bool admit_stamp(double stamp_s, double now_s, const NodeTiming& t, std::uint64_t& ahead, std::uint64_t& old);
+
+/// A node's own clock: the newest now_s it was given (one that steps back is held, so nothing
+/// in a node goes backwards), and when it saw its first input.
+class NodeClock {
+ public:
+  /// The node's time after being told now_s.
+  double advance(double now_s);
+  std::optional<double> first_s() const { return first_s_; }
+
+ private:
+  std::optional<double> now_s_, first_s_;
+};
 
 }  // namespace orcamesh::node::timing
