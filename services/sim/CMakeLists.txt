@@ -1,6 +1,6 @@
 # orcamesh_sim: the simulated world on the mesh (thin shell over orcamesh::world).
 add_executable(orcamesh_sim sim_main.cpp)
-target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::mesh CLI11::CLI11)
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::wire_world orcamesh::mesh CLI11::CLI11)
 orcamesh_warnings(orcamesh_sim)
 install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
 

@@ -53,11 +53,14 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/wire/image.hpp"
+#include "orcamesh/wire/world.hpp"
 #include "orcamesh/world/pacing.hpp"
 #include "orcamesh/world/world.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace world = orcamesh::world;
+namespace wire = orcamesh::wire;
 
 namespace {
 
@@ -80,56 +83,6 @@ struct Command {
   double stamp_s = 0.0;
   world::Vec3 v{0.0, 0.0, 0.0};
 };
-
-
-void set_vec(geometry_msgs::msg::Vector3& out, const world::Vec3& v) {
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-}
-
-void set_pose(geometry_msgs::msg::Pose& out, const world::Vec3& p, const world::Quat& q) {
-  out.position().x(p.x());
-  out.position().y(p.y());
-  out.position().z(p.z());
-  out.orientation().w(q.w());
-  out.orientation().x(q.x());
-  out.orientation().y(q.y());
-  out.orientation().z(q.z());
-}
-
-sensor_msgs::msg::CameraInfo camera_info(const world::CameraIntrinsics& k, const std::string& frame) {
-  sensor_msgs::msg::CameraInfo info;
-  info.header().frame_id(frame);
-  info.height(static_cast<uint32_t>(k.height_px));
-  info.width(static_cast<uint32_t>(k.width_px));
-  info.distortion_model("");  // ideal pinhole, d empty
-  info.k() = {k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0};
-  info.r() = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
-  info.p() = {k.fx_px, 0.0, k.cx_px, 0.0, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
-  return info;
-}
-
-nav_msgs::msg::Odometry odometry_msg(const world::OdometrySample& o, const std::string& drone, double stamp_s,
-                                     const world::OdometryParams& p, const world::Vec3& omega_body) {
-  nav_msgs::msg::Odometry m;
-  m.header().stamp(mesh::from_seconds(stamp_s));
-  m.header().frame_id(drone + "/odom");
-  m.child_frame_id(drone + "/base_link");
-  set_pose(m.pose().pose(), o.p_odom_m, o.q_world_body_est);
-  m.pose().covariance().fill(0.0);
-  m.pose().covariance()[0] = -1.0;  // dead-reckoned position: unknown, drifts
-  set_vec(m.twist().twist().linear(), o.v_body_mps);
-  set_vec(m.twist().twist().angular(), omega_body);
-  auto& c = m.twist().covariance();
-  c.fill(0.0);
-  const double sv = p.velocity_noise_mps * p.velocity_noise_mps + p.velocity_bias_sigma_mps * p.velocity_bias_sigma_mps;
-  c[0] = sv;
-  c[7] = sv;
-  c[14] = p.vertical_noise_mps * p.vertical_noise_mps;
-  c[21] = c[28] = c[35] = 1e-4;
-  return m;
-}
 
 
 }  // namespace
@@ -223,10 +176,7 @@ int main(int argc, char** argv) {
       odom_writers.push_back(participant.make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor, {}, {}, d));
       commands.push_back(std::make_unique<mesh::Latest<Command>>());
       hover_now.push_back(std::make_unique<std::atomic<bool>>(false));
-      infos.push_back(camera_info(w.camera_intrinsics(), d + "/camera_optical"));
-      images[i].header().frame_id(d + "/camera_optical");
-      images[i].encoding("mono8");
-      images[i].is_bigendian(0);
+      infos.push_back(wire::encode_camera_info(w.camera_intrinsics(), 0.0, d));  // stamped per write
       mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
       mesh::Latest<Command>* slot = commands.back().get();
       std::atomic<bool>* hover = hover_now.back().get();
@@ -246,10 +196,8 @@ int main(int argc, char** argv) {
     auto mocap_writer = participant.make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {},
                                                         mesh::topics::world);
     orcamesh_msgs::msg::MocapFrame mocap_msg;
-    mocap_msg.header().frame_id("world");
-    mocap_msg.source("sim");
-    mocap_msg.bodies().resize(n);
-    for (std::size_t i = 0; i < n; ++i) mocap_msg.bodies()[i].name(w.name(i));
+    std::vector<std::string> body_names;
+    for (std::size_t i = 0; i < n; ++i) body_names.push_back(w.name(i));
 
     std::fprintf(stderr, "orcamesh_sim: %zu drones from %s (seed %llu), rate factor %.2f, %s\n", n,
                  scenario_path.c_str(), static_cast<unsigned long long>(sc.seed), rate_factor, duration_s > 0.0 ? ("duration " + std::to_string(duration_s) + " s").c_str()
@@ -320,13 +268,8 @@ int main(int argc, char** argv) {
     });
     auto send_frame = [&](std::size_t i, double stamp_s, cv::Mat image) {
       outbox.put(image_ring[i].take(), {stamp_s, [&, i, stamp_s, image] {
-                   sensor_msgs::msg::Image& img = images[i];
-                   img.header().stamp(mesh::from_seconds(stamp_s));
-                   img.height(static_cast<uint32_t>(image.rows));
-                   img.width(static_cast<uint32_t>(image.cols));
-                   img.step(static_cast<uint32_t>(image.cols));
-                   img.data().assign(image.datastart, image.dataend);
-                   image_writers[i].write(img);
+                   wire::encode_image(image, stamp_s, w.name(i), images[i]);  // reuses the message's buffer
+                   image_writers[i].write(images[i]);
                  }});
       if (frames_taken[i]++ % info_every == 0) {  // by frame index: on the 1 s grid
         // The same stamp sorts it right after its image.
@@ -380,7 +323,7 @@ int main(int argc, char** argv) {
       if (r.odometry_ticks > 0) {
         for (std::size_t i = 0; i < n; ++i) {
           const double odom_stamp = epoch + w.odometry(i).stamp_s;
-          outbox.put(odom_ring[i].take(), {odom_stamp, [&, i, m = odometry_msg(w.odometry(i), w.name(i), odom_stamp, sc.odometry,
+          outbox.put(odom_ring[i].take(), {odom_stamp, [&, i, m = wire::encode_odometry(w.odometry(i), w.name(i), odom_stamp, sc.odometry,
                                                                         w.truth()[i].omega_body_radps)] {
                                        odom_writers[i].write(m);
                                      }});
@@ -388,13 +331,7 @@ int main(int argc, char** argv) {
       }
       if (r.mocap_ticks > 0) {
         const world::MocapFrame& m = w.mocap();
-        mocap_msg.header().stamp(mesh::from_seconds(epoch + m.stamp_s));
-        for (std::size_t i = 0; i < n; ++i) {
-          auto& b = mocap_msg.bodies()[i];
-          set_pose(b.pose_world_body(), m.bodies[i].p_world_m, m.bodies[i].q_world_body);
-          set_vec(b.v_world(), m.bodies[i].v_world_mps);
-          set_vec(b.omega_body(), m.bodies[i].omega_body_radps);
-        }
+        mocap_msg = wire::encode_mocap(m, body_names, "sim", epoch);
         outbox.put(mocap_ring.take(),
                    {epoch + m.stamp_s, [&, msg = mocap_msg] { mocap_writer.write(msg); }});
       }
