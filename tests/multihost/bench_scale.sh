@@ -97,7 +97,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     echo "monitor (14 s: 4 s warm-up, 10 s measured): cpu_s $mon_cpu, peak rss $mon_rss MiB"
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
-    python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
+    MH_REPO="$MH_REPO" python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
 import glob, json, os, re, sys
 j = json.load(open(sys.argv[1]))
 n, slips, run = int(sys.argv[2]), sys.argv[3], sys.argv[4]
@@ -131,12 +131,14 @@ for f in glob.glob(run + "/*/status.json"):
         cpu += s.get("cpu_s", 0)
         wall = max(wall, s.get("wall_s", 0))
 # The pipeline issue's targets: median within the detector's time plus 2 ms (the detector's own
-# median wall time per frame, from its final line, median over drones), p99 under 33 ms.
+# median time per frame, median_detect_ms of its counters line, median over drones), p99 under 33 ms.
 det_ms = []
+sys.path.insert(0, os.path.join(os.environ.get("MH_REPO", "."), "tests", "lib"))
+import counters  # the services' counters line, read one way
 for f in glob.glob(run + "/drone*/detector.log"):
-    m = re.search(r"median_frame_ms=(\S+)", open(f, errors="replace").read())
-    if m:
-        det_ms.append(float(m.group(1)))
+    p = counters.last_in(f)
+    if p and "median_detect_ms" in p[2]:
+        det_ms.append(p[2]["median_detect_ms"])
 det_ms = sorted(det_ms)[len(det_ms) // 2] if det_ms else float("nan")
 rates_ok = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det)
 realtime = rates_ok and cmd_p99 < 33 and cmd_med <= det_ms + 2.0
