@@ -32,7 +32,7 @@ wait "$mesh_pid"
 grep -h "^sim_time_s" "$run/world/sim.log" | sed 's/^/simulator: /'
 python3 "$root/deploy/flight_report.py" "$run" | grep "collision:"
 echo "detectors' own exit lines (per-frame timing where the detector reports it):"
-grep -h "^detector" "$run"/drone*/detector.log || true
+grep -h "^counters detector" "$run"/drone*/detector.log || true
 if [ -x "$build/common/vision/vision_sim_bench" ]; then
   echo "detector core per frame on sim frames (vision_sim_bench, one thread):"
   "$build/common/vision/vision_sim_bench" --benchmark_filter='BM_TagDetectorCoreSimFrames' \
