@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/scoring/logdb.hpp"
+#include "logdb_test_support.hpp"
 
 namespace orcamesh::scoring::logdb {
 namespace {
@@ -35,21 +36,8 @@ namespace fs = std::filesystem;
 
 constexpr unsigned long kDiskBytes = 256 * 1024;
 
-// The counters as the failure message of an assertion.
-std::string describe(const WriterCounters& c) {
-  std::string s;
-  for (const auto& [k, v] : counter_fields(c)) s += k + "=" + std::to_string(static_cast<long long>(v)) + " ";
-  return s + "last_error=" + c.last_error;
-}
-
-bool wait_until(const std::function<bool()>& done, double timeout_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using test::describe;
+using test::wait_until;
 
 // Fractional values: SQLite stores integral REALs as small integers, and these rows must take
 // their full size (about 75 bytes each).

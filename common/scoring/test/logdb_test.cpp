@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/scoring/scoring.hpp"
+#include "logdb_test_support.hpp"
 
 namespace orcamesh::scoring::logdb {
 namespace {
@@ -74,22 +75,8 @@ void log_head_on(LogWriter& w) {
   w.push(EventRow{2.0, "drone1", "preferred_velocity", "deadline_missed", "period 0.1 s"});
 }
 
-// The counters as the failure message of an assertion.
-std::string describe(const WriterCounters& c) {
-  std::string s;
-  for (const auto& [k, v] : counter_fields(c)) s += k + "=" + std::to_string(static_cast<long long>(v)) + " ";
-  return s + "last_error=" + c.last_error;
-}
-
-// Polls `done` every 5 ms for up to timeout_s; true when it became true.
-bool wait_until(const std::function<bool()>& done, double timeout_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using test::describe;
+using test::wait_until;
 
 MocapRow mocap(double t, const std::string& drone) {
   return MocapRow{t, drone, Vec3(0.1 + t, 0.2, 2.0), Vec3(1.0, 0.0, 0.0), Quat::Identity()};
