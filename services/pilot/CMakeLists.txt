@@ -1,6 +1,7 @@
-# orcamesh_pilot: one drone's operator on the mesh (thin shell over world::Pilot / gamepad).
+# orcamesh_pilot: one drone's operator on the mesh (a shell over world::PilotNode; gamepad pilots too).
 add_executable(orcamesh_pilot pilot_main.cpp)
-target_link_libraries(orcamesh_pilot PRIVATE orcamesh::world orcamesh::mesh CLI11::CLI11)
+target_link_libraries(orcamesh_pilot PRIVATE orcamesh::world orcamesh::wire_world orcamesh::node orcamesh::mesh CLI11::CLI11
+                                             spdlog::spdlog)
 if(TARGET orcamesh_gamepad)
   target_link_libraries(orcamesh_pilot PRIVATE orcamesh::gamepad)
   target_compile_definitions(orcamesh_pilot PRIVATE ORCAMESH_HAVE_GAMEPAD=1)
