@@ -8,13 +8,13 @@ orcamesh_library(world_scenario
 # The simulated world: quadrotor dynamics, cameras with real AprilTags, odometry, motion
 # capture, collisions and pilots, on the scenario description. No DDS.
 orcamesh_library(world
-  SOURCES src/renderer.cpp src/world.cpp src/pilot.cpp src/pilot_node.cpp src/pacing.cpp
+  SOURCES src/renderer.cpp src/world.cpp src/pilot.cpp src/pilot_node.cpp src/pacing.cpp src/sim_run.cpp
   DEPS orcamesh::world_scenario orcamesh::geometry orcamesh::config Eigen3::Eigen opencv_core
   PRIVATE_DEPS opencv_imgproc apriltag::apriltag)
 
 orcamesh_test(world_test
   SOURCES test/dynamics_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp
-          test/pilot_test.cpp test/pilot_node_test.cpp test/pacing_test.cpp
+          test/pilot_test.cpp test/pilot_node_test.cpp test/pacing_test.cpp test/sim_run_test.cpp
   DEPS orcamesh::world apriltag::apriltag opencv_imgproc
   LABELS core)
 target_compile_definitions(world_test PRIVATE

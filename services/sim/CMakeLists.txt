@@ -1,10 +1,17 @@
-# orcamesh_sim: the simulated world on the mesh (thin shell over orcamesh::world).
+# orcamesh::sim_mesh: the world on the mesh (sim::MeshWorld: endpoints, physics and sensor
+# threads), over orcamesh::world's World, Pacer and SimReport.
+orcamesh_library(sim_mesh SOURCES src/mesh_world.cpp
+  DEPS orcamesh::world orcamesh::mesh PRIVATE_DEPS orcamesh::wire_world spdlog::spdlog)
+
+# orcamesh_sim: the simulated world on the mesh (a shell over sim::MeshWorld).
 add_executable(orcamesh_sim sim_main.cpp)
-target_link_libraries(orcamesh_sim PRIVATE orcamesh::world orcamesh::wire_world orcamesh::mesh CLI11::CLI11)
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::sim_mesh orcamesh::world orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(orcamesh_sim)
 install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS)
+  # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
+  # security is what tests/security and every flight (pipeline, multihost) check.
   # The sim against a drone-side peer over real DDS on loopback.
   add_executable(sim_test_peer test/sim_test_peer.cpp)
   target_link_libraries(sim_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
@@ -14,7 +21,7 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:sim_test_peer>
                    ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml $<TARGET_FILE:orcamesh_pilot>)
   set_tests_properties(sim.peer_gets_images_odometry_mocap_at_their_rates_commands_move_the_drone_pilot_publishes
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
   # Regression: the sim ends by itself every time while commands flood in (teardown hang).
   add_executable(sim_flood_peer test/sim_flood_peer.cpp)
   target_link_libraries(sim_flood_peer PRIVATE orcamesh::mesh CLI11::CLI11)
@@ -24,5 +31,5 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:sim_flood_peer>
                    ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml 12)
   set_tests_properties(sim.ends_by_itself_with_final_line_in_every_run_while_commands_flood_in
-                       PROPERTIES LABELS "mesh" TIMEOUT 400 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 400 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()
