@@ -1,8 +1,19 @@
-# orcamesh_groundtruth_logger: records a mesh run into one SQLite database (thin shell over
-# orcamesh::scoring_db). Observer only: it writes no topic.
+# orcamesh::logger_recording: what the logger records (recording.hpp, DDS-free) and its readers
+# (recorder.hpp), on orcamesh::scoring_db's LogWriter.
+orcamesh_library(logger_recording SOURCES src/recording.cpp src/recorder.cpp
+  DEPS orcamesh::scoring_db orcamesh::mesh PRIVATE_DEPS orcamesh::world_scenario orcamesh::node)
+orcamesh_test(logger_recording_test SOURCES test/recording_test.cpp DEPS orcamesh::logger_recording orcamesh::node
+              LABELS scoring)
+if(TARGET logger_recording_test)
+  target_compile_definitions(logger_recording_test PRIVATE
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml")
+endif()
+
+# orcamesh_groundtruth_logger: records a mesh run into one SQLite database (a shell over
+# groundtruth_logger::Recorder). Observer only: it writes no topic.
 add_executable(groundtruth_logger groundtruth_logger_main.cpp)
 set_target_properties(groundtruth_logger PROPERTIES OUTPUT_NAME orcamesh_groundtruth_logger)
-target_link_libraries(groundtruth_logger PRIVATE orcamesh::scoring_db orcamesh::world_scenario orcamesh::node orcamesh::mesh CLI11::CLI11)
+target_link_libraries(groundtruth_logger PRIVATE orcamesh::logger_recording orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(groundtruth_logger)
 install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
 

@@ -1,0 +1,43 @@
+#pragma once
+// The ground-truth logger's readers (target orcamesh::logger_recording; for
+// orcamesh_groundtruth_logger): every topic it records, each sample turned into rows of the
+// log (logdb.hpp) in the reader's callback.
+//
+//   reads  rt/world/mocap                 orcamesh_msgs/MocapFrame       control
+//   and for every drone D of the recording:
+//          rt/D/detections                orcamesh_msgs/Detections       control
+//          rt/D/relative_states           orcamesh_msgs/RelativeStates   control
+//          rt/D/preferred_velocity        geometry_msgs/TwistStamped     control
+//          rt/D/cmd_velocity              geometry_msgs/TwistStamped     control
+//          rt/D/avoidance/status          orcamesh_msgs/AvoidanceStatus  status
+//   writes nothing (an observer: no drone reads anything of it).
+//
+// Callbacks only convert a sample to rows and push them into the writer's bounded queue (never
+// waiting for the disk). Deadline misses (control readers: 0.5 s, at least every writer's
+// offer, so a miss means a service stalled), liveliness changes and matches of every reader
+// become `event` rows stamped with the wall clock, so a crashed service shows in the log.
+
+#include <memory>
+
+#include "orcamesh/groundtruth_logger/recording.hpp"
+#include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/scoring/logdb.hpp"
+
+namespace orcamesh::groundtruth_logger {
+
+class Recorder {
+ public:
+  /// Subscribes on `participant` and pushes rows into `log`; both, and `recording`, must
+  /// outlive this object. Throws what the mesh throws when a reader cannot be created.
+  Recorder(mesh::Participant& participant, scoring::logdb::LogWriter& log, const Recording& recording);
+  /// Closes every reader: no callback runs after it (close the log after this).
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+ private:
+  struct Readers;
+  std::unique_ptr<Readers> readers_;
+};
+
+}  // namespace orcamesh::groundtruth_logger
