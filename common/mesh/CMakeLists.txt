@@ -14,7 +14,7 @@ orcamesh_library(mesh
     src/time.cpp
     src/topics.cpp
     src/validate.cpp
-  DEPS orcamesh::config orcamesh::msgs orcamesh::wire fastrtps fastcdr CLI11::CLI11 Threads::Threads)
+  DEPS orcamesh::config orcamesh::msgs orcamesh::wire fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads)
 # Last-resort place of deploy/qos/orcamesh_qos.xml (see find_qos_file in src/participant.cpp).
 target_compile_definitions(orcamesh_mesh PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -35,11 +35,24 @@ if(ORCAMESH_BUILD_TESTS)
   # Real DDS between real processes.
   orcamesh_test(mesh_dds_test
     SOURCES test/mesh_dds_test.cpp test/sample_messages.cpp
-    DEPS orcamesh::mesh LABELS mesh SERIAL TIMEOUT 120)
+    DEPS orcamesh::mesh LABELS mesh SERIAL TIMEOUT 120
+    ENVIRONMENT ORCAMESH_INSECURE=1)  # the peers, like the library default (security: tests/security)
   target_include_directories(mesh_dds_test PRIVATE test)
   target_compile_definitions(mesh_dds_test PRIVATE
     MESH_TEST_PEER="$<TARGET_FILE:mesh_test_peer>")
   add_dependencies(mesh_dds_test mesh_test_peer)
+  # DDS Security: certificates and permissions (deploy/security/make-pki.sh) decide who reads
+  # and writes; participants of one process on loopback.
+  orcamesh_test(security_dds_test
+    SOURCES test/security_dds_test.cpp
+    DEPS orcamesh::mesh orcamesh::wire CLI11::CLI11 LABELS mesh TIMEOUT 120
+    ENVIRONMENT ORCAMESH_TEST_PKI=${CMAKE_CURRENT_BINARY_DIR}/security_test_pki
+    FIXTURES_REQUIRED orcamesh_security_test_pki)
+  add_test(NAME mesh.security_test_material
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/make_security_test_pki.sh
+                   ${CMAKE_CURRENT_BINARY_DIR}/security_test_pki)
+  set_tests_properties(mesh.security_test_material PROPERTIES LABELS "mesh" TIMEOUT 60
+                       FIXTURES_SETUP orcamesh_security_test_pki)
 endif()
 
 if(ORCAMESH_BUILD_BENCHMARKS)

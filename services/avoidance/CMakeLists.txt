@@ -11,6 +11,9 @@ orcamesh_test(avoidance_dds_test
   SOURCES test/avoidance_dds_test.cpp
   DEPS orcamesh::mesh
   LABELS mesh
+  # The service under test runs without DDS Security, like the test's own participants
+  # (security: tests/security, and every flight).
+  ENVIRONMENT ORCAMESH_INSECURE=1
   TIMEOUT 120)
 if(TARGET avoidance_dds_test)
   add_dependencies(avoidance_dds_test avoidance_service)

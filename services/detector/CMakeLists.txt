@@ -14,6 +14,8 @@ if(ORCAMESH_BUILD_BENCHMARKS)
 endif()
 
 if(ORCAMESH_BUILD_TESTS)
+  # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
+  # security is what tests/security and every flight (pipeline, multihost) check.
   # The VideoCapture path: a generated video file instead of the camera topic.
   add_executable(detector_make_test_video test/make_test_video.cpp)
   target_link_libraries(detector_make_test_video PRIVATE orcamesh::vision opencv_imgproc opencv_videoio)
@@ -23,5 +25,5 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_detector> $<TARGET_FILE:detector_make_test_video>
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/file_source.yaml)
   set_tests_properties(detector.file_source_publishes_every_frame_also_empty_ones_and_finds_the_tags
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

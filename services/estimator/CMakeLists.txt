@@ -13,10 +13,12 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_detector)
                    $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_detector> $<TARGET_FILE:orcamesh_estimator>
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml)
   set_tests_properties(estimator.detector_and_estimator_track_a_hovering_drone_over_dds_and_react_to_odometry_loss
-                       PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()
 
 if(ORCAMESH_BUILD_TESTS)
+  # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
+  # security is what tests/security and every flight (pipeline, multihost) check.
   # Reactions to lost odometry and lost detections, against a peer over real DDS on loopback.
   add_executable(estimator_test_peer test/estimator_test_peer.cpp)
   target_link_libraries(estimator_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
@@ -26,11 +28,11 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_estimator> $<TARGET_FILE:estimator_test_peer>
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml)
   set_tests_properties(estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
   add_test(NAME estimator.states_on_frames_publishes_per_frame_and_on_odometry_while_frames_are_missing
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/estimator_reactions_dds_test.sh
                    $<TARGET_FILE:orcamesh_estimator> $<TARGET_FILE:estimator_test_peer>
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml frames)
   set_tests_properties(estimator.states_on_frames_publishes_per_frame_and_on_odometry_while_frames_are_missing
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

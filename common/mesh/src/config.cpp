@@ -1,14 +1,19 @@
 #include "orcamesh/mesh/config.hpp"
 
 #include <arpa/inet.h>
+#include <fnmatch.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "orcamesh/mesh/topics.hpp"
+
+#include <spdlog/spdlog.h>
 
 namespace orcamesh::mesh {
 
@@ -78,7 +83,84 @@ std::vector<std::string> split_list(const std::string& text, char sep) {
   return out;
 }
 
+bool is_identity_name(const std::string& s) {
+  // <namespace>.<participant>: [a-z][a-z0-9_]* '.' [a-z0-9_]+
+  const auto dot = s.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == s.size()) return false;
+  if (!topics::is_valid_namespace(s.substr(0, dot))) return false;
+  for (char c : s.substr(dot + 1)) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  }
+  return true;
+}
+
+std::string file_uri(const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); }
+
 }  // namespace
+
+std::string SecurityConfig::identity_for(const std::string& ns, const std::string& name) const {
+  return identity.empty() ? ns + "." + name : identity;
+}
+
+void SecurityConfig::check_files(const std::string& identity_name) const {
+  if (!is_identity_name(identity_name)) {
+    bad("security.identity", "'" + identity_name + "' is not <namespace>.<participant>");
+  }
+  const std::filesystem::path d(dir);
+  const std::filesystem::path id = d / "identities" / identity_name;
+  for (const auto& f : {d / "ca" / "cert.pem", d / "governance.p7s", id / "cert.pem", id / "key.pem",
+                        id / "permissions.p7s"}) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(f, ec)) {
+      bad("security.dir", "'" + f.string() + "' is missing (make it with deploy/security/make-pki.sh " + dir +
+                              "; identity '" + identity_name + "')");
+    }
+    if (::access(f.c_str(), R_OK) != 0) bad("security.dir", "'" + f.string() + "' is not readable");
+  }
+}
+
+bool SecurityConfig::may_publish(const std::string& identity_name, const std::string& dds_topic) const {
+  std::ifstream in(std::filesystem::path(dir) / "identities" / identity_name / "permissions.xml");
+  if (!in) return true;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  // make-pki.sh writes one grant with at most one <publish> block of <topic> patterns.
+  const auto begin = doc.find("<publish>");
+  if (begin == std::string::npos) return false;
+  const auto end = doc.find("</publish>", begin);
+  std::size_t at = begin;
+  while ((at = doc.find("<topic>", at)) != std::string::npos && at < end) {
+    const auto close = doc.find("</topic>", at);
+    if (close == std::string::npos) break;
+    const std::string pattern = doc.substr(at + 7, close - at - 7);
+    if (::fnmatch(pattern.c_str(), dds_topic.c_str(), 0) == 0) return true;
+    at = close;
+  }
+  return false;
+}
+
+std::vector<std::pair<std::string, std::string>> SecurityConfig::properties(const std::string& identity_name) const {
+  const std::filesystem::path d(dir);
+  const std::filesystem::path id = d / "identities" / identity_name;
+  const std::string ca = file_uri(d / "ca" / "cert.pem");
+  // A separate permissions CA when the deployment has one; the identity CA otherwise.
+  std::error_code ec;
+  const std::string permissions_ca = std::filesystem::is_regular_file(d / "ca" / "permissions_ca.pem", ec)
+                                         ? file_uri(d / "ca" / "permissions_ca.pem")
+                                         : ca;
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", ca},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(id / "cert.pem")},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", file_uri(id / "key.pem")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", permissions_ca},
+      {"dds.sec.access.builtin.Access-Permissions.governance", file_uri(d / "governance.p7s")},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", file_uri(id / "permissions.p7s")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
 
 void MeshConfig::validate() const {
   if (domain_id < 0 || domain_id > 232) bad("domain_id", "must be in [0, 232], got " + std::to_string(domain_id));
@@ -108,6 +190,19 @@ void MeshConfig::validate() const {
   }
   if (!std::isfinite(stats_period_s) || stats_period_s < 0.0 || stats_period_s > 3600.0) {
     bad("stats_period_s", "must be in [0, 3600], got " + std::to_string(stats_period_s));
+  }
+  if (!security.identity.empty() && !is_identity_name(security.identity)) {
+    bad("security.identity", "'" + security.identity + "' is not <namespace>.<participant>");
+  }
+  if (security.enabled() && discovery == DiscoveryMode::server) {
+    // Fast DDS 2.9 derives an authenticated participant's GUID from its certificate, so a
+    // secured server is not at the well-known prefix its clients look for (secure discovery
+    // servers came with Fast DDS 2.10).
+    bad("discovery", "server mode cannot be combined with DDS Security on Fast DDS 2.9; use peers (unicast initial "
+                     "peers, no multicast) or localhost");
+  }
+  if (security.enabled() && !std::filesystem::is_directory(security.dir)) {
+    bad("security.dir", "'" + security.dir + "' is not a directory (make it with deploy/security/make-pki.sh)");
   }
 }
 
@@ -147,6 +242,17 @@ MeshConfig mesh_config_from_yaml(const config::Node& n) {
   c.max_participants_per_host = static_cast<std::uint32_t>(
       n.integer_in("max_participants_per_host", c.max_participants_per_host, 1, 120));
   c.stats_period_s = n.number_in("stats_period_s", c.stats_period_s, 0, 3600);
+  if (auto sec = n.optional_child("security")) {
+    c.security.dir = sec->get_or<std::string>("dir", "");
+    if (!c.security.dir.empty() && std::filesystem::path(c.security.dir).is_relative() && !n.source().empty() &&
+        n.source().front() != '<') {
+      c.security.dir = (std::filesystem::path(n.source()).parent_path() / c.security.dir).string();
+    }
+    c.security.identity = sec->get_or<std::string>("identity", "");
+    sec->reject_unknown_keys();
+  }
+  // Read by MeshOptions::resolve (a library default has no place for it).
+  (void)n.get_or<bool>("insecure", false);
   // Cross-field checks (e.g. peers required in peers mode), reported against the section.
   try {
     c.validate();
@@ -175,6 +281,15 @@ void MeshOptions::add_to(CLI::App& app) {
   app.add_option("--transport", transport_, "shm_udp (one host, default) | udp (across hosts)")
       ->check(CLI::IsMember({"shm_udp", "shm+udp", "udp"}));
   app.add_option("--qos-file", qos_file_, "QoS XML profiles (default: deploy/qos/orcamesh_qos.xml found from the executable)");
+  app.add_option("--security", security_dir_,
+                 "DDS Security material made by deploy/security/make-pki.sh (authentication, access control, "
+                 "encryption); required unless --insecure")
+      ->envname("ORCAMESH_SECURITY_DIR");
+  app.add_option("--identity", identity_, "identity in the security directory (default <namespace>.<participant>)");
+  app.add_flag("--insecure", insecure_,
+               "DEVELOPMENT ONLY: run without DDS Security (any participant that reaches this one can read and "
+               "command it)")
+      ->envname("ORCAMESH_INSECURE");
 }
 
 MeshConfig MeshOptions::resolve() {
@@ -193,6 +308,31 @@ MeshConfig MeshOptions::resolve() {
   if (super_client_) c.discovery_super_client = true;
   if (!transport_.empty()) c.transport = parse_transport_mode(transport_);
   if (!qos_file_.empty()) c.qos_file = qos_file_;
+  bool insecure = insecure_;
+  if (file_) {
+    if (auto section = file_->optional_child("mesh")) insecure = insecure || section->get_or<bool>("insecure", false);
+  }
+  if (!security_dir_.empty()) c.security.dir = security_dir_;
+  if (!identity_.empty()) c.security.identity = identity_;
+  if (insecure) {
+    if (!security_dir_.empty() && !insecure_) {
+      // A file's insecure: true does not beat an explicit --security / $ORCAMESH_SECURITY_DIR.
+      insecure = false;
+    } else {
+      c.security.dir.clear();
+    }
+  }
+  if (!insecure && !c.security.enabled()) {
+    bad("security",
+        "DDS Security is on by default: give --security DIR (or $ORCAMESH_SECURITY_DIR; make DIR with "
+        "deploy/security/make-pki.sh DIR --drones ...), or --insecure for development only");
+  }
+  insecure_resolved_ = insecure;
+  if (insecure) {
+    spdlog::warn(
+        "INSECURE: DDS Security is off (--insecure, for development only): any participant that can reach this "
+        "process can read its topics and command it");
+  }
   c.validate();
   return c;
 }

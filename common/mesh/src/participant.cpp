@@ -1,9 +1,13 @@
 // The only translation unit of the project that talks to Fast DDS entities.
 #include "orcamesh/mesh/participant.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <fastdds/dds/core/policy/ParameterTypes.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -147,6 +151,7 @@ class ParticipantImpl : public fdds::DomainParticipantListener {
 
   MeshConfig config;
   std::string full_name;
+  std::string identity;  // DDS Security identity ("" when security is off)
   std::string qos_file;
   std::string host;
   fdds::DomainParticipant* participant = nullptr;
@@ -173,9 +178,12 @@ class ParticipantImpl : public fdds::DomainParticipantListener {
 namespace {
 
 fdds::DomainParticipantQos make_participant_qos(const MeshConfig& c, const std::string& full_name,
-                                               const std::string& host) {
+                                               const std::string& host, const std::string& identity) {
   fdds::DomainParticipantQos q = fdds::PARTICIPANT_QOS_DEFAULT;
   q.name(full_name);
+  if (c.security.enabled()) {
+    for (const auto& [key, value] : c.security.properties(identity)) q.properties().properties().emplace_back(key, value);
+  }
   q.properties().properties().emplace_back("orcamesh.host", host, true);
   q.properties().properties().emplace_back("orcamesh.drone", c.drone, true);
 
@@ -279,6 +287,17 @@ DiscoveredParticipant to_discovered(const frtps::ParticipantProxyData& d) {
   };
   add(p.metatraffic_locators, d.metatraffic_locators);
   add(p.default_locators, d.default_locators);
+#if HAVE_SECURITY
+  // "dds.cert.sn": the subject in OpenSSL's one-line form, "/O=orcamesh/CN=drone1.detector".
+  for (const auto& prop : d.identity_token_.properties()) {
+    if (prop.name() != "dds.cert.sn") continue;
+    const std::string& sn = prop.value();
+    const auto cn = sn.find("/CN=");
+    if (cn == std::string::npos) continue;
+    const auto end = sn.find('/', cn + 4);
+    p.identity = sn.substr(cn + 4, end == std::string::npos ? std::string::npos : end - cn - 4);
+  }
+#endif
   return p;
 }
 
@@ -291,15 +310,35 @@ ParticipantImpl::ParticipantImpl(const MeshConfig& c, const std::string& name)
     throw std::invalid_argument("participant name '" + name + "' is not valid ([a-z0-9_]+)");
   }
   full_name = config.drone + "/" + name;
+  if (config.security.enabled()) {
+    identity = config.security.identity_for(config.drone, name);
+    config.security.check_files(identity);
+  }
   qos_file = find_qos_file(config.qos_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // Fast DDS's own messages go to stderr, with the services' logs: stdout carries only what a
+  // service prints on purpose (its counters line, a report).
+  static const bool log_to_stderr = [] {
+    fdds::Log::ClearConsumers();
+    auto consumer = std::make_unique<fdds::StdoutErrConsumer>();
+    consumer->stderr_threshold(fdds::Log::Kind::Info);
+    fdds::Log::RegisterConsumer(std::move(consumer));
+    return true;
+  }();
+  (void)log_to_stderr;
   if (factory->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK) {
     throw MeshError("QoS file '" + qos_file + "' could not be loaded (XML error?)");
   }
-  const auto qos = make_participant_qos(config, full_name, host);
+  const auto qos = make_participant_qos(config, full_name, host, identity);
   participant = factory->create_participant(static_cast<fdds::DomainId_t>(config.domain_id), qos, this,
                                             fdds::StatusMask::none());
-  if (participant == nullptr) throw MeshError("DDS refused the participant '" + full_name + "'");
+  if (participant == nullptr) {
+    throw MeshError("DDS refused the participant '" + full_name + "'" +
+                    (identity.empty() ? std::string()
+                                      : " (DDS Security, identity '" + identity + "' in " + config.security.dir +
+                                            ": an expired or foreign certificate, or bad signed documents? Fast DDS "
+                                            "says why above)"));
+  }
   own_prefix = participant->guid().guidPrefix;
   {
     DiscoveryEvent self;
@@ -711,8 +750,24 @@ class StatsPublisher {
 
 Participant::Participant(const MeshConfig& config, const std::string& name)
     : impl_(std::make_shared<detail::ParticipantImpl>(config, name)) {
-  if (config.stats_period_s > 0.0) {
-    stats_publisher_ = std::make_unique<detail::StatsPublisher>(*this, config.stats_period_s);
+  const std::string stats_topic = topics::name(config.drone, topics::mesh_stats);
+  if (config.stats_period_s > 0.0 && !impl_->identity.empty() &&
+      !config.security.may_publish(impl_->identity, stats_topic)) {
+    // Pilots, the logger and the monitor may write nothing but their own topics
+    // (deploy/security/make-pki.sh): their permissions leave out mesh/stats.
+    spdlog::info("{}: no {} report (identity '{}' may not write it)", impl_->full_name, stats_topic, impl_->identity);
+  } else if (config.stats_period_s > 0.0) {
+    try {
+      stats_publisher_ = std::make_unique<detail::StatsPublisher>(*this, config.stats_period_s);
+    } catch (const MeshError&) {
+      // Pilots, the logger and the monitor may write nothing but their own topics
+      // (deploy/security/make-pki.sh): their permissions leave out mesh/stats.
+      if (impl_->identity.empty()) throw;
+      spdlog::warn("{}: no {} report (DDS refused its writer)", impl_->full_name, stats_topic);
+    }
+  }
+  if (!impl_->identity.empty()) {
+    spdlog::info("{}: DDS Security on, identity '{}' ({})", impl_->full_name, impl_->identity, config.security.dir);
   }
 }
 
@@ -781,7 +836,8 @@ Participant::Locators Participant::local_locators(std::chrono::milliseconds time
   }
   LocatorProbe probe(impl_->own_prefix);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  auto qos = detail::make_participant_qos(impl_->config, impl_->full_name + "_locator_probe", impl_->host);
+  auto qos = detail::make_participant_qos(impl_->config, impl_->full_name + "_locator_probe", impl_->host,
+                                          impl_->identity);
   fdds::DomainParticipant* dp = factory->create_participant(static_cast<fdds::DomainId_t>(impl_->config.domain_id),
                                                             qos, &probe, fdds::StatusMask::none());
   if (dp == nullptr) throw MeshError("participant '" + impl_->full_name + "': DDS refused the locator probe");
@@ -823,7 +879,10 @@ std::shared_ptr<detail::WriterCore> Participant::create_writer(std::string_view 
   }
   core->writer = impl_->publisher->create_datawriter(t, q, core.get(), fdds::StatusMask::all());
   if (core->writer == nullptr) {
-    throw MeshError("DDS refused the writer on '" + full + "' (profile '" + profile + "'; inconsistent QoS?)");
+    throw MeshError("DDS refused the writer on '" + full + "' (profile '" + profile + "'; " +
+                    (impl_->identity.empty() ? std::string("inconsistent QoS?")
+                                             : "not permitted to identity '" + impl_->identity + "', or inconsistent QoS?") +
+                    ")");
   }
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::erase_if(impl_->writers, [](const auto& w) { return w.expired(); });
@@ -854,7 +913,10 @@ std::shared_ptr<detail::ReaderCore> Participant::create_reader(std::string_view 
   core->buffer = core->type.create_data();
   core->reader = impl_->subscriber->create_datareader(t, q, core.get(), fdds::StatusMask::all());
   if (core->reader == nullptr) {
-    throw MeshError("DDS refused the reader on '" + full + "' (profile '" + profile + "'; inconsistent QoS?)");
+    throw MeshError("DDS refused the reader on '" + full + "' (profile '" + profile + "'; " +
+                    (impl_->identity.empty() ? std::string("inconsistent QoS?")
+                                             : "not permitted to identity '" + impl_->identity + "', or inconsistent QoS?") +
+                    ")");
   }
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::erase_if(impl_->readers, [](const auto& r) { return r.expired(); });

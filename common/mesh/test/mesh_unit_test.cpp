@@ -175,7 +175,7 @@ TEST(MeshOptions, CommandLineOverridesTheFile) {
   mesh::MeshOptions options;
   options.add_to(app);
   std::vector<std::string> args = {"prog", "--config", path.string(), "--domain", "9", "--discovery", "peers",
-                                   "--peers", "10.0.0.2,10.0.0.3"};
+                                   "--peers", "10.0.0.2,10.0.0.3", "--insecure"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   app.parse(static_cast<int>(argv.size()), argv.data());
@@ -209,7 +209,7 @@ TEST(MeshOptions, SuperClientFlag_SetsDiscoverySuperClient) {
   mesh::MeshOptions options;
   options.add_to(app);
   std::vector<std::string> args = {"prog", "--discovery", "server", "--discovery-server", "127.0.0.1:11811",
-                                   "--super-client"};
+                                   "--super-client", "--insecure"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   app.parse(static_cast<int>(argv.size()), argv.data());
@@ -222,7 +222,7 @@ TEST(MeshOptions, NoOptions_GiveDefaults) {
   CLI::App app{"test"};
   mesh::MeshOptions options;
   options.add_to(app);
-  std::vector<std::string> args = {"prog"};
+  std::vector<std::string> args = {"prog", "--insecure"};  // security: security_dds_test
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   app.parse(static_cast<int>(argv.size()), argv.data());

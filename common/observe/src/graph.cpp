@@ -48,8 +48,22 @@ std::string Violation::describe() const {
          host(writer_host) + ": " + reason;
 }
 
-IsolationResult check_isolation(const Graph& graph, const IsolationParams& params) {
+IsolationResult check_isolation(const Graph& graph_in, const IsolationParams& params) {
   IsolationResult result;
+  // A certified identity replaces what the participant announces about itself.
+  Graph graph = graph_in;
+  for (ParticipantInfo& p : graph.participants) {
+    if (p.identity.empty()) continue;
+    const auto dot = p.identity.find('.');
+    const std::string ns = p.identity.substr(0, dot);
+    const std::string certified = dot == std::string::npos ? p.identity : ns + "/" + p.identity.substr(dot + 1);
+    if (certified != p.name || (!p.drone.empty() && p.drone != ns)) {
+      result.warnings.push_back("participant " + p.name + " (namespace " + p.drone + ") is certified as " +
+                                p.identity + "; checked as " + certified);
+    }
+    p.name = certified;
+    p.drone = ns;
+  }
   std::set<std::string> control;  // guid prefixes of control-path participants
   for (const ParticipantInfo& p : graph.participants) {
     const auto slash = p.name.find('/');

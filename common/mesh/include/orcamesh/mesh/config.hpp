@@ -41,6 +41,35 @@ DiscoveryMode parse_discovery_mode(const std::string& text);
 /// Parses "shm_udp" (alias "shm+udp") | "udp"; throws std::invalid_argument otherwise.
 TransportMode parse_transport_mode(const std::string& text);
 
+/// DDS Security (Fast DDS's built-in PKI-DH authentication, Access-Permissions and
+/// AES-GCM-GMAC) from a directory made by deploy/security/make-pki.sh:
+///   <dir>/ca/cert.pem                         identity CA (and permissions CA, unless
+///   <dir>/ca/permissions_ca.pem               a separate permissions CA is there)
+///   <dir>/governance.p7s                      signed domain rules
+///   <dir>/identities/<identity>/{cert.pem, key.pem, permissions.p7s}
+/// Every executable requires it unless started with --insecure (MeshOptions); the library
+/// default (empty dir) is off, for in-process tests that make their own participants.
+struct SecurityConfig {
+  /// Directory of the security material; "" = off.
+  std::string dir;
+  /// Identity in <dir>/identities; "" = derived from the participant: "<namespace>.<name>"
+  /// (drone1/detector -> drone1.detector).
+  std::string identity;
+  bool enabled() const { return !dir.empty(); }
+  /// The identity a participant named `ns`/`name` uses.
+  std::string identity_for(const std::string& ns, const std::string& name) const;
+  /// Throws std::invalid_argument naming the field ("mesh.security.dir: ...") when a file of
+  /// the identity is missing or unreadable, so that a bad setup fails at start-up by name
+  /// rather than as a refused participant.
+  void check_files(const std::string& identity_name) const;
+  /// Whether the identity's permissions (the permissions.xml make-pki.sh signed, beside the
+  /// .p7s) list a publish pattern matching `dds_topic`. Only to skip an endpoint DDS would
+  /// refuse anyway (Fast DDS enforces the signed document); true when the file is unreadable.
+  bool may_publish(const std::string& identity_name, const std::string& dds_topic) const;
+  /// The Fast DDS properties (dds.sec.*) of that identity, as file:// URIs.
+  std::vector<std::pair<std::string, std::string>> properties(const std::string& identity_name) const;
+};
+
 /// Everything a Participant needs. Defaults are the safe single-host setup.
 struct MeshConfig {
   /// DDS domain id, [0, 232].
@@ -80,6 +109,8 @@ struct MeshConfig {
   std::uint32_t max_participants_per_host = 32;
   /// Period of the rt/<drone>/mesh/stats report, s; 0 disables it. [0, 3600].
   double stats_period_s = 1.0;
+  /// DDS Security; off in the library default, required by MeshOptions (see there).
+  SecurityConfig security;
 
   /// Throws std::invalid_argument naming the first bad field ("mesh.peers: ...").
   void validate() const;
@@ -88,7 +119,8 @@ struct MeshConfig {
 /// Reads a `mesh:` section (the node itself, not its parent). Every key is optional and
 /// defaults to MeshConfig{}; keys: domain_id, drone, discovery, peers (list), discovery_server,
 /// discovery_super_client (bool), transport, interfaces (list), qos_file, socket_buffer_bytes, shm_segment_bytes,
-/// max_participants_per_host, stats_period_s. Throws config::ConfigError naming the key for a
+/// max_participants_per_host, stats_period_s, security ({dir, identity}; a relative dir is
+/// resolved against the YAML file's folder), insecure (bool). Throws config::ConfigError naming the key for a
 /// bad value and for an unknown key inside the section. Relative qos_file paths are resolved
 /// against the YAML file's folder.
 MeshConfig mesh_config_from_yaml(const config::Node& mesh_section);
@@ -103,7 +135,13 @@ MeshConfig mesh_config_from_yaml(const config::Node& mesh_section);
 ///
 /// Options: --config FILE (YAML with an optional `mesh:` section), --domain N, --drone NAME,
 /// --discovery localhost|peers|server, --peers ADDR[,ADDR...], --discovery-server ADDR:PORT,
-/// --super-client (server mode: discovery_super_client = true), --transport shm_udp|udp, --qos-file FILE. Command-line values override the file.
+/// --super-client (server mode: discovery_super_client = true), --transport shm_udp|udp, --qos-file FILE,
+/// --security DIR (default: $ORCAMESH_SECURITY_DIR), --identity NAME, --insecure.
+/// Command-line values override the file.
+///
+/// Security is on by default: resolve() throws unless a security directory is given (option,
+/// environment or the file's mesh.security.dir) or --insecure (mesh.insecure: true) is, and
+/// `insecure()` then tells the service to say so when it starts.
 class MeshOptions {
  public:
   /// Adds the options to `app`. `app` must outlive this object's use of resolve().
@@ -115,6 +153,8 @@ class MeshOptions {
   /// been called. The `mesh:` keys are already marked read, so the service can call
   /// reject_unknown_keys() on the root after reading its own sections.
   const std::optional<config::Node>& config_file() const { return file_; }
+  /// After resolve(): true when the process runs without DDS Security (--insecure).
+  bool insecure() const { return insecure_resolved_; }
 
  private:
   std::string config_path_;
@@ -126,6 +166,10 @@ class MeshOptions {
   bool super_client_ = false;
   std::string transport_;
   std::string qos_file_;
+  std::string security_dir_;
+  std::string identity_;
+  bool insecure_ = false;
+  bool insecure_resolved_ = false;
   std::optional<config::Node> file_;
 };
 

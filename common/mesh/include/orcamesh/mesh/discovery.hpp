@@ -17,6 +17,12 @@ struct DiscoveredParticipant {
   std::string name;         ///< participant name ("drone1/detector" for mesh participants)
   std::string host;         ///< property "orcamesh.host" (hostname) or "" for foreign ones
   std::string drone;        ///< property "orcamesh.drone" or ""
+  /// With DDS Security: the common name of the participant's certificate
+  /// ("drone1.detector"), from its identity token. Fast DDS's PKI-DH handshake refuses a
+  /// participant whose token names another subject than the certificate it proves, and whose
+  /// GUID does not derive from that subject, so for an authenticated participant this is who
+  /// it is, not what it says. "" without security.
+  std::string identity;
   std::vector<std::string> metatraffic_locators;  ///< "UDPv4:[127.0.0.1]:7412", ...
   std::vector<std::string> default_locators;      ///< user-data locators
   bool local = false;       ///< the observing participant itself (its locators are empty

@@ -15,6 +15,10 @@ struct ParticipantInfo {
   std::string name;   ///< "drone1/detector"; mesh participants are "<namespace>/<service>"
   std::string host;   ///< host name the participant announced ("" for foreign participants)
   std::string drone;  ///< namespace the participant announced ("drone1", "world"; "" = foreign)
+  /// Certified identity "<namespace>.<participant>" (DDS Security: its certificate's common
+  /// name, bound to it by the authentication handshake); "" without security. When set, the
+  /// isolation check judges the participant by it, not by its announced name and namespace.
+  std::string identity;
   std::vector<std::string> locators;
   bool local = false;  ///< the observing participant itself
 };
