@@ -121,6 +121,11 @@ if [ "$try_ns" = 1 ] && unshare --mount --pid --fork --kill-child --mount-proc -
 fi
 
 export ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY=localhost ORCAMESH_TRANSPORT=$transport
+# DDS Security, as deployed: one CA, identities and permissions for the batch (made once;
+# ORCAMESH_INSECURE=1: none).
+source "$root/tests/lib/security.sh"
+orcamesh_security_for_run "${ORCAMESH_SECURITY_DIR:-$run/security}" ${drones//,/ }
+export ORCAMESH_SECURITY_LAUNCH_ARGS
 export ORCAMESH_DISCOVERY_PORT=$((30000 + $$ % 20000))
 # one block per invocation (a run folder may be extended with more trials)
 cat >>"$run/batch.txt" <<EOF
@@ -145,8 +150,9 @@ if [ "$USE_NS" = 1 ]; then
   mount -t tmpfs -o mode=1777 orcamesh_trial_shm /dev/shm || { echo "no private /dev/shm" >"$tdir/body_error.txt"; exit 90; }
 fi
 # Every process of the trial reads the trial's plain scenario (written before the body ran).
-common=(--bin-dir "$BUILD/services" --map "/etc/orcamesh=$ROOT/deploy" --map "/var/lib/orcamesh=$tdir/db"
-        -e "ORCAMESH_SCENARIO=$tdir/scenario.yaml")
+# shellcheck disable=SC2206
+common=($ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$BUILD/services" --map "/etc/orcamesh=$ROOT/deploy"
+        --map "/var/lib/orcamesh=$tdir/db" -e "ORCAMESH_SCENARIO=$tdir/scenario.yaml")
 pids=()
 for d in ${COOP_DRONES//,/ }; do
   mkdir -p "$tdir/$d"

@@ -8,7 +8,9 @@
 #   deploy/run-mesh.sh [BUILD_DIR] [SCENARIO]      default: build, head_on
 #   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...).
 # Logs: BUILD_DIR/run/<utc>/{world,droneN}/<service>.log (or $ORCAMESH_MESH_RUN/...); the
-# DDS domain is $ORCAMESH_DOMAIN (default 0).
+# DDS domain is $ORCAMESH_DOMAIN (default 0). DDS Security is on: the run's material is made in
+# <run>/security (or taken from $ORCAMESH_SECURITY_DIR, topped up for the scenario's drones);
+# ORCAMESH_INSECURE=1 runs without it.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
@@ -20,7 +22,11 @@ run=${ORCAMESH_MESH_RUN:-$build/run/$(date -u +%Y%m%dT%H%M%SZ)}
 mkdir -p "$run/db"
 
 drones=$(python3 -c 'import sys, yaml; print(" ".join(d["name"] for d in yaml.safe_load(open(sys.argv[1]))["drones"]))' "$scenario_file")
-common=(--bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
+# DDS Security, as deployed: this run's CA, identities and permissions (ORCAMESH_INSECURE=1: none).
+source "$root/tests/lib/security.sh"
+orcamesh_security_for_run "${ORCAMESH_SECURITY_DIR:-$run/security}" $drones
+# shellcheck disable=SC2206
+common=($ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
         -e ORCAMESH_DISCOVERY=localhost -e "ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/$(basename "$scenario_file")"
         --duration 600)
 pids=()

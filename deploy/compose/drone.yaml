@@ -2,18 +2,23 @@
 # Every process of this file reads and writes only rt/${DRONE}/... topics.
 #
 # Containers (one drone per host, the world elsewhere):
-#   DRONE=drone2 ORCAMESH_DISCOVERY_SERVER=10.0.0.1:11811 \
+#   DRONE=drone2 ORCAMESH_PEERS=10.0.0.1,10.0.0.2,10.0.0.3 ORCAMESH_SECURITY_DIR=/etc/orcamesh-pki \
 #     docker-compose -p drone2 -f deploy/compose/drone.yaml up -d
 # Local processes, the same file (build tree instead of /usr/local/bin, deploy/ instead of
 # /etc/orcamesh):
 #   DRONE=drone2 build/common/launcher/orcamesh_launch -f deploy/compose/drone.yaml \
-#     --bin-dir build/services --map /etc/orcamesh=deploy
+#     --bin-dir build/services --map /etc/orcamesh=deploy --map /run/secrets/orcamesh=$PKI
 #
 # Variables (all but DRONE have defaults):
 #   DRONE                      drone id, drone1 ... (required)
 #   ORCAMESH_IMAGE             image, default orcamesh:latest
 #   ORCAMESH_DOMAIN            DDS domain id, default 0
-#   ORCAMESH_DISCOVERY         server (default) | peers | localhost
+#   ORCAMESH_SECURITY_DIR      the DDS Security directory deploy/security/make-pki.sh made for
+#                              the deployment's drones (CA, identities, permissions, governance),
+#                              default /etc/orcamesh/security; mounted at /run/secrets/orcamesh
+#   ORCAMESH_INSECURE          1: no DDS Security, development only (default 0)
+#   ORCAMESH_DISCOVERY         peers (default) | localhost | server (insecure only: Fast DDS
+#                              2.9 cannot reach a secured discovery server)
 #   ORCAMESH_DISCOVERY_SERVER  ADDR:PORT of `fastdds discovery` (world.yaml's discovery
 #                              service), default 127.0.0.1:11811
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
@@ -37,8 +42,8 @@
 # --config is not passed: it would only carry a mesh: section, and every mesh setting is given
 # on the command line here.
 #
-# Discovery needs no multicast across hosts: every participant is a client of the world's
-# discovery server (or, in peers mode, has the other hosts as unicast initial peers).
+# Discovery needs no multicast across hosts: every participant has the other hosts as unicast
+# initial peers (ORCAMESH_PEERS), or, insecure only, is a client of the world's discovery server.
 #
 # Shared memory: network_mode host + ipc host. Fast DDS takes two processes with the same
 # network identity to be on one host and then moves data through /dev/shm; containers with
@@ -59,6 +64,15 @@ x-orcamesh-service: &orcamesh-service
   restart: on-failure
   stop_signal: SIGTERM
   stop_grace_period: 5s
+  # DDS Security (deploy/security/README.md): the directory deploy/security/make-pki.sh made,
+  # ORCAMESH_SECURITY_DIR on the host, read-only at /run/secrets/orcamesh; every process takes
+  # its identity (<namespace>.<participant>) and permissions from it. ORCAMESH_INSECURE=1 runs
+  # without it, for development only (each process says so when it starts).
+  environment: &orcamesh-environment
+    ORCAMESH_SECURITY_DIR: /run/secrets/orcamesh
+    ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
+  volumes:
+    - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
   # The control path runs SCHED_FIFO (ORCAMESH_RT_PRIORITY, below the simulator's 20): a
   # time-shared process woken by a frame may wait milliseconds for a CPU on a busy machine. Needs
   # CAP_SYS_NICE; where it is refused (or the container runtime gives no real-time budget) each
@@ -79,7 +93,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
       - --peers
@@ -104,7 +118,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
       - --peers
@@ -128,7 +142,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
       - --peers

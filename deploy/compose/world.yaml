@@ -8,7 +8,8 @@
 #   ... --profile four  adds the pilots of drone3 and drone4, --profile eight those of drone3..8
 # Local processes, the same file:
 #   build/common/launcher/orcamesh_launch -f deploy/compose/world.yaml \
-#     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run
+#     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run \
+#     --map /run/secrets/orcamesh=$PKI
 #
 # Variables (all have defaults):
 #   ORCAMESH_IMAGE             image, default orcamesh:latest
@@ -16,7 +17,12 @@
 #   ORCAMESH_WORLD_ADDR        address the discovery server listens on, default 127.0.0.1;
 #                              every drone host sets ORCAMESH_DISCOVERY_SERVER=<this>:PORT
 #   ORCAMESH_DISCOVERY_PORT    default 11811
-#   ORCAMESH_DISCOVERY         server (default) | peers | localhost (then no server is used)
+#   ORCAMESH_DISCOVERY         peers (default) | localhost | server (insecure only: Fast DDS 2.9
+#                              cannot reach a secured discovery server; the discovery service
+#                              below runs for such deployments and is idle otherwise)
+#   ORCAMESH_SECURITY_DIR      the DDS Security directory (deploy/security/make-pki.sh), default
+#                              /etc/orcamesh/security, mounted at /run/secrets/orcamesh
+#   ORCAMESH_INSECURE          1: no DDS Security, development only (default 0)
 #   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
 #   ORCAMESH_TRANSPORT         shm_udp (default) | udp
 #   ORCAMESH_SCENARIO          plain scenario file for the sim, the pilots and the logger (its
@@ -29,8 +35,9 @@
 #   ORCAMESH_SIM_RT_PRIORITY   SCHED_FIFO priority of the simulator's physics and camera threads,
 #                              default 20; 0 leaves them time-shared
 #
-# Discovery without multicast: `fastdds discovery` (Fast DDS discovery server, from the
-# fastdds-tools package) is the one address every participant is given. Shared memory: as in
+# Discovery without multicast: unicast initial peers (every host's address in ORCAMESH_PEERS),
+# or, insecure only, `fastdds discovery` (Fast DDS discovery server, from the fastdds-tools
+# package) as the one address every participant is given. Shared memory: as in
 # drone.yaml, network_mode host + ipc host so that SHM between the world's processes (and a
 # drone's on the same machine) really carries data; ORCAMESH_TRANSPORT=udp avoids /dev/shm.
 
@@ -45,6 +52,15 @@ x-orcamesh-service: &orcamesh-service
   restart: on-failure
   stop_signal: SIGTERM
   stop_grace_period: 5s
+  # DDS Security (deploy/security/README.md): the directory deploy/security/make-pki.sh made,
+  # ORCAMESH_SECURITY_DIR on the host, read-only at /run/secrets/orcamesh; every process takes
+  # its identity (<namespace>.<participant>) and permissions from it. ORCAMESH_INSECURE=1 runs
+  # without it, for development only (each process says so when it starts).
+  environment: &orcamesh-environment
+    ORCAMESH_SECURITY_DIR: /run/secrets/orcamesh
+    ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
+  volumes:
+    - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
 
 services:
   discovery:
@@ -75,7 +91,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -88,6 +104,7 @@ services:
     # overwrite one, so a restart starts a new file instead of failing).
     working_dir: ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
     volumes:
+      - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
       - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
     # Listed before the simulator: with no other order between them, both docker-compose and
     # orcamesh_launch start it first, so the first motion-capture frames are recorded.
@@ -104,7 +121,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -136,7 +153,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -158,7 +175,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -181,7 +198,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -204,7 +221,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -227,7 +244,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -250,7 +267,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -273,7 +290,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -296,7 +313,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers
@@ -322,7 +339,7 @@ services:
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery
-      - ${ORCAMESH_DISCOVERY:-server}
+      - ${ORCAMESH_DISCOVERY:-peers}
       - --discovery-server
       - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
       - --peers

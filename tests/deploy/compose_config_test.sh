@@ -53,6 +53,17 @@ for name, s in services.items():
         bad.append(name + ": no restart policy")
     if s.get("network_mode") != "host" or s.get("ipc") != "host":
         bad.append(name + ": needs network_mode host and ipc host (SHM across containers)")
+    env = s.get("environment") or {}
+    vols = [v if isinstance(v, str) else "%s:%s:%s" % (v.get("source"), v.get("target"), "ro" if v.get("read_only") else "rw")
+            for v in (s.get("volumes") or [])]
+    if name != "discovery":
+        # DDS Security by default: the material read-only at /run/secrets/orcamesh, not insecure.
+        if env.get("ORCAMESH_SECURITY_DIR") != "/run/secrets/orcamesh":
+            bad.append(name + ": ORCAMESH_SECURITY_DIR is not /run/secrets/orcamesh")
+        if str(env.get("ORCAMESH_INSECURE")) not in ("0", "false", "False"):
+            bad.append(name + ": insecure by default (ORCAMESH_INSECURE=%s)" % env.get("ORCAMESH_INSECURE"))
+        if not any(v.endswith(":/run/secrets/orcamesh:ro") for v in vols):
+            bad.append(name + ": no read-only security volume at /run/secrets/orcamesh (%s)" % vols)
     cmd = s.get("command") or []
     if name != "discovery":
         if "--discovery" not in cmd or "--domain" not in cmd:

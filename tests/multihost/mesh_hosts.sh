@@ -50,6 +50,11 @@ mh_init() {
   MH_RUN=$(mktemp -d /tmp/orcamesh-multihost.XXXXXX)
   mkdir -p "$MH_RUN/run"
   MH_DOMAIN=$((10 + $$ % 200))
+  # DDS Security as deployed (Fast DDS 2.9 cannot reach a secured discovery server: server
+  # mode runs insecure, and says so).
+  source "$MH_REPO/tests/lib/security.sh"
+  if [ "$MH_DISCOVERY" = server ]; then export ORCAMESH_INSECURE=1; fi
+  orcamesh_security_for_run "$MH_RUN/security" $(seq -f "drone%g" 1 "$MH_DRONES") || exit 1
   netns_create "$(mh_host_count)"
   trap 'mh_stop_all' EXIT
   trap 'mh_stop_all; exit 130' INT
@@ -70,7 +75,8 @@ mh_peers() {
 # Common launcher arguments: the build tree for /usr/local/bin, the repository's deploy/ for
 # /etc/orcamesh, the run folder for /var/lib/orcamesh.
 mh_launch_args() {
-  echo --bin-dir "$MH_BUILD/services" --map "/etc/orcamesh=$MH_REPO/deploy" --map "/var/lib/orcamesh=$MH_RUN/run" \
+  echo $ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$MH_BUILD/services" --map "/etc/orcamesh=$MH_REPO/deploy" \
+    --map "/var/lib/orcamesh=$MH_RUN/run" \
     --backoff-initial 0.2 --backoff-max 2 \
     -e "ORCAMESH_DOMAIN=$MH_DOMAIN" -e "ORCAMESH_TRANSPORT=$MH_TRANSPORT" \
     -e "ORCAMESH_DISCOVERY=$MH_DISCOVERY" -e "ORCAMESH_PEERS=$(mh_peers)" \

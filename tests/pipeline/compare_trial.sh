@@ -28,7 +28,10 @@ echo "compare: trial $k of $exp (as $scenario); run folder $run, DDS domain $dom
 
 # Through the mesh.
 launch="$build/common/launcher/orcamesh_launch"
-common=(--bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
+source "$root/tests/lib/security.sh"
+orcamesh_security_for_run "$run/security" drone1 drone2 || exit 1
+# shellcheck disable=SC2206
+common=($ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
         -e ORCAMESH_DISCOVERY=localhost -e ORCAMESH_DOMAIN=$domain
         -e "ORCAMESH_SCENARIO=$scenario" --duration 60)
 mkdir -p "$run/db" "$run/world" "$run/drone1" "$run/drone2"
