@@ -36,7 +36,7 @@ if(ORCAMESH_BUILD_TESTS)
   orcamesh_test(mesh_dds_test
     SOURCES test/mesh_dds_test.cpp test/sample_messages.cpp
     DEPS orcamesh::mesh LABELS mesh SERIAL TIMEOUT 120
-    ENVIRONMENT ORCAMESH_INSECURE=1)  # the peers, like the library default (security: tests/security)
+    ENVIRONMENT ORCAMESH_INSECURE=1)  # the peers, like the library default (security: security_dds_test)
   target_include_directories(mesh_dds_test PRIVATE test)
   target_compile_definitions(mesh_dds_test PRIVATE
     MESH_TEST_PEER="$<TARGET_FILE:mesh_test_peer>")

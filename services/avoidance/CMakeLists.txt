@@ -12,7 +12,7 @@ orcamesh_test(avoidance_dds_test
   DEPS orcamesh::mesh
   LABELS mesh
   # The service under test runs without DDS Security, like the test's own participants
-  # (security: tests/security, and every flight).
+  # (security: security_dds_test, and every flight).
   ENVIRONMENT ORCAMESH_INSECURE=1
   TIMEOUT 120)
 if(TARGET avoidance_dds_test)

@@ -15,7 +15,7 @@ endif()
 
 if(ORCAMESH_BUILD_TESTS)
   # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
-  # security is what tests/security and every flight (pipeline, multihost) check.
+  # security is what security_dds_test and every flight (pipeline, multihost) check.
   # The VideoCapture path: a generated video file instead of the camera topic.
   add_executable(detector_make_test_video test/make_test_video.cpp)
   target_link_libraries(detector_make_test_video PRIVATE orcamesh::vision opencv_imgproc opencv_videoio)

@@ -18,7 +18,7 @@ endif()
 
 if(ORCAMESH_BUILD_TESTS)
   # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
-  # security is what tests/security and every flight (pipeline, multihost) check.
+  # security is what security_dds_test and every flight (pipeline, multihost) check.
   # Reactions to lost odometry and lost detections, against a peer over real DDS on loopback.
   add_executable(estimator_test_peer test/estimator_test_peer.cpp)
   target_link_libraries(estimator_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)

@@ -23,5 +23,5 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
                    $<TARGET_FILE:groundtruth_logger> $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_pilot>
                    $<TARGET_FILE:orcamesh_score_log> ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml)
   set_tests_properties(groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite_restarts_into_a_new_file
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

@@ -10,6 +10,8 @@ orcamesh_warnings(orcamesh_pilot)
 install(TARGETS orcamesh_pilot RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS)
+  # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
+  # security is what security_dds_test and every flight (pipeline, multihost) check.
   # The pilots' stamps on the world's (mocap) clock, with the sim at half real time.
   add_executable(pilot_clock_peer test/pilot_clock_peer.cpp)
   target_link_libraries(pilot_clock_peer PRIVATE orcamesh::mesh CLI11::CLI11)
@@ -19,5 +21,5 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_sim> $<TARGET_FILE:orcamesh_pilot> $<TARGET_FILE:pilot_clock_peer>
                    ${PROJECT_SOURCE_DIR}/deploy/scenarios/noncooperative.yaml)
   set_tests_properties(pilot.stationary_and_scripted_pilots_stamp_on_the_mocap_clock_with_the_sim_at_half_real_time
-                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

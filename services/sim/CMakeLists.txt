@@ -11,7 +11,7 @@ install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS)
   # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
-  # security is what tests/security and every flight (pipeline, multihost) check.
+  # security is what security_dds_test and every flight (pipeline, multihost) check.
   # The sim against a drone-side peer over real DDS on loopback.
   add_executable(sim_test_peer test/sim_test_peer.cpp)
   target_link_libraries(sim_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
