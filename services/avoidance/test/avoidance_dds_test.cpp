@@ -2,11 +2,16 @@
 // the flight controller's odometry and the estimator, and reads what the service commands.
 // Each failsafe of avoidance_main.cpp is checked from the commands' own stamps.
 #include <signal.h>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <climits>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -43,6 +48,10 @@ struct Script {
   std::atomic<bool> coasting{false};     // ... reported as coasting (out of view)
   std::atomic<bool> nan_preferred{false};
   std::atomic<bool> nan_relative{false};
+  /// Hostile samples to send once, before the next genuine ones: each input stamped
+  /// {INT32_MAX, 999999999}, then a burst of `ahead_burst` stamped 60 s ahead.
+  std::atomic<bool> hostile{false};
+  int ahead_burst = 20;
 };
 
 class AvoidanceOverDds : public ::testing::Test {
@@ -55,7 +64,14 @@ class AvoidanceOverDds : public ::testing::Test {
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    ASSERT_EQ(posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+    // The service's stdout (its counters line) to a file of this test.
+    stdout_path_ = "/tmp/avoidance_dds_test_" + std::to_string(getpid()) + ".out";
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, stdout_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int spawned = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ASSERT_EQ(spawned, 0);
 
     mesh::MeshConfig cfg;
     cfg.domain_id = domain_;
@@ -85,11 +101,62 @@ class AvoidanceOverDds : public ::testing::Test {
   void TearDown() override {
     running_ = false;
     if (publisher_.joinable()) publisher_.join();
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the service must exit cleanly on SIGTERM";
+    stop_service();
+    std::remove(stdout_path_.c_str());
+  }
+
+  /// Stops the service (SIGTERM), expects a clean exit, returns its stdout.
+  std::string stop_service() {
+    if (pid_ <= 0) return {};
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the service must exit cleanly on SIGTERM";
+    std::ifstream in(stdout_path_);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  bool service_alive() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
+
+  /// One hostile round: every input once at {INT32_MAX, 999999999}, then a burst stamped 60 s
+  /// ahead (what a peer that owns no clock, or a malicious one, can send).
+  void send_hostile(double now) {
+    builtin_interfaces::msg::Time far;
+    far.sec(INT32_MAX);
+    far.nanosec(999999999);
+    auto odom = [&](const builtin_interfaces::msg::Time& t) {
+      nav_msgs::msg::Odometry o;
+      o.header().stamp(t);
+      o.header().frame_id("drone1/odom");
+      o.child_frame_id("drone1/base_link");
+      o.pose().pose().orientation().w(1.0);
+      o.twist().twist().linear().x(-2.0);
+      odom_.write(o);
+    };
+    auto pref = [&](const builtin_interfaces::msg::Time& t) {
+      geometry_msgs::msg::TwistStamped p;
+      p.header().stamp(t);
+      p.header().frame_id("world");
+      p.twist().linear().y(1.5);  // a velocity no genuine sample has
+      pref_.write(p);
+    };
+    auto rel = [&](const builtin_interfaces::msg::Time& t) {
+      orcamesh_msgs::msg::RelativeStates r;  // empty: would erase the real neighbours
+      r.header().stamp(t);
+      r.header().frame_id("world");
+      r.drone("drone1");
+      rel_.write(r);
+    };
+    odom(far);
+    pref(far);
+    rel(far);
+    for (int i = 0; i < script_.ahead_burst; ++i) {
+      const auto ahead = mesh::from_seconds(now + 60.0 + 0.01 * i);
+      odom(ahead);
+      pref(ahead);
+      rel(ahead);
     }
   }
 
@@ -97,6 +164,10 @@ class AvoidanceOverDds : public ::testing::Test {
     auto next = std::chrono::steady_clock::now();
     while (running_) {
       const double now = mesh::wall_now_s();
+      if (script_.hostile.exchange(false)) {
+        send_hostile(now);
+        hostile_sent_s_ = mesh::wall_now_s();
+      }
       nav_msgs::msg::Odometry o;
       o.header().stamp(mesh::from_seconds(now));
       o.header().frame_id("drone1/odom");
@@ -170,6 +241,8 @@ class AvoidanceOverDds : public ::testing::Test {
   std::atomic<bool> running_{true};
   std::atomic<double> last_pref_stamp_{0.0};
   std::atomic<double> last_rel_stamp_{0.0};
+  std::atomic<double> hostile_sent_s_{0.0};
+  std::string stdout_path_;
   std::thread publisher_;
   std::mutex mutex_;
   std::vector<Cmd> cmds_;
@@ -261,6 +334,31 @@ TEST_F(AvoidanceOverDds, GivenNanInputsThenTheyAreDroppedAndNoCommandIsNan) {
   // Every preferred sample was NaN: the core never had a pilot, so every command is a hover.
   for (const Cmd& c : cmds) EXPECT_TRUE(is_hover(c));
   EXPECT_GT(rel_.stats().sent, 30u);
+}
+
+TEST_F(AvoidanceOverDds, GivenFarFutureStampsThenServiceStaysUpCountsThemAndCommandsFromGenuineInput) {
+  (void)wait_commands(mesh::wall_now_s() + 0.5, 5);
+  script_.hostile = true;
+  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double resumed = hostile_sent_s_;  // genuine samples follow at once, every 1/30 s
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(service_alive()) << "a far-future stamp stopped the service";
+  const auto after = commands_since(resumed);
+  ASSERT_FALSE(after.empty()) << "no command from genuine input after the hostile samples";
+  // Commands carry their data's stamp: the first is from a genuine sample of the first 0.2 s
+  // after the burst (stalls of this machine do not move stamps), and none is the hostile
+  // velocity or a hover for want of input.
+  EXPECT_LE(after.front().stamp_s - resumed, 0.2);
+  for (const Cmd& c : after) {
+    EXPECT_LT(c.stamp_s, resumed + 30.0) << "a command stamped with a hostile stamp";
+    EXPECT_NEAR(c.x, 0.7, 1e-9);
+    EXPECT_NEAR(c.y, 0.0, 1e-9);
+  }
+  // Each hostile sample counted: 3 inputs x (1 + burst) dropped as ahead of the clock.
+  const std::string out = stop_service();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(dropped_stamp_ahead=(\d+))"))) << out;
+  EXPECT_GE(std::stoi(m[1]), 3 * (1 + script_.ahead_burst)) << out;
 }
 
 }  // namespace
