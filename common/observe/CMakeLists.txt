@@ -5,3 +5,12 @@ orcamesh_test(observe_graph_test SOURCES test/graph_test.cpp DEPS orcamesh::obse
 orcamesh_test(observe_meter_test SOURCES test/meter_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_test(observe_stalls_test SOURCES test/stalls_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_benchmark(observe_meter_bench SOURCES bench/meter_bench.cpp DEPS orcamesh::observe)
+
+# The monitor's report (report.hpp): JSON (nlohmann) and its text, on the above.
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 QUIET)
+endif()
+if(TARGET nlohmann_json::nlohmann_json)
+  orcamesh_library(observe_report SOURCES src/report.cpp DEPS orcamesh::observe nlohmann_json::nlohmann_json)
+  orcamesh_test(observe_report_test SOURCES test/report_test.cpp DEPS orcamesh::observe_report LABELS core)
+endif()

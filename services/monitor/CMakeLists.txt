@@ -1,6 +1,10 @@
-# orcamesh_monitor: the mesh's topic tool (thin shell over orcamesh::observe and the mesh layer).
+# orcamesh::monitor_mesh: what the monitor reads and how its modes run (monitor::Monitor,
+# run_once, run_live), over orcamesh::observe_report.
+orcamesh_library(monitor_mesh SOURCES src/monitor.cpp DEPS orcamesh::mesh orcamesh::observe_report)
+
+# orcamesh_monitor: the mesh's topic tool (a shell over monitor::Monitor).
 add_executable(orcamesh_monitor monitor.cpp)
-target_link_libraries(orcamesh_monitor PRIVATE orcamesh::mesh orcamesh::observe CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(orcamesh_monitor PRIVATE orcamesh::monitor_mesh orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(orcamesh_monitor)
 install(TARGETS orcamesh_monitor RUNTIME DESTINATION bin)
 

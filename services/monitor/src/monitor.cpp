@@ -1,0 +1,253 @@
+#include "orcamesh/monitor/monitor.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace orcamesh::monitor {
+
+using json = nlohmann::json;
+
+namespace {
+
+/// Topics whose writers offer a liveliness lease (QosKind sensor and control).
+const std::set<std::string> kLeasedTopics = {
+    std::string(mesh::topics::camera_image),    std::string(mesh::topics::odometry),
+    std::string(mesh::topics::detections),      std::string(mesh::topics::relative_states),
+    std::string(mesh::topics::preferred_velocity), std::string(mesh::topics::cmd_velocity),
+    std::string(mesh::topics::mocap)};
+
+observe::Graph to_graph(const mesh::DiscoveryGraph& g) {
+  observe::Graph out;
+  for (const auto& p : g.participants) {
+    observe::ParticipantInfo q;
+    q.guid_prefix = p.guid_prefix;
+    q.name = p.name;
+    q.host = p.host;
+    q.drone = p.drone;
+    q.locators = p.metatraffic_locators;
+    q.locators.insert(q.locators.end(), p.default_locators.begin(), p.default_locators.end());
+    q.local = p.local;
+    out.participants.push_back(q);
+  }
+  for (const auto& e : g.endpoints) {
+    observe::EndpointInfo f;
+    f.guid = e.guid;
+    f.participant_guid_prefix = e.participant_guid_prefix;
+    f.is_writer = e.is_writer;
+    f.topic = e.topic;
+    f.type = e.type;
+    f.reliable = e.reliable;
+    out.endpoints.push_back(f);
+  }
+  return out;
+}
+
+bool is_stats_topic(const std::string& dds_topic) {
+  std::string ns, rest;
+  return observe::split_topic(dds_topic, ns, rest) && rest == mesh::topics::mesh_stats;
+}
+
+void write_json(const std::string& path, const json& j) {
+  if (!path.empty()) std::ofstream(path) << j.dump(2) << "\n";
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+/// Everything counted for one topic. Written from DDS threads (meter, atomics), read by observed().
+struct Monitor::TopicState {
+  explicit TopicState(std::string t) : type(std::move(t)) {}
+  std::string type;
+  observe::TopicMeter meter;
+  std::atomic<int> writers_alive{0};
+  std::atomic<std::uint64_t> writers_lost{0};
+  std::shared_ptr<void> reader;  // the typed mesh::Reader, kept alive here
+  std::string subscribe_error;
+};
+
+Monitor::Monitor(mesh::Participant& participant, bool subscribe) : participant_(participant), subscribe_(subscribe) {
+  register_type<sensor_msgs::msg::ImagePubSubType>();
+  register_type<sensor_msgs::msg::CameraInfoPubSubType>();
+  register_type<nav_msgs::msg::OdometryPubSubType>();
+  register_type<geometry_msgs::msg::TwistStampedPubSubType>();
+  register_type<orcamesh_msgs::msg::DetectionsPubSubType>();
+  register_type<orcamesh_msgs::msg::RelativeStatesPubSubType>();
+  register_type<orcamesh_msgs::msg::AvoidanceStatusPubSubType>();
+  register_type<orcamesh_msgs::msg::MocapFramePubSubType>();
+}
+
+Monitor::~Monitor() {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  for (auto& [name, s] : topics_) s->reader.reset();
+}
+
+void Monitor::update() {
+  const mesh::DiscoveryGraph g = participant_.discovery().snapshot();
+  for (const mesh::DiscoveredEndpoint& e : g.endpoints) {
+    if (!e.is_writer) continue;
+    bool local = false;
+    for (const auto& p : g.participants)
+      if (p.guid_prefix == e.participant_guid_prefix) local = p.local;
+    if (local) continue;
+    std::string ns, rest;
+    if (!observe::split_topic(e.topic, ns, rest)) continue;
+    std::lock_guard<std::mutex> lock(topics_mutex_);
+    if (topics_.count(e.topic)) continue;
+    auto state = std::make_unique<TopicState>(e.type);
+    if (rest == mesh::topics::mesh_stats) {
+      subscribe_stats(*state, ns, rest);
+    } else if (subscribe_) {
+      const auto it = factories_.find(e.type);
+      if (it != factories_.end()) {
+        try {
+          it->second(*state, ns, rest);
+        } catch (const std::exception& ex) {
+          state->subscribe_error = ex.what();
+        }
+      } else {
+        state->subscribe_error = "type not known to the monitor";
+      }
+    }
+    topics_.emplace(e.topic, std::move(state));
+  }
+}
+
+void Monitor::reset_meters() {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  for (auto& [name, s] : topics_) s->meter.reset();
+  t_reset_ = mesh::wall_now_s();
+}
+
+observe::ReportInputs Monitor::observed() {
+  const double now = mesh::wall_now_s();
+  observe::ReportInputs in;
+  in.measured_s = now - t_reset_;
+  in.observer = participant_.name();
+  in.graph = to_graph(participant_.discovery().snapshot());
+  {
+    // Deadline and liveliness counters from the mesh stats of every participant.
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    for (const auto& [who, st] : stats_by_participant_) {
+      for (const auto& e : st.endpoints()) {
+        observe::TopicHealth& h = in.health[e.topic()];
+        (e.is_writer() ? h.writer_deadline_misses : h.reader_deadline_misses) += e.deadline_misses();
+        h.liveliness_losses += e.liveliness_losses();
+        h.rejected += e.rejected();
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  for (auto& [name, s] : topics_) {
+    if (!is_stats_topic(name) && s->reader) in.snapshots.emplace_back(name, s->meter.snapshot(now));
+    in.readers[name] = {s->writers_alive.load(), s->writers_lost.load(), s->subscribe_error};
+  }
+  return in;
+}
+
+template <class PubSub>
+void Monitor::register_type() {
+  PubSub support;
+  const std::string name = support.getName();
+  factories_[name] = [this](TopicState& state, const std::string& ns, const std::string& rest) {
+    using Msg = typename PubSub::type;
+    mesh::ReaderHandlers<Msg> h;
+    TopicState* s = &state;
+    h.on_sample = [s](const Msg& m, const mesh::SampleMeta& meta) {
+      s->meter.add(meta.reception_time_s, meta.source_time_s, mesh::to_seconds(m.header().stamp()));
+    };
+    h.skip_builtin_check = true;  // count everything on the wire, malformed samples too
+    h.events.on_liveliness_changed = [s](const mesh::LivelinessChanged& c) {
+      s->writers_alive.store(c.alive_count);
+      if (c.alive_change < 0) s->writers_lost.fetch_add(static_cast<std::uint64_t>(-c.alive_change));
+    };
+    // Liveliness is only tracked for writers that offer a lease (sensor and control topics,
+    // 0.5 s); asking it of status writers (no lease) would lose the match.
+    mesh::EndpointOptions options;
+    if (kLeasedTopics.count(rest)) options.liveliness_lease_s = 1.0;
+    state.reader = std::make_shared<mesh::Reader<PubSub>>(
+        participant_.make_reader<PubSub>(rest, mesh::QosKind::sensor, std::move(h), options, ns));
+  };
+}
+
+void Monitor::subscribe_stats(TopicState& state, const std::string& ns, const std::string& rest) {
+  using PubSub = orcamesh_msgs::msg::MeshStatsPubSubType;
+  using Msg = orcamesh_msgs::msg::MeshStats;
+  mesh::ReaderHandlers<Msg> h;
+  h.on_sample = [this](const Msg& m, const mesh::SampleMeta&) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    stats_by_participant_[m.participant()] = m;
+  };
+  h.skip_builtin_check = true;
+  try {
+    state.reader = std::make_shared<mesh::Reader<PubSub>>(
+        participant_.make_reader<PubSub>(rest, mesh::QosKind::status, std::move(h), {}, ns));
+  } catch (const std::exception& ex) {
+    state.subscribe_error = ex.what();
+  }
+}
+
+int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe::ReportChecks checks,
+             bool print_report, bool check_isolation, std::ostream& os) {
+  if (o.duration_s <= 0.0) o.duration_s = print_report ? 10.0 : 3.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool warm = o.warmup_s <= 0.0;
+  for (;;) {
+    m.update();
+    const double t = seconds_since(t0);
+    if (!warm && t >= o.warmup_s) {
+      m.reset_meters();
+      warm = true;
+    }
+    if (t >= o.warmup_s + o.duration_s || stop.requested()) break;
+    stop.wait_for(std::chrono::milliseconds(100));
+  }
+  if (!o.stalls_path.empty()) checks.stalls = observe::read_stalls(o.stalls_path);
+  const json j = observe::make_report(m.observed(), checks);
+  if (print_report) observe::print_report(j, os);
+  observe::print_isolation(j["isolation"], os);
+  if (!checks.expectations.empty()) {
+    if (!o.stalls_path.empty()) os << "machine stalls read: " << checks.stalls.size() << "\n";
+    observe::print_rate_checks(j, os);
+  }
+  write_json(o.json_path, j);
+  if (check_isolation && !j["isolation"]["ok"].get<bool>()) return 3;
+  if (!checks.expectations.empty() && !j["rates"]["ok"].get<bool>()) return 4;
+  return 0;
+}
+
+int run_live(Monitor& m, const mesh::ShutdownSignal& stop, const RunOptions& o, const observe::ReportChecks& checks,
+             const std::string& title, std::ostream& os) {
+  auto next = std::chrono::steady_clock::now();
+  const auto t0 = next;
+  bool warm = o.warmup_s <= 0.0;
+  while (!stop.requested()) {
+    m.update();
+    const double t = seconds_since(t0);
+    if (!warm && t >= o.warmup_s) {
+      m.reset_meters();
+      warm = true;
+    }
+    if (o.duration_s > 0.0 && t >= o.warmup_s + o.duration_s) break;
+    if (std::chrono::steady_clock::now() >= next) {
+      const json j = observe::make_report(m.observed(), checks);
+      std::ostringstream text;
+      if (!o.plain) text << "\033[H\033[2J";
+      text << title << "\n";
+      observe::print_report(j, text);
+      observe::print_isolation(j["isolation"], text);
+      os << text.str() << std::flush;
+      write_json(o.json_path, j);
+      next += std::chrono::milliseconds(static_cast<int>(o.period_s * 1000));
+    }
+    stop.wait_for(std::chrono::milliseconds(200));
+  }
+  return 0;
+}
+
+}  // namespace orcamesh::monitor
