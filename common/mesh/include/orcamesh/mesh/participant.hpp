@@ -14,6 +14,7 @@
 #include "orcamesh/mesh/config.hpp"
 #include "orcamesh/mesh/discovery.hpp"
 #include "orcamesh/mesh/events.hpp"
+#include "orcamesh/mesh/type_support.hpp"
 #include "orcamesh/mesh/validate.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -209,7 +210,7 @@ class Participant {
                                  EndpointEvents events = {}, EndpointOptions options = {},
                                  std::string_view ns = {}) {
     return Writer<PubSubType>(create_writer(topic, ns, kind, options, std::move(events),
-                                            [] { return new PubSubType(); }));
+                                            [] { return new CheckedPubSubType<PubSubType>(); }));
   }
 
   /// A reader on rt/<ns>/<topic> (ns defaults to config().drone). Throws as make_writer().
@@ -244,7 +245,7 @@ class Participant {
     }
     return Reader<PubSubType>(create_reader(topic, ns, kind, options, std::move(handlers.events),
                                             std::move(raw_validate), std::move(raw_deliver),
-                                            [] { return new PubSubType(); }));
+                                            [] { return new CheckedPubSubType<PubSubType>(); }));
   }
 
   const MeshConfig& config() const;
