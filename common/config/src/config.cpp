@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace orcamesh::config {
@@ -15,6 +16,10 @@ Node::Node(YAML::Node node, std::string path, std::shared_ptr<State> state)
     : node_(std::move(node)), path_(std::move(path)), state_(std::move(state)) {}
 
 Node Node::load_file(const std::string& path) {
+  // yaml-cpp 0.7 opens a folder and leaks its read buffer when it then fails (found by
+  // tests/fuzz/fuzz_experiment with `scenario: .`): refuse a folder before it sees one.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, "", "is a folder, not a file");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -82,6 +82,17 @@ TEST(Config, MissingFileAndBadYamlAreClearErrors) {
   EXPECT_THROW((void)Node::parse("a: [1, 2\n"), ConfigError);
 }
 
+TEST(Config, AFolderIsRefusedAsAFileNamingIt) {
+  // Regression (tests/fuzz, fuzz_experiment `scenario: .`): yaml-cpp leaked its buffer on a folder.
+  try {
+    (void)Node::load_file(".");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.source(), ".");
+    EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, DuplicatedKeyIsRejectedNamingIt) {
   try {
     (void)Node::parse("drones:\n  - id: 1\n    id: 2\n", "d.yaml");
