@@ -323,6 +323,12 @@ ParticipantImpl::ParticipantImpl(const MeshConfig& c, const std::string& name)
     auto consumer = std::make_unique<fdds::StdoutErrConsumer>();
     consumer->stderr_threshold(fdds::Log::Kind::Info);
     fdds::Log::RegisterConsumer(std::move(consumer));
+    // ORCAMESH_DDS_LOG=warning|info: more of Fast DDS's own log (e.g. why a handshake failed).
+    if (const char* level = std::getenv("ORCAMESH_DDS_LOG")) {
+      const std::string l(level);
+      if (l == "warning") fdds::Log::SetVerbosity(fdds::Log::Kind::Warning);
+      if (l == "info") fdds::Log::SetVerbosity(fdds::Log::Kind::Info);
+    }
     return true;
   }();
   (void)log_to_stderr;
