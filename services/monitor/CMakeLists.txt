@@ -9,6 +9,8 @@ orcamesh_warnings(orcamesh_monitor)
 install(TARGETS orcamesh_monitor RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS)
+  # One service against test peers, without DDS Security (ORCAMESH_INSECURE=1, as the peers):
+  # security is what security_dds_test and every flight (pipeline, multihost) check.
   # The isolation check and the counting over real DDS on loopback, against real processes.
   add_executable(monitor_test_peer test/monitor_test_peer.cpp)
   target_link_libraries(monitor_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
@@ -17,5 +19,5 @@ if(ORCAMESH_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/monitor_dds_test.sh
                    $<TARGET_FILE:orcamesh_monitor> $<TARGET_FILE:monitor_test_peer>)
   set_tests_properties(monitor.isolation_check_passes_on_own_topics_and_names_a_cross_drone_pair
-                       PROPERTIES LABELS "mesh" TIMEOUT 120 RUN_SERIAL TRUE)
+                       PROPERTIES LABELS "mesh" TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

@@ -74,7 +74,7 @@ json make_report(const ReportInputs& in, const ReportChecks& checks) {
   j["observer"] = in.observer;
   for (const auto& p : in.graph.participants) {
     if (p.local) continue;
-    j["participants"].push_back({{"name", p.name}, {"host", p.host}, {"namespace", p.drone},
+    j["participants"].push_back({{"name", p.name}, {"host", p.host}, {"namespace", p.drone}, {"identity", p.identity},
                                  {"addresses", unicast_addresses(p.locators)},
                                  {"guid_prefix", p.guid_prefix}, {"locators", p.locators}});
   }

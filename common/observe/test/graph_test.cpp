@@ -66,6 +66,26 @@ TEST(Isolation, CleanMeshPassesAndChecksEveryControlReader) {
   EXPECT_EQ(r.matches_checked, 11);
 }
 
+TEST(Isolation, CertifiedIdentityDecides_AParticipantCannotPassAsAnotherDronesService) {
+  // A writer certified as drone2's avoidance that calls itself drone1/avoidance (and
+  // announces namespace drone1) writes drone1's relative states: judged by its certificate,
+  // drone1's avoidance reads a topic of its own namespace from drone2.
+  MeshGraph m = clean_mesh();
+  const auto liar = m.participant("drone1/avoidance", "drone1", "h-x");
+  m.g.participants.back().identity = "drone2.avoidance";
+  m.endpoint(liar, true, "rt/drone1/relative_states", "Rel");
+  const IsolationResult judged = check_isolation(m.g);
+  ASSERT_EQ(judged.violations.size(), 1u);
+  EXPECT_EQ(judged.violations[0].writer_participant, "drone2/avoidance");
+  EXPECT_EQ(judged.violations[0].writer_drone, "drone2");
+  bool warned = false;
+  for (const auto& w : judged.warnings) warned = warned || w.find("certified as drone2.avoidance") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // Without the certificate the same graph passes: the announced names alone cannot tell.
+  m.g.participants.back().identity.clear();
+  EXPECT_TRUE(check_isolation(m.g).ok());
+}
+
 TEST(Isolation, ReaderOfAnotherDronesTopicIsNamedWithBothEnds) {
   MeshGraph m = clean_mesh();
   const auto spy = m.g.participants[2].guid_prefix;  // drone1/detector

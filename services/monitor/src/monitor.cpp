@@ -27,6 +27,7 @@ observe::Graph to_graph(const mesh::DiscoveryGraph& g) {
     q.name = p.name;
     q.host = p.host;
     q.drone = p.drone;
+    q.identity = p.identity;  // certified (DDS Security): the isolation check judges by it
     q.locators = p.metatraffic_locators;
     q.locators.insert(q.locators.end(), p.default_locators.begin(), p.default_locators.end());
     q.local = p.local;
