@@ -39,6 +39,15 @@ for exe in detector/orcamesh_detector estimator/orcamesh_estimator avoidance/orc
   [ -x "$build/services/$exe" ] || { echo "FAIL: $build/services/$exe is not built"; exit 1; }
 done
 MH_BOUND_S=90
+if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
+  # Open problem (issue 14): with DDS Security, in five namespaces on this machine, the world
+  # host's own participants (sim, pilots, logger, monitor) never get each other's key material
+  # (Fast DDS: "No key material yet" on every secured sample, over SHM and UDP alike), so the
+  # pilots never see motion capture. Two-drone flights run secured; these run insecure, and
+  # say so, until that is solved.
+  mh_log "four drones: without DDS Security (ORCAMESH_INSECURE=1), see the comment in flight_test.sh"
+  export ORCAMESH_INSECURE=1
+fi
 mh_init "$build" "$drones"
 
 fails=0
@@ -60,8 +69,14 @@ for ((k = 1; k <= drones; k++)); do world_services+=("pilot_drone$k"); done
 mh_start_world -e "ORCAMESH_SCENARIO=$scen" "${profile[@]}" "${world_services[@]}"
 
 if [ "$mode" = kill_estimator ]; then
-  # The drones start flying 1 s into the scenario and meet about 4 s later: kill at 3 s.
-  sleep 3
+  # The drones start flying 1 s into the scenario and meet about 4 s later: kill 2 s after
+  # the pilot's velocity first reaches drone1's avoidance (the world's clock runs by then;
+  # the mesh's start-up, DDS Security handshakes included, takes a machine-dependent time).
+  for ((w = 0; w < 200; w++)); do
+    grep -q "preferred_velocity back" "$MH_RUN/drone1/avoidance.log" 2>/dev/null && break
+    sleep 0.1
+  done
+  sleep 2
   victim=$(mh_service_pid drone1 estimator)
   if [ -n "$victim" ]; then
     # Freeze it first (a hung process) so that its outage is longer than the avoidance's
