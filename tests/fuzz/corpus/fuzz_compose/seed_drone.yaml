@@ -1,0 +1,156 @@
+# One drone's control path: detector -> estimator -> avoidance (see ../../README.md, DESIGN.md).
+# Every process of this file reads and writes only rt/${DRONE}/... topics.
+#
+# Containers (one drone per host, the world elsewhere):
+#   DRONE=drone2 ORCAMESH_PEERS=10.0.0.1,10.0.0.2,10.0.0.3 ORCAMESH_SECURITY_DIR=/etc/orcamesh-pki \
+#     docker-compose -p drone2 -f deploy/compose/drone.yaml up -d
+# Local processes, the same file (build tree instead of /usr/local/bin, deploy/ instead of
+# /etc/orcamesh):
+#   DRONE=drone2 build/common/launcher/orcamesh_launch -f deploy/compose/drone.yaml \
+#     --bin-dir build/services --map /etc/orcamesh=deploy --map /run/secrets/orcamesh=$PKI
+#
+# Variables (all but DRONE have defaults):
+#   DRONE                      drone id, drone1 ... (required)
+#   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_DOMAIN            DDS domain id, default 0
+#   ORCAMESH_SECURITY_DIR      the DDS Security directory deploy/security/make-pki.sh made for
+#                              the deployment's drones (CA, identities, permissions, governance),
+#                              default /etc/orcamesh/security; mounted at /run/secrets/orcamesh
+#   ORCAMESH_INSECURE          1: no DDS Security, development only (default 0)
+#   ORCAMESH_DISCOVERY         peers (default) | localhost | server (insecure only: Fast DDS
+#                              2.9 cannot reach a secured discovery server)
+#   ORCAMESH_DISCOVERY_SERVER  ADDR:PORT of `fastdds discovery` (world.yaml's discovery
+#                              service), default 127.0.0.1:11811
+#   ORCAMESH_PEERS             peers mode: comma-separated addresses of the other hosts
+#   ORCAMESH_TRANSPORT         shm_udp (default) | udp
+#   ORCAMESH_SCENARIO          plain scenario file, with an optional pipeline: section, every
+#                              service of this file takes its core parameters from, exactly as
+#                              the in-process trial runner does (drone::load_drone_setup):
+#                              detector (camera intrinsics, tag map and sizes, decimate, margin),
+#                              estimator (camera mount, vehicle lag, noise, track lifetimes),
+#                              avoidance (ORCA ellipsoid, horizon, max speed, deadlines). The same
+#                              file the world runs; default /etc/orcamesh/scenarios/head_on.yaml.
+#                              Trial K of an experiment: `orcamesh_experiments EXPERIMENT
+#                              --write-trial K --out FILE` writes it (deploy/run-experiment-mesh.sh)
+#   ORCAMESH_RT_PRIORITY       SCHED_FIFO priority of every thread of the detector, estimator
+#                              and avoidance (Fast DDS's too), default 10; 0 = time-shared
+#   ORCAMESH_STATES_ON         inputs (default): the estimator publishes relative_states after
+#                              every detection frame and odometry sample, so the avoidance
+#                              commands at 90 Hz; frames: after every frame (30 Hz; on odometry
+#                              while frames are missing): the control path writes 120 samples a
+#                              second instead of 300, for many drones on one machine
+# --config is not passed: it would only carry a mesh: section, and every mesh setting is given
+# on the command line here.
+#
+# Discovery needs no multicast across hosts: every participant has the other hosts as unicast
+# initial peers (ORCAMESH_PEERS), or, insecure only, is a client of the world's discovery server.
+#
+# Shared memory: network_mode host + ipc host. Fast DDS takes two processes with the same
+# network identity to be on one host and then moves data through /dev/shm; containers with
+# private /dev/shm (the default ipc) would pass discovery and silently lose every sample. With
+# ipc: host all containers of the host (and the world's, when it runs on the same machine)
+# share the host's /dev/shm, so SHM really carries the 30 Hz images; shm_size does not apply
+# then. Where sharing /dev/shm is not wanted, set ORCAMESH_TRANSPORT=udp: UDP only, nothing
+# in /dev/shm.
+
+x-orcamesh-service: &orcamesh-service
+  image: ${ORCAMESH_IMAGE:-orcamesh:latest}
+  build:
+    context: ../..
+    dockerfile: deploy/Dockerfile
+  network_mode: host
+  ipc: host
+  init: true
+  restart: on-failure
+  stop_signal: SIGTERM
+  stop_grace_period: 5s
+  # DDS Security (deploy/security/README.md): the directory deploy/security/make-pki.sh made,
+  # ORCAMESH_SECURITY_DIR on the host, read-only at /run/secrets/orcamesh; every process takes
+  # its identity (<namespace>.<participant>) and permissions from it. ORCAMESH_INSECURE=1 runs
+  # without it, for development only (each process says so when it starts).
+  environment: &orcamesh-environment
+    ORCAMESH_SECURITY_DIR: /run/secrets/orcamesh
+    ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
+  volumes:
+    - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
+  # The control path runs SCHED_FIFO (ORCAMESH_RT_PRIORITY, below the simulator's 20): a
+  # time-shared process woken by a frame may wait milliseconds for a CPU on a busy machine. Needs
+  # CAP_SYS_NICE; where it is refused (or the container runtime gives no real-time budget) each
+  # service says so and runs time-shared.
+  cap_add: [SYS_NICE]
+
+services:
+  detector:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_detector
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+
+  estimator:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_estimator
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --states-on
+      - ${ORCAMESH_STATES_ON:-inputs}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [detector]
+
+  avoidance:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_avoidance
+      - --rt-priority
+      - ${ORCAMESH_RT_PRIORITY:-10}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - ${DRONE:?set DRONE to the drone id, e.g. DRONE=drone1}
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_DISCOVERY_SERVER:-127.0.0.1:11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    # The avoidance failsafe (hover while relative states are missing) covers the time the
+    # estimator is down; it starts after the estimator only so that start-up is quiet.
+    depends_on: [estimator]

@@ -1,0 +1,351 @@
+# The world: the discovery server, the simulator (the physical world and the drones' sensors
+# and flight controllers), one pilot per drone, the ground-truth logger and the monitor.
+# None of these is in a drone's control path except as the hardware stand-in it replaces
+# (camera, odometry and flight controller in sim; the human operator in pilot).
+#
+# Containers, on the world host (address 10.0.0.1, say):
+#   ORCAMESH_WORLD_ADDR=10.0.0.1 docker-compose -p world -f deploy/compose/world.yaml up -d
+#   ... --profile four  adds the pilots of drone3 and drone4, --profile eight those of drone3..8
+# Local processes, the same file:
+#   build/common/launcher/orcamesh_launch -f deploy/compose/world.yaml \
+#     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run \
+#     --map /run/secrets/orcamesh=$PKI
+#
+# Variables (all have defaults):
+#   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_DOMAIN            DDS domain id, default 0
+#   ORCAMESH_WORLD_ADDR        address the discovery server listens on, default 127.0.0.1;
+#                              every drone host sets ORCAMESH_DISCOVERY_SERVER=<this>:PORT
+#   ORCAMESH_DISCOVERY_PORT    default 11811
+#   ORCAMESH_DISCOVERY         peers (default) | localhost | server (insecure only: Fast DDS 2.9
+#                              cannot reach a secured discovery server; the discovery service
+#                              below runs for such deployments and is idle otherwise)
+#   ORCAMESH_SECURITY_DIR      the DDS Security directory (deploy/security/make-pki.sh), default
+#                              /etc/orcamesh/security, mounted at /run/secrets/orcamesh
+#   ORCAMESH_INSECURE          1: no DDS Security, development only (default 0)
+#   ORCAMESH_PEERS             peers mode: comma-separated addresses of the drone hosts
+#   ORCAMESH_TRANSPORT         shm_udp (default) | udp
+#   ORCAMESH_SCENARIO          plain scenario file for the sim, the pilots and the logger (its
+#                              seed goes into the database's run metadata; the drones' services
+#                              take the same file, see drone.yaml), default
+#                              /etc/orcamesh/scenarios/head_on.yaml. Trial K of an experiment:
+#                              `orcamesh_experiments EXPERIMENT --write-trial K --out FILE`
+#   ORCAMESH_RUN_DIR           where the logger writes its databases, default /var/lib/orcamesh
+#   ORCAMESH_SIM_NICE          the simulator's nice value, default -5 (it stands in for physics)
+#   ORCAMESH_SIM_RT_PRIORITY   SCHED_FIFO priority of the simulator's physics and camera threads,
+#                              default 20; 0 leaves them time-shared
+#
+# Discovery without multicast: unicast initial peers (every host's address in ORCAMESH_PEERS),
+# or, insecure only, `fastdds discovery` (Fast DDS discovery server, from the fastdds-tools
+# package) as the one address every participant is given. Shared memory: as in
+# drone.yaml, network_mode host + ipc host so that SHM between the world's processes (and a
+# drone's on the same machine) really carries data; ORCAMESH_TRANSPORT=udp avoids /dev/shm.
+
+x-orcamesh-service: &orcamesh-service
+  image: ${ORCAMESH_IMAGE:-orcamesh:latest}
+  build:
+    context: ../..
+    dockerfile: deploy/Dockerfile
+  network_mode: host
+  ipc: host
+  init: true
+  restart: on-failure
+  stop_signal: SIGTERM
+  stop_grace_period: 5s
+  # DDS Security (deploy/security/README.md): the directory deploy/security/make-pki.sh made,
+  # ORCAMESH_SECURITY_DIR on the host, read-only at /run/secrets/orcamesh; every process takes
+  # its identity (<namespace>.<participant>) and permissions from it. ORCAMESH_INSECURE=1 runs
+  # without it, for development only (each process says so when it starts).
+  environment: &orcamesh-environment
+    ORCAMESH_SECURITY_DIR: /run/secrets/orcamesh
+    ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
+  volumes:
+    - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
+
+services:
+  discovery:
+    <<: *orcamesh-service
+    command:
+      - fastdds
+      - discovery
+      - -i
+      - "0"
+      - -l
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}
+      - -p
+      - ${ORCAMESH_DISCOVERY_PORT:-11811}
+    restart: always
+    # fast-discovery-server removes its shared-memory segments on SIGINT only: stopped with
+    # SIGTERM it leaves its port files and segment in /dev/shm (seen in the experiment runner's
+    # private /dev/shm, deploy/run-experiment-mesh.sh).
+    stop_signal: SIGINT
+
+  groundtruth_logger:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_groundtruth_logger
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    # One database per run, groundtruth_<utc>.db in the run folder (the logger refuses to
+    # overwrite one, so a restart starts a new file instead of failing).
+    working_dir: ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
+    volumes:
+      - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
+      - ${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}:${ORCAMESH_RUN_DIR:-/var/lib/orcamesh}
+    # Listed before the simulator: with no other order between them, both docker-compose and
+    # orcamesh_launch start it first, so the first motion-capture frames are recorded.
+    depends_on: [discovery]
+
+  sim:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_sim
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+      - --nice
+      - ${ORCAMESH_SIM_NICE:--5}
+      - --rt-priority
+      - ${ORCAMESH_SIM_RT_PRIORITY:-20}
+    # The world never waits for a CPU: the simulator runs ahead of the services under test on a
+    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
+    # ticks and use a few percent of a core), the rest of it at nice -5; both need CAP_SYS_NICE,
+    # and without it (or where the container runtime gives no real-time budget) the simulator
+    # says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
+    cap_add: [SYS_NICE]
+    depends_on: [discovery]
+
+  pilot_drone1:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone1
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone2:
+    <<: *orcamesh-service
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone2
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone3:
+    <<: *orcamesh-service
+    profiles: [four, eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone3
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone4:
+    <<: *orcamesh-service
+    profiles: [four, eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone4
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone5:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone5
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone6:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone6
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone7:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone7
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone8:
+    <<: *orcamesh-service
+    profiles: [eight]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone8
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  monitor:
+    <<: *orcamesh-service
+    # In a container there is no terminal: a plain-text report every few seconds goes to the
+    # container's log (docker-compose logs -f monitor). For the live view, run
+    # orcamesh_monitor on a terminal with the same discovery options.
+    command:
+      - /usr/local/bin/orcamesh_monitor
+      - --plain
+      - --period
+      - "5"
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]

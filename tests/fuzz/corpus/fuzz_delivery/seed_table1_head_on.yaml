@@ -1,0 +1,18 @@
+# Table I of the paper: 108 head-on trials, each sorted into reciprocal dance, one / both
+# non-cooperative or smooth collision avoidance, with collisions counted per behaviour.
+# Run: orcamesh_experiments deploy/scenarios/experiments/table1_head_on.yaml --out results
+experiment:
+  name: table1_head_on
+  kind: head_on
+  scenario: head_on.scenario.yaml
+  trials: 108
+  first_seed: 1
+  # The operators never line the drones up exactly: a few cm to a decimetre sideways and in
+  # height, and slightly different stick deflections.
+  start_offset_sigma_m: [0.1, 0.1, 0.05]
+  speed_sigma_mps: 0.05
+  stop_after_pass_s: 1.5
+scoring:
+  outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
+            min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
+  error_bins: {min_distance_m: 0.0, bin_width_m: 0.5, bin_count: 16}
