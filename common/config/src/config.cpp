@@ -160,6 +160,11 @@ void Node::reject_duplicate_keys(const YAML::Node& node, const std::string& path
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
+      // A complex key (`? [a, b]`) made as<std::string>() throw yaml-cpp's BadConversion, not a
+      // ConfigError (found by tests/fuzz/fuzz_mesh_config).
+      if (kv.first.IsMap() || kv.first.IsSequence()) {
+        throw ConfigError(source, path, "a key must be a plain value, not a map or a list");
+      }
       const std::string key = kv.first.as<std::string>();
       const std::string child = path.empty() ? key : path + "." + key;
       if (!seen.insert(key).second) throw ConfigError(source, child, "duplicated key");

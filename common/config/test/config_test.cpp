@@ -93,6 +93,19 @@ TEST(Config, AFolderIsRefusedAsAFileNamingIt) {
   }
 }
 
+TEST(Config, AKeyThatIsAListOrAMapIsAConfigErrorNamingItsParent) {
+  // Regression (tests/fuzz, fuzz_mesh_config): yaml-cpp's BadConversion escaped instead.
+  for (const char* text : {"mesh:\n  ? [a, b]\n  : 1\n", "mesh:\n  ? {a: 1}\n  : 1\n"}) {
+    try {
+      (void)Node::parse(text, "m.yaml");
+      FAIL() << "expected ConfigError for " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "mesh");
+      EXPECT_NE(std::string(e.what()).find("a key must be a plain value"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Config, DuplicatedKeyIsRejectedNamingIt) {
   try {
     (void)Node::parse("drones:\n  - id: 1\n    id: 2\n", "d.yaml");
