@@ -93,6 +93,11 @@ YAML::Node interpolate_tree(const YAML::Node& node, const VariableMap& vars, std
       }
     }
     for (const auto& kv : node) {
+      // A complex key (`? [a, b]`) would make as<std::string>() throw yaml-cpp's BadConversion
+      // (found by tests/fuzz/fuzz_compose).
+      if (kv.first.IsMap() || kv.first.IsSequence())
+        throw ComposeError(source + ": " + (path.empty() ? std::string("top level") : path) +
+                           ": a key must be a plain value, not a map or a list");
       const std::string key = kv.first.as<std::string>();
       if (key == "<<") continue;
       // Extension fields are templates for anchors; they are not interpolated (compose

@@ -179,6 +179,17 @@ TEST(ParseCompose, UnknownServiceKeyIsRejectedWithItsPath) {
   }
 }
 
+TEST(ParseCompose, AKeyThatIsAListIsAComposeErrorWithItsPath) {
+  // Regression (tests/fuzz, fuzz_compose): yaml-cpp's BadConversion escaped instead.
+  try {
+    (void)parse_compose("services:\n  ? [a, b]\n  : {command: [x]}\n", "c.yaml", {});
+    FAIL() << "expected ComposeError";
+  } catch (const ComposeError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("c.yaml: services: a key must be a plain value"), std::string::npos) << what;
+  }
+}
+
 TEST(ParseCompose, BadRestartPolicyAndHealthConditionAreRejected) {
   EXPECT_THROW((void)parse_compose("services:\n  a:\n    command: [x]\n    restart: maybe\n", "c", {}),
                config::ConfigError);

@@ -1,0 +1,3 @@
+services:
+  ? [a, b]
+  : {command: x}
