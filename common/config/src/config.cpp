@@ -157,24 +157,30 @@ void Node::check_read(const YAML::Node& node, const std::string& path) const {
 
 void Node::reject_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
   // yaml-cpp keeps the first of two equal keys silently; a second `seed:` must not be ignored.
-  if (node.IsMap()) {
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      // A complex key (`? [a, b]`) made as<std::string>() throw yaml-cpp's BadConversion, not a
-      // ConfigError (found by tests/fuzz/fuzz_mesh_config).
-      if (kv.first.IsMap() || kv.first.IsSequence()) {
-        throw ConfigError(source, path, "a key must be a plain value, not a map or a list");
+  // Depth is bounded: no orcamesh file nests 64 levels, and an alias inside its own anchor
+  // (`a: &x {b: *x}`) is a cycle in yaml-cpp's tree that overflowed the stack here (found by
+  // tests/fuzz/fuzz_mesh_config). Every later walk of the tree runs after this one.
+  constexpr int kMaxDepth = 64;
+  auto walk = [&source](auto&& self, const YAML::Node& n, const std::string& at, int depth) -> void {
+    if (depth > kMaxDepth) throw ConfigError(source, at, "nested more than 64 levels deep (an alias inside itself?)");
+    if (n.IsMap()) {
+      std::set<std::string> seen;
+      for (const auto& kv : n) {
+        // A complex key (`? [a, b]`) made as<std::string>() throw yaml-cpp's BadConversion, not
+        // a ConfigError (found by tests/fuzz/fuzz_mesh_config).
+        if (kv.first.IsMap() || kv.first.IsSequence()) {
+          throw ConfigError(source, at, "a key must be a plain value, not a map or a list");
+        }
+        const std::string key = kv.first.as<std::string>();
+        const std::string child = at.empty() ? key : at + "." + key;
+        if (!seen.insert(key).second) throw ConfigError(source, child, "duplicated key");
+        self(self, kv.second, child, depth + 1);
       }
-      const std::string key = kv.first.as<std::string>();
-      const std::string child = path.empty() ? key : path + "." + key;
-      if (!seen.insert(key).second) throw ConfigError(source, child, "duplicated key");
-      reject_duplicate_keys(kv.second, child, source);
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) self(self, n[i], at + "[" + std::to_string(i) + "]", depth + 1);
     }
-  } else if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      reject_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source);
-    }
-  }
+  };
+  walk(walk, node, path, 0);
 }
 
 void Node::reject_unknown_keys() const { check_read(node_, path_); }

@@ -106,6 +106,16 @@ TEST(Config, AKeyThatIsAListOrAMapIsAConfigErrorNamingItsParent) {
   }
 }
 
+TEST(Config, AnAliasInsideItsOwnAnchorIsAConfigErrorNotAStackOverflow) {
+  // Regression (tests/fuzz, fuzz_mesh_config): the cycle yaml-cpp builds recursed forever.
+  try {
+    (void)Node::parse("mesh: &x\n  b: *x\n", "m.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested more than 64 levels deep"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, DuplicatedKeyIsRejectedNamingIt) {
   try {
     (void)Node::parse("drones:\n  - id: 1\n    id: 2\n", "d.yaml");
