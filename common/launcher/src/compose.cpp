@@ -58,7 +58,10 @@ const std::set<std::string>& top_level_container_keys() {
 bool is_extension(const std::string& key) { return key.rfind("x-", 0) == 0; }
 
 YAML::Node interpolate_tree(const YAML::Node& node, const VariableMap& vars, std::set<std::string>* unset,
-                            const std::string& source, const std::string& path) {
+                            const std::string& source, const std::string& path, int depth = 0) {
+  // An alias inside its own anchor (`a: &x {b: *x}`) is a cycle in yaml-cpp's tree: bounded
+  // here (it overflowed the stack; found by tests/fuzz/fuzz_compose). No compose file nests 64.
+  if (depth > 64) throw ComposeError(source + ": " + path + ": nested more than 64 levels deep (an alias inside itself?)");
   if (node.IsScalar()) {
     try {
       // Keep the tag (quoted scalars stay strings) by building a fresh scalar node.
@@ -71,7 +74,7 @@ YAML::Node interpolate_tree(const YAML::Node& node, const VariableMap& vars, std
   if (node.IsSequence()) {
     YAML::Node out(YAML::NodeType::Sequence);
     for (std::size_t i = 0; i < node.size(); ++i)
-      out.push_back(interpolate_tree(node[i], vars, unset, source, path + "[" + std::to_string(i) + "]"));
+      out.push_back(interpolate_tree(node[i], vars, unset, source, path + "[" + std::to_string(i) + "]", depth + 1));
     return out;
   }
   if (node.IsMap()) {
@@ -88,7 +91,7 @@ YAML::Node interpolate_tree(const YAML::Node& node, const VariableMap& vars, std
       else throw ComposeError(source + ": " + path + ".<<: a merge key needs a map or a list of maps");
       for (auto it = sources.rbegin(); it != sources.rend(); ++it) {
         if (!it->IsMap()) throw ComposeError(source + ": " + path + ".<<: a merge key needs maps");
-        const YAML::Node merged = interpolate_tree(*it, vars, unset, source, path);
+        const YAML::Node merged = interpolate_tree(*it, vars, unset, source, path, depth + 1);
         for (const auto& kv : merged) out[kv.first.as<std::string>()] = kv.second;
       }
     }
@@ -103,7 +106,7 @@ YAML::Node interpolate_tree(const YAML::Node& node, const VariableMap& vars, std
       // Extension fields are templates for anchors; they are not interpolated (compose
       // interpolates them too, but nothing reads them, so an error there would be spurious).
       if (is_extension(key)) continue;
-      out[key] = interpolate_tree(kv.second, vars, unset, source, path.empty() ? key : path + "." + key);
+      out[key] = interpolate_tree(kv.second, vars, unset, source, path.empty() ? key : path + "." + key, depth + 1);
     }
     return out;
   }

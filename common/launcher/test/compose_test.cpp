@@ -190,6 +190,12 @@ TEST(ParseCompose, AKeyThatIsAListIsAComposeErrorWithItsPath) {
   }
 }
 
+TEST(ParseCompose, AnAliasInsideItsOwnAnchorIsAComposeErrorNotAStackOverflow) {
+  // Regression (tests/fuzz, fuzz_compose): the cycle yaml-cpp builds recursed forever.
+  EXPECT_THROW((void)parse_compose("services:\n  a: &x\n    command: [x]\n    x-self: *x\n    b: *x\n", "c.yaml", {}),
+               ComposeError);
+}
+
 TEST(ParseCompose, BadRestartPolicyAndHealthConditionAreRejected) {
   EXPECT_THROW((void)parse_compose("services:\n  a:\n    command: [x]\n    restart: maybe\n", "c", {}),
                config::ConfigError);

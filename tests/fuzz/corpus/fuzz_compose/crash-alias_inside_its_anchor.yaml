@@ -1,0 +1,4 @@
+services:
+  a: &x
+    command: [x]
+    b: *x
