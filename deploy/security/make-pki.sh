@@ -5,7 +5,7 @@
 # AES-GCM-GMAC); see deploy/security/README.md for the rules and the layout.
 #
 #   deploy/security/make-pki.sh DIR [--drones drone1,drone2,...] [--days N]
-#       [--identity NAME --publish T1,T2 --subscribe T3 [--expired]]...
+#       [--protection encrypt|sign] [--identity NAME --publish T1,T2 --subscribe T3 [--expired]]...
 #
 # DIR/ca/{key.pem,cert.pem}                 the CA (identities and permissions)
 # DIR/governance.xml, DIR/governance.p7s    domain rules (the .p7s is what DDS reads)
@@ -32,11 +32,13 @@ case "$1" in -h|--help) usage ;; esac
 dir=$1; shift
 drones=drone1,drone2
 days=365
+protection=encrypt
 declare -a extra_names=() extra_pub=() extra_sub=() extra_expired=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --drones) drones=${2:?--drones needs a list}; shift 2 ;;
     --days) days=${2:?--days needs a number}; shift 2 ;;
+    --protection) protection=${2:?--protection needs encrypt or sign}; shift 2 ;;
     --identity) extra_names+=("${2:?--identity needs a name}"); extra_pub+=(""); extra_sub+=(""); extra_expired+=(0); shift 2 ;;
     --publish|--subscribe|--expired)
       [ ${#extra_names[@]} -gt 0 ] || { echo "make-pki.sh: $1 must follow --identity NAME" >&2; exit 2; }
@@ -50,6 +52,7 @@ while [ $# -gt 0 ]; do
     *) echo "make-pki.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
+[[ "$protection" =~ ^(encrypt|sign)$ ]] || { echo "make-pki.sh: --protection must be encrypt or sign, got '$protection'" >&2; exit 2; }
 [[ "$days" =~ ^[1-9][0-9]*$ ]] || { echo "make-pki.sh: --days must be a positive integer, got '$days'" >&2; exit 2; }
 name_re='^[a-z][a-z0-9_]*\.[a-z0-9_]+$'
 topic_re='^[][A-Za-z0-9_/*?.-]+$'
@@ -157,6 +160,7 @@ sign() {  # file.xml -> file.p7s (S/MIME, signed by the CA, as Fast DDS reads it
 #   sensors, truth and reports (camera/image, camera_info, odometry, mocap, status, stats):
 #     submessage signed (GMAC) only: unforgeable, not confidential (the image is 230 KB at
 #     30 Hz per drone; encrypting it buys nothing the camera does not already show).
+#   --protection sign: the commands and estimates are signed only, like the rest.
 rule() {  # expression metadata data
   cat <<EOF
         <topic_rule>
@@ -188,7 +192,9 @@ EOF
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
 EOF
-  for t in cmd_velocity preferred_velocity relative_states detections; do rule "rt/*/$t" SIGN ENCRYPT; done
+  control_data=ENCRYPT
+  [ "$protection" = sign ] && control_data=NONE  # --protection sign: every topic signed, none encrypted
+  for t in cmd_velocity preferred_velocity relative_states detections; do rule "rt/*/$t" SIGN "$control_data"; done
   rule "rt/*" SIGN NONE
   rule "*" SIGN NONE
   cat <<EOF

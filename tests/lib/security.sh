@@ -8,7 +8,8 @@
 # sets ORCAMESH_SECURITY_LAUNCH_ARGS: the orcamesh_launch arguments that put DIR where the
 # compose files have it (/run/secrets/orcamesh). With ORCAMESH_INSECURE=1 in the environment
 # the run is insecure on purpose: nothing is made, the arguments are empty, and every process
-# says so when it starts.
+# says so when it starts. ORCAMESH_SECURITY_PROTECTION=sign makes every topic signed only (the
+# benches' middle setting; default encrypt: commands and estimates encrypted).
 ORCAMESH_SECURITY_LAUNCH_ARGS=""
 
 orcamesh_security_for_run() {
@@ -21,7 +22,8 @@ orcamesh_security_for_run() {
   local repo drones
   repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
   drones=$(IFS=,; echo "$*")
-  bash "$repo/deploy/security/make-pki.sh" "$dir" --drones "$drones" >/dev/null || {
+  bash "$repo/deploy/security/make-pki.sh" "$dir" --drones "$drones" \
+    --protection "${ORCAMESH_SECURITY_PROTECTION:-encrypt}" >/dev/null || {
     echo "FAIL: deploy/security/make-pki.sh $dir --drones $drones" >&2
     return 1
   }
