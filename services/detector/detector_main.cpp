@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "orcamesh_detector: %s\n", e.what());
+    spdlog::error("orcamesh_detector: {}", e.what());
     return 1;
   }
 }

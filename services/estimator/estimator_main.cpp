@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "orcamesh_estimator: %s\n", e.what());
+    spdlog::error("orcamesh_estimator: {}", e.what());
     return 1;
   }
 }

@@ -13,7 +13,7 @@
 
 #include "orcamesh/mesh/topics.hpp"
 
-#include <spdlog/spdlog.h>
+#include "log.hpp"
 
 namespace orcamesh::mesh {
 
@@ -329,7 +329,7 @@ MeshConfig MeshOptions::resolve() {
   }
   insecure_resolved_ = insecure;
   if (insecure) {
-    spdlog::warn(
+    detail::log().warn(
         "INSECURE: DDS Security is off (--insecure, for development only): any participant that can reach this "
         "process can read its topics and command it");
   }

@@ -1,7 +1,7 @@
 // The only translation unit of the project that talks to Fast DDS entities.
 #include "orcamesh/mesh/participant.hpp"
 
-#include <spdlog/spdlog.h>
+#include "log.hpp"
 
 #include <fastdds/dds/core/policy/ParameterTypes.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -761,7 +761,7 @@ Participant::Participant(const MeshConfig& config, const std::string& name)
       !config.security.may_publish(impl_->identity, stats_topic)) {
     // Pilots, the logger and the monitor may write nothing but their own topics
     // (deploy/security/make-pki.sh): their permissions leave out mesh/stats.
-    spdlog::info("{}: no {} report (identity '{}' may not write it)", impl_->full_name, stats_topic, impl_->identity);
+    detail::log().info("{}: no {} report (identity '{}' may not write it)", impl_->full_name, stats_topic, impl_->identity);
   } else if (config.stats_period_s > 0.0) {
     try {
       stats_publisher_ = std::make_unique<detail::StatsPublisher>(*this, config.stats_period_s);
@@ -769,11 +769,11 @@ Participant::Participant(const MeshConfig& config, const std::string& name)
       // Pilots, the logger and the monitor may write nothing but their own topics
       // (deploy/security/make-pki.sh): their permissions leave out mesh/stats.
       if (impl_->identity.empty()) throw;
-      spdlog::warn("{}: no {} report (DDS refused its writer)", impl_->full_name, stats_topic);
+      detail::log().warn("{}: no {} report (DDS refused its writer)", impl_->full_name, stats_topic);
     }
   }
   if (!impl_->identity.empty()) {
-    spdlog::info("{}: DDS Security on, identity '{}' ({})", impl_->full_name, impl_->identity, config.security.dir);
+    detail::log().info("{}: DDS Security on, identity '{}' ({})", impl_->full_name, impl_->identity, config.security.dir);
   }
 }
 
