@@ -58,6 +58,6 @@ if(NOT ORCAMESH_CORES_ONLY)
   add_subdirectory(services)
   add_subdirectory(tests)
 endif()
-if(ORCAMESH_FUZZ)
-  add_subdirectory(tests/fuzz)
+if(ORCAMESH_FUZZ OR (ORCAMESH_BUILD_TESTS AND NOT ORCAMESH_CORES_ONLY))
+  add_subdirectory(tests/fuzz)  # libFuzzer harnesses; in the normal build, corpus replays
 endif()

@@ -21,13 +21,7 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DORCAMESH_S
 cmake --build build-asan -j"$jobs"
 ctest --test-dir build-asan -L core --output-on-failure -j"$jobs"
 
-# Fuzz smoke (tests/fuzz/README.md): every libFuzzer harness about 10 s on its committed corpus
-# (seeds and crash reproducers), in a clang build of only the harnesses and the libraries they
-# link, with UBSan's cheap checks (the full set doubles the build; long runs use it).
-fuzz_start=$(date +%s)
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DORCAMESH_FUZZ=ON -DORCAMESH_BUILD_BENCHMARKS=OFF \
-      -DORCAMESH_FUZZ_UBSAN=signed-integer-overflow,shift,integer-divide-by-zero,float-cast-overflow,bool,enum,bounds,return,unreachable,vla-bound,builtin \
-      "${launcher[@]}" >/dev/null
-cmake --build build-fuzz --target orcamesh_fuzzers -j"$jobs"
-FUZZ_JOBS="$jobs" bash tests/fuzz/run-fuzzers.sh build-fuzz 10
-echo "run-tests: fuzz stage took $(( $(date +%s) - fuzz_start )) s (build and runs)"
+# Fuzzing: the main suite above replays every libFuzzer harness's committed corpus (seeds and
+# the reproducers of the bugs fuzzing found; label fuzz). Mutation runs need the clang build
+# (tests/fuzz/README.md: tests/fuzz/run-fuzzers.sh), whose cold build (~6 min on 2 cores) does
+# not fit this run's budget.

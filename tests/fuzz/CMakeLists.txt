@@ -8,12 +8,22 @@
 #   files: fuzz_scenario fuzz_drone_setup fuzz_experiment fuzz_delivery fuzz_mesh_config
 #          fuzz_compose fuzz_interpolate fuzz_env_file
 
+# Without ORCAMESH_FUZZ (the normal build) each harness is linked with replay_main.cpp instead
+# of libFuzzer, and CTest runs it on its committed corpus (label fuzz): every seed and every
+# bug's reproducer, in every CI run, at the cost of compiling the harnesses alone.
 set(orcamesh_fuzzers "")
 function(orcamesh_fuzzer name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
-  add_executable(${name} ${name}.cpp)
+  if(ORCAMESH_FUZZ)
+    add_executable(${name} ${name}.cpp)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${name} ${name}.cpp replay_main.cpp)
+    add_test(NAME fuzz.${name}_replays_its_committed_corpus
+             COMMAND ${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    set_tests_properties(fuzz.${name}_replays_its_committed_corpus PROPERTIES LABELS "fuzz" TIMEOUT 120)
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   orcamesh_warnings(${name})
   set(orcamesh_fuzzers ${orcamesh_fuzzers} ${name} PARENT_SCOPE)
 endfunction()
@@ -35,6 +45,10 @@ orcamesh_fuzzer(fuzz_compose DEPS orcamesh::launcher)
 target_compile_definitions(fuzz_compose PRIVATE ORCAMESH_COMPOSE_DIR="${PROJECT_SOURCE_DIR}/deploy/compose")
 orcamesh_fuzzer(fuzz_interpolate DEPS orcamesh::launcher)
 orcamesh_fuzzer(fuzz_env_file DEPS orcamesh::launcher)
+
+if(NOT ORCAMESH_FUZZ)
+  return()
+endif()
 
 # The message seeds' writer (tests/fuzz/make-seeds.sh; not a fuzzer).
 add_executable(fuzz_make_wire_seeds make_wire_seeds.cpp ${PROJECT_SOURCE_DIR}/common/mesh/test/sample_messages.cpp)
