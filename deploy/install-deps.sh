@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package orcamesh needs to build, test, deploy and plot.
 # Idempotent: when everything is present it prints nothing and exits 0.
-# Works as root or, for another user, through sudo.
+# Works as root or, for another user, through sudo. --fuzz also installs clang and its
+# libFuzzer runtime, for the mutation runs of tests/fuzz (CI replays the corpus with GCC).
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config ccache git
-  clang libclang-rt-14-dev
   libeigen3-dev libopencv-dev libapriltag-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev sqlite3
@@ -16,6 +16,8 @@ packages=(
   docker-compose
   python3 python3-matplotlib python3-numpy python3-yaml
 )
+
+[ "${1:-}" = --fuzz ] && packages+=(clang libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do
