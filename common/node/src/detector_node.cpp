@@ -67,7 +67,9 @@ CameraInfoCheck DetectorNode::on_camera_info(const std::optional<vision::CameraM
   for (const auto& seen : mismatches_seen_) {
     if (same_report(seen, received)) return CameraInfoCheck::kKnownMismatch;
   }
-  mismatches_seen_.push_back(received);
+  // Remembered only to log each kind once: a peer sending ever-new camera_infos must not grow
+  // memory or the scan; past the bound every mismatch is logged as new (still counted).
+  if (mismatches_seen_.size() < kMaxRememberedMismatches) mismatches_seen_.push_back(received);
   return CameraInfoCheck::kNewMismatch;
 }
 

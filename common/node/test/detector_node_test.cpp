@@ -83,5 +83,20 @@ TEST(DetectorNode, GivenCameraInfoThatDiffersThenReportedOnceKeptCountedAndNever
   EXPECT_EQ(node.detector().params().camera.fx_px, same.fx_px);
 }
 
+TEST(DetectorNode, GivenEverNewCameraInfosThenTheRememberedKindsStayBoundedAndEachIsCounted) {
+  DetectorNode node(params());
+  vision::CameraModel other = params().core.camera;
+  for (int i = 0; i < 1000; ++i) {
+    other.fx_px = params().core.camera.fx_px + 1.0 + i;  // a hostile peer: every one different
+    EXPECT_EQ(node.on_camera_info(other), CameraInfoCheck::kNewMismatch);
+  }
+  EXPECT_EQ(node.counters().camera_info_mismatches, 1000u);
+  // The first kinds are still recognised; past the bound nothing more is kept.
+  other.fx_px = params().core.camera.fx_px + 1.0;
+  EXPECT_EQ(node.on_camera_info(other), CameraInfoCheck::kKnownMismatch);
+  other.fx_px = params().core.camera.fx_px + 1.0 + 500;
+  EXPECT_EQ(node.on_camera_info(other), CameraInfoCheck::kNewMismatch);
+}
+
 }  // namespace
 }  // namespace orcamesh::node

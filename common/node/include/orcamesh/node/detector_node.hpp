@@ -77,7 +77,8 @@ class DetectorNode {
   vision::TagDetector detector_;
   DetectorNodeCounters counters_;
   std::optional<double> last_stamp_s_;
-  std::vector<std::optional<vision::CameraModel>> mismatches_seen_;
+  static constexpr std::size_t kMaxRememberedMismatches = 16;
+  std::vector<std::optional<vision::CameraModel>> mismatches_seen_;  // at most 16 kinds
 };
 
 }  // namespace orcamesh::node
