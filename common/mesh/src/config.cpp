@@ -308,20 +308,16 @@ MeshConfig MeshOptions::resolve() {
   if (super_client_) c.discovery_super_client = true;
   if (!transport_.empty()) c.transport = parse_transport_mode(transport_);
   if (!qos_file_.empty()) c.qos_file = qos_file_;
-  bool insecure = insecure_;
+  bool file_insecure = false;
   if (file_) {
-    if (auto section = file_->optional_child("mesh")) insecure = insecure || section->get_or<bool>("insecure", false);
+    if (auto section = file_->optional_child("mesh")) file_insecure = section->get_or<bool>("insecure", false);
   }
   if (!security_dir_.empty()) c.security.dir = security_dir_;
   if (!identity_.empty()) c.security.identity = identity_;
-  if (insecure) {
-    if (!security_dir_.empty() && !insecure_) {
-      // A file's insecure: true does not beat an explicit --security / $ORCAMESH_SECURITY_DIR.
-      insecure = false;
-    } else {
-      c.security.dir.clear();
-    }
-  }
+  // Precedence: --insecure ($ORCAMESH_INSECURE), then --security ($ORCAMESH_SECURITY_DIR), then
+  // the file's mesh.insecure, then its mesh.security.dir.
+  const bool insecure = insecure_ || (security_dir_.empty() && file_insecure);
+  if (insecure) c.security.dir.clear();
   if (!insecure && !c.security.enabled()) {
     bad("security",
         "DDS Security is on by default: give --security DIR (or $ORCAMESH_SECURITY_DIR; make DIR with "
