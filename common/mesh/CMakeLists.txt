@@ -10,6 +10,7 @@ orcamesh_library(mesh
     src/discovery.cpp
     src/participant.cpp
     src/realtime.cpp
+    src/reception.cpp
     src/shutdown.cpp
     src/time.cpp
     src/topics.cpp

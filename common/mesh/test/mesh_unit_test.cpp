@@ -349,6 +349,50 @@ TEST_F(Validation, DetectionsRelativeStatesStatusMocapDefects_Rejected) {
   EXPECT_NE(mesh::check(m, mesh::ValidationContext{"world"}), std::nullopt);
 }
 
+// ---- reception -------------------------------------------------------------------------------
+TEST(StampGuard, StampsWithinTheBoundsPass_AheadOlderOrTheLargestStampAreRefusedWithTheReason) {
+  double now = 1000.0;
+  auto guard = mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(0.5, 1.0, [&now] { return now; });
+  auto at = [](double s) {
+    auto m = t::twist(1);
+    m.header().stamp(mesh::from_seconds(s));
+    return m;
+  };
+  EXPECT_EQ(guard(at(1000.4)), std::nullopt);
+  EXPECT_EQ(guard(at(999.1)), std::nullopt);
+  ASSERT_NE(guard(at(1060.0)), std::nullopt);
+  EXPECT_NE(guard(at(1060.0))->find("ahead"), std::string::npos) << *guard(at(1060.0));
+  ASSERT_NE(guard(at(998.0)), std::nullopt);
+  EXPECT_NE(guard(at(998.0))->find("behind"), std::string::npos);
+  auto far = t::twist(1);
+  far.header().stamp().sec(std::numeric_limits<std::int32_t>::max());
+  far.header().stamp().nanosec(999999999u);
+  EXPECT_NE(guard(far), std::nullopt);
+  now = 1060.0;  // the guard reads the receiver's clock at each call
+  EXPECT_EQ(guard(at(1060.0)), std::nullopt);
+}
+
+TEST(StampGuard, WithoutAnAgeBoundOldStampsPass_BadBoundsThrow) {
+  auto guard = mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(0.5, std::numeric_limits<double>::infinity(),
+                                                                  [] { return 1000.0; });
+  auto old = t::twist(1);
+  old.header().stamp(mesh::from_seconds(1.0));
+  EXPECT_EQ(guard(old), std::nullopt);
+  EXPECT_THROW(mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(kNaN), std::invalid_argument);
+  EXPECT_THROW(mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(-1.0), std::invalid_argument);
+  EXPECT_THROW(mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(0.5, kNaN), std::invalid_argument);
+}
+
+TEST(RejectedSamples, SumsTheReadersRefusalsOnly) {
+  std::vector<mesh::EndpointStats> e(3);
+  e[0].rejected = 4;
+  e[1].rejected = 7;
+  e[2].is_writer = true;
+  e[2].rejected = 100;  // never set for a writer; not counted if it were
+  EXPECT_EQ(mesh::rejected_samples(e), 11u);
+  EXPECT_EQ(mesh::rejected_samples({}), 0u);
+}
+
 // ---- hand-over -------------------------------------------------------------------------------
 TEST(Latest, KeepsOnlyTheNewestAndCountsOverwrites) {
   mesh::Latest<int> slot;

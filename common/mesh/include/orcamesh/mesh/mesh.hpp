@@ -52,6 +52,7 @@
 #include "orcamesh/mesh/messages.hpp"
 #include "orcamesh/mesh/participant.hpp"
 #include "orcamesh/mesh/realtime.hpp"
+#include "orcamesh/mesh/reception.hpp"
 #include "orcamesh/mesh/shutdown.hpp"
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"
