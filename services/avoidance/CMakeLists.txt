@@ -9,7 +9,7 @@ install(TARGETS avoidance_service RUNTIME DESTINATION bin)
 
 orcamesh_test(avoidance_dds_test
   SOURCES test/avoidance_dds_test.cpp
-  DEPS orcamesh::mesh
+  DEPS orcamesh::test_peer
   LABELS mesh
   # The service under test runs without DDS Security, like the test's own participants
   # (security: security_dds_test, and every flight).

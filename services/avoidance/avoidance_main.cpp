@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
     line.add("refused_decode", static_cast<double>(refused)).add("commands_written", static_cast<double>(commands));
     line.add("status_written", static_cast<double>(statuses)).add("write_failures", static_cast<double>(write_failures));
     line.add("inbox_dropped", static_cast<double>(inbox.dropped()));
+    line.add("rejected_samples", static_cast<double>(mesh::rejected_samples(participant.stats())));
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {

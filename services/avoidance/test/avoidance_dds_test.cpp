@@ -1,17 +1,8 @@
 // orcamesh_avoidance over real DDS (localhost mode, a private domain): a peer plays the pilot,
 // the flight controller's odometry and the estimator, and reads what the service commands.
 // Each failsafe of avoidance_main.cpp is checked from the commands' own stamps.
-#include <signal.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
-#include <climits>
-#include <fstream>
-#include <regex>
-#include <sstream>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -23,10 +14,13 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-
-extern char** environ;
+#include "orcamesh/test_peer/dds_domain.hpp"
+#include "orcamesh/test_peer/hostile.hpp"
+#include "orcamesh/test_peer/received.hpp"
+#include "orcamesh/test_peer/service_process.hpp"
 
 namespace mesh = orcamesh::mesh;
+namespace peer = orcamesh::test_peer;
 
 namespace {
 
@@ -36,8 +30,8 @@ using RelT = orcamesh_msgs::msg::RelativeStatesPubSubType;
 using StatusT = orcamesh_msgs::msg::AvoidanceStatusPubSubType;
 
 struct Cmd {
-  double stamp_s;
-  double x, y, z;
+  double stamp_s = 0.0;
+  double x = 0.0, y = 0.0, z = 0.0;
 };
 
 /// What the peer publishes each 1/30 s.
@@ -48,8 +42,7 @@ struct Script {
   std::atomic<bool> coasting{false};     // ... reported as coasting (out of view)
   std::atomic<bool> nan_preferred{false};
   std::atomic<bool> nan_relative{false};
-  /// Hostile samples to send once, before the next genuine ones: each input stamped
-  /// {INT32_MAX, 999999999}, then a burst of `ahead_burst` stamped 60 s ahead.
+  /// Hostile samples to send once, before the next genuine ones (send_hostile).
   std::atomic<bool> hostile{false};
   int ahead_burst = 20;
 };
@@ -57,24 +50,12 @@ struct Script {
 class AvoidanceOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 150 + static_cast<int>(getpid() % 80);
-    const std::string domain = std::to_string(domain_);
-    std::vector<std::string> args = {ORCAMESH_AVOIDANCE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone", "drone1",
-                                     "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    // The service's stdout (its counters line) to a file of this test.
-    stdout_path_ = "/tmp/avoidance_dds_test_" + std::to_string(getpid()) + ".out";
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, stdout_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const int spawned = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    ASSERT_EQ(spawned, 0);
+    const std::string domain = std::to_string(domain_.id());
+    service_.emplace(std::vector<std::string>{ORCAMESH_AVOIDANCE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
+                                              "drone1", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
 
     mesh::MeshConfig cfg;
-    cfg.domain_id = domain_;
+    cfg.domain_id = domain_.id();
     cfg.drone = "drone1";
     cfg.qos_file = ORCAMESH_QOS_FILE;
     cfg.stats_period_s = 0.0;
@@ -84,9 +65,8 @@ class AvoidanceOverDds : public ::testing::Test {
     rel_ = peer_->make_writer<RelT>(mesh::topics::relative_states, mesh::QosKind::control);
     mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
     h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      cmds_.push_back({mesh::to_seconds(t.header().stamp()), t.twist().linear().x(), t.twist().linear().y(),
-                       t.twist().linear().z()});
+      const double stamp = mesh::to_seconds(t.header().stamp());
+      cmds_.add(stamp, {stamp, t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z()});
     };
     cmd_ = peer_->make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h));
     mesh::ReaderHandlers<orcamesh_msgs::msg::AvoidanceStatus> sh;
@@ -95,142 +75,90 @@ class AvoidanceOverDds : public ::testing::Test {
       last_status_ = s;
     };
     status_ = peer_->make_reader<StatusT>(mesh::topics::avoidance_status, mesh::QosKind::status, std::move(sh));
-    publisher_ = std::thread([this] { publish_loop(); });
+    publisher_.emplace(1.0 / 30.0, [this] { publish(); });
   }
 
   void TearDown() override {
-    running_ = false;
-    if (publisher_.joinable()) publisher_.join();
+    publisher_.reset();
     stop_service();
-    std::remove(stdout_path_.c_str());
   }
 
   /// Stops the service (SIGTERM), expects a clean exit, returns its stdout.
   std::string stop_service() {
-    if (pid_ <= 0) return {};
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the service must exit cleanly on SIGTERM";
-    std::ifstream in(stdout_path_);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    const auto stopped = service_->stop();
+    EXPECT_TRUE(stopped.clean) << "the service must exit cleanly on SIGTERM";
+    return stopped.out;
   }
-  bool service_alive() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
 
-  /// One hostile round: every input once at {INT32_MAX, 999999999}, then a burst stamped 60 s
-  /// ahead (what a peer that owns no clock, or a malicious one, can send).
+  /// One hostile round: every input at each hostile stamp ({INT32_MAX, 999999999}, then a
+  /// burst 60 s ahead: what a peer that owns no clock, or a malicious one, can send), with
+  /// values no genuine sample has (an empty RelativeStates would erase the real neighbours).
   void send_hostile(double now) {
-    builtin_interfaces::msg::Time far;
-    far.sec(INT32_MAX);
-    far.nanosec(999999999);
-    auto odom = [&](const builtin_interfaces::msg::Time& t) {
-      nav_msgs::msg::Odometry o;
-      o.header().stamp(t);
-      o.header().frame_id("drone1/odom");
-      o.child_frame_id("drone1/base_link");
-      o.pose().pose().orientation().w(1.0);
-      o.twist().twist().linear().x(-2.0);
+    for (const auto& stamp : peer::hostile_stamps(now, script_.ahead_burst)) {
+      auto o = peer::hover_odometry("drone1", now, -2.0);
+      o.header().stamp(stamp);
       odom_.write(o);
-    };
-    auto pref = [&](const builtin_interfaces::msg::Time& t) {
-      geometry_msgs::msg::TwistStamped p;
-      p.header().stamp(t);
-      p.header().frame_id("world");
-      p.twist().linear().y(1.5);  // a velocity no genuine sample has
+      auto p = peer::velocity(now, 0.0, 1.5, 0.0);
+      p.header().stamp(stamp);
       pref_.write(p);
-    };
-    auto rel = [&](const builtin_interfaces::msg::Time& t) {
-      orcamesh_msgs::msg::RelativeStates r;  // empty: would erase the real neighbours
-      r.header().stamp(t);
+      orcamesh_msgs::msg::RelativeStates r;
+      r.header().stamp(stamp);
       r.header().frame_id("world");
       r.drone("drone1");
       rel_.write(r);
-    };
-    odom(far);
-    pref(far);
-    rel(far);
-    for (int i = 0; i < script_.ahead_burst; ++i) {
-      const auto ahead = mesh::from_seconds(now + 60.0 + 0.01 * i);
-      odom(ahead);
-      pref(ahead);
-      rel(ahead);
     }
   }
 
-  void publish_loop() {
-    auto next = std::chrono::steady_clock::now();
-    while (running_) {
-      const double now = mesh::wall_now_s();
-      if (script_.hostile.exchange(false)) {
-        send_hostile(now);
-        hostile_sent_s_ = mesh::wall_now_s();
+  /// Each 1/30 s on the publisher's thread: what the script says.
+  void publish() {
+    const double now = mesh::wall_now_s();
+    if (script_.hostile.exchange(false)) {
+      send_hostile(now);
+      hostile_sent_s_ = mesh::wall_now_s();
+    }
+    odom_.write(peer::hover_odometry("drone1", now, 0.7));
+    if (script_.pilot) {
+      pref_.write(peer::velocity(now, script_.nan_preferred ? std::nan("") : 0.7, 0.0, 0.0));
+      last_pref_stamp_ = now;
+    }
+    if (script_.estimator) {
+      orcamesh_msgs::msg::RelativeStates r;
+      r.header().stamp(mesh::from_seconds(now));
+      r.header().frame_id("world");
+      r.drone("drone1");
+      if (script_.neighbour) {
+        orcamesh_msgs::msg::RelativeState s;
+        s.other_drone("drone2");
+        s.other_tag_id(4);
+        s.p_rel_world().x(script_.nan_relative ? std::nan("") : 3.0);
+        s.p_rel_world().y(0.02);
+        s.v_rel_world().x(-1.4);
+        std::array<double, 36> cov{};
+        for (int k = 0; k < 6; ++k) cov[static_cast<std::size_t>(7 * k)] = 0.01;
+        s.covariance(cov);
+        s.tracked(!script_.coasting);
+        s.age_s(script_.coasting ? 0.5 : 0.0);
+        r.states().push_back(s);
       }
-      nav_msgs::msg::Odometry o;
-      o.header().stamp(mesh::from_seconds(now));
-      o.header().frame_id("drone1/odom");
-      o.child_frame_id("drone1/base_link");
-      o.pose().pose().orientation().w(1.0);
-      o.twist().twist().linear().x(0.7);
-      odom_.write(o);
-      if (script_.pilot) {
-        geometry_msgs::msg::TwistStamped p;
-        p.header().stamp(mesh::from_seconds(now));
-        p.header().frame_id("world");
-        p.twist().linear().x(script_.nan_preferred ? std::nan("") : 0.7);
-        pref_.write(p);
-        last_pref_stamp_ = now;
-      }
-      if (script_.estimator) {
-        orcamesh_msgs::msg::RelativeStates r;
-        r.header().stamp(mesh::from_seconds(now));
-        r.header().frame_id("world");
-        r.drone("drone1");
-        if (script_.neighbour) {
-          orcamesh_msgs::msg::RelativeState s;
-          s.other_drone("drone2");
-          s.other_tag_id(4);
-          s.p_rel_world().x(script_.nan_relative ? std::nan("") : 3.0);
-          s.p_rel_world().y(0.02);
-          s.v_rel_world().x(-1.4);
-          std::array<double, 36> cov{};
-          for (int k = 0; k < 6; ++k) cov[static_cast<std::size_t>(7 * k)] = 0.01;
-          s.covariance(cov);
-          s.tracked(!script_.coasting);
-          s.age_s(script_.coasting ? 0.5 : 0.0);
-          r.states().push_back(s);
-        }
-        rel_.write(r);
-        last_rel_stamp_ = now;
-      }
-      next += std::chrono::microseconds(33333);
-      std::this_thread::sleep_until(next);
+      rel_.write(r);
+      last_rel_stamp_ = now;
     }
   }
 
   /// Commands stamped after `t0`.
-  std::vector<Cmd> commands_since(double t0) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<Cmd> commands_since(double t0) const { return values(cmds_.since(t0)); }
+  /// Waits (bounded) until at least n commands stamped after t0 arrived.
+  std::vector<Cmd> wait_commands(double t0, std::size_t n, double max_wait_s = 10.0) const {
+    return values(cmds_.wait_since(t0, n, max_wait_s));
+  }
+  static std::vector<Cmd> values(const std::vector<std::pair<double, Cmd>>& stamped) {
     std::vector<Cmd> out;
-    for (const Cmd& c : cmds_)
-      if (c.stamp_s > t0) out.push_back(c);
+    for (const auto& [stamp, c] : stamped) out.push_back(c);
     return out;
   }
-  /// Waits (bounded) until at least n commands stamped after t0 arrived.
-  std::vector<Cmd> wait_commands(double t0, std::size_t n, double max_wait_s = 10.0) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_wait_s);
-    while (std::chrono::steady_clock::now() < until) {
-      auto c = commands_since(t0);
-      if (c.size() >= n) return c;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return commands_since(t0);
-  }
 
-  int domain_ = 0;
-  pid_t pid_ = -1;
+  peer::DomainLock domain_;
+  std::optional<peer::ServiceProcess> service_;
   std::optional<mesh::Participant> peer_;
   mesh::Writer<OdomT> odom_;
   mesh::Writer<TwistT> pref_;
@@ -238,15 +166,13 @@ class AvoidanceOverDds : public ::testing::Test {
   mesh::Reader<TwistT> cmd_;
   mesh::Reader<StatusT> status_;
   Script script_;
-  std::atomic<bool> running_{true};
   std::atomic<double> last_pref_stamp_{0.0};
   std::atomic<double> last_rel_stamp_{0.0};
   std::atomic<double> hostile_sent_s_{0.0};
-  std::string stdout_path_;
-  std::thread publisher_;
-  std::mutex mutex_;
-  std::vector<Cmd> cmds_;
+  peer::Received<Cmd> cmds_;
+  std::mutex mutex_;  // last_status_
   std::optional<orcamesh_msgs::msg::AvoidanceStatus> last_status_;
+  std::optional<peer::Ticker> publisher_;
 };
 
 bool is_hover(const Cmd& c) { return c.x == 0.0 && c.y == 0.0 && c.z == 0.0; }
@@ -342,7 +268,7 @@ TEST_F(AvoidanceOverDds, GivenFarFutureStampsThenServiceStaysUpCountsThemAndComm
   while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const double resumed = hostile_sent_s_;  // genuine samples follow at once, every 1/30 s
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_alive()) << "a far-future stamp stopped the service";
+  ASSERT_TRUE(service_->alive()) << "a far-future stamp stopped the service";
   const auto after = commands_since(resumed);
   ASSERT_FALSE(after.empty()) << "no command from genuine input after the hostile samples";
   // Commands carry their data's stamp: the first is from a genuine sample of the first 0.2 s
@@ -356,9 +282,9 @@ TEST_F(AvoidanceOverDds, GivenFarFutureStampsThenServiceStaysUpCountsThemAndComm
   }
   // Each hostile sample counted: 3 inputs x (1 + burst) dropped as ahead of the clock.
   const std::string out = stop_service();
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(dropped_stamp_ahead=(\d+))"))) << out;
-  EXPECT_GE(std::stoi(m[1]), 3 * (1 + script_.ahead_burst)) << out;
+  const auto c = peer::counters_of(out, "avoidance");
+  ASSERT_TRUE(c.has_value()) << out;
+  EXPECT_GE(c->get("dropped_stamp_ahead").value_or(-1), 3 * (1 + script_.ahead_burst)) << out;
 }
 
 }  // namespace
