@@ -9,7 +9,9 @@
 //                                         the drone its tag belongs to
 // The callback keeps only the newest image (a frame that arrives while one is detected replaces
 // the unread one: counted as images_overwritten); the worker decodes (wire::decode_grey) and
-// hands it to the node. Intrinsics: the scenario's camera, as the simulator renders and the
+// hands it to the node. Images the validator refuses (layout, sizes beyond 4096 px or 64 MiB)
+// or stamped beyond the node's bounds, and camera_info stamped ahead, are refused at reception
+// (mesh::stamp_guard), so they never displace a genuine image: rejected_samples counts them. Intrinsics: the scenario's camera, as the simulator renders and the
 // estimator and the runner assume; a camera_info that differs is counted and logged once per
 // camera, never applied. Final line: node::CountersLine (counters.hpp).
 #include <algorithm>
@@ -81,9 +83,15 @@ int main(int argc, char** argv) {
     if (!video) {
       mesh::ReaderHandlers<sensor_msgs::msg::Image> hi;
       hi.on_sample = [&](const sensor_msgs::msg::Image& m, const mesh::SampleMeta&) { image_slot.put(m); };
+      // The node's stamp bounds, at reception too: an image stamped ahead or too old never
+      // displaces a genuine one from the latest-only slot (the node judges again at the take).
+      hi.validate = mesh::stamp_guard<sensor_msgs::msg::Image>(params.detector.timing.max_stamp_ahead_s,
+                                                               params.detector.max_image_age_s);
       image_r = participant.make_reader<sensor_msgs::msg::ImagePubSubType>(mesh::topics::camera_image, mesh::QosKind::sensor, std::move(hi));
       mesh::ReaderHandlers<sensor_msgs::msg::CameraInfo> hc;
       hc.on_sample = [&](const sensor_msgs::msg::CameraInfo& m, const mesh::SampleMeta&) { info_slot.put(m); };
+      // Latched (a late joiner gets an old one): only stamps ahead are refused.
+      hc.validate = mesh::stamp_guard<sensor_msgs::msg::CameraInfo>(params.detector.timing.max_stamp_ahead_s);
       info_r = participant.make_reader<sensor_msgs::msg::CameraInfoPubSubType>(mesh::topics::camera_info, mesh::QosKind::status, std::move(hc));
     }
     spdlog::info("detector[{}]: up ({}), source {}, {}, decimate {}, full-frame period {}, camera {}x{} fx={:.3f} px",
@@ -140,6 +148,7 @@ int main(int argc, char** argv) {
     line.add("images_overwritten", static_cast<double>(image_slot.overwritten()));
     line.add("refused_decode", static_cast<double>(refused)).add("written", static_cast<double>(written));
     line.add("write_failures", static_cast<double>(write_failures));
+    line.add("rejected_samples", static_cast<double>(mesh::rejected_samples(participant.stats())));
     line.add("median_detect_ms", detect_ms.empty() ? -1.0 : detect_ms[detect_ms.size() / 2]);
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;
