@@ -34,6 +34,8 @@
 #   ORCAMESH_SIM_NICE          the simulator's nice value, default -5 (it stands in for physics)
 #   ORCAMESH_SIM_RT_PRIORITY   SCHED_FIFO priority of the simulator's physics and camera threads,
 #                              default 20; 0 leaves them time-shared
+#   ORCAMESH_SIM_START_GATE    who the world waits for before its clock starts, default
+#                              drones,pilots,logger; none: start at once
 #
 # Discovery without multicast: unicast initial peers (every host's address in ORCAMESH_PEERS),
 # or, insecure only, `fastdds discovery` (Fast DDS discovery server, from the fastdds-tools
@@ -134,11 +136,17 @@ services:
       - ${ORCAMESH_SIM_NICE:--5}
       - --rt-priority
       - ${ORCAMESH_SIM_RT_PRIORITY:-20}
+      - --start-gate
+      - ${ORCAMESH_SIM_START_GATE:-drones,pilots,logger}
     # The world never waits for a CPU: the simulator runs ahead of the services under test on a
     # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
     # ticks and use a few percent of a core), the rest of it at nice -5; both need CAP_SYS_NICE,
     # and without it (or where the container runtime gives no real-time budget) the simulator
     # says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
+    # The world's clock starts when every cooperative drone's services, every pilot and the
+    # logger have joined (at most 30 s; services/sim/include/orcamesh/sim/start_gate.hpp), so a
+    # flight starts as the scenario says whatever order the hosts come up in;
+    # ORCAMESH_SIM_START_GATE=none starts it at once.
     cap_add: [SYS_NICE]
     depends_on: [discovery]
 

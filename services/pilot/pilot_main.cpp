@@ -6,14 +6,14 @@
 //                                         pilots that watch also see the scene in it)
 // Pilots are world-side, not drone processes: like the paper's operators they watch the real
 // scene (here the motion-capture truth) and move the sticks. No drone process reads mocap.
-// The callback keeps the newest frame with its wall reception time; the worker hands it to the
-// node at each tick. stderr: spdlog; stdout: the final node::CountersLine (counters.hpp):
-//   counters pilot <drone>: published=N blind=N no_clock=N
+// The callback keeps the newest frame with its wall reception time; the worker hands each to the
+// node as it arrives (samples fall on the world clock's --rate Hz grid) and ticks it between
+// frames (a lost view). stderr: spdlog; stdout: the final node::CountersLine (counters.hpp):
+//   counters pilot <drone>: published=N blind=N no_clock=N refused_views=N clock_resets=N
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
                  "scenario YAML file (trial K of an experiment: orcamesh_experiments EXP --write-trial K --out FILE): "
                  "the pilot of --drone is taken from it")
       ->required();
-  app.add_option("--rate", rate_hz, "publication rate, Hz (>= 10)")->check(CLI::Range(10.0, 1000.0));
+  app.add_option("--rate", rate_hz, "publication rate, Hz of the world's (mocap) clock (>= 10)")->check(CLI::Range(10.0, 1000.0));
   app.add_option("--view-timeout", params.view_timeout_s, "a mocap view older than this (s) counts as lost: publish zero")
       ->check(CLI::Range(0.05, 10.0));
   app.add_flag("--gamepad", use_gamepad, "fly with a gamepad/joystick (SDL2) instead of the scenario's pilot");
@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     const bool watches = world::watches_scene(spec.type);
     std::vector<std::string> drones;
     for (const auto& d : sc.drones) drones.push_back(d.name);
+    params.period_s = 1.0 / rate_hz;
     world::PilotNode node(std::move(pilot), watches, std::move(drones), params);
 
     mesh::Participant participant(cfg, "pilot");
@@ -97,23 +98,25 @@ int main(int argc, char** argv) {
     spdlog::info("orcamesh_pilot: {} pilot '{}' at {:.1f} Hz, on the clock of rt/world/mocap{}", cfg.drone,
                  world::pilot_type_name(spec.type), rate_hz, watches ? " (and watching it)" : "");
 
+    // Samples are due on the world's clock (node: a grid of --rate Hz of mocap time, acted on
+    // as the view arrives); between views the loop wakes at the rate to notice a lost view.
     std::uint64_t published = 0;
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(1.0 / rate_hz));
-    auto next = std::chrono::steady_clock::now();
+    auto publish = [&](const std::optional<world::PilotSample>& s) {
+      if (s && writer.write(wire::encode_velocity({s->stamp_s, s->v_world_mps}))) ++published;
+    };
+    const auto period = std::chrono::duration<double>(1.0 / rate_hz);
     while (!stop.requested()) {
-      next += period;
-      if (std::optional<View> v = latest_view.try_take())
-        node.on_view(v->first.frame.stamp_s, v->first.names, v->first.frame.bodies, v->second);
-      if (const std::optional<world::PilotSample> s = node.tick(mesh::wall_now_s())) {
-        if (writer.write(wire::encode_velocity({s->stamp_s, s->v_world_mps}))) ++published;
+      if (std::optional<View> v = latest_view.wait_take(period)) {
+        publish(node.on_view(v->first.frame.stamp_s, v->first.names, v->first.frame.bodies, v->second));
       }
-      std::this_thread::sleep_until(next);
+      publish(node.tick(mesh::wall_now_s()));
     }
     latest_view.close();
     orcamesh::node::CountersLine line{"pilot", cfg.drone, {}};
     line.add("published", static_cast<double>(published)).add("blind", static_cast<double>(node.counters().blind));
     line.add("no_clock", static_cast<double>(node.counters().no_clock));
+    line.add("refused_views", static_cast<double>(node.counters().refused_views));
+    line.add("clock_resets", static_cast<double>(node.counters().clock_resets));
     std::printf("%s\n", orcamesh::node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -3,9 +3,15 @@
 orcamesh_library(sim_mesh SOURCES src/mesh_world.cpp
   DEPS orcamesh::world orcamesh::mesh PRIVATE_DEPS orcamesh::wire_world spdlog::spdlog)
 
+# orcamesh::sim_start_gate: the world waits for the participants a flight needs (start_gate.hpp).
+orcamesh_library(sim_start_gate SOURCES src/start_gate.cpp
+  DEPS orcamesh::world_scenario orcamesh::mesh PRIVATE_DEPS spdlog::spdlog)
+orcamesh_test(start_gate_test SOURCES test/start_gate_test.cpp DEPS orcamesh::sim_start_gate LABELS mesh)
+
 # orcamesh_sim: the simulated world on the mesh (a shell over sim::MeshWorld).
 add_executable(orcamesh_sim sim_main.cpp)
-target_link_libraries(orcamesh_sim PRIVATE orcamesh::sim_mesh orcamesh::world orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::sim_mesh orcamesh::sim_start_gate orcamesh::world orcamesh::mesh
+                                           CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(orcamesh_sim)
 install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)
 

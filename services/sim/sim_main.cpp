@@ -22,6 +22,7 @@
 
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/sim/mesh_world.hpp"
+#include "orcamesh/sim/start_gate.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace world = orcamesh::world;
@@ -63,6 +64,14 @@ int main(int argc, char** argv) {
                  "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE; without it "
                  "the simulator says so and runs time-shared")
       ->check(CLI::Range(0, 98));
+  std::string start_gate;
+  double start_gate_timeout_s = 30.0;
+  app.add_option("--start-gate", start_gate,
+                 "hold the world's clock at zero until these have joined: drones (each cooperative drone's detector, "
+                 "estimator, avoidance), pilots, logger, comma-separated; default none (start at once). See "
+                 "orcamesh/sim/start_gate.hpp");
+  app.add_option("--start-gate-timeout", start_gate_timeout_s, "start anyway after this long, saying what is missing, s")
+      ->check(CLI::Range(0.0, 3600.0));
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
@@ -80,6 +89,7 @@ int main(int argc, char** argv) {
 
   try {
     auto& stop = mesh::ShutdownSignal::install();
+    const orcamesh::sim::StartGateNeeds gate = orcamesh::sim::parse_start_gate_needs(start_gate);
     world::World w(world::load_scenario_file(scenario_path));
     const world::Scenario& sc = w.scenario();
     if (opt.duration_s < 0.0) opt.duration_s = sc.duration_s;
@@ -90,6 +100,7 @@ int main(int argc, char** argv) {
     orcamesh::sim::MeshWorld sim(w, participant, opt);
     spdlog::info("orcamesh_sim: {} drones from {} (seed {}), rate factor {:.2f}, {}", w.size(), scenario_path, sc.seed,
                  opt.rate_factor, opt.duration_s > 0.0 ? "duration " + std::to_string(opt.duration_s) + " s" : "until stopped");
+    orcamesh::sim::wait_for_start(participant, sc, gate, start_gate_timeout_s, stop);
     const world::SimReport r = sim.run(stop);  // from its end on, a stalled teardown exits with code 3
     for (const world::CollisionEvent& e : w.collisions())
       std::printf("%s\n", world::format_collision_line(e, w.name(e.a), w.name(e.b)).c_str());

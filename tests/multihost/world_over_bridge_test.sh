@@ -20,7 +20,8 @@ check() {
 
 services=(discovery sim pilot_drone1 pilot_drone2 monitor)
 [ -x "$build/services/groundtruth_logger/orcamesh_groundtruth_logger" ] && services+=(groundtruth_logger)
-mh_start_world "${services[@]}"
+# No drone runs here: the world starts at once instead of waiting for them (its start gate).
+mh_start_world -e ORCAMESH_SIM_START_GATE=none "${services[@]}"
 
 # Rates are judged outside the machine's own stalls: a VM whose host stops it for a second
 # stops the world's sensors with it (the sim slips), which says nothing of the mesh.

@@ -51,7 +51,8 @@ for d in drone1 drone2; do
     >"$run/world/pilot_$d.log" 2>&1 &
   pids+=($!)
 done
-timeout -s TERM 60 "$build/services/sim/orcamesh_sim" --scenario "$scenario" "${mesh_args[@]}" >"$run/world/sim.log" 2>&1
+timeout -s TERM 90 "$build/services/sim/orcamesh_sim" --scenario "$scenario" "${mesh_args[@]}" \
+  --start-gate drones,pilots,logger >"$run/world/sim.log" 2>&1
 for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
 

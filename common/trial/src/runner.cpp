@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "orcamesh/world/pilot.hpp"
+#include "orcamesh/world/pilot_node.hpp"
 
 namespace orcamesh::trial {
 
@@ -60,13 +61,19 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
   world::World w(scenario);
   const std::size_t n = w.size();
 
-  std::vector<std::unique_ptr<world::Pilot>> pilots;
+  // The pilots' nodes, as orcamesh_pilot runs them: samples on the world clock's grid.
+  std::vector<world::PilotNode> pilots;
+  std::vector<std::string> names;
+  for (const world::DroneSpec& d : scenario.drones) names.push_back(d.name);
+  world::PilotNodeParams pilot_params;
+  pilot_params.period_s = 1.0 / options.preferred_rate_hz;
   std::vector<std::unique_ptr<DroneControlPath>> paths(n);
   std::vector<std::vector<scoring::TruthSample>> truth(n);
   result.record.seed = scenario.seed;
   result.record.drones.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    pilots.push_back(world::make_scripted_pilot(scenario, i));
+    pilots.emplace_back(world::make_scripted_pilot(scenario, i), world::watches_scene(scenario.drones[i].pilot.type),
+                        names, pilot_params);
     if (scenario.drones[i].cooperative) {
       const PipelineParams params = make_pipeline_params(scenario, i, options.pipeline);
       const drone::NodeParams nodes = drone::make_node_params(params, options.pipeline.states_on, scenario.camera.rate_hz);
@@ -79,8 +86,6 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
   }
 
   const double h = 1.0 / scenario.physics_rate_hz;
-  const double pilot_period = 1.0 / options.preferred_rate_hz;
-  double next_pilot_s = 0.0;
   cv::Mat image;
   // Early stop bookkeeping per pair (i < j): closest distance and when.
   std::vector<double> closest(n * n, std::numeric_limits<double>::infinity());
@@ -127,21 +132,20 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
       }
     }
 
-    // The pilots watch motion capture (as the pilot service does on rt/world/mocap): nothing
-    // before its first frame (seq 0 is an empty placeholder, not the world).
-    if (w.mocap().seq > 0 && t + 1e-12 >= next_pilot_s) {
-      next_pilot_s += pilot_period;
-      world::PilotView view;
-      view.t_s = t;
-      view.bodies = &w.mocap().bodies;
+    // The pilots watch motion capture (as the pilot service does on rt/world/mocap), each frame
+    // as it is taken; a frame on the grid of their rate gives a sample. Nothing before the
+    // first frame (seq 0 is an empty placeholder, not the world).
+    if (rep.mocap_ticks > 0 && w.mocap().seq > 0) {
+      const world::MocapFrame& m = w.mocap();
       for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 v = pilots[i]->preferred_velocity(view);
+        const std::optional<world::PilotSample> s = pilots[i].on_view(m.stamp_s, names, m.bodies, t);
+        if (!s) continue;
         if (paths[i]) {
-          paths[i]->preferred(v, t);
+          paths[i]->preferred(s->v_world_mps, s->stamp_s);
         } else {
           // Non-cooperative: the pilot's velocity goes to the vehicle unchanged.
-          w.set_command(i, t, v);
-          result.record.drones[i].commands.push_back({t, v, v});
+          w.set_command(i, s->stamp_s, s->v_world_mps);
+          result.record.drones[i].commands.push_back({s->stamp_s, s->v_world_mps, s->v_world_mps});
         }
       }
     }

@@ -33,9 +33,10 @@ fail=0
 source "$(dirname "$0")/../../../tests/lib/range_check.sh"
 field() { sed -n "s/.* $2=\([^ ]*\).*/\1/p" "$out/$1"; }
 check "exit codes of sim and pilots" 0 0 "$rc"
-# 4 wall seconds at 20 Hz: about 80 samples each.
-check "stationary pilot: samples checked" 40 200 "$(field peer2.out count)"
-check "straight pilot: samples checked" 40 200 "$(field peer1.out count)"
+# 4 wall seconds at 20 Hz of the world's clock, which runs at half speed: about 40 samples each
+# (a slow start or a stalled machine gives fewer; none would mean no clock).
+check "stationary pilot: samples checked" 10 200 "$(field peer2.out count)"
+check "straight pilot: samples checked" 10 200 "$(field peer1.out count)"
 # Stamped with the newest mocap frame (100 Hz simulated, 50 Hz here) it saw: the peer's newest
 # frame is at most a few frames and the transport ahead. 0.1 s is 5 frame periods at this rate;
 # a wall-clock stamp would be off by 0.5 s per second of running.

@@ -8,8 +8,9 @@
 //   1. world.step(1 / physics_rate_hz): dynamics; sensor ticks due at the new time.
 //   2. motion capture tick  -> truth recorded (never shown to a drone).
 //   3. odometry tick        -> each drone's DroneControlPath::odometry (queued for delivery).
-//   4. pilot tick (preferred_rate_hz, from the first motion-capture frame on: a pilot watches
-//      motion capture) -> each pilot's preferred velocity, queued.
+//   4. motion capture frame -> each pilot's world::PilotNode (the node orcamesh_pilot runs): a
+//      frame on the grid of preferred_rate_hz world time from the first frame on gives the
+//      pilot's preferred velocity, queued.
 //   5. camera tick          -> world.render_camera -> DroneControlPath::image, queued.
 //   6. per drone: DroneControlPath::run_until(t) delivers every sample due by t to its node
 //      (detector, estimator, avoidance: the mesh services' nodes) at its arrival time, after
