@@ -21,7 +21,7 @@ if(ORCAMESH_BUILD_TESTS)
   # security is what security_dds_test and every flight (pipeline, multihost) check.
   # Reactions to lost odometry and lost detections, against a peer over real DDS on loopback.
   add_executable(estimator_test_peer test/estimator_test_peer.cpp)
-  target_link_libraries(estimator_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
+  target_link_libraries(estimator_test_peer PRIVATE orcamesh::test_peer CLI11::CLI11)
   orcamesh_warnings(estimator_test_peer)
   add_test(NAME estimator.withholds_states_without_odometry_and_coasts_then_drops_without_detections
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/estimator_reactions_dds_test.sh
@@ -35,4 +35,20 @@ if(ORCAMESH_BUILD_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR}/test/hover_pair.yaml frames)
   set_tests_properties(estimator.states_on_frames_publishes_per_frame_and_on_odometry_while_frames_are_missing
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
+endif()
+
+# The service against a peer that plays its detector, flight controller and avoidance, hostile
+# stamps included.
+orcamesh_test(estimator_dds_test
+  SOURCES test/estimator_dds_test.cpp
+  DEPS orcamesh::test_peer
+  LABELS mesh
+  ENVIRONMENT ORCAMESH_INSECURE=1
+  TIMEOUT 120)
+if(TARGET estimator_dds_test)
+  add_dependencies(estimator_dds_test orcamesh_estimator)
+  target_compile_definitions(estimator_dds_test PRIVATE
+    ORCAMESH_ESTIMATOR_EXE="$<TARGET_FILE:orcamesh_estimator>"
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
+    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
 endif()

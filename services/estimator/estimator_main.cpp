@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
     line.add("refused_decode", static_cast<double>(refused)).add("written", static_cast<double>(written));
     line.add("write_failures", static_cast<double>(write_failures)).add("inbox_dropped", static_cast<double>(inbox.dropped()));
     line.add("tracks_now", static_cast<double>(est.estimator().snapshot().tracks.size()));
+    line.add("rejected_samples", static_cast<double>(mesh::rejected_samples(participant.stats())));
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -18,8 +18,10 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/test_peer/hostile.hpp"
 
 namespace mesh = orcamesh::mesh;
+namespace peer = orcamesh::test_peer;
 
 namespace {
 
@@ -88,31 +90,6 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 
-  nav_msgs::msg::Odometry odo;
-  odo.header().frame_id("drone1/odom");
-  odo.child_frame_id("drone1/base_link");
-  odo.pose().pose().orientation().w(1.0);
-  orcamesh_msgs::msg::Detections det;
-  det.header().frame_id("drone1/camera_optical");
-  det.drone("drone1");
-  det.image_width_px(640);
-  det.image_height_px(360);
-  orcamesh_msgs::msg::TagDetection tag;
-  tag.tag_id(4);
-  tag.other_drone("drone2");  // the detector names the drone a tag belongs to (its tag id -> drone map)
-  tag.family("tag36h11");
-  tag.center().x_px(319.5);
-  tag.center().y_px(179.5);
-  const double h = 0.5 * 0.2 * 309.0 / 3.0;  // half edge in px of a 0.2 m tag at 3 m
-  const double cx[4] = {-h, h, h, -h}, cy[4] = {h, h, -h, -h};
-  for (int k = 0; k < 4; ++k) {
-    tag.corners()[k].x_px(319.5 + cx[k]);
-    tag.corners()[k].y_px(179.5 + cy[k]);
-  }
-  tag.decision_margin(100.0);
-  tag.hamming(0);
-  tag.distance_m(3.0);
-
   t0 = mesh::wall_now_s();
   const double period = 1.0 / 60.0;
   for (long tick = 0;; ++tick) {
@@ -125,16 +102,9 @@ int main(int argc, char** argv) {
       phase_now = k;
     }
     const Phase& ph = phases[static_cast<std::size_t>(k)];
-    const auto stamp = mesh::wall_now();
-    if (ph.odometry) {
-      odo.header().stamp(stamp);
-      odom_writer.write(odo);
-    }
-    if (ph.detections && tick % 2 == 0) {
-      det.header().stamp(stamp);
-      det.detections().assign(1, tag);
-      det_writer.write(det);
-    }
+    const double stamp = mesh::wall_now_s();
+    if (ph.odometry) odom_writer.write(peer::hover_odometry("drone1", stamp));
+    if (ph.detections && tick % 2 == 0) det_writer.write(peer::tag_detections("drone1", stamp));
     const double next = t0 + static_cast<double>(tick + 1) * period;
     std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, next - mesh::wall_now_s())));
   }

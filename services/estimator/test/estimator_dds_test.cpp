@@ -1,0 +1,138 @@
+// orcamesh_estimator over real DDS (localhost mode, a domain of this test): a peer plays drone1's
+// flight controller (hovering odometry at 60 Hz), its detector (drone2's tag 4 straight ahead
+// at 3 m, 30 Hz) and its avoidance (commands at rest), and reads the relative states. Hostile
+// stamps on every input are counted and dropped; states resume from genuine input, judged from
+// the states' own stamps (their data time), never from the wall clock.
+#include <atomic>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/test_peer/dds_domain.hpp"
+#include "orcamesh/test_peer/hostile.hpp"
+#include "orcamesh/test_peer/received.hpp"
+#include "orcamesh/test_peer/service_process.hpp"
+
+namespace mesh = orcamesh::mesh;
+namespace peer = orcamesh::test_peer;
+
+namespace {
+
+using OdomT = nav_msgs::msg::OdometryPubSubType;
+using DetT = orcamesh_msgs::msg::DetectionsPubSubType;
+using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
+using RelT = orcamesh_msgs::msg::RelativeStatesPubSubType;
+
+constexpr int kBurst = 20;
+
+struct State {
+  bool drone2_tracked = false;
+  double p_x_m = 0.0;
+};
+
+class EstimatorOverDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string domain = std::to_string(domain_.id());
+    service_.emplace(std::vector<std::string>{ORCAMESH_ESTIMATOR_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
+                                              "drone1", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
+    mesh::MeshConfig cfg;
+    cfg.domain_id = domain_.id();
+    cfg.drone = "drone1";
+    cfg.qos_file = ORCAMESH_QOS_FILE;
+    cfg.stats_period_s = 0.0;
+    peer_.emplace(cfg, "estimator_test_peer");
+    odom_ = peer_->make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
+    det_ = peer_->make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
+    cmd_ = peer_->make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+    mesh::ReaderHandlers<orcamesh_msgs::msg::RelativeStates> h;
+    h.on_sample = [this](const orcamesh_msgs::msg::RelativeStates& r, const mesh::SampleMeta&) {
+      State s;
+      for (const auto& x : r.states()) {
+        if (x.other_drone() == "drone2") s = {x.tracked(), x.p_rel_world().x()};
+      }
+      states_.add(mesh::to_seconds(r.header().stamp()), s);
+    };
+    rel_ = peer_->make_reader<RelT>(mesh::topics::relative_states, mesh::QosKind::control, std::move(h));
+    // 60 Hz: odometry each tick, a detection and a command every second tick.
+    inputs_.emplace(1.0 / 60.0, [this] {
+      if (hostile_.exchange(false)) send_hostile();
+      const double now = mesh::wall_now_s();
+      odom_.write(peer::hover_odometry("drone1", now));
+      if (tick_++ % 2 == 0) {
+        det_.write(peer::tag_detections("drone1", now));
+        cmd_.write(peer::velocity(now, 0.0, 0.0, 0.0));
+      }
+    });
+  }
+
+  void TearDown() override { inputs_.reset(); }
+
+  /// On the peer's thread, before its next genuine samples: each input at every hostile stamp.
+  void send_hostile() {
+    const double now = mesh::wall_now_s();
+    for (const auto& stamp : peer::hostile_stamps(now, kBurst)) {
+      auto o = peer::hover_odometry("drone1", now, -2.0);  // a velocity no genuine sample has
+      o.header().stamp(stamp);
+      odom_.write(o);
+      auto d = peer::tag_detections("drone1", now);
+      d.header().stamp(stamp);
+      det_.write(d);
+      auto c = peer::velocity(now, 1.5, 0.0, 0.0);
+      c.header().stamp(stamp);
+      cmd_.write(c);
+    }
+    hostile_sent_s_ = mesh::wall_now_s();
+  }
+
+  peer::DomainLock domain_;
+  std::optional<peer::ServiceProcess> service_;
+  std::optional<mesh::Participant> peer_;
+  mesh::Writer<OdomT> odom_;
+  mesh::Writer<DetT> det_;
+  mesh::Writer<TwistT> cmd_;
+  mesh::Reader<RelT> rel_;
+  peer::Received<State> states_;
+  std::atomic<bool> hostile_{false};
+  std::atomic<double> hostile_sent_s_{0.0};
+  long tick_ = 0;
+  std::optional<peer::Ticker> inputs_;
+};
+
+TEST_F(EstimatorOverDds, GivenDetectionsAndOdometryThenDrone2IsTrackedAboutThreeMetresAhead) {
+  const auto states = states_.wait_since(mesh::wall_now_s() + 1.0, 10);
+  ASSERT_GE(states.size(), 10u) << "no relative states from the service";
+  EXPECT_TRUE(states.back().second.drone2_tracked);
+  EXPECT_NEAR(states.back().second.p_x_m, 3.0, 0.5);
+}
+
+TEST_F(EstimatorOverDds, GivenFarFutureStampsThenItStaysUpCountsThemAndEstimatesFromGenuineInput) {
+  ASSERT_GE(states_.wait_since(mesh::wall_now_s() + 0.5, 5).size(), 5u) << "no states before the test";
+  hostile_ = true;
+  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double resumed = hostile_sent_s_;  // genuine samples follow at once, every 1/60 s
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(service_->alive()) << "a far-future stamp stopped the estimator";
+  const auto after = states_.since(resumed);
+  ASSERT_FALSE(after.empty()) << "no relative states from genuine input after the hostile samples";
+  // States carry their input's stamp: the first is from a genuine sample of the first 0.2 s
+  // after the burst, none carries a hostile stamp, and drone2 stays tracked where it is.
+  EXPECT_LE(after.front().first - resumed, 0.2);
+  for (const auto& [stamp, s] : after) EXPECT_LT(stamp, resumed + 30.0) << "a state stamped with a hostile stamp";
+  EXPECT_TRUE(after.back().second.drone2_tracked);
+  EXPECT_NEAR(after.back().second.p_x_m, 3.0, 0.5);
+  const auto stopped = service_->stop();
+  EXPECT_TRUE(stopped.clean) << "the estimator must exit cleanly on SIGTERM";
+  const auto c = peer::counters_of(stopped.out, "estimator");
+  ASSERT_TRUE(c.has_value()) << stopped.out;
+  // Each counted by the node: 3 inputs x (1 + kBurst) ahead of its clock; none reached the filter.
+  EXPECT_GE(c->get("dropped_stamp_ahead").value_or(-1), 3 * (1 + kBurst)) << stopped.out;
+  EXPECT_EQ(c->get("rejected_time_jump").value_or(-1), 0) << stopped.out;
+  EXPECT_EQ(c->get("inbox_dropped").value_or(-1), 0) << stopped.out;
+}
+
+}  // namespace
