@@ -39,3 +39,18 @@ if(ORCAMESH_BUILD_TESTS)
   set_tests_properties(sim.ends_by_itself_with_final_line_in_every_run_while_commands_flood_in
                        PROPERTIES LABELS "mesh" TIMEOUT 400 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()
+
+# The sim against a peer that plays drone1's avoidance, hostile commands included.
+orcamesh_test(sim_hostile_dds_test
+  SOURCES test/sim_hostile_dds_test.cpp
+  DEPS orcamesh::test_peer
+  LABELS mesh
+  ENVIRONMENT ORCAMESH_INSECURE=1
+  TIMEOUT 120)
+if(TARGET sim_hostile_dds_test)
+  add_dependencies(sim_hostile_dds_test orcamesh_sim)
+  target_compile_definitions(sim_hostile_dds_test PRIVATE
+    ORCAMESH_SIM_EXE="$<TARGET_FILE:orcamesh_sim>"
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
+    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
+endif()

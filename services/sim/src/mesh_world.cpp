@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -70,6 +71,7 @@ struct MeshWorld::Impl {
   std::vector<std::unique_ptr<mesh::Latest<Command>>> commands;
   std::vector<std::unique_ptr<std::atomic<bool>>> hover_now;
   std::atomic<double> epoch_s{mesh::wall_now_s()};  // set again when the world starts; moved on slips
+  std::atomic<double> world_time_s{0.0};              // w.time() after the newest step
   std::vector<mesh::Reader<TwistT>> cmd_readers;
   std::vector<sensor_msgs::msg::CameraInfo> infos;
   std::vector<sensor_msgs::msg::Image> images;
@@ -120,6 +122,13 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
       slot->put(c);
     };
     h.events.on_deadline_missed = [hover](const mesh::DeadlineMissed&) { hover->store(true); };
+    // World::set_command's rule (a command further ahead than the vehicle's timeout comes from
+    // another clock) at reception, on the world's stamp clock: a command stamped ahead never
+    // displaces a genuine one from the latest-only slot. Counted by the reader.
+    std::atomic<double>* world_time_s = &m.world_time_s;
+    h.validate = mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(
+        sc.dynamics.command_timeout_s, std::numeric_limits<double>::infinity(),
+        [epoch_s, world_time_s] { return epoch_s->load() + world_time_s->load(); });
     mesh::EndpointOptions opt;
     opt.deadline_s = options.cmd_deadline_s;
     const std::string_view cmd_topic =
@@ -259,6 +268,7 @@ world::SimReport MeshWorld::run(const mesh::ShutdownSignal& stop) {
     }
     m.apply_commands();
     m.send_samples(w.step(h));
+    m.world_time_s.store(w.time());
     for (; collisions_reported < w.collisions().size(); ++collisions_reported) {
       const world::CollisionEvent& e = w.collisions()[collisions_reported];
       spdlog::warn("orcamesh_sim: COLLISION {}-{} at t={:.3f} s", w.name(e.a), w.name(e.b), e.start_s);
@@ -276,6 +286,9 @@ world::SimReport MeshWorld::run(const mesh::ShutdownSignal& stop) {
   r.collisions = w.collisions().size();
   r.slips = pacer.slips();
   r.rejected_commands = w.rejected_commands();
+  std::vector<mesh::EndpointStats> readers;
+  for (const auto& c : m.cmd_readers) readers.push_back(c.stats());
+  r.rejected_samples = mesh::rejected_samples(readers);
   const world::OutboxLayout& l = m.layout;
   r.camera_frames_dropped = m.outbox.overwritten(0, l.images_end());
   r.odometry_dropped = m.outbox.overwritten(l.images_end(), l.odometry_end());
