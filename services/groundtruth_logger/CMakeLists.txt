@@ -25,3 +25,18 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
   set_tests_properties(groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite_restarts_into_a_new_file
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()
+
+# The logger against a peer that plays the world and drone1's services, hostile samples included.
+orcamesh_test(logger_hostile_dds_test
+  SOURCES test/logger_hostile_dds_test.cpp
+  DEPS orcamesh::test_peer SQLite::SQLite3
+  LABELS mesh
+  ENVIRONMENT ORCAMESH_INSECURE=1
+  TIMEOUT 120)
+if(TARGET logger_hostile_dds_test)
+  add_dependencies(logger_hostile_dds_test groundtruth_logger)
+  target_compile_definitions(logger_hostile_dds_test PRIVATE
+    ORCAMESH_LOGGER_EXE="$<TARGET_FILE:groundtruth_logger>"
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
+    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
+endif()

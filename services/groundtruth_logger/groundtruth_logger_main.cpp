@@ -8,7 +8,8 @@
 // last line at a stop the final counters line (orcamesh/node/counters.hpp) of
 // logdb::counter_fields:
 //   counters groundtruth_logger <--drone>: mocap_accepted=N mocap_written=N mocap_dropped=N
-//            mocap_write_failed=N ... transactions_failed=N closing_row_written=1 ...
+//            mocap_write_failed=N ... transactions_failed=N closing_row_written=1 ... rejected_samples=N
+// (samples refused by the readers: malformed, or stamped more than 0.5 s ahead of the wall clock)
 // stderr (spdlog): a line whenever transactions failed since the last status (their rows are
 // dropped, with SQLite's reason), and one if the closing row could not be written.
 // SIGINT/SIGTERM: flush, close, exit 0; exit 1 when the closing row (closed_unix_s) could not
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
     while (!stop.requested()) {
       stop.wait_for(std::chrono::seconds(5));
       const logdb::WriterCounters c = log.counters();
-      std::printf("groundtruth_logger: status %s\n", gtl::counters_line(cfg.drone, c).c_str());
+      std::printf("groundtruth_logger: status %s\n", gtl::counters_line(cfg.drone, c, recorder->rejected_samples()).c_str());
       std::fflush(stdout);
       if (c.transactions_failed > failed_before) {
         spdlog::error("groundtruth_logger: {} transaction(s) failed writing {} since the last status; their rows "
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
         failed_before = c.transactions_failed;
       }
     }
+    const std::uint64_t rejected = recorder->rejected_samples();
     recorder.reset();  // readers first (no more callbacks), then the log
     const logdb::WriterCounters c = log.close();
     std::printf("groundtruth_logger: closed %s\n", db_path.c_str());
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
       spdlog::error("groundtruth_logger: {} transaction(s) failed since the last status: {}",
                     c.transactions_failed - failed_before, c.last_error);
     }
-    std::printf("%s\n", gtl::counters_line(cfg.drone, c).c_str());
+    std::printf("%s\n", gtl::counters_line(cfg.drone, c, rejected).c_str());
     std::fflush(stdout);
     return c.closing_row_written ? 0 : 1;
   } catch (const std::exception& e) {

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "orcamesh/node/timing.hpp"
+
 namespace orcamesh::groundtruth_logger {
 
 namespace logdb = scoring::logdb;
@@ -32,6 +34,14 @@ mesh::EndpointEvents events_for(logdb::LogWriter& log, const std::string& drone,
   return ev;
 }
 
+// Refuses (counts) a sample stamped further ahead of the wall clock than any drone service
+// admits: a far-future row would stretch the run's time axis and its scoring. No age bound: a
+// simulator below real time stamps behind the wall clock, and every row of it is kept.
+template <class Msg>
+std::function<std::optional<std::string>(const Msg&)> stamp_guard() {
+  return mesh::stamp_guard<Msg>(node::timing::kMaxStampAhead_s);
+}
+
 }  // namespace
 
 struct Recorder::Readers {
@@ -58,6 +68,7 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
     }
   };
   mocap_h.events = events_for(log, "world", "mocap");
+  mocap_h.validate = stamp_guard<orcamesh_msgs::msg::MocapFrame>();
   r.mocap = participant.make_reader<orcamesh_msgs::msg::MocapFramePubSubType>(
       mesh::topics::mocap, mesh::QosKind::control, std::move(mocap_h), control_opt, mesh::topics::world);
 
@@ -73,6 +84,7 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
       }
     };
     det_h.events = events_for(log, d, "detections");
+    det_h.validate = stamp_guard<orcamesh_msgs::msg::Detections>();
     r.detections.push_back(participant.make_reader<orcamesh_msgs::msg::DetectionsPubSubType>(
         mesh::topics::detections, mesh::QosKind::control, std::move(det_h), control_opt, d));
 
@@ -85,6 +97,7 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
       }
     };
     rel_h.events = events_for(log, d, "relative_states");
+    rel_h.validate = stamp_guard<orcamesh_msgs::msg::RelativeStates>();
     r.relative_states.push_back(participant.make_reader<orcamesh_msgs::msg::RelativeStatesPubSubType>(
         mesh::topics::relative_states, mesh::QosKind::control, std::move(rel_h), control_opt, d));
 
@@ -95,6 +108,7 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
         log.push(logdb::VelocityRow{mesh::to_seconds(m.header().stamp()), d, kind, vec(m.twist().linear())});
       };
       h.events = events_for(log, d, pref ? "preferred_velocity" : "cmd_velocity");
+      h.validate = stamp_guard<geometry_msgs::msg::TwistStamped>();
       r.velocities.push_back(participant.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(
           pref ? mesh::topics::preferred_velocity : mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h),
           control_opt, d));
@@ -112,9 +126,19 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
       }
     };
     st_h.events = events_for(log, d, "avoidance/status");
+    st_h.validate = stamp_guard<orcamesh_msgs::msg::AvoidanceStatus>();
     r.status.push_back(participant.make_reader<orcamesh_msgs::msg::AvoidanceStatusPubSubType>(
         mesh::topics::avoidance_status, mesh::QosKind::status, std::move(st_h), {}, d));
   }
+}
+
+std::uint64_t Recorder::rejected_samples() const {
+  std::vector<mesh::EndpointStats> e{readers_->mocap.stats()};
+  for (const auto& r : readers_->detections) e.push_back(r.stats());
+  for (const auto& r : readers_->relative_states) e.push_back(r.stats());
+  for (const auto& r : readers_->velocities) e.push_back(r.stats());
+  for (const auto& r : readers_->status) e.push_back(r.stats());
+  return mesh::rejected_samples(e);
 }
 
 Recorder::~Recorder() {

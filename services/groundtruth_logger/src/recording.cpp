@@ -36,11 +36,13 @@ Recording make_recording(const RecordingOptions& o) {
   return r;
 }
 
-std::string counters_line(const std::string& ns, const scoring::logdb::WriterCounters& c) {
+std::string counters_line(const std::string& ns, const scoring::logdb::WriterCounters& c,
+                          std::uint64_t rejected_samples) {
   node::CountersLine line;
   line.service = "groundtruth_logger";
   line.drone = ns;
   for (auto& [key, value] : scoring::logdb::counter_fields(c)) line.add(std::move(key), value);
+  line.add("rejected_samples", static_cast<double>(rejected_samples));
   return node::format_counters_line(line);
 }
 

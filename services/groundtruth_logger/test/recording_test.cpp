@@ -62,11 +62,12 @@ TEST(Recording, TheDetectionsTargetIsTheNamedDroneElseTheTagsOwnerElseEmpty) {
 TEST(Recording, TheCountersLineReadsBackWithTheProjectsParser) {
   scoring::logdb::WriterCounters c;
   c.closing_row_written = true;
-  const auto line = node::parse_counters_line(counters_line("drone1", c));
+  const auto line = node::parse_counters_line(counters_line("drone1", c, 42));
   ASSERT_TRUE(line);
   EXPECT_EQ(line->service, "groundtruth_logger");
   EXPECT_EQ(line->drone, "drone1");
   EXPECT_EQ(line->get("closing_row_written"), 1.0);
+  EXPECT_EQ(line->get("rejected_samples"), 42.0);
 }
 
 }  // namespace

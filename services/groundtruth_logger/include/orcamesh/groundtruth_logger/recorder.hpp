@@ -16,7 +16,10 @@
 // waiting for the disk). Deadline misses (control readers: 0.5 s, at least every writer's
 // offer, so a miss means a service stalled), liveliness changes and matches of every reader
 // become `event` rows stamped with the wall clock, so a crashed service shows in the log.
+// A sample stamped more than 0.5 s ahead of the wall clock (node::timing::kMaxStampAhead_s) is
+// refused and counted, not recorded (rejected_samples()).
 
+#include <cstdint>
 #include <memory>
 
 #include "orcamesh/groundtruth_logger/recording.hpp"
@@ -32,6 +35,9 @@ class Recorder {
   Recorder(mesh::Participant& participant, scoring::logdb::LogWriter& log, const Recording& recording);
   /// Closes every reader: no callback runs after it (close the log after this).
   ~Recorder();
+  /// Samples the readers refused: malformed (mesh::check), or stamped more than
+  /// node::timing::kMaxStampAhead_s ahead of the wall clock (no row is written for either).
+  std::uint64_t rejected_samples() const;
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 

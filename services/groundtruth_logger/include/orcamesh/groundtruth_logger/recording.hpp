@@ -31,9 +31,11 @@ struct Recording {
 /// std::invalid_argument when no drone is named, and what load_scenario_file throws.
 Recording make_recording(const RecordingOptions& o);
 
-/// The logger's counters line (node::CountersLine, counters.hpp) of the writer's counters:
-///   counters groundtruth_logger <ns>: mocap_accepted=N ... (logdb::counter_fields)
-std::string counters_line(const std::string& ns, const scoring::logdb::WriterCounters& c);
+/// The logger's counters line (node::CountersLine, counters.hpp) of the writer's counters and
+/// the samples its readers refused (Recorder::rejected_samples):
+///   counters groundtruth_logger <ns>: mocap_accepted=N ... (logdb::counter_fields) rejected_samples=N
+std::string counters_line(const std::string& ns, const scoring::logdb::WriterCounters& c,
+                          std::uint64_t rejected_samples);
 
 /// The detection's drone: `named` (the detector's other_drone) when set, else the owner of
 /// tag_id in tag_to_drone, else empty.
