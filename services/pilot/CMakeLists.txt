@@ -23,3 +23,18 @@ if(ORCAMESH_BUILD_TESTS)
   set_tests_properties(pilot.stationary_and_scripted_pilots_stamp_on_the_mocap_clock_with_the_sim_at_half_real_time
                        PROPERTIES LABELS "mesh" TIMEOUT 60 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()
+
+# The pilot against a peer that plays the world's motion capture, hostile stamps included.
+orcamesh_test(pilot_hostile_dds_test
+  SOURCES test/pilot_hostile_dds_test.cpp
+  DEPS orcamesh::test_peer
+  LABELS mesh
+  ENVIRONMENT ORCAMESH_INSECURE=1
+  TIMEOUT 120)
+if(TARGET pilot_hostile_dds_test)
+  add_dependencies(pilot_hostile_dds_test orcamesh_pilot)
+  target_compile_definitions(pilot_hostile_dds_test PRIVATE
+    ORCAMESH_PILOT_EXE="$<TARGET_FILE:orcamesh_pilot>"
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml"
+    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
+endif()

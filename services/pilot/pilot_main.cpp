@@ -10,6 +10,8 @@
 // node as it arrives (samples fall on the world clock's --rate Hz grid) and ticks it between
 // frames (a lost view). stderr: spdlog; stdout: the final node::CountersLine (counters.hpp):
 //   counters pilot <drone>: published=N blind=N no_clock=N refused_views=N clock_resets=N
+//                           rejected_samples=N   (frames refused at reception: malformed, or
+//                           stamped more than 0.5 s ahead of the wall clock)
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -21,6 +23,7 @@
 
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/node/counters.hpp"
+#include "orcamesh/node/timing.hpp"
 #include "orcamesh/wire/twist.hpp"
 #include "orcamesh/wire/world.hpp"
 #include "orcamesh/world/pilot_node.hpp"
@@ -93,6 +96,11 @@ int main(int argc, char** argv) {
       const double received_s = mesh::wall_now_s();
       if (auto s = wire::decode_mocap(m)) latest_view.put({std::move(s).value(), received_s});
     };
+    // The world's stamps never run ahead of the wall clock (the sim stamps measurement time at
+    // rate factors up to 1; real motion capture, wall time): a frame stamped further ahead is
+    // refused at reception. Ten such frames in a row would otherwise re-anchor the node on their
+    // clock (restarting the operator's script), and samples near 2^31 s do not encode.
+    h.validate = mesh::stamp_guard<orcamesh_msgs::msg::MocapFrame>(orcamesh::node::timing::kMaxStampAhead_s);
     auto mocap_reader = participant.make_reader<orcamesh_msgs::msg::MocapFramePubSubType>(
         mesh::topics::mocap, mesh::QosKind::control, std::move(h), {}, mesh::topics::world);
     spdlog::info("orcamesh_pilot: {} pilot '{}' at {:.1f} Hz, on the clock of rt/world/mocap{}", cfg.drone,
@@ -117,6 +125,7 @@ int main(int argc, char** argv) {
     line.add("no_clock", static_cast<double>(node.counters().no_clock));
     line.add("refused_views", static_cast<double>(node.counters().refused_views));
     line.add("clock_resets", static_cast<double>(node.counters().clock_resets));
+    line.add("rejected_samples", static_cast<double>(mesh::rejected_samples(participant.stats())));
     std::printf("%s\n", orcamesh::node::format_counters_line(line).c_str());
     return 0;
   } catch (const std::exception& e) {

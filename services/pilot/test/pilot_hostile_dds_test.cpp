@@ -1,0 +1,105 @@
+// orcamesh_pilot over real DDS (localhost mode, a domain of this test): a peer plays the world's
+// motion capture (100 Hz, stamped with the wall clock as real motion capture is) and reads
+// drone1's preferred velocity (head_on.yaml: straight ahead at 0.7 m/s once the operator's
+// second has passed). Frames stamped ahead of the wall clock are counted and refused; the
+// operator flies on, judged from the samples' own stamps (the world's clock).
+#include <atomic>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/test_peer/dds_domain.hpp"
+#include "orcamesh/test_peer/hostile.hpp"
+#include "orcamesh/test_peer/received.hpp"
+#include "orcamesh/test_peer/service_process.hpp"
+
+namespace mesh = orcamesh::mesh;
+namespace peer = orcamesh::test_peer;
+
+namespace {
+
+using MocapT = orcamesh_msgs::msg::MocapFramePubSubType;
+using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
+
+constexpr int kBurst = 20;
+
+class PilotOverDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string domain = std::to_string(domain_.id());
+    service_.emplace(std::vector<std::string>{ORCAMESH_PILOT_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone", "drone1",
+                                              "--rate", "20", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
+    mesh::MeshConfig cfg;
+    cfg.domain_id = domain_.id();
+    cfg.drone = "drone1";
+    cfg.qos_file = ORCAMESH_QOS_FILE;
+    cfg.stats_period_s = 0.0;
+    peer_.emplace(cfg, "pilot_test_peer");
+    mocap_ = peer_->make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
+    mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
+    h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+      preferred_.add(mesh::to_seconds(t.header().stamp()), t.twist().linear().x());
+    };
+    pref_ = peer_->make_reader<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(h));
+    world_.emplace(0.01, [this] {
+      if (hostile_.exchange(false)) send_hostile();
+      mocap_.write(peer::mocap_frame(mesh::wall_now_s()));
+    });
+  }
+
+  void TearDown() override { world_.reset(); }
+
+  /// On the peer's thread, before its next genuine frame: a frame at every hostile stamp.
+  void send_hostile() {
+    for (const auto& stamp : peer::hostile_stamps(mesh::wall_now_s(), kBurst)) {
+      auto f = peer::mocap_frame(0.0);
+      f.header().stamp(stamp);
+      mocap_.write(f);
+    }
+    hostile_sent_s_ = mesh::wall_now_s();
+  }
+
+  peer::DomainLock domain_;
+  std::optional<peer::ServiceProcess> service_;
+  std::optional<mesh::Participant> peer_;
+  mesh::Writer<MocapT> mocap_;
+  mesh::Reader<TwistT> pref_;
+  peer::Received<double> preferred_;  // vx by stamp (the world's clock)
+  std::atomic<bool> hostile_{false};
+  std::atomic<double> hostile_sent_s_{0.0};
+  std::optional<peer::Ticker> world_;
+};
+
+TEST_F(PilotOverDds, GivenFramesStampedFarAheadThenItStaysUpCountsEachAndTheOperatorFliesOn) {
+  // The operator sets off one second (of the world's clock) after the first frame.
+  const auto flying = preferred_.wait_since(mesh::wall_now_s() + 1.5, 5);
+  ASSERT_GE(flying.size(), 5u) << "no preferred velocity from the pilot";
+  ASSERT_GT(flying.back().second, 0.3) << "the operator has not set off";
+  hostile_ = true;
+  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double resumed = hostile_sent_s_;  // genuine frames follow at once, every 10 ms
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(service_->alive()) << "a hostile motion-capture stamp stopped the pilot";
+  const auto after = preferred_.since(resumed);
+  ASSERT_FALSE(after.empty()) << "no preferred velocity after the hostile frames";
+  // Samples carry the view's stamp: the first is of a genuine frame of the first 0.2 s after
+  // the burst (20 Hz of world time), none carries a hostile stamp, and the operator's script
+  // goes on (a clock re-anchored on the hostile frames would restart it: zero for a second).
+  EXPECT_LE(after.front().first - resumed, 0.2);
+  for (const auto& [stamp, vx] : after) {
+    EXPECT_LT(stamp, resumed + 30.0) << "a sample stamped with a hostile stamp";
+    EXPECT_NEAR(vx, 0.7, 0.25) << "stamped " << stamp;
+  }
+  const auto stopped = service_->stop();
+  EXPECT_TRUE(stopped.clean) << "the pilot must exit cleanly on SIGTERM";
+  const auto c = peer::counters_of(stopped.out, "pilot");
+  ASSERT_TRUE(c.has_value()) << stopped.out;
+  EXPECT_GE(c->get("rejected_samples").value_or(-1), 1 + kBurst) << stopped.out;
+  EXPECT_EQ(c->get("clock_resets").value_or(-1), 0) << stopped.out;
+}
+
+}  // namespace
