@@ -63,6 +63,11 @@ class PilotOverDds : public ::testing::Test {
     hostile_sent_s_ = mesh::wall_now_s();
   }
 
+  bool operator_flying() const {
+    const auto got = preferred_.since(0.0);
+    return !got.empty() && got.back().second > 0.3;
+  }
+
   peer::DomainLock domain_;
   std::optional<peer::ServiceProcess> service_;
   std::optional<mesh::Participant> peer_;
@@ -75,10 +80,9 @@ class PilotOverDds : public ::testing::Test {
 };
 
 TEST_F(PilotOverDds, GivenFramesStampedFarAheadThenItStaysUpCountsEachAndTheOperatorFliesOn) {
-  // The operator sets off one second (of the world's clock) after the first frame.
-  const auto flying = preferred_.wait_since(mesh::wall_now_s() + 1.5, 5);
-  ASSERT_GE(flying.size(), 5u) << "no preferred velocity from the pilot";
-  ASSERT_GT(flying.back().second, 0.3) << "the operator has not set off";
+  // The operator sets off one second (of the world's clock) after the first frame it sees.
+  for (int i = 0; i < 500 && !operator_flying(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(operator_flying()) << "the operator has not set off";
   hostile_ = true;
   while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const double resumed = hostile_sent_s_;  // genuine frames follow at once, every 10 ms
