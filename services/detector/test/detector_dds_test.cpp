@@ -2,6 +2,7 @@
 // camera (a 640x360 image of drone2's tag 4 at 30 Hz) and reads the detections. Hostile images
 // and stamps are counted and dropped; detections resume from the next genuine image, judged
 // from the detections' own stamps (the images' data time), never from the wall clock.
+#include <algorithm>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -27,6 +28,11 @@ using DetT = orcamesh_msgs::msg::DetectionsPubSubType;
 
 constexpr int kBurst = 20;
 
+struct Frame {
+  bool tag4 = false;       // drone2's tag 4 among the detections
+  double written_s = 0.0;  // the detector's wall clock when it wrote them
+};
+
 class DetectorOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -42,10 +48,10 @@ class DetectorOverDds : public ::testing::Test {
     image_ = peer_->make_writer<ImageT>(mesh::topics::camera_image, mesh::QosKind::sensor);
     info_ = peer_->make_writer<InfoT>(mesh::topics::camera_info, mesh::QosKind::status);
     mesh::ReaderHandlers<orcamesh_msgs::msg::Detections> h;
-    h.on_sample = [this](const orcamesh_msgs::msg::Detections& d, const mesh::SampleMeta&) {
+    h.on_sample = [this](const orcamesh_msgs::msg::Detections& d, const mesh::SampleMeta& meta) {
       bool tag4 = false;
       for (const auto& x : d.detections()) tag4 = tag4 || (x.tag_id() == 4 && x.other_drone() == "drone2");
-      detections_.add(mesh::to_seconds(d.header().stamp()), tag4);
+      detections_.add(mesh::to_seconds(d.header().stamp()), {tag4, meta.source_time_s});
     };
     det_ = peer_->make_reader<DetT>(mesh::topics::detections, mesh::QosKind::control, std::move(h));
     info_.write(peer::camera_info("drone1", mesh::wall_now_s()));
@@ -84,7 +90,7 @@ class DetectorOverDds : public ::testing::Test {
   mesh::Writer<ImageT> image_;
   mesh::Writer<InfoT> info_;
   mesh::Reader<DetT> det_;
-  peer::Received<bool> detections_;  // per frame: drone2's tag 4 among the detections
+  peer::Received<Frame> detections_;
   std::mutex camera_mutex_;
   std::optional<peer::Ticker> camera_;
 };
@@ -92,7 +98,7 @@ class DetectorOverDds : public ::testing::Test {
 TEST_F(DetectorOverDds, GivenTheTagInViewThenEveryFrameDetectsDrone2sTag) {
   const auto frames = detections_.wait_since(mesh::wall_now_s() + 1.0, 10);
   ASSERT_GE(frames.size(), 10u) << "no detections from the service";
-  for (const auto& [stamp, tag4] : frames) EXPECT_TRUE(tag4) << "frame stamped " << stamp;
+  for (const auto& [stamp, f] : frames) EXPECT_TRUE(f.tag4) << "frame stamped " << stamp;
 }
 
 TEST_F(DetectorOverDds, GivenHostileImagesAndStampsThenItStaysUpCountsEachAndDetectsTheNextGenuineImage) {
@@ -102,13 +108,17 @@ TEST_F(DetectorOverDds, GivenHostileImagesAndStampsThenItStaysUpCountsEachAndDet
   ASSERT_TRUE(service_->alive()) << "a hostile image or stamp stopped the detector";
   const auto after = detections_.since(resumed);
   ASSERT_FALSE(after.empty()) << "no detection from genuine images after the hostile ones";
-  // Detections carry their image's stamp: the first is of a genuine image of the first 0.2 s
-  // after the camera resumed (this machine's stalls do not move stamps), every one sees the tag
-  // and none carries a hostile stamp.
-  EXPECT_LE(after.front().first - resumed, 0.2);
-  for (const auto& [stamp, tag4] : after) {
+  // Detections carry their image's stamp. The detector takes the newest image it holds, so
+  // the first detections after the hostile round are of a genuine image at most 0.2 s older
+  // than their writing, and of the first 0.2 s after the camera resumed unless the detector
+  // itself first ran later (a stall of this machine, which its write time shows). Every one
+  // sees the tag and none carries a hostile stamp.
+  const auto& [first_stamp, first] = after.front();
+  EXPECT_GE(first_stamp, first.written_s - 0.2);
+  EXPECT_LE(first_stamp - resumed, std::max(0.2, first.written_s - resumed));
+  for (const auto& [stamp, f] : after) {
     EXPECT_LT(stamp, resumed + 30.0) << "a detection stamped with a hostile stamp";
-    EXPECT_TRUE(tag4) << "frame stamped " << stamp;
+    EXPECT_TRUE(f.tag4) << "frame stamped " << stamp;
   }
   const auto stopped = service_->stop();
   EXPECT_TRUE(stopped.clean) << "the detector must exit cleanly on SIGTERM";

@@ -3,6 +3,7 @@
 // drone1's preferred velocity (head_on.yaml: straight ahead at 0.7 m/s once the operator's
 // second has passed). Frames stamped ahead of the wall clock are counted and refused; the
 // operator flies on, judged from the samples' own stamps (the world's clock).
+#include <algorithm>
 #include <atomic>
 #include <optional>
 #include <string>
@@ -27,6 +28,11 @@ using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
 
 constexpr int kBurst = 20;
 
+struct Sample {
+  double vx = 0.0;
+  double written_s = 0.0;  // the pilot's wall clock when it wrote the sample
+};
+
 class PilotOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -41,8 +47,8 @@ class PilotOverDds : public ::testing::Test {
     peer_.emplace(cfg, "pilot_test_peer");
     mocap_ = peer_->make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
     mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
-    h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
-      preferred_.add(mesh::to_seconds(t.header().stamp()), t.twist().linear().x());
+    h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta& meta) {
+      preferred_.add(mesh::to_seconds(t.header().stamp()), {t.twist().linear().x(), meta.source_time_s});
     };
     pref_ = peer_->make_reader<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(h));
     world_.emplace(0.01, [this] {
@@ -65,7 +71,7 @@ class PilotOverDds : public ::testing::Test {
 
   bool operator_flying() const {
     const auto got = preferred_.since(0.0);
-    return !got.empty() && got.back().second > 0.3;
+    return !got.empty() && got.back().second.vx > 0.3;
   }
 
   peer::DomainLock domain_;
@@ -73,7 +79,7 @@ class PilotOverDds : public ::testing::Test {
   std::optional<mesh::Participant> peer_;
   mesh::Writer<MocapT> mocap_;
   mesh::Reader<TwistT> pref_;
-  peer::Received<double> preferred_;  // vx by stamp (the world's clock)
+  peer::Received<Sample> preferred_;  // by stamp (the world's clock)
   std::atomic<bool> hostile_{false};
   std::atomic<double> hostile_sent_s_{0.0};
   std::optional<peer::Ticker> world_;
@@ -90,13 +96,17 @@ TEST_F(PilotOverDds, GivenFramesStampedFarAheadThenItStaysUpCountsEachAndTheOper
   ASSERT_TRUE(service_->alive()) << "a hostile motion-capture stamp stopped the pilot";
   const auto after = preferred_.since(resumed);
   ASSERT_FALSE(after.empty()) << "no preferred velocity after the hostile frames";
-  // Samples carry the view's stamp: the first is of a genuine frame of the first 0.2 s after
-  // the burst (20 Hz of world time), none carries a hostile stamp, and the operator's script
-  // goes on (a clock re-anchored on the hostile frames would restart it: zero for a second).
-  EXPECT_LE(after.front().first - resumed, 0.2);
-  for (const auto& [stamp, vx] : after) {
+  // Samples carry the view's stamp. The pilot acts on the newest frame it holds, so the first
+  // sample after the burst is of a genuine frame at most 0.2 s older than its writing, and
+  // within 0.2 s of the burst unless the pilot itself first ran later (a stall of this machine,
+  // which its write time shows). None carries a hostile stamp, and the operator's script goes
+  // on (a clock re-anchored on the hostile frames restarts it: zero for a second).
+  const auto& [first_stamp, first] = after.front();
+  EXPECT_GE(first_stamp, first.written_s - 0.2);
+  EXPECT_LE(first_stamp - resumed, std::max(0.2, first.written_s - resumed));
+  for (const auto& [stamp, sample] : after) {
     EXPECT_LT(stamp, resumed + 30.0) << "a sample stamped with a hostile stamp";
-    EXPECT_NEAR(vx, 0.7, 0.25) << "stamped " << stamp;
+    EXPECT_NEAR(sample.vx, 0.7, 0.25) << "stamped " << stamp;
   }
   const auto stopped = service_->stop();
   EXPECT_TRUE(stopped.clean) << "the pilot must exit cleanly on SIGTERM";
