@@ -1,6 +1,7 @@
 # orcamesh_estimator: one drone's relative-state estimator (a shell over node::EstimatorNode;
 # parameters from the plain scenario file through orcamesh::drone's load_drone_setup).
-add_executable(orcamesh_estimator estimator_main.cpp)
+add_executable(orcamesh_estimator estimator_main.cpp src/estimator_loop.cpp)
+target_include_directories(orcamesh_estimator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orcamesh_estimator PRIVATE orcamesh::node orcamesh::drone orcamesh::wire orcamesh::mesh spdlog::spdlog
                                                  CLI11::CLI11)
 orcamesh_warnings(orcamesh_estimator)
