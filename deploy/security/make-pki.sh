@@ -4,7 +4,7 @@
 # governance document. Fast DDS's built-in plugins read them (PKI-DH, Access-Permissions,
 # AES-GCM-GMAC); see deploy/security/README.md for the rules and the layout.
 #
-#   deploy/security/make-pki.sh DIR [--drones drone1,drone2,...] [--days N]
+#   deploy/security/make-pki.sh DIR [--drones drone1,drone2,...] [--days N] [--group GID]
 #       [--protection encrypt|sign] [--identity NAME --publish T1,T2 --subscribe T3 [--expired]]...
 #
 # DIR/ca/{key.pem,cert.pem}                 the CA (identities and permissions)
@@ -24,21 +24,30 @@
 # expiring within 30 days is renewed with its key); permissions and governance are written and
 # signed again, so a new drone list takes effect. Private keys are mode 0600 in a 0700 DIR;
 # they never belong in the repository (keep DIR outside it).
+#
+# --group GID: for containers, whose services run as the image's user orcamesh (uid and gid
+# 10001, not the user running this script): what the services read (the CA certificate, the
+# governance, every identity's key, certificate and permissions) becomes readable by group GID
+# (files 0640, folders 0750, owner unchanged); the CA's key stays 0600, readable by its owner
+# only, so no container can sign anything. Give it on every run (a run without it takes the
+# group's access away again).
 set -euo pipefail
 
-usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [ $# -ge 1 ] || usage
 case "$1" in -h|--help) usage ;; esac
 dir=$1; shift
 drones=drone1,drone2
 days=365
 protection=encrypt
+group=""
 declare -a extra_names=() extra_pub=() extra_sub=() extra_expired=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --drones) drones=${2:?--drones needs a list}; shift 2 ;;
     --days) days=${2:?--days needs a number}; shift 2 ;;
     --protection) protection=${2:?--protection needs encrypt or sign}; shift 2 ;;
+    --group) group=${2:?--group needs a numeric group id}; shift 2 ;;
     --identity) extra_names+=("${2:?--identity needs a name}"); extra_pub+=(""); extra_sub+=(""); extra_expired+=(0); shift 2 ;;
     --publish|--subscribe|--expired)
       [ ${#extra_names[@]} -gt 0 ] || { echo "make-pki.sh: $1 must follow --identity NAME" >&2; exit 2; }
@@ -53,6 +62,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$protection" =~ ^(encrypt|sign)$ ]] || { echo "make-pki.sh: --protection must be encrypt or sign, got '$protection'" >&2; exit 2; }
+[[ -z "$group" || "$group" =~ ^[0-9]+$ ]] || { echo "make-pki.sh: --group must be a numeric group id, got '$group'" >&2; exit 2; }
 [[ "$days" =~ ^[1-9][0-9]*$ ]] || { echo "make-pki.sh: --days must be a positive integer, got '$days'" >&2; exit 2; }
 name_re='^[a-z][a-z0-9_]*\.[a-z0-9_]+$'
 topic_re='^[][A-Za-z0-9_/*?.-]+$'
@@ -268,4 +278,15 @@ EOF
   sign "$id/permissions.xml"
 done
 chmod -R go-rwx "$dir"
+if [ -n "$group" ]; then  # what the services read, for the containers' group; never the CA key
+  chgrp "$group" "$dir" "$ca" "$ca/cert.pem" "$dir"/governance.* "$dir/identities"
+  chmod 750 "$dir" "$ca" "$dir/identities"
+  chmod 640 "$ca/cert.pem" "$dir"/governance.*
+  for id in "$dir"/identities/*/; do
+    chgrp -R "$group" "$id"
+    chmod 750 "$id"
+    chmod 640 "$id"/*
+  done
+  echo "make-pki.sh: readable by group $group except the CA key ($ca/key.pem, owner only)"
+fi
 echo "make-pki.sh: $(echo "$names" | wc -l) identities in $dir/identities (CA $ca/cert.pem)"

@@ -110,12 +110,19 @@ void SecurityConfig::check_files(const std::string& identity_name) const {
   const std::filesystem::path id = d / "identities" / identity_name;
   for (const auto& f : {d / "ca" / "cert.pem", d / "governance.p7s", id / "cert.pem", id / "key.pem",
                         id / "permissions.p7s"}) {
+    // Who is refused, and the containers' remedy (their user is the image's, not the owner's).
+    auto unreadable = [&f](const char* why) {
+      bad("security.dir", "'" + f.string() + "' is not readable: " + why + " (uid " + std::to_string(::getuid()) +
+                              ", gid " + std::to_string(::getgid()) + "; for containers: make-pki.sh --group 10001)");
+    };
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(f, ec)) {
+    const bool regular = std::filesystem::is_regular_file(f, ec);
+    if (ec == std::errc::permission_denied) unreadable("a folder on its path denies this user");
+    if (!regular) {
       bad("security.dir", "'" + f.string() + "' is missing (make it with deploy/security/make-pki.sh " + dir +
                               "; identity '" + identity_name + "')");
     }
-    if (::access(f.c_str(), R_OK) != 0) bad("security.dir", "'" + f.string() + "' is not readable");
+    if (::access(f.c_str(), R_OK) != 0) unreadable("its mode denies this user");
   }
 }
 
