@@ -54,14 +54,4 @@ fi
 source "$(dirname "$0")/../lib/leftovers.sh"
 no_process_left "$run" "$build" "$domain" || fails=$((fails + 1))
 
-if [ "$fails" -eq 0 ]; then
-  rm -rf "$run"
-  echo "pipeline head-on: all passed"
-else
-  for f in "$run"/*/*.log; do
-    echo "==== $f (last 15 lines)"
-    tail -n 15 "$f"
-  done
-  echo "pipeline head-on: $fails failed; logs kept in $run"
-fi
-[ "$fails" -eq 0 ]
+finish_run "$run" "pipeline head-on" "$fails"
