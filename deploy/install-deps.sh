@@ -9,6 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git
   libeigen3-dev libopencv-dev libapriltag-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   libsdl2-dev
