@@ -24,8 +24,16 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && cp -r /src/deploy/. /etc/orcamesh/ \
  && rm -rf /build
 
-# Services run as root inside the container only because Fast DDS shared-memory segments in
-# a shared /dev/shm (ipc: host) must belong to one user for all processes that use them
-# (processes of different users never match over SHM).
+# Every service runs as orcamesh, uid/gid 10001, fixed so that the host can give it what it
+# must read or write: the DDS Security material (deploy/security/make-pki.sh --group 10001) and
+# the logger's run folder (a host folder owned by 10001). All processes of one IPC namespace
+# (a drone's, the world's) are this one user, as Fast DDS shared memory needs (processes of
+# different users never match over SHM). The image itself gives it nothing to write but
+# /var/lib/orcamesh; the compose files run it with a read-only root filesystem.
+RUN groupadd --system --gid 10001 orcamesh \
+ && useradd --system --uid 10001 --gid 10001 --home-dir /var/lib/orcamesh --no-create-home \
+            --shell /usr/sbin/nologin orcamesh \
+ && chown orcamesh:orcamesh /var/lib/orcamesh
+USER 10001:10001
 WORKDIR /var/lib/orcamesh
 CMD ["orcamesh_monitor", "--help"]

@@ -2,8 +2,9 @@
 # Every process of this file reads and writes only rt/${DRONE}/... topics.
 #
 # Containers (one drone per host, the world elsewhere):
-#   DRONE=drone2 ORCAMESH_PEERS=10.0.0.1,10.0.0.2,10.0.0.3 ORCAMESH_SECURITY_DIR=/etc/orcamesh-pki \
-#     docker-compose -p drone2 -f deploy/compose/drone.yaml up -d
+#   DRONE=drone2 ORCAMESH_ADDR=10.0.0.3 ORCAMESH_PEERS=10.0.0.1,10.0.0.2,10.0.0.3 \
+#     ORCAMESH_SECURITY_DIR=/etc/orcamesh-pki docker-compose -p drone2 -f deploy/compose/drone.yaml up -d
+#   (the network ORCAMESH_NETWORK and the material's group: deploy/compose/README.md)
 # Local processes, the same file (build tree instead of /usr/local/bin, deploy/ instead of
 # /etc/orcamesh):
 #   DRONE=drone2 build/common/launcher/orcamesh_launch -f deploy/compose/drone.yaml \
@@ -12,6 +13,12 @@
 # Variables (all but DRONE have defaults):
 #   DRONE                      drone id, drone1 ... (required)
 #   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_NETWORK           the deployment's docker network (created once by the operator,
+#                              external here), default orcamesh
+#   ORCAMESH_ADDR              this drone's address on it (what the other hosts list in
+#                              ORCAMESH_PEERS); empty: the network's IPAM picks one
+#   ORCAMESH_SHM_SIZE          size of the drone's /dev/shm, default 128m (three participants'
+#                              8 MiB shared-memory segments and the images in flight)
 #   ORCAMESH_DOMAIN            DDS domain id, default 0
 #   ORCAMESH_SECURITY_DIR      the DDS Security directory deploy/security/make-pki.sh made for
 #                              the deployment's drones (CA, identities, permissions, governance),
@@ -45,21 +52,28 @@
 # Discovery needs no multicast across hosts: every participant has the other hosts as unicast
 # initial peers (ORCAMESH_PEERS), or, insecure only, is a client of the world's discovery server.
 #
-# Shared memory: network_mode host + ipc host. Fast DDS takes two processes with the same
-# network identity to be on one host and then moves data through /dev/shm; containers with
-# private /dev/shm (the default ipc) would pass discovery and silently lose every sample. With
-# ipc: host all containers of the host (and the world's, when it runs on the same machine)
-# share the host's /dev/shm, so SHM really carries the 30 Hz images; shm_size does not apply
-# then. Where sharing /dev/shm is not wanted, set ORCAMESH_TRANSPORT=udp: UDP only, nothing
-# in /dev/shm.
+# Namespaces: the drone is one network and IPC namespace, its detector's (ipc: shareable, its own
+# address on ORCAMESH_NETWORK); the estimator and the avoidance join it (network_mode and ipc
+# "service:detector"). Fast DDS takes participants whose IPv4 addresses hash to the same host id
+# to be on one host and then moves their data only through /dev/shm: the three services of the
+# drone share both, so shared memory carries detections, states and commands between them,
+# while the world and the other drones have other addresses, so everything between them (the
+# 30 Hz images from the simulator included) goes over UDP. No host network, IPC or PID
+# namespace: a drone and the world on one machine with the host's network but their own
+# /dev/shm would match over SHM and lose every sample. ORCAMESH_TRANSPORT=udp: nothing in /dev/shm.
+#
+# Confinement: every service runs as the image's user orcamesh (uid/gid 10001), with no
+# capability (cap_drop ALL), no privilege gain (no-new-privileges) and a read-only root
+# filesystem (nothing of a drone writes a file: /dev/shm is its own mount, /tmp a tmpfs). The
+# real-time priority needs no capability: RLIMIT_RTPRIO (ulimits rtprio 20) lets an unprivileged
+# process take SCHED_FIFO up to 20. The security material must be readable by gid 10001
+# (make-pki.sh --group 10001).
 
 x-orcamesh-service: &orcamesh-service
   image: ${ORCAMESH_IMAGE:-orcamesh:latest}
   build:
     context: ../..
     dockerfile: deploy/Dockerfile
-  network_mode: host
-  ipc: host
   init: true
   restart: on-failure
   stop_signal: SIGTERM
@@ -73,15 +87,30 @@ x-orcamesh-service: &orcamesh-service
     ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
   volumes:
     - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
+  user: "10001:10001"
+  read_only: true
+  tmpfs: [/tmp]
+  cap_drop: [ALL]
+  security_opt: [no-new-privileges:true]
   # The control path runs SCHED_FIFO (ORCAMESH_RT_PRIORITY, below the simulator's 20): a
-  # time-shared process woken by a frame may wait milliseconds for a CPU on a busy machine. Needs
-  # CAP_SYS_NICE; where it is refused (or the container runtime gives no real-time budget) each
-  # service says so and runs time-shared.
-  cap_add: [SYS_NICE]
+  # time-shared process woken by a frame may wait milliseconds for a CPU on a busy machine.
+  # Allowed up to priority 20 by the limit, without CAP_SYS_NICE; where it is refused (a higher
+  # priority, or a container runtime with no real-time budget) each service says so and runs
+  # time-shared.
+  ulimits:
+    rtprio: 20
 
 services:
   detector:
     <<: *orcamesh-service
+    # The drone's network and IPC namespaces (see the top of this file). A restarted detector
+    # gets new ones and leaves the other two cut off (they hover): restart the project then
+    # (deploy/compose/README.md).
+    ipc: shareable
+    shm_size: ${ORCAMESH_SHM_SIZE:-128m}
+    networks:
+      mesh:
+        ipv4_address: ${ORCAMESH_ADDR:-}
     command:
       - /usr/local/bin/orcamesh_detector
       - --rt-priority
@@ -105,6 +134,8 @@ services:
 
   estimator:
     <<: *orcamesh-service
+    ipc: "service:detector"
+    network_mode: "service:detector"
     command:
       - /usr/local/bin/orcamesh_estimator
       - --rt-priority
@@ -131,6 +162,8 @@ services:
 
   avoidance:
     <<: *orcamesh-service
+    ipc: "service:detector"
+    network_mode: "service:detector"
     command:
       - /usr/local/bin/orcamesh_avoidance
       - --rt-priority
@@ -154,3 +187,8 @@ services:
     # The avoidance failsafe (hover while relative states are missing) covers the time the
     # estimator is down; it starts after the estimator only so that start-up is quiet.
     depends_on: [estimator]
+
+networks:
+  mesh:
+    name: ${ORCAMESH_NETWORK:-orcamesh}
+    external: true

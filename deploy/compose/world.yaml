@@ -13,6 +13,12 @@
 #
 # Variables (all have defaults):
 #   ORCAMESH_IMAGE             image, default orcamesh:latest
+#   ORCAMESH_NETWORK           the deployment's docker network (created once by the operator,
+#                              external here), default orcamesh
+#   ORCAMESH_ADDR              the world's address on it; set ORCAMESH_WORLD_ADDR to the same
+#                              when the discovery server is used. Empty: the network picks one
+#   ORCAMESH_SHM_SIZE          size of the world's /dev/shm, default 256m (up to 12 participants'
+#                              8 MiB shared-memory segments)
 #   ORCAMESH_DOMAIN            DDS domain id, default 0
 #   ORCAMESH_WORLD_ADDR        address the discovery server listens on, default 127.0.0.1;
 #                              every drone host sets ORCAMESH_DISCOVERY_SERVER=<this>:PORT
@@ -39,17 +45,22 @@
 #
 # Discovery without multicast: unicast initial peers (every host's address in ORCAMESH_PEERS),
 # or, insecure only, `fastdds discovery` (Fast DDS discovery server, from the fastdds-tools
-# package) as the one address every participant is given. Shared memory: as in
-# drone.yaml, network_mode host + ipc host so that SHM between the world's processes (and a
-# drone's on the same machine) really carries data; ORCAMESH_TRANSPORT=udp avoids /dev/shm.
+# package) as the one address every participant is given.
+#
+# Namespaces and confinement as in drone.yaml: the world is one network and IPC namespace, the
+# discovery service's (it runs in every mode, idle unless discovery is server, and restarts
+# always); every other service joins it, so shared memory carries data among the world's
+# processes and UDP between the world and the drones. Every service runs as uid/gid 10001 with
+# no capability, no privilege gain and a read-only root filesystem; the logger writes only its
+# run folder (ORCAMESH_RUN_DIR, which must be writable by uid 10001); the simulator's real-time
+# threads and nice -5 are allowed by its limits (rtprio 20, nice 25 = down to -5), not by a
+# capability. ORCAMESH_TRANSPORT=udp avoids /dev/shm.
 
 x-orcamesh-service: &orcamesh-service
   image: ${ORCAMESH_IMAGE:-orcamesh:latest}
   build:
     context: ../..
     dockerfile: deploy/Dockerfile
-  network_mode: host
-  ipc: host
   init: true
   restart: on-failure
   stop_signal: SIGTERM
@@ -63,10 +74,27 @@ x-orcamesh-service: &orcamesh-service
     ORCAMESH_INSECURE: ${ORCAMESH_INSECURE:-0}
   volumes:
     - ${ORCAMESH_SECURITY_DIR:-/etc/orcamesh/security}:/run/secrets/orcamesh:ro
+  user: "10001:10001"
+  read_only: true
+  tmpfs: [/tmp]
+  cap_drop: [ALL]
+  security_opt: [no-new-privileges:true]
+
+# Every service but discovery: in the world's network and IPC namespaces, the discovery
+# service's.
+x-orcamesh-world-service: &orcamesh-world-service
+  <<: *orcamesh-service
+  ipc: "service:discovery"
+  network_mode: "service:discovery"
 
 services:
   discovery:
     <<: *orcamesh-service
+    ipc: shareable
+    shm_size: ${ORCAMESH_SHM_SIZE:-256m}
+    networks:
+      mesh:
+        ipv4_address: ${ORCAMESH_ADDR:-}
     command:
       - fastdds
       - discovery
@@ -83,7 +111,7 @@ services:
     stop_signal: SIGINT
 
   groundtruth_logger:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     command:
       - /usr/local/bin/orcamesh_groundtruth_logger
       - --scenario
@@ -113,7 +141,7 @@ services:
     depends_on: [discovery]
 
   sim:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     command:
       - /usr/local/bin/orcamesh_sim
       - --scenario
@@ -140,18 +168,20 @@ services:
       - ${ORCAMESH_SIM_START_GATE:-drones,pilots,logger}
     # The world never waits for a CPU: the simulator runs ahead of the services under test on a
     # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
-    # ticks and use a few percent of a core), the rest of it at nice -5; both need CAP_SYS_NICE,
-    # and without it (or where the container runtime gives no real-time budget) the simulator
-    # says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
+    # ticks and use a few percent of a core), the rest of it at nice -5; both allowed by its
+    # limits below (no capability), and where refused (or the container runtime gives no
+    # real-time budget) the simulator says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
     # The world's clock starts when every cooperative drone's services, every pilot and the
     # logger have joined (at most 30 s; services/sim/include/orcamesh/sim/start_gate.hpp), so a
     # flight starts as the scenario says whatever order the hosts come up in;
     # ORCAMESH_SIM_START_GATE=none starts it at once.
-    cap_add: [SYS_NICE]
+    ulimits:
+      rtprio: 20
+      nice: 25
     depends_on: [discovery]
 
   pilot_drone1:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -173,7 +203,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone2:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -195,7 +225,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone3:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [four, eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -218,7 +248,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone4:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [four, eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -241,7 +271,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone5:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -264,7 +294,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone6:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -287,7 +317,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone7:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -310,7 +340,7 @@ services:
     depends_on: [discovery]
 
   pilot_drone8:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     profiles: [eight]
     command:
       - /usr/local/bin/orcamesh_pilot
@@ -333,7 +363,7 @@ services:
     depends_on: [discovery]
 
   monitor:
-    <<: *orcamesh-service
+    <<: *orcamesh-world-service
     # In a container there is no terminal: a plain-text report every few seconds goes to the
     # container's log (docker-compose logs -f monitor). For the live view, run
     # orcamesh_monitor on a terminal with the same discovery options.
@@ -357,3 +387,8 @@ services:
       - --qos-file
       - /etc/orcamesh/qos/orcamesh_qos.xml
     depends_on: [discovery]
+
+networks:
+  mesh:
+    name: ${ORCAMESH_NETWORK:-orcamesh}
+    external: true

@@ -51,8 +51,6 @@ if sorted(services) != sorted(expect):
 for name, s in services.items():
     if s.get("restart") not in ("always", "on-failure", "unless-stopped"):
         bad.append(name + ": no restart policy")
-    if s.get("network_mode") != "host" or s.get("ipc") != "host":
-        bad.append(name + ": needs network_mode host and ipc host (SHM across containers)")
     env = s.get("environment") or {}
     vols = [v if isinstance(v, str) else "%s:%s:%s" % (v.get("source"), v.get("target"), "ro" if v.get("read_only") else "rw")
             for v in (s.get("volumes") or [])]
@@ -76,12 +74,107 @@ if bad: print("\n".join(bad))
 sys.exit(1 if bad else 0)
 PY
 )
-check "drone.yaml: detector, estimator, avoidance; restart, host network+ipc, server discovery" \
+check "drone.yaml: detector, estimator, avoidance; restart, security, unicast discovery" \
   python3 -c "$props" "$tmp/drone.yaml" detector,estimator,avoidance
-check "world.yaml: discovery, sim, pilots, logger, monitor; restart, host network+ipc, server discovery" \
+check "world.yaml: discovery, sim, pilots, logger, monitor; restart, security, unicast discovery" \
   python3 -c "$props" "$tmp/world.yaml" \
   discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger,monitor
 check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
+
+# Confinement (deploy/compose/README.md): per file, one service owns the project's network and
+# IPC namespaces (ipc: shareable, its own address on the deployment's external network) and
+# every other joins it (ipc and network_mode "service:<owner>", and depends on it, so the
+# launcher starts them in the same order); nothing of the host's (network, IPC, PID, user
+# namespace), no privileged container; every service as the image's non-root user 10001:10001,
+# cap_drop ALL and no capability added, no-new-privileges, a read-only root filesystem with a
+# tmpfs /tmp; the real-time priority a service asks for within its rtprio limit; the only
+# writable volume the logger's run folder.
+confined=$(cat <<'PY'
+import sys, yaml
+doc = yaml.safe_load(open(sys.argv[1]))
+services = doc["services"]
+bad = []
+owners = [n for n, s in services.items() if s.get("ipc") == "shareable"]
+if len(owners) != 1:
+    bad.append("one service with ipc: shareable expected, got %s" % owners)
+owner = owners[0] if owners else None
+def deps(name, seen=()):
+    d = services[name].get("depends_on") or []
+    d = list(d) if isinstance(d, (list, dict)) else []
+    out = set(d)
+    for x in d:
+        if x not in seen:
+            out |= deps(x, seen + (name,))
+    return out
+for name, s in services.items():
+    for key in ("network_mode", "ipc", "pid", "userns_mode"):
+        if str(s.get(key, "")) == "host":
+            bad.append("%s: %s host" % (name, key))
+    if s.get("privileged"):
+        bad.append(name + ": privileged")
+    if name == owner:
+        if "network_mode" in s or not s.get("networks"):
+            bad.append(name + ": the owner must be on the deployment's network, not in another's")
+        if not s.get("shm_size"):
+            bad.append(name + ": the owner sets no shm_size for the project's /dev/shm")
+    else:
+        want = "service:%s" % owner
+        if s.get("ipc") != want or s.get("network_mode") != want:
+            bad.append("%s: ipc %s, network_mode %s, expected %s for both" % (name, s.get("ipc"), s.get("network_mode"), want))
+        if owner not in deps(name):
+            bad.append("%s: does not depend on %s, whose namespaces it joins" % (name, owner))
+    user = str(s.get("user", ""))
+    if user != "10001:10001":
+        bad.append("%s: user %r, expected the image's 10001:10001 (non-root)" % (name, user))
+    if [str(c).upper() for c in s.get("cap_drop") or []] != ["ALL"]:
+        bad.append("%s: cap_drop %s, expected [ALL]" % (name, s.get("cap_drop")))
+    if s.get("cap_add"):
+        bad.append("%s: cap_add %s (no service uses a capability)" % (name, s.get("cap_add")))
+    if "no-new-privileges:true" not in (s.get("security_opt") or []):
+        bad.append(name + ": no security_opt no-new-privileges:true")
+    if s.get("read_only") is not True:
+        bad.append(name + ": root filesystem not read-only")
+    if "/tmp" not in [str(t).split(":")[0] for t in (s.get("tmpfs") or [])]:
+        bad.append(name + ": no tmpfs /tmp")
+    cmd = [str(a) for a in s.get("command") or []]
+    if "--rt-priority" in cmd:
+        prio = int(cmd[cmd.index("--rt-priority") + 1])
+        limit = (s.get("ulimits") or {}).get("rtprio")
+        limit = limit.get("hard") if isinstance(limit, dict) else limit
+        if limit is None or prio > int(limit):
+            bad.append("%s: --rt-priority %d above its rtprio limit %s" % (name, prio, limit))
+    for v in s.get("volumes") or []:
+        target = v.get("target") if isinstance(v, dict) else str(v).split(":")[1]
+        ro = v.get("read_only") if isinstance(v, dict) else str(v).endswith(":ro")
+        if not ro and not (name == "groundtruth_logger" and target == s.get("working_dir")):
+            bad.append("%s: writable volume %s (only the logger's run folder may be)" % (name, target))
+nets = doc.get("networks") or {}
+if not nets or not all(n.get("external") for n in nets.values()):
+    bad.append("networks %s: expected the deployment's external network" % nets)
+if bad: print("\n".join(bad))
+sys.exit(1 if bad else 0)
+PY
+)
+# Every drone's file is drone.yaml with its DRONE (no file is generated per drone; the id is only
+# in the commands): drone2's, resolved above, and drone8's, the last the world's profiles fly.
+DRONE=drone8 docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/drone8.yaml"
+for f in drone drone8; do
+  check "drone.yaml ($f): one namespace owner, non-root 10001, no capability, no-new-privileges, read-only, nothing of the host's" \
+    python3 -c "$confined" "$tmp/$f.yaml"
+done
+check "world.yaml (profile eight: every service): the same" python3 -c "$confined" "$tmp/world.yaml"
+DRONE=drone3 ORCAMESH_ADDR=10.77.0.13 ORCAMESH_NETWORK=lan docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/addr.yaml"
+check "drone.yaml: ORCAMESH_ADDR and ORCAMESH_NETWORK reach the detector's network" \
+  python3 -c "
+import sys, yaml
+d = yaml.safe_load(open(sys.argv[1]))
+ok = d['services']['detector']['networks']['mesh']['ipv4_address'] == '10.77.0.13' and d['networks']['mesh']['name'] == 'lan'
+sys.exit(0 if ok else 1)" "$tmp/addr.yaml"
+# A service given the host's IPC would be caught: the check is not vacuous.
+sed 's/ipc: service:detector/ipc: host/' "$tmp/drone.yaml" >"$tmp/host_ipc.yaml"
+check "the confinement check refuses a service with ipc: host" bash -c "! python3 -c \"\$1\" '$tmp/host_ipc.yaml' >/dev/null" _ "$confined"
+grep -v "user: 10001:10001" "$tmp/drone.yaml" >"$tmp/root.yaml"
+check "the confinement check refuses a service without the non-root user" bash -c "! python3 -c \"\$1\" '$tmp/root.yaml' >/dev/null" _ "$confined"
 
 # One source of core parameters: every drone service (detector, estimator, avoidance) and the
 # world's sim, pilots and logger read the same plain scenario file (a mesh trial's is written by

@@ -158,6 +158,49 @@ TEST(ParseCompose, ServicesCommandsEnvironmentAndPoliciesAreRead) {
   EXPECT_EQ(f.find("extra")->profiles, (Strings{"debug"}));
 }
 
+TEST(ParseCompose, ContainerConfinementKeysAreReadAsTheContainersAndDoNotChangeTheProcess) {
+  // deploy/compose's confinement: user, capabilities, no-new-privileges, read-only root, tmpfs,
+  // limits, one IPC and network namespace per project, the project's network. A local process
+  // runs as the user who starts the launcher, in that user's namespaces: nothing to apply.
+  const char* text = R"(
+x-confined: &confined
+  user: "10001:10001"
+  read_only: true
+  tmpfs: [/tmp]
+  cap_drop: [ALL]
+  security_opt: [no-new-privileges:true]
+  ulimits:
+    rtprio: 20
+    nice: 25
+services:
+  owner:
+    <<: *confined
+    ipc: shareable
+    shm_size: 128m
+    networks:
+      mesh:
+        ipv4_address: ${ADDR:-}
+    command: ["/usr/local/bin/orcamesh_detector", "--drone", "drone1"]
+  member:
+    <<: *confined
+    ipc: "service:owner"
+    network_mode: "service:owner"
+    command: ["/usr/local/bin/orcamesh_estimator"]
+    depends_on: [owner]
+networks:
+  mesh:
+    name: ${NET:-orcamesh}
+    external: true
+)";
+  const ComposeFile f = parse_compose(text, "confined.yaml", {});
+  ASSERT_EQ(f.services.size(), 2u);
+  EXPECT_EQ(f.find("owner")->argv, (Strings{"/usr/local/bin/orcamesh_detector", "--drone", "drone1"}));
+  EXPECT_TRUE(f.find("owner")->environment.empty());
+  EXPECT_EQ(f.find("member")->argv, (Strings{"/usr/local/bin/orcamesh_estimator"}));
+  ASSERT_EQ(f.find("member")->depends_on.size(), 1u);
+  EXPECT_EQ(f.find("member")->depends_on[0].service, "owner");
+}
+
 TEST(ParseCompose, MissingRequiredVariableNamesTheKey) {
   try {
     (void)parse_compose(kDrone, "drone.yaml", {});

@@ -18,8 +18,11 @@
 //   stop_signal              SIGTERM (default), SIGINT, SIGKILL, SIGHUP, SIGQUIT, SIGUSR1/2
 //   stop_grace_period        compose duration ("10s", "1m30s", "500ms"); default 10 s
 //   working_dir              mapped like command arguments
-// Container-only keys (image, build, network_mode, ipc, shm_size, volumes, ulimits, ...) are
-// accepted and ignored: they describe the container, and a local process has the host's.
+// Container-only keys (image, build, network_mode, networks, ipc, shm_size, volumes, ulimits,
+// user, cap_add, cap_drop, security_opt, read_only, tmpfs, ...) are accepted and ignored: they
+// describe the container (its namespaces, identity, privileges, filesystem), and a local
+// process has the host's: it runs as the user who starts the launcher, with that user's
+// privileges and limits, in the launcher's namespaces (--netns for another network namespace).
 // Keys starting with "x-" are compose extensions and are ignored at every level.
 
 #include <csignal>
