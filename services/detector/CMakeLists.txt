@@ -1,6 +1,7 @@
 # orcamesh_detector: one drone's AprilTag detector (a shell over node::DetectorNode; parameters
 # from the plain scenario file through orcamesh::drone's load_drone_setup).
-add_executable(orcamesh_detector detector_main.cpp)
+add_executable(orcamesh_detector detector_main.cpp src/detector_loop.cpp)
+target_include_directories(orcamesh_detector PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(orcamesh_detector PRIVATE orcamesh::node orcamesh::drone orcamesh::wire orcamesh::mesh CLI11::CLI11 spdlog::spdlog
                                                 opencv_imgproc)
 orcamesh_warnings(orcamesh_detector)

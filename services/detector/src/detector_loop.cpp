@@ -1,0 +1,121 @@
+#include "detector_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "orcamesh/wire/wire.hpp"
+
+namespace orcamesh::detector_service {
+
+Source open_source(const std::string& source, const vision::CameraModel& camera) {
+  Source s;
+  if (source.rfind("device:", 0) == 0) {
+    s.video = vision::VideoFrameSource::open_device(std::stoi(source.substr(7)), [] { return mesh::wall_now_s(); },
+                                                    camera.width_px, camera.height_px);
+  } else if (source.rfind("file:", 0) == 0) {
+    s.video = vision::VideoFrameSource::open_file(source.substr(5));  // stamped as it plays (run_detector)
+    s.paced = true;
+  } else if (source != "dds") {
+    throw std::invalid_argument("--source: expected dds, device:N or file:PATH, got '" + source + "'");
+  }
+  return s;
+}
+
+void LoopCounters::add_to(node::CountersLine& line) const {
+  line.add("images_overwritten", static_cast<double>(images_overwritten));
+  line.add("refused_decode", static_cast<double>(refused_decode)).add("written", static_cast<double>(written));
+  line.add("write_failures", static_cast<double>(write_failures));
+  line.add("rejected_samples", static_cast<double>(rejected_samples));
+  std::vector<double> sorted = detect_ms;
+  std::sort(sorted.begin(), sorted.end());
+  line.add("median_detect_ms", sorted.empty() ? -1.0 : sorted[sorted.size() / 2]);
+}
+
+LoopCounters run_detector(node::DetectorNode& det, Source& source, mesh::Participant& participant,
+                          const std::string& drone, double duration_s, const mesh::ShutdownSignal& stop) {
+  const node::DetectorNodeParams& params = det.params();
+  const vision::CameraModel& camera = params.core.camera;
+  auto writer = participant.make_writer<orcamesh_msgs::msg::DetectionsPubSubType>(mesh::topics::detections,
+                                                                                 mesh::QosKind::control);
+  mesh::Latest<sensor_msgs::msg::Image> image_slot;
+  mesh::Latest<sensor_msgs::msg::CameraInfo> info_slot;
+  mesh::Reader<sensor_msgs::msg::ImagePubSubType> image_r;
+  mesh::Reader<sensor_msgs::msg::CameraInfoPubSubType> info_r;
+  if (!source.video) {
+    mesh::ReaderHandlers<sensor_msgs::msg::Image> hi;
+    hi.on_sample = [&](const sensor_msgs::msg::Image& m, const mesh::SampleMeta&) { image_slot.put(m); };
+    // The node's stamp bounds, at reception too: an image stamped ahead or too old never
+    // displaces a genuine one from the latest-only slot (the node judges again at the take).
+    hi.validate = mesh::stamp_guard<sensor_msgs::msg::Image>(params.timing.max_stamp_ahead_s, params.max_image_age_s);
+    image_r = participant.make_reader<sensor_msgs::msg::ImagePubSubType>(mesh::topics::camera_image,
+                                                                         mesh::QosKind::sensor, std::move(hi));
+    mesh::ReaderHandlers<sensor_msgs::msg::CameraInfo> hc;
+    hc.on_sample = [&](const sensor_msgs::msg::CameraInfo& m, const mesh::SampleMeta&) { info_slot.put(m); };
+    // Latched (a late joiner gets an old one): only stamps ahead are refused.
+    hc.validate = mesh::stamp_guard<sensor_msgs::msg::CameraInfo>(params.timing.max_stamp_ahead_s);
+    info_r = participant.make_reader<sensor_msgs::msg::CameraInfoPubSubType>(mesh::topics::camera_info,
+                                                                             mesh::QosKind::status, std::move(hc));
+  }
+
+  const wire::DetectionSource src{drone, params.core.family, camera.width_px, camera.height_px};
+  LoopCounters c;
+  cv::Mat storage;
+  auto detect = [&](const cv::Mat& grey, double stamp_s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<vision::DetectionFrame> f = det.on_image(grey, stamp_s, mesh::wall_now_s());
+    if (!f) return;
+    if (c.detect_ms.size() < 100000) {
+      c.detect_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    (writer.write(wire::encode_detections(*f, src)) ? c.written : c.write_failures) += 1;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const auto running = [&] {
+    return !stop.requested() &&
+           (duration_s <= 0.0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(duration_s));
+  };
+  std::optional<double> file_offset_s;  // a file plays from its first frame's read on
+  while (running()) {
+    if (source.video) {
+      vision::GreyFrame frame;
+      if (!source.video->read(frame)) break;
+      if (source.paced) {  // play at the file's own rate, stamped as it plays
+        if (!file_offset_s) file_offset_s = mesh::wall_now_s() - frame.stamp_s;
+        frame.stamp_s += *file_offset_s;
+        const double wait_s = frame.stamp_s - mesh::wall_now_s();
+        if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait_s, 1.0)));
+      }
+      detect(frame.image, frame.stamp_s);
+      continue;
+    }
+    if (auto info = info_slot.try_take()) {
+      const auto cam = wire::decode_camera_info(*info);
+      if (det.on_camera_info(cam ? std::optional<vision::CameraModel>(*cam) : std::nullopt) ==
+          node::CameraInfoCheck::kNewMismatch) {
+        spdlog::warn("detector[{}]: camera_info {}x{} fx={} fy={} cx={} cy={} px{} differs from the scenario's camera; "
+                     "keeping the scenario's (fix the scenario's camera: section)", drone, info->width(),
+                     info->height(), info->k()[0], info->k()[4], info->k()[2], info->k()[5], cam ? "" : " (invalid)");
+      }
+    }
+    std::optional<sensor_msgs::msg::Image> img = image_slot.wait_take(std::chrono::milliseconds(100));
+    if (!img) continue;
+    const auto grey = wire::decode_grey(*img, storage);
+    const auto stamp = wire::decode_stamp(img->header().stamp());
+    if (!grey || !stamp) {
+      ++c.refused_decode;
+      continue;
+    }
+    detect(*grey, *stamp);
+  }
+  image_slot.close();
+  info_slot.close();
+  c.images_overwritten = image_slot.overwritten();
+  c.rejected_samples = mesh::rejected_samples(participant.stats());
+  return c;
+}
+
+}  // namespace orcamesh::detector_service
