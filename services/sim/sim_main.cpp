@@ -53,16 +53,18 @@ int main(int argc, char** argv) {
   app.add_option("--nice", nice_value,
                  "scheduling priority of the whole simulator, -20..19 (default 0). The simulator stands in for "
                  "physics and sensors, which never wait for a CPU: world.yaml gives it -5 so that on a busy machine "
-                 "the services under test, not the world, are the ones that wait. Needs CAP_SYS_NICE for < 0; "
-                 "without it the simulator says so and runs at 0")
+                 "the services under test, not the world, are the ones that wait. Needs CAP_SYS_NICE or an RLIMIT_NICE "
+                 "that allows it (containers: ulimits nice 25 for -5) for < 0; without it the simulator says so and "
+                 "runs at 0")
       ->check(CLI::Range(-20, 19));
   app.add_option("--rt-priority", opt.rt_priority,
                  "real-time priority (SCHED_FIFO, 1..98) of the physics thread and, one below it (at least 1), the "
                  "sensor thread (every DDS write of the world's sensors); 0 (default) leaves them time-shared. They sleep between ticks and use a few percent of "
                  "a core, so the world keeps its clock however busy the services under test are (ignored above rate "
                  "factor 1, where the world is busy by design). Set after the DDS "
-                 "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE; without it "
-                 "the simulator says so and runs time-shared")
+                 "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE or an RLIMIT_RTPRIO "
+                 "at least this high (containers: ulimits rtprio); without it the simulator says so and runs "
+                 "time-shared")
       ->check(CLI::Range(0, 98));
   std::string start_gate;
   double start_gate_timeout_s = 30.0;

@@ -22,7 +22,8 @@ std::string make_thread_realtime(int priority) {
 void add_rt_priority_option(CLI::App& app, int& priority) {
   app.add_option("--rt-priority", priority,
                  "SCHED_FIFO priority of every thread of this service (Fast DDS's too), 1..98; 0 = time-shared. "
-                 "Needs CAP_SYS_NICE; refused, the service says so and runs time-shared")
+                 "Needs CAP_SYS_NICE or an RLIMIT_RTPRIO at least this high (containers: ulimits rtprio); refused, the "
+                 "service says so and runs time-shared")
       ->check(CLI::Range(0, kMaxRtPriority))
       ->capture_default_str();
 }
