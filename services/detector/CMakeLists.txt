@@ -30,16 +30,5 @@ if(ORCAMESH_BUILD_TESTS)
 endif()
 
 # The service against a peer that plays its camera, hostile images and stamps included.
-orcamesh_test(detector_dds_test
-  SOURCES test/detector_dds_test.cpp
-  DEPS orcamesh::test_peer
-  LABELS mesh
-  ENVIRONMENT ORCAMESH_INSECURE=1
-  TIMEOUT 120)
-if(TARGET detector_dds_test)
-  add_dependencies(detector_dds_test orcamesh_detector)
-  target_compile_definitions(detector_dds_test PRIVATE
-    ORCAMESH_DETECTOR_EXE="$<TARGET_FILE:orcamesh_detector>"
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml"
-    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
-endif()
+orcamesh_service_dds_test(detector_dds_test SOURCE test/detector_dds_test.cpp SERVICE orcamesh_detector
+  SCENARIO ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml)

@@ -40,16 +40,5 @@ endif()
 
 # The service against a peer that plays its detector, flight controller and avoidance, hostile
 # stamps included.
-orcamesh_test(estimator_dds_test
-  SOURCES test/estimator_dds_test.cpp
-  DEPS orcamesh::test_peer
-  LABELS mesh
-  ENVIRONMENT ORCAMESH_INSECURE=1
-  TIMEOUT 120)
-if(TARGET estimator_dds_test)
-  add_dependencies(estimator_dds_test orcamesh_estimator)
-  target_compile_definitions(estimator_dds_test PRIVATE
-    ORCAMESH_ESTIMATOR_EXE="$<TARGET_FILE:orcamesh_estimator>"
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
-    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
-endif()
+orcamesh_service_dds_test(estimator_dds_test SOURCE test/estimator_dds_test.cpp SERVICE orcamesh_estimator
+  SCENARIO ${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml)

@@ -27,16 +27,5 @@ if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
 endif()
 
 # The logger against a peer that plays the world and drone1's services, hostile samples included.
-orcamesh_test(logger_hostile_dds_test
-  SOURCES test/logger_hostile_dds_test.cpp
-  DEPS orcamesh::test_peer SQLite::SQLite3
-  LABELS mesh
-  ENVIRONMENT ORCAMESH_INSECURE=1
-  TIMEOUT 120)
-if(TARGET logger_hostile_dds_test)
-  add_dependencies(logger_hostile_dds_test groundtruth_logger)
-  target_compile_definitions(logger_hostile_dds_test PRIVATE
-    ORCAMESH_LOGGER_EXE="$<TARGET_FILE:groundtruth_logger>"
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
-    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
-endif()
+orcamesh_service_dds_test(logger_hostile_dds_test SOURCE test/logger_hostile_dds_test.cpp SERVICE groundtruth_logger
+  SCENARIO ${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml DEPS SQLite::SQLite3)

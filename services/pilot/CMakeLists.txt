@@ -25,16 +25,5 @@ if(ORCAMESH_BUILD_TESTS)
 endif()
 
 # The pilot against a peer that plays the world's motion capture, hostile stamps included.
-orcamesh_test(pilot_hostile_dds_test
-  SOURCES test/pilot_hostile_dds_test.cpp
-  DEPS orcamesh::test_peer
-  LABELS mesh
-  ENVIRONMENT ORCAMESH_INSECURE=1
-  TIMEOUT 120)
-if(TARGET pilot_hostile_dds_test)
-  add_dependencies(pilot_hostile_dds_test orcamesh_pilot)
-  target_compile_definitions(pilot_hostile_dds_test PRIVATE
-    ORCAMESH_PILOT_EXE="$<TARGET_FILE:orcamesh_pilot>"
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml"
-    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
-endif()
+orcamesh_service_dds_test(pilot_hostile_dds_test SOURCE test/pilot_hostile_dds_test.cpp SERVICE orcamesh_pilot
+  SCENARIO ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml)

@@ -41,16 +41,5 @@ if(ORCAMESH_BUILD_TESTS)
 endif()
 
 # The sim against a peer that plays drone1's avoidance, hostile commands included.
-orcamesh_test(sim_hostile_dds_test
-  SOURCES test/sim_hostile_dds_test.cpp
-  DEPS orcamesh::test_peer
-  LABELS mesh
-  ENVIRONMENT ORCAMESH_INSECURE=1
-  TIMEOUT 120)
-if(TARGET sim_hostile_dds_test)
-  add_dependencies(sim_hostile_dds_test orcamesh_sim)
-  target_compile_definitions(sim_hostile_dds_test PRIVATE
-    ORCAMESH_SIM_EXE="$<TARGET_FILE:orcamesh_sim>"
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml"
-    ORCAMESH_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/orcamesh_qos.xml")
-endif()
+orcamesh_service_dds_test(sim_hostile_dds_test SOURCE test/sim_hostile_dds_test.cpp SERVICE orcamesh_sim
+  SCENARIO ${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml)

@@ -8,12 +8,7 @@ launcher=${2:?usage: compose_config_test.sh REPO_ROOT ORCAMESH_LAUNCH}
 compose_dir="$root/deploy/compose"
 command -v docker-compose >/dev/null || { echo "FAIL: docker-compose is not installed (deploy/install-deps.sh installs it)"; exit 1; }
 
-fails=0
-check() {
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
-}
+source "$root/tests/lib/check_cmd.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 

@@ -11,12 +11,7 @@ avoidance=${2:?usage: pki_group_test.sh REPO_ROOT ORCAMESH_AVOIDANCE}
 [ "$(id -u)" -eq 0 ] || { echo "SKIP: needs root (runs commands as uid 10001 and 10002)"; exit 77; }
 source "$root/tests/lib/dds_domain.sh"
 dds_domain_take 80 89
-fails=0
-check() {
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
-}
+source "$root/tests/lib/check_cmd.sh"
 tmp=$(mktemp -d)
 chmod 755 "$tmp"
 trap 'rm -rf "$tmp"' EXIT

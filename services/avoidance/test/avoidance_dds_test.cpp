@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -42,39 +42,31 @@ struct Script {
   std::atomic<bool> coasting{false};     // ... reported as coasting (out of view)
   std::atomic<bool> nan_preferred{false};
   std::atomic<bool> nan_relative{false};
-  /// Hostile samples to send once, before the next genuine ones (send_hostile).
-  std::atomic<bool> hostile{false};
   int ahead_burst = 20;
 };
 
 class AvoidanceOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
-    service_.emplace(std::vector<std::string>{ORCAMESH_AVOIDANCE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
-                                              "drone1", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
+                                              "drone1"}, ORCAMESH_QOS_FILE,
+                 "avoidance_test_peer");
 
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "avoidance_test_peer");
-    odom_ = peer_->make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
-    pref_ = peer_->make_writer<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control);
-    rel_ = peer_->make_writer<RelT>(mesh::topics::relative_states, mesh::QosKind::control);
+    odom_ = bed_->peer().make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
+    pref_ = bed_->peer().make_writer<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control);
+    rel_ = bed_->peer().make_writer<RelT>(mesh::topics::relative_states, mesh::QosKind::control);
     mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
     h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
       const double stamp = mesh::to_seconds(t.header().stamp());
       cmds_.add(stamp, {stamp, t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z()});
     };
-    cmd_ = peer_->make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h));
+    cmd_ = bed_->peer().make_reader<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h));
     mesh::ReaderHandlers<orcamesh_msgs::msg::AvoidanceStatus> sh;
     sh.on_sample = [this](const orcamesh_msgs::msg::AvoidanceStatus& s, const mesh::SampleMeta&) {
       std::lock_guard<std::mutex> lock(mutex_);
       last_status_ = s;
     };
-    status_ = peer_->make_reader<StatusT>(mesh::topics::avoidance_status, mesh::QosKind::status, std::move(sh));
+    status_ = bed_->peer().make_reader<StatusT>(mesh::topics::avoidance_status, mesh::QosKind::status, std::move(sh));
     publisher_.emplace(1.0 / 30.0, [this] { publish(); });
   }
 
@@ -85,7 +77,7 @@ class AvoidanceOverDds : public ::testing::Test {
 
   /// Stops the service (SIGTERM), expects a clean exit, returns its stdout.
   std::string stop_service() {
-    const auto stopped = service_->stop();
+    const auto stopped = bed_->service().stop();
     EXPECT_TRUE(stopped.clean) << "the service must exit cleanly on SIGTERM";
     return stopped.out;
   }
@@ -112,9 +104,9 @@ class AvoidanceOverDds : public ::testing::Test {
   /// Each 1/30 s on the publisher's thread: what the script says.
   void publish() {
     const double now = mesh::wall_now_s();
-    if (script_.hostile.exchange(false)) {
+    if (hostile_.take()) {
       send_hostile(now);
-      hostile_sent_s_ = mesh::wall_now_s();
+      hostile_.done(mesh::wall_now_s());
     }
     odom_.write(peer::hover_odometry("drone1", now, 0.7));
     if (script_.pilot) {
@@ -157,9 +149,7 @@ class AvoidanceOverDds : public ::testing::Test {
     return out;
   }
 
-  peer::DomainLock domain_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<OdomT> odom_;
   mesh::Writer<TwistT> pref_;
   mesh::Writer<RelT> rel_;
@@ -168,7 +158,7 @@ class AvoidanceOverDds : public ::testing::Test {
   Script script_;
   std::atomic<double> last_pref_stamp_{0.0};
   std::atomic<double> last_rel_stamp_{0.0};
-  std::atomic<double> hostile_sent_s_{0.0};
+  peer::OneShot hostile_;
   peer::Received<Cmd> cmds_;
   std::mutex mutex_;  // last_status_
   std::optional<orcamesh_msgs::msg::AvoidanceStatus> last_status_;
@@ -264,11 +254,10 @@ TEST_F(AvoidanceOverDds, GivenNanInputsThenTheyAreDroppedAndNoCommandIsNan) {
 
 TEST_F(AvoidanceOverDds, GivenFarFutureStampsThenServiceStaysUpCountsThemAndCommandsFromGenuineInput) {
   (void)wait_commands(mesh::wall_now_s() + 0.5, 5);
-  script_.hostile = true;
-  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const double resumed = hostile_sent_s_;  // genuine samples follow at once, every 1/30 s
+  hostile_.request();
+  const double resumed = hostile_.wait_done();  // genuine samples follow at once, every 1/30 s
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a far-future stamp stopped the service";
+  ASSERT_TRUE(bed_->service().alive()) << "a far-future stamp stopped the service";
   const auto after = commands_since(resumed);
   ASSERT_FALSE(after.empty()) << "no command from genuine input after the hostile samples";
   // Commands carry their data's stamp: the first is from a genuine sample of the first 0.2 s

@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -36,24 +36,18 @@ struct Frame {
 class DetectorOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
-    service_.emplace(std::vector<std::string>{ORCAMESH_DETECTOR_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
-                                              "drone1", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "detector_test_peer");
-    image_ = peer_->make_writer<ImageT>(mesh::topics::camera_image, mesh::QosKind::sensor);
-    info_ = peer_->make_writer<InfoT>(mesh::topics::camera_info, mesh::QosKind::status);
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
+                                              "drone1"}, ORCAMESH_QOS_FILE,
+                 "detector_test_peer");
+    image_ = bed_->peer().make_writer<ImageT>(mesh::topics::camera_image, mesh::QosKind::sensor);
+    info_ = bed_->peer().make_writer<InfoT>(mesh::topics::camera_info, mesh::QosKind::status);
     mesh::ReaderHandlers<orcamesh_msgs::msg::Detections> h;
     h.on_sample = [this](const orcamesh_msgs::msg::Detections& d, const mesh::SampleMeta& meta) {
       bool tag4 = false;
       for (const auto& x : d.detections()) tag4 = tag4 || (x.tag_id() == 4 && x.other_drone() == "drone2");
       detections_.add(mesh::to_seconds(d.header().stamp()), {tag4, meta.source_time_s});
     };
-    det_ = peer_->make_reader<DetT>(mesh::topics::detections, mesh::QosKind::control, std::move(h));
+    det_ = bed_->peer().make_reader<DetT>(mesh::topics::detections, mesh::QosKind::control, std::move(h));
     info_.write(peer::camera_info("drone1", mesh::wall_now_s()));
     camera_.emplace(1.0 / 30.0, [this] {
       std::lock_guard<std::mutex> lock(camera_mutex_);
@@ -84,9 +78,7 @@ class DetectorOverDds : public ::testing::Test {
     return mesh::wall_now_s();
   }
 
-  peer::DomainLock domain_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<ImageT> image_;
   mesh::Writer<InfoT> info_;
   mesh::Reader<DetT> det_;
@@ -105,7 +97,7 @@ TEST_F(DetectorOverDds, GivenHostileImagesAndStampsThenItStaysUpCountsEachAndDet
   ASSERT_GE(detections_.wait_since(mesh::wall_now_s() + 0.5, 5).size(), 5u) << "no detections before the test";
   const double resumed = send_hostile(0.3);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a hostile image or stamp stopped the detector";
+  ASSERT_TRUE(bed_->service().alive()) << "a hostile image or stamp stopped the detector";
   const auto after = detections_.since(resumed);
   ASSERT_FALSE(after.empty()) << "no detection from genuine images after the hostile ones";
   // Detections carry their image's stamp. The detector takes the newest image it holds, so
@@ -120,7 +112,7 @@ TEST_F(DetectorOverDds, GivenHostileImagesAndStampsThenItStaysUpCountsEachAndDet
     EXPECT_LT(stamp, resumed + 30.0) << "a detection stamped with a hostile stamp";
     EXPECT_TRUE(f.tag4) << "frame stamped " << stamp;
   }
-  const auto stopped = service_->stop();
+  const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the detector must exit cleanly on SIGTERM";
   const auto c = peer::counters_of(stopped.out, "detector");
   ASSERT_TRUE(c.has_value()) << stopped.out;

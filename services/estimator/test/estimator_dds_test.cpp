@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -37,18 +37,12 @@ struct State {
 class EstimatorOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
-    service_.emplace(std::vector<std::string>{ORCAMESH_ESTIMATOR_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
-                                              "drone1", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "estimator_test_peer");
-    odom_ = peer_->make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
-    det_ = peer_->make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
-    cmd_ = peer_->make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone",
+                                              "drone1"}, ORCAMESH_QOS_FILE,
+                 "estimator_test_peer");
+    odom_ = bed_->peer().make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor);
+    det_ = bed_->peer().make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
+    cmd_ = bed_->peer().make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
     mesh::ReaderHandlers<orcamesh_msgs::msg::RelativeStates> h;
     h.on_sample = [this](const orcamesh_msgs::msg::RelativeStates& r, const mesh::SampleMeta&) {
       State s;
@@ -57,10 +51,10 @@ class EstimatorOverDds : public ::testing::Test {
       }
       states_.add(mesh::to_seconds(r.header().stamp()), s);
     };
-    rel_ = peer_->make_reader<RelT>(mesh::topics::relative_states, mesh::QosKind::control, std::move(h));
+    rel_ = bed_->peer().make_reader<RelT>(mesh::topics::relative_states, mesh::QosKind::control, std::move(h));
     // 60 Hz: odometry each tick, a detection and a command every second tick.
     inputs_.emplace(1.0 / 60.0, [this] {
-      if (hostile_.exchange(false)) send_hostile();
+      if (hostile_.take()) send_hostile();
       const double now = mesh::wall_now_s();
       odom_.write(peer::hover_odometry("drone1", now));
       if (tick_++ % 2 == 0) {
@@ -86,19 +80,16 @@ class EstimatorOverDds : public ::testing::Test {
       c.header().stamp(stamp);
       cmd_.write(c);
     }
-    hostile_sent_s_ = mesh::wall_now_s();
+    hostile_.done(mesh::wall_now_s());
   }
 
-  peer::DomainLock domain_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<OdomT> odom_;
   mesh::Writer<DetT> det_;
   mesh::Writer<TwistT> cmd_;
   mesh::Reader<RelT> rel_;
   peer::Received<State> states_;
-  std::atomic<bool> hostile_{false};
-  std::atomic<double> hostile_sent_s_{0.0};
+  peer::OneShot hostile_;
   long tick_ = 0;
   std::optional<peer::Ticker> inputs_;
 };
@@ -112,11 +103,10 @@ TEST_F(EstimatorOverDds, GivenDetectionsAndOdometryThenDrone2IsTrackedAboutThree
 
 TEST_F(EstimatorOverDds, GivenFarFutureStampsThenItStaysUpCountsThemAndEstimatesFromGenuineInput) {
   ASSERT_GE(states_.wait_since(mesh::wall_now_s() + 0.5, 5).size(), 5u) << "no states before the test";
-  hostile_ = true;
-  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const double resumed = hostile_sent_s_;  // genuine samples follow at once, every 1/60 s
+  hostile_.request();
+  const double resumed = hostile_.wait_done();  // genuine samples follow at once, every 1/60 s
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a far-future stamp stopped the estimator";
+  ASSERT_TRUE(bed_->service().alive()) << "a far-future stamp stopped the estimator";
   const auto after = states_.since(resumed);
   ASSERT_FALSE(after.empty()) << "no relative states from genuine input after the hostile samples";
   // States carry their input's stamp: the first is from a genuine sample of the first 0.2 s
@@ -125,7 +115,7 @@ TEST_F(EstimatorOverDds, GivenFarFutureStampsThenItStaysUpCountsThemAndEstimates
   for (const auto& [stamp, s] : after) EXPECT_LT(stamp, resumed + 30.0) << "a state stamped with a hostile stamp";
   EXPECT_TRUE(after.back().second.drone2_tracked);
   EXPECT_NEAR(after.back().second.p_x_m, 3.0, 0.5);
-  const auto stopped = service_->stop();
+  const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the estimator must exit cleanly on SIGTERM";
   const auto c = peer::counters_of(stopped.out, "estimator");
   ASSERT_TRUE(c.has_value()) << stopped.out;

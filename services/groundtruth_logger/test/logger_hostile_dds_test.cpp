@@ -15,10 +15,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -50,23 +50,16 @@ double query(const std::string& db_path, const std::string& sql) {
 class LoggerOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
     db_ = (std::filesystem::temp_directory_path() / ("logger_hostile_" + std::to_string(::getpid()) + ".db")).string();
     std::filesystem::remove(db_);
-    service_.emplace(std::vector<std::string>{ORCAMESH_LOGGER_EXE, "--scenario", ORCAMESH_SCENARIO, "--db", db_,
-                                              "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "logger_test_peer");
-    mocap_ = peer_->make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
-    det_ = peer_->make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
-    cmd_ = peer_->make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--db", db_}, ORCAMESH_QOS_FILE,
+                 "logger_test_peer");
+    mocap_ = bed_->peer().make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
+    det_ = bed_->peer().make_writer<DetT>(mesh::topics::detections, mesh::QosKind::control);
+    cmd_ = bed_->peer().make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
     // 100 Hz: mocap each tick, detections and commands every third.
     world_.emplace(0.01, [this] {
-      if (hostile_.exchange(false)) send_hostile();
+      if (hostile_.take()) send_hostile();
       const double now = mesh::wall_now_s();
       mocap_.write(peer::mocap_frame(now));
       if (tick_++ % 3 == 0) {
@@ -78,7 +71,7 @@ class LoggerOverDds : public ::testing::Test {
 
   void TearDown() override {
     world_.reset();
-    service_.reset();
+    bed_.reset();
     std::filesystem::remove(db_);
   }
 
@@ -98,22 +91,19 @@ class LoggerOverDds : public ::testing::Test {
       c.header().stamp(stamp);
       cmd_.write(c);
     }
-    hostile_sent_s_ = mesh::wall_now_s();
+    hostile_.done(mesh::wall_now_s());
   }
 
   bool all_matched() const {
     return mocap_.stats().matched >= 1 && det_.stats().matched >= 1 && cmd_.stats().matched >= 1;
   }
 
-  peer::DomainLock domain_;
   std::string db_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<MocapT> mocap_;
   mesh::Writer<DetT> det_;
   mesh::Writer<TwistT> cmd_;
-  std::atomic<bool> hostile_{false};
-  std::atomic<double> hostile_sent_s_{0.0};
+  peer::OneShot hostile_;
   long tick_ = 0;
   std::optional<peer::Ticker> world_;
 };
@@ -123,12 +113,11 @@ TEST_F(LoggerOverDds, GivenHostileSamplesThenItStaysUpCountsEachAndWritesTheRows
   ASSERT_TRUE(all_matched()) << "the logger's readers did not match";
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const double before_s = mesh::wall_now_s();
-  hostile_ = true;
-  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const double resumed = hostile_sent_s_;  // genuine samples follow at once
+  hostile_.request();
+  const double resumed = hostile_.wait_done();  // genuine samples follow at once
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a hostile sample stopped the logger";
-  const auto stopped = service_->stop();
+  ASSERT_TRUE(bed_->service().alive()) << "a hostile sample stopped the logger";
+  const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the logger must exit cleanly on SIGTERM";
   const auto c = peer::counters_of(stopped.out, "groundtruth_logger");
   ASSERT_TRUE(c.has_value()) << stopped.out;

@@ -13,10 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -36,23 +36,17 @@ struct Sample {
 class PilotOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
-    service_.emplace(std::vector<std::string>{ORCAMESH_PILOT_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone", "drone1",
-                                              "--rate", "20", "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "pilot_test_peer");
-    mocap_ = peer_->make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--drone", "drone1",
+                                              "--rate", "20"}, ORCAMESH_QOS_FILE,
+                 "pilot_test_peer");
+    mocap_ = bed_->peer().make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
     mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
     h.on_sample = [this](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta& meta) {
       preferred_.add(mesh::to_seconds(t.header().stamp()), {t.twist().linear().x(), meta.source_time_s});
     };
-    pref_ = peer_->make_reader<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(h));
+    pref_ = bed_->peer().make_reader<TwistT>(mesh::topics::preferred_velocity, mesh::QosKind::control, std::move(h));
     world_.emplace(0.01, [this] {
-      if (hostile_.exchange(false)) send_hostile();
+      if (hostile_.take()) send_hostile();
       mocap_.write(peer::mocap_frame(mesh::wall_now_s()));
     });
   }
@@ -66,7 +60,7 @@ class PilotOverDds : public ::testing::Test {
       f.header().stamp(stamp);
       mocap_.write(f);
     }
-    hostile_sent_s_ = mesh::wall_now_s();
+    hostile_.done(mesh::wall_now_s());
   }
 
   bool operator_flying() const {
@@ -74,14 +68,11 @@ class PilotOverDds : public ::testing::Test {
     return !got.empty() && got.back().second.vx > 0.3;
   }
 
-  peer::DomainLock domain_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<MocapT> mocap_;
   mesh::Reader<TwistT> pref_;
   peer::Received<Sample> preferred_;  // by stamp (the world's clock)
-  std::atomic<bool> hostile_{false};
-  std::atomic<double> hostile_sent_s_{0.0};
+  peer::OneShot hostile_;
   std::optional<peer::Ticker> world_;
 };
 
@@ -89,11 +80,10 @@ TEST_F(PilotOverDds, GivenFramesStampedFarAheadThenItStaysUpCountsEachAndTheOper
   // The operator sets off one second (of the world's clock) after the first frame it sees.
   for (int i = 0; i < 500 && !operator_flying(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_TRUE(operator_flying()) << "the operator has not set off";
-  hostile_ = true;
-  while (hostile_sent_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const double resumed = hostile_sent_s_;  // genuine frames follow at once, every 10 ms
+  hostile_.request();
+  const double resumed = hostile_.wait_done();  // genuine frames follow at once, every 10 ms
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a hostile motion-capture stamp stopped the pilot";
+  ASSERT_TRUE(bed_->service().alive()) << "a hostile motion-capture stamp stopped the pilot";
   const auto after = preferred_.since(resumed);
   ASSERT_FALSE(after.empty()) << "no preferred velocity after the hostile frames";
   // Samples carry the view's stamp. The pilot acts on the newest frame it holds, so the first
@@ -108,7 +98,7 @@ TEST_F(PilotOverDds, GivenFramesStampedFarAheadThenItStaysUpCountsEachAndTheOper
     EXPECT_LT(stamp, resumed + 30.0) << "a sample stamped with a hostile stamp";
     EXPECT_NEAR(sample.vx, 0.7, 0.25) << "stamped " << stamp;
   }
-  const auto stopped = service_->stop();
+  const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the pilot must exit cleanly on SIGTERM";
   const auto c = peer::counters_of(stopped.out, "pilot");
   ASSERT_TRUE(c.has_value()) << stopped.out;

@@ -13,10 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
 #include "orcamesh/test_peer/hostile.hpp"
 #include "orcamesh/test_peer/received.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
+#include "orcamesh/test_peer/test_bed.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace peer = orcamesh::test_peer;
@@ -36,16 +36,9 @@ struct Velocity {
 class SimOverDds : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string domain = std::to_string(domain_.id());
-    service_.emplace(std::vector<std::string>{ORCAMESH_SIM_EXE, "--scenario", ORCAMESH_SCENARIO, "--duration", "0",
-                                              "--domain", domain, "--qos-file", ORCAMESH_QOS_FILE});
-    mesh::MeshConfig cfg;
-    cfg.domain_id = domain_.id();
-    cfg.drone = "drone1";
-    cfg.qos_file = ORCAMESH_QOS_FILE;
-    cfg.stats_period_s = 0.0;
-    peer_.emplace(cfg, "sim_test_peer");
-    cmd_ = peer_->make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
+    bed_.emplace(std::vector<std::string>{ORCAMESH_SERVICE_EXE, "--scenario", ORCAMESH_SCENARIO, "--duration", "0"}, ORCAMESH_QOS_FILE,
+                 "sim_test_peer");
+    cmd_ = bed_->peer().make_writer<TwistT>(mesh::topics::cmd_velocity, mesh::QosKind::control);
     mesh::ReaderHandlers<orcamesh_msgs::msg::MocapFrame> h;
     h.on_sample = [this](const orcamesh_msgs::msg::MocapFrame& f, const mesh::SampleMeta&) {
       const double stamp = mesh::to_seconds(f.header().stamp());
@@ -54,7 +47,7 @@ class SimOverDds : public ::testing::Test {
         if (b.name() == "drone1") drone1_.add(stamp, {b.v_world().x(), b.v_world().y()});
       }
     };
-    mocap_ = peer_->make_reader<MocapT>(mesh::topics::mocap, mesh::QosKind::control, std::move(h), {},
+    mocap_ = bed_->peer().make_reader<MocapT>(mesh::topics::mocap, mesh::QosKind::control, std::move(h), {},
                                         mesh::topics::world);
     avoidance_.emplace(1.0 / 30.0, [this] {
       if (hostile_.exchange(false)) send_hostile();
@@ -81,9 +74,7 @@ class SimOverDds : public ::testing::Test {
     commanding_ = true;
   }
 
-  peer::DomainLock domain_;
-  std::optional<peer::ServiceProcess> service_;
-  std::optional<mesh::Participant> peer_;
+  std::optional<peer::TestBed> bed_;
   mesh::Writer<TwistT> cmd_;
   mesh::Reader<MocapT> mocap_;
   peer::Received<Velocity> drone1_;  // drone1's true velocity by mocap stamp (world clock)
@@ -101,7 +92,7 @@ TEST_F(SimOverDds, GivenHostileCommandsThenItStaysUpCountsEachAndTheNextGenuineC
   while (first_command_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const double commanded = first_command_s_;  // world stamp of the first genuine command
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  ASSERT_TRUE(service_->alive()) << "a hostile command stopped the simulator";
+  ASSERT_TRUE(bed_->service().alive()) << "a hostile command stopped the simulator";
   const auto before = drone1_.since(commanded - 1.0);
   ASSERT_FALSE(before.empty());
   const Velocity v0 = before.front().second;  // hovering (it drifts a little in the gusts)
@@ -118,7 +109,7 @@ TEST_F(SimOverDds, GivenHostileCommandsThenItStaysUpCountsEachAndTheNextGenuineC
   ASSERT_TRUE(moving.has_value()) << "the genuine command never moved drone1";
   EXPECT_LE(*moving - commanded, 0.2);
   EXPECT_GT(after.back().second.x - v0.x, 0.2) << "drone1 did not follow the genuine command";
-  const auto stopped = service_->stop();
+  const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the simulator must exit cleanly on SIGTERM";
   // Each refused at reception: the NaN command and the 1 + kBurst stamped ahead; none reached
   // the world, which refuses nothing genuine.

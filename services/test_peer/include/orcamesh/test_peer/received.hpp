@@ -43,6 +43,25 @@ class Received {
   std::vector<std::pair<double, T>> items_;
 };
 
+/// A request of the test to a peer's publishing thread, done once: the test asks and waits;
+/// the thread takes it at its next tick, does it and says when it was done (wall time, s).
+class OneShot {
+ public:
+  void request() { requested_ = true; }
+  /// True once per request (on the publishing thread).
+  bool take() { return requested_.exchange(false); }
+  void done(double t_s) { done_s_ = t_s; }
+  /// The wall time it was done at, once it is.
+  double wait_done() const {
+    while (done_s_ == 0.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return done_s_;
+  }
+
+ private:
+  std::atomic<bool> requested_{false};
+  std::atomic<double> done_s_{0.0};
+};
+
 /// Calls tick() every period_s on its own thread until destroyed, as a sensor would: on a
 /// steady schedule, and after a tick that took longer than a period (the test held it) the
 /// next one a period later, not a catch-up burst.
