@@ -3,18 +3,17 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "checks.hpp"
+
 namespace orcamesh::avoidance {
 
 namespace {
 
-void require(bool ok, const char* field, const std::string& rule, double value) {
-  if (!ok) {
-    throw std::invalid_argument(std::string("avoidance::Params.") + field + ": must be " + rule + ", got " +
-                                std::to_string(value));
-  }
-}
+using detail::in_range;
 
-bool in_range(double x, double lo_excl, double hi_incl) { return std::isfinite(x) && x > lo_excl && x <= hi_incl; }
+void require(bool ok, const char* field, const std::string& rule, double value) {
+  detail::require(ok, "avoidance::Params", field, rule, value);
+}
 
 bool fresh(double now_s, double stamp_s, double deadline_s) { return std::abs(now_s - stamp_s) <= deadline_s; }
 
@@ -36,6 +35,10 @@ void Params::validate() const {
   require(in_range(relative_deadline_s, 0.0, 10.0), "relative_deadline_s", "in (0, 10]", relative_deadline_s);
   require(in_range(max_abs_velocity_mps, 0.0, 1e6), "max_abs_velocity_mps", "in (0, 1e6]", max_abs_velocity_mps);
   require(in_range(max_abs_position_m, 0.0, 1e9), "max_abs_position_m", "in (0, 1e9]", max_abs_position_m);
+  if (passing_rule != PassingRule::kPlain && passing_rule != PassingRule::kKeepRight) {
+    throw std::invalid_argument("avoidance::Params.passing_rule: must be plain or keep_right");
+  }
+  keep_right.validate();
 }
 
 const char* to_string(Mode mode) {
@@ -50,7 +53,11 @@ const char* to_string(Mode mode) {
 }
 
 AvoidanceCore::AvoidanceCore(Params params)
-    : params_((params.validate(), params)), solver_(orca::SolverParams{params.time_step_s, 1e-9}) {}
+    : params_((params.validate(), params)), solver_(orca::SolverParams{params.time_step_s, 1e-9}) {
+  if (params_.passing_rule == PassingRule::kKeepRight) {
+    keep_right_.emplace(params_.keep_right, params_.shape, params_.other_shape);
+  }
+}
 
 bool AvoidanceCore::velocity_ok(const VelocitySample& s) const {
   return std::isfinite(s.stamp_s) && s.v_world_mps.allFinite() && s.v_world_mps.norm() <= params_.max_abs_velocity_mps;
@@ -159,18 +166,36 @@ Decision AvoidanceCore::update(double now_s) {
     nb.id = k;
     scratch_.push_back(nb);
   }
+  std::vector<bool> keep_right_engaged;
+  if (keep_right_) {
+    encounter_scratch_.clear();
+    for (std::size_t k = 0; k < scratch_.size(); ++k) {
+      const RelativeTrack& t = relative_->tracks[k];
+      encounter_scratch_.push_back({&t.drone, scratch_[k].p_rel_m, scratch_[k].v_rel_mps, &t.covariance});
+    }
+    KeepRightOutput kr = keep_right_->update(now_s, encounter_scratch_);
+    counters_.keep_right_engagements += kr.new_engagements;
+    keep_right_engaged = std::move(kr.engaged);
+    self.preferred_velocity_mps += kr.bias_mps;
+  }
   solver_.compute(self, scratch_, outcome_);
+  if (outcome_.status == orca::Status::kInfeasible && self.preferred_velocity_mps != preferred_->v_world_mps) {
+    // The ORCA set is empty whatever the objective: plain ORCA's least-violation command.
+    self.preferred_velocity_mps = preferred_->v_world_mps;
+    solver_.compute(self, scratch_, outcome_);
+  }
   if (outcome_.status == orca::Status::kRefused || !outcome_.new_velocity_mps.allFinite()) {
     return hover(Mode::kHoverSolverRefused);
   }
   d.mode = Mode::kAvoiding;
+  d.orca_preferred_velocity_mps = self.preferred_velocity_mps;
   d.cmd_velocity_mps = outcome_.new_velocity_mps;
   d.feasible = outcome_.feasible;
   d.largest_violation_mps = outcome_.largest_violation_mps;
   if (!d.feasible) ++counters_.infeasible;
   for (const orca::Constraint& c : outcome_.constraints) {
     const RelativeTrack& t = relative_->tracks[c.id];
-    d.neighbors.push_back({t.drone, t.coasting, c});
+    d.neighbors.push_back({t.drone, t.coasting, c, !keep_right_engaged.empty() && keep_right_engaged[c.id]});
   }
   return d;
 }

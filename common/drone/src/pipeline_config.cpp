@@ -1,6 +1,7 @@
 #include "orcamesh/drone/pipeline_config.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,9 @@ void PipelineConfig::validate() const {
   check(in(responsibility, 1e-9, 1.0), "responsibility", "must be in (0, 1]");
   check(states_on == node::StatesOn::kInputs || states_on == node::StatesOn::kFrames, "states_on",
         "must be inputs or frames");
+  check(passing_rule == avoidance::PassingRule::kPlain || passing_rule == avoidance::PassingRule::kKeepRight,
+        "passing_rule", "must be plain or keep_right");
+  check(in(keep_right_speed_mps, 1e-9, 2.0), "keep_right_speed_mps", "must be in (0, 2]");
 }
 
 PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
@@ -62,6 +66,13 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
     if (on != "inputs" && on != "frames") n.fail("states_on", "must be inputs or frames (got '" + on + "')");
     c.states_on = on == "frames" ? node::StatesOn::kFrames : node::StatesOn::kInputs;
   }
+  if (n.has("passing_rule")) {
+    const std::string rule = n.get<std::string>("passing_rule");
+    const std::optional<avoidance::PassingRule> r = avoidance::passing_rule_from_string(rule);
+    if (!r) n.fail("passing_rule", "must be plain or keep_right (got '" + rule + "')");
+    c.passing_rule = *r;
+  }
+  c.keep_right_speed_mps = n.number_in("keep_right_speed_mps", c.keep_right_speed_mps, 1e-3, 2.0);
   return c;
 }
 
@@ -87,6 +98,8 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("max_speed_mps", c.max_speed_mps);
   num("responsibility", c.responsibility);
   key("states_on", node::to_string(c.states_on));
+  key("passing_rule", avoidance::to_string(c.passing_rule));
+  num("keep_right_speed_mps", c.keep_right_speed_mps);
   out << YAML::EndMap;
   if (!out.good()) throw std::logic_error(std::string("pipeline_config_to_yaml: ") + out.GetLastError());
   return std::string(out.c_str()) + "\n";

@@ -51,6 +51,8 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(aa.time_horizon_s, ab.time_horizon_s);
   EXPECT_EQ(aa.time_step_s, ab.time_step_s);
   EXPECT_EQ(aa.responsibility, ab.responsibility);
+  EXPECT_EQ(aa.passing_rule, ab.passing_rule);
+  EXPECT_EQ(aa.keep_right.bias_speed_mps, ab.keep_right.bias_speed_mps);
 }
 
 }  // namespace orcamesh::drone::testing

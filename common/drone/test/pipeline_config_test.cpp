@@ -65,6 +65,38 @@ TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetecto
   EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 1);
 }
 
+TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
+  EXPECT_EQ(PipelineConfig{}.passing_rule, avoidance::PassingRule::kPlain);
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, PipelineConfig{}).avoidance.passing_rule,
+            avoidance::PassingRule::kPlain);
+  const PipelineConfig kr =
+      pipeline_config_from_yaml(config::Node::parse("passing_rule: keep_right\nkeep_right_speed_mps: 0.4\n"));
+  EXPECT_EQ(kr.passing_rule, avoidance::PassingRule::kKeepRight);
+  const avoidance::Params a = make_pipeline_params(world::head_on_scenario(1), 1, kr).avoidance;
+  EXPECT_EQ(a.passing_rule, avoidance::PassingRule::kKeepRight);
+  EXPECT_EQ(a.keep_right.bias_speed_mps, 0.4);
+  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("passing_rule: plain\n")).passing_rule,
+            avoidance::PassingRule::kPlain);
+  for (const char* bad : {"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",
+                          "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n"}) {
+    try {
+      pipeline_config_from_yaml(config::Node::parse(bad));
+      ADD_FAILURE() << "no throw for " << bad;
+    } catch (const config::ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  PipelineConfig c;
+  c.passing_rule = static_cast<avoidance::PassingRule>(7);
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("passing_rule"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   PipelineConfig c;
   c.detector_decimate = 2.0;
@@ -82,6 +114,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.max_speed_mps = 1.9;
   c.responsibility = 0.6;
   c.states_on = node::StatesOn::kFrames;
+  c.passing_rule = avoidance::PassingRule::kKeepRight;
+  c.keep_right_speed_mps = 0.35;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
@@ -101,6 +135,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   EXPECT_EQ(back.max_speed_mps, c.max_speed_mps);
   EXPECT_EQ(back.responsibility, c.responsibility);
   EXPECT_EQ(back.states_on, c.states_on);
+  EXPECT_EQ(back.passing_rule, c.passing_rule);
+  EXPECT_EQ(back.keep_right_speed_mps, c.keep_right_speed_mps);
   c.responsibility = 0.0;
   EXPECT_THROW((void)pipeline_config_to_yaml(c), std::invalid_argument);
 }

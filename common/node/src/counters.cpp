@@ -133,6 +133,7 @@ void add_fields(CountersLine& line, const AvoidanceNodeCounters& c) {
   ORCAMESH_FIELD(c.core, updates);
   ORCAMESH_FIELD(c.core, hovers);
   ORCAMESH_FIELD(c.core, infeasible);
+  ORCAMESH_FIELD(c.core, keep_right_engagements);
   ORCAMESH_FIELD(c.core, dropped_out_of_order);
 }
 

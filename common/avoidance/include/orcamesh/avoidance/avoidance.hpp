@@ -21,6 +21,13 @@
 //      guard) -> kHoverSolverRefused: hover.
 //   Otherwise kAvoiding: the ORCA velocity for every track, coasting tracks included (a
 //   coasting track is a drone the camera lost a moment ago; it still constrains).
+// Passing rule (Params::passing_rule): kPlain is the paper's ORCA. kKeepRight (keep_right.hpp)
+// adds a sideways bias to the preferred velocity that ORCA receives in near-symmetric
+// encounters; the half-spaces are the same, and when the ORCA set is empty the update is solved
+// again with the pilot's velocity, so the command is then plain ORCA's (keep_right.hpp says why
+// this cannot cause a collision plain ORCA would have avoided). Decision::preferred_velocity_mps
+// stays the pilot's (what the dance criterion measures the half-spaces' push against);
+// Decision::orca_preferred_velocity_mps is what ORCA was asked.
 // Bad input: a sample with a non-finite stamp or vector, or an absurd magnitude
 // (|v| > max_abs_velocity_mps, |p_rel| > max_abs_position_m), a non-finite or negative age or
 // covariance diagonal, is counted and dropped — the whole sample, also for relative states: a
@@ -40,6 +47,7 @@
 
 #include <Eigen/Core>
 
+#include "orcamesh/avoidance/keep_right.hpp"
 #include "orcamesh/geometry/geometry.hpp"
 #include "orcamesh/orca/orca.hpp"
 
@@ -62,6 +70,8 @@ struct Params {
   double relative_deadline_s = 0.3;     ///< camera 30 Hz; older -> hover, (0, 10]
   double max_abs_velocity_mps = 20.0;   ///< larger velocities are absurd (dropped), > 0
   double max_abs_position_m = 500.0;    ///< larger relative positions are absurd, > 0
+  PassingRule passing_rule = PassingRule::kPlain;  ///< plain ORCA (the paper) or keep right
+  KeepRightParams keep_right;           ///< used when passing_rule == kKeepRight (validated always)
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -93,6 +103,7 @@ struct NeighborStatus {
   std::string drone;
   bool coasting = false;
   orca::Constraint constraint;  ///< plane, u (correction of v_i - v_j), active, violation
+  bool keep_right = false;      ///< the keep-right rule is engaged for this drone
 };
 
 struct Decision {
@@ -100,6 +111,10 @@ struct Decision {
   Mode mode = Mode::kHoverNoPreferred;
   Vec3 cmd_velocity_mps = Vec3::Zero();  ///< always finite; zero in every hover mode
   Vec3 preferred_velocity_mps = Vec3::Zero();  ///< what the pilot asked (zero if none)
+  /// The preferred velocity ORCA was given: the pilot's plus the passing rule's bias (equal to
+  /// the pilot's with plain ORCA, when no track is engaged, and when the ORCA set was empty);
+  /// zero in every hover mode.
+  Vec3 orca_preferred_velocity_mps = Vec3::Zero();
   bool feasible = false;                ///< ORCA found a velocity meeting every constraint
   double largest_violation_mps = 0.0;   ///< when infeasible
   std::vector<NeighborStatus> neighbors;  ///< empty in hover modes
@@ -111,6 +126,7 @@ struct Counters {
   std::uint64_t dropped_bad_tracks = 0;       ///< single tracks dropped from accepted sets
   std::uint64_t dropped_out_of_order = 0;     ///< any kind
   std::uint64_t updates = 0, hovers = 0, infeasible = 0;
+  std::uint64_t keep_right_engagements = 0;   ///< tracks the keep-right rule engaged for
 };
 
 class AvoidanceCore {
@@ -134,6 +150,8 @@ class AvoidanceCore {
 
   Params params_;
   orca::Solver solver_;
+  std::optional<KeepRightRule> keep_right_;  // set when params_.passing_rule == kKeepRight
+  std::vector<EncounterEstimate> encounter_scratch_;
   std::optional<VelocitySample> own_;
   std::optional<VelocitySample> preferred_;
   std::optional<RelativeStates> relative_;

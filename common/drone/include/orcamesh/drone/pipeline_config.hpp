@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "orcamesh/avoidance/keep_right.hpp"
 #include "orcamesh/geometry/geometry.hpp"
 #include "orcamesh/node/estimator_node.hpp"
 
@@ -42,6 +43,12 @@ struct PipelineConfig {
   double time_horizon_s = 3.0;           ///< ORCA tau, (0, 60]
   double max_speed_mps = 2.0;            ///< speed ball, (0, 10]
   double responsibility = 0.5;           ///< share of the avoidance, (0, 1]: 0.5 reciprocal
+  /// The passing rule on top of ORCA (avoidance/keep_right.hpp). YAML `passing_rule: plain |
+  /// keep_right`; plain (the paper's ORCA) by default, so Table I is flown as the paper did.
+  avoidance::PassingRule passing_rule = avoidance::PassingRule::kPlain;
+  /// keep_right: the sideways speed it adds to the preferred velocity while engaged, (0, 2] m/s
+  /// (avoidance::KeepRightParams::bias_speed_mps). YAML `keep_right_speed_mps`.
+  double keep_right_speed_mps = avoidance::KeepRightParams{}.bias_speed_mps;
 
   /// When the estimator publishes relative states (node/estimator_node.hpp): inputs (after
   /// every applied frame and odometry sample: 90 Hz with the paper's sensors) or frames (after
