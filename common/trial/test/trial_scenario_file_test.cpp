@@ -22,7 +22,7 @@ TEST(TrialScenarioFile, WrittenTrialGivesTheRunnersScenarioAndEveryDronesParamet
   const fs::path dir = fs::temp_directory_path() / ("orcamesh_trial_file_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const char* name : {"table1_head_on.yaml", "noncooperative.yaml", "error_vs_distance.yaml",
-                           "ci_head_on_small.yaml"}) {
+                           "ci_head_on_small.yaml", "table1_head_on_keep_right.yaml"}) {
     const ExperimentSpec spec = load_experiment_file(kExperiments + "/" + name);
     for (const std::size_t k : {std::size_t{0}, std::size_t{1}, spec.trials - 1}) {
       if (k >= spec.trials) continue;

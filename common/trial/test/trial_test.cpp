@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/config/config.hpp"
+#include "orcamesh/drone/pipeline_config.hpp"
 #include "orcamesh/trial/batch.hpp"
 #include "orcamesh/trial/report.hpp"
 #include "orcamesh/world/scenario.hpp"
@@ -46,6 +47,28 @@ TEST(Experiment, ShippedExperimentFilesLoadWithThePapersSetUp) {
   EXPECT_EQ(nc.scenario.drones[1].pilot.type, world::PilotSpec::Type::stationary);
   EXPECT_EQ(load_experiment_file(kExperiments + "/error_vs_distance.yaml").kind, ExperimentKind::ErrorVsDistance);
   EXPECT_NO_THROW(load_experiment_file(kExperiments + "/ci_head_on_small.yaml"));
+}
+
+TEST(Experiment, ShippedKeepRightFilesAreTheirPlainTwinsWithOnlyThePassingRuleChanged) {
+  EXPECT_EQ(load_experiment_file(kExperiments + "/table1_head_on.yaml").pipeline.passing_rule,
+            avoidance::PassingRule::kPlain)
+      << "Table I stays the paper's plain ORCA";
+  for (const char* twin : {"table1_head_on", "fast_head_on", "crossing_90", "converge_3"}) {
+    SCOPED_TRACE(twin);
+    const ExperimentSpec plain = load_experiment_file(kExperiments + "/" + twin + ".yaml");
+    const ExperimentSpec kr = load_experiment_file(kExperiments + "/" + twin + "_keep_right.yaml");
+    EXPECT_EQ(plain.pipeline.passing_rule, avoidance::PassingRule::kPlain);
+    EXPECT_EQ(kr.pipeline.passing_rule, avoidance::PassingRule::kKeepRight);
+    drone::PipelineConfig same = kr.pipeline;
+    same.passing_rule = plain.pipeline.passing_rule;
+    EXPECT_EQ(drone::pipeline_config_to_yaml(same), drone::pipeline_config_to_yaml(plain.pipeline));
+    EXPECT_EQ(world::scenario_to_yaml(kr.scenario), world::scenario_to_yaml(plain.scenario));
+    EXPECT_EQ(kr.trials, plain.trials);
+    EXPECT_EQ(kr.first_seed, plain.first_seed);
+    EXPECT_EQ(kr.start_offset_sigma_m, plain.start_offset_sigma_m);
+    EXPECT_EQ(kr.speed_sigma_mps, plain.speed_sigma_mps);
+    EXPECT_EQ(kr.stop_after_pass_s, plain.stop_after_pass_s);
+  }
 }
 
 TEST(Experiment, UnknownKeyOrBadKindFailsNamingTheKey) {
