@@ -75,6 +75,34 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- input: what a user feeds the mesh (preferred_velocity: a pilot, or a ROS 2 teleop node with
+         rclcpp's default QoS: reliable, keep last 10, volatile, infinite deadline and lease).
+         Writers as control. Readers ask no deadline and no lease (a ROS 2 default writer offers
+         neither, and DDS refuses an offer weaker than the request); the reading service's node
+         sees the input stop on its own clock (the avoidance hovers once it is stale, 0.3 s). -->
+    <data_writer profile_name="input_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="input_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
     <!-- status: reliable, transient local, keep last 1: a reader that joins late still gets
          the last value (camera info, avoidance status, mesh stats, configuration). -->
     <data_writer profile_name="status_writer">

@@ -42,7 +42,7 @@ struct Options {
   CycloneSetup cyclone;
   Expect expect;
   std::string pilot_drone = "drone1";
-  std::string writer_qos = "mesh";
+  std::string writer_qos = "ros2_default";
   std::vector<std::string> participants;   ///< names that must be discovered
   std::vector<std::string> pilot_readers;  ///< participants that must read the preferred velocity
   double timeout_s = 45;
@@ -69,7 +69,9 @@ void check_dds(dds_return_t rc, const char* what) {
   if (rc < 0) throw std::runtime_error(std::string(what) + ": " + dds_strretcode(rc));
 }
 
-/// The ROS 2 teleop side: two velocities in turn, each until the avoidance has reported taking it.
+/// The ROS 2 teleop side: two velocities in turn, each until the avoidance has reported taking it;
+/// then it stops writing, as a teleop node that dies (its writer offers no deadline or lease with
+/// ROS 2's default QoS), and the avoidance must fall back to hovering on its own clock.
 struct Pilot {
   struct Phase {
     double x, y, z;
@@ -78,11 +80,17 @@ struct Pilot {
   };
   std::vector<Phase> phases{{0.4, 0.1, 0.0}, {0.6, -0.1, 0.0}};
   std::size_t current = 0;
+  std::uint64_t hovers_after_stop = 0;  ///< statuses in the no-preferred-velocity hover after the writes stopped
   static constexpr std::uint64_t kStatusesPerPhase = 10;
 
   const Phase& now() const { return phases[std::min(current, phases.size() - 1)]; }
   void on_status(const orcamesh_msgs_msg_dds__AvoidanceStatus_& s) {
-    if (done()) return;
+    if (done()) {
+      if (s.mode == 1 && s.mode_reason != nullptr && std::strcmp(s.mode_reason, "hover_no_preferred") == 0) {
+        ++hovers_after_stop;
+      }
+      return;
+    }
     Phase& p = phases[current];
     const auto& v = s.v_pref_world;
     // Taken into a decision: not the hover failsafe (it reports v_pref while it hovers, e.g.
@@ -272,6 +280,7 @@ class Client {
   }
 
   void write_preferred() {
+    if (pilot_.done()) return;  // the teleop node is gone
     geometry_msgs_msg_dds__TwistStamped_ m{};
     const double now = wall_now_s();
     m.header.stamp.sec = static_cast<std::int32_t>(std::floor(now));
@@ -311,7 +320,7 @@ class Client {
     for (const auto& p : o_.pilot_readers) {
       if (readers.count(p) == 0) return false;
     }
-    return pilot_.done() && pilot_.phases.back().commands > 0;
+    return pilot_.done() && pilot_.phases.back().commands > 0 && pilot_.hovers_after_stop > 0;
   }
 
   std::vector<std::string> judge() {
@@ -347,6 +356,11 @@ class Client {
     if (wq.total_count > 0) fails.push_back(pilot_topic_name_ + ": " + std::to_string(wq.total_count) + " readers refused the ROS 2 writer's QoS");
     for (const auto& p : o_.pilot_readers) {
       if (readers.count(p) == 0) fails.push_back(pilot_topic_name_ + ": " + p + " does not read it");
+    }
+    std::printf("pilot stopped writing: avoidance hover_no_preferred statuses after it %llu\n",
+                static_cast<unsigned long long>(pilot_.hovers_after_stop));
+    if (pilot_.hovers_after_stop == 0) {
+      fails.push_back(o_.pilot_drone + "'s avoidance did not hover (hover_no_preferred) after the ROS 2 writer stopped");
     }
     for (std::size_t i = 0; i < pilot_.phases.size(); ++i) {
       const auto& p = pilot_.phases[i];

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A ROS 2 user's Cyclone DDS client (orcamesh_ros2_client, this folder) against a real flight:
 # drone1 and drone2 from deploy/compose/drone.yaml, the world's discovery server, logger,
-# simulator and drone2's pilot from world.yaml, all through orcamesh_launch on loopback in a DDS
+# simulator, monitor and drone2's pilot from world.yaml, all through orcamesh_launch on loopback in a DDS
 # domain of this test; drone1's pilot is the client. The client must discover the participants,
 # read every rt/ topic with ROS 2 types and profiles and find its payloads right, and fly drone1
 # (see ros2_client_main.cpp); then nothing of the run may be left.
@@ -18,7 +18,8 @@
 #                after drone2's avoidance hears its pilot), and drone1's avoidance hears no
 #                preferred velocity from the client.
 #                If Fast DDS starts answering, the test fails and asks for the full checks.
-#     WRITER_QOS: the client's preferred_velocity QoS, mesh (default) or ros2_default.
+#     WRITER_QOS: the client's preferred_velocity QoS: ros2_default (default: rclcpp's QoS(10),
+#                infinite deadline and lease), or mesh (deadline 100 ms, lease 500 ms).
 # Insecure (ORCAMESH_INSECURE=1): the client holds no identity of the mesh's PKI (README.md).
 # The run folder is under BUILD_DIR/Testing, removed when the test passes.
 set -uo pipefail
@@ -26,7 +27,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=$(cd "${1:?usage: ros2_client_test.sh BUILD_DIR localhost|server [WRITER_QOS]}" && pwd)
 mode=${2:?usage: ros2_client_test.sh BUILD_DIR localhost|server [WRITER_QOS]}
-writer_qos=${3:-mesh}
+writer_qos=${3:-ros2_default}
 case $mode in localhost | server) ;; *) echo "FAIL: mode '$mode' is not localhost or server"; exit 2 ;; esac
 launch="$build/common/launcher/orcamesh_launch"
 client="$build/tests/ros2/orcamesh_ros2_client"
@@ -65,8 +66,8 @@ stop() {
   pids=()
 }
 trap stop EXIT
-world=(discovery groundtruth_logger sim)
-participants=(--participant world/sim --participant world/groundtruth_logger)
+world=(discovery groundtruth_logger sim monitor)
+participants=(--participant world/sim --participant world/groundtruth_logger --participant world/monitor)
 for d in ${drones//,/ }; do
   mkdir -p "$run/$d"
   DRONE=$d "$launch" -f "$root/deploy/compose/drone.yaml" --label "$d" --log-dir "$run/$d" "${common[@]}" \
@@ -84,7 +85,8 @@ client_args=(--peer 127.0.0.1)
 [ "$mode" = server ] && client_args=(--peer "127.0.0.1:$port" --peer 127.0.0.1 --expect-alone 50)
 timeout -s TERM -k 5 60 "$client" --domain "$domain" --drones "$drones" "${client_args[@]}" --pilot-drone drone1 \
   ${ROS2_CLIENT_TRACE:+--cyclone-trace "$run/cyclone.trace"} --writer-qos "$writer_qos" --image-width "$width" --image-height "$height" --hfov-deg "$hfov" --max-speed "$max_speed" \
-  "${participants[@]}" --pilot-reader drone1/avoidance --pilot-reader world/groundtruth_logger --timeout 45 \
+  "${participants[@]}" --pilot-reader drone1/avoidance --pilot-reader world/groundtruth_logger \
+  --pilot-reader world/monitor --timeout 45 \
   >"$run/client.out" 2>&1 &
 client_pid=$!
 if [ "$mode" = server ]; then

@@ -55,6 +55,7 @@ const char* to_string(QosKind kind) {
   switch (kind) {
     case QosKind::sensor: return "sensor";
     case QosKind::control: return "control";
+    case QosKind::input: return "input";
     case QosKind::status: return "status";
   }
   return "?";

@@ -35,8 +35,9 @@ LoopCounters run_avoidance(node::AvoidanceNode& avoid, mesh::Participant& partic
   const double deadline_s = avoid.params().timing.control_deadline_s;
   auto odom_r = mesh::make_inbox_reader<nav_msgs::msg::OdometryPubSubType>(
       participant, mesh::topics::odometry, mesh::QosKind::sensor, inbox, deadline_s, Wake{});
+  // User input (a ROS 2 teleop node too): no DDS deadline, the node sees it stop on its clock.
   auto pref_r = mesh::make_inbox_reader<geometry_msgs::msg::TwistStampedPubSubType>(
-      participant, mesh::topics::preferred_velocity, mesh::QosKind::control, inbox, deadline_s, Wake{});
+      participant, mesh::topics::preferred_velocity, mesh::QosKind::input, inbox, /*deadline_s=*/0.0, Wake{});
   auto rel_r = mesh::make_inbox_reader<orcamesh_msgs::msg::RelativeStatesPubSubType>(
       participant, mesh::topics::relative_states, mesh::QosKind::control, inbox, deadline_s, Wake{});
   auto cmd_w = participant.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::cmd_velocity,

@@ -109,9 +109,12 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
       };
       h.events = events_for(log, d, pref ? "preferred_velocity" : "cmd_velocity");
       h.validate = stamp_guard<geometry_msgs::msg::TwistStamped>();
+      // The preferred velocity is user input (QosKind::input): no deadline, so that a ROS 2
+      // writer with default QoS is recorded too.
       r.velocities.push_back(participant.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(
-          pref ? mesh::topics::preferred_velocity : mesh::topics::cmd_velocity, mesh::QosKind::control, std::move(h),
-          control_opt, d));
+          pref ? mesh::topics::preferred_velocity : mesh::topics::cmd_velocity,
+          pref ? mesh::QosKind::input : mesh::QosKind::control, std::move(h),
+          pref ? mesh::EndpointOptions{} : control_opt, d));
     }
 
     mesh::ReaderHandlers<orcamesh_msgs::msg::AvoidanceStatus> st_h;

@@ -13,11 +13,12 @@ using json = nlohmann::json;
 namespace {
 
 /// Topics whose writers offer a liveliness lease (QosKind sensor and control).
+// Not preferred_velocity: user input (QosKind::input), whose writer may offer no lease (a ROS 2
+// node with default QoS), and asking one would lose the match.
 const std::set<std::string> kLeasedTopics = {
-    std::string(mesh::topics::camera_image),    std::string(mesh::topics::odometry),
-    std::string(mesh::topics::detections),      std::string(mesh::topics::relative_states),
-    std::string(mesh::topics::preferred_velocity), std::string(mesh::topics::cmd_velocity),
-    std::string(mesh::topics::mocap)};
+    std::string(mesh::topics::camera_image), std::string(mesh::topics::odometry),
+    std::string(mesh::topics::detections),   std::string(mesh::topics::relative_states),
+    std::string(mesh::topics::cmd_velocity), std::string(mesh::topics::mocap)};
 
 observe::Graph to_graph(const mesh::DiscoveryGraph& g) {
   observe::Graph out;

@@ -18,7 +18,8 @@
 namespace orcamesh::mesh {
 
 /// A reader of rt/<drone>/<topic> whose samples go into `inbox` as Input(sample) and whose
-/// deadline misses (deadline_s > 0; 0: no deadline) go in as Input(wake). `inbox` must
+/// deadline misses (deadline_s > 0) go in as Input(wake). deadline_s 0: no wake-up, and the
+/// kind's profile decides the deadline asked for (none for sensor and input). `inbox` must
 /// outlive the reader.
 /// Throws as Participant::make_reader.
 template <class PubSubType, class Input, class WakeValue>

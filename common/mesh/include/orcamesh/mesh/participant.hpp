@@ -37,8 +37,13 @@ enum class QosKind {
   sensor,
   /// Control-path topic: reliable, keep last 1, volatile, deadline and automatic liveliness;
   /// writers offer 100 ms / 500 ms lease, readers request 200 ms / 500 ms. The reader reacts
-  /// to a deadline miss. (detections, relative states, preferred/commanded velocity, mocap)
+  /// to a deadline miss. (detections, relative states, commanded velocity, mocap)
   control,
+  /// What a user feeds the mesh (a pilot, a ROS 2 teleop node): reliable, keep last 1,
+  /// volatile. Readers request no deadline and no liveliness lease, so a writer with ROS 2's
+  /// default QoS (both infinite) is heard; the reading service's node detects a missing input
+  /// on its own clock instead. Writers: as control. (preferred velocity)
+  input,
   /// Reliable, transient-local, keep last 1: a late joiner gets the last value (camera info,
   /// status, configuration, mesh stats).
   status,
