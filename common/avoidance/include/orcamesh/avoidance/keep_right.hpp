@@ -77,7 +77,11 @@
 // own argument would reject where plain ORCA's command would pass it. What the rule does change
 // is the trajectory, and with it the later estimates; with estimation errors neither plain ORCA
 // nor the rule has a guarantee, and the in-process Monte Carlo (README, "Passing without a dance")
-// measures both.
+// measures both. The argument needs both drones to run ORCA on each other: against a drone that
+// never sees this one (the other's forward camera looks elsewhere), ORCA at responsibility 0.5
+// has no guarantee either way, and the rule's bias changes which of those encounters end in
+// contact. Measured in the 90 deg crossing, where one drone often never sees the other: fewer
+// trials with contact than plain ORCA, but two trials in contact that plain ORCA passed.
 //
 // Cost to the pilot: while engaged the drone drifts sideways at up to bias_speed_mps until the
 // predicted pass is clear (about half of engage_miss times the ORCA width each, for two drones
