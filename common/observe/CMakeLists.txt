@@ -14,3 +14,11 @@ if(TARGET nlohmann_json::nlohmann_json)
   orcamesh_library(observe_report SOURCES src/report.cpp DEPS orcamesh::observe nlohmann_json::nlohmann_json)
   orcamesh_test(observe_report_test SOURCES test/report_test.cpp DEPS orcamesh::observe_report LABELS core)
 endif()
+
+# The live view's scene (live.hpp): truth, estimates, commands, decisions and alarms as the
+# page's JSON, for orcamesh_liveview.
+if(TARGET orcamesh_observe_report)
+  orcamesh_library(observe_live SOURCES src/live.cpp
+    DEPS orcamesh::observe_report orcamesh::estimation orcamesh::avoidance orcamesh::geometry)
+  orcamesh_test(observe_live_test SOURCES test/live_test.cpp DEPS orcamesh::observe_live LABELS core)
+endif()
