@@ -1,5 +1,5 @@
 # Whole-system tests: scenarios through real processes, checked against ground truth.
-foreach(dir deploy link netns multihost pipeline ros2)
+foreach(dir deploy experiments link netns multihost pipeline ros2 slurm liveview)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

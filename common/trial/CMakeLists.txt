@@ -3,12 +3,13 @@
 # An experiment's trial k becomes the plain scenario file the mesh's processes read
 # (write_trial_scenario; orcamesh_experiments --write-trial K --out FILE).
 orcamesh_library(trial
-  SOURCES src/delivery.cpp src/pipeline.cpp src/runner.cpp src/experiment.cpp src/batch.cpp src/report.cpp
+  SOURCES src/delivery.cpp src/pipeline.cpp src/runner.cpp src/experiment.cpp src/digest.cpp src/batch.cpp src/report.cpp
+          src/shard.cpp
   DEPS orcamesh::drone orcamesh::node orcamesh::world orcamesh::vision orcamesh::estimation orcamesh::avoidance orcamesh::orca
        orcamesh::scoring orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
 
 orcamesh_test(trial_test
-  SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp
+  SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp test/shard_test.cpp
   DEPS orcamesh::trial
   LABELS core
   TIMEOUT 600)

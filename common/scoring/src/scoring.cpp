@@ -46,14 +46,6 @@ void ErrorBinParams::validate() const {
 EstimateErrorReport score_estimate_error(const std::vector<TrialRecord>& trials, const ErrorBinParams& params) {
   params.validate();
   EstimateErrorReport rep;
-  struct Acc {
-    std::size_t n = 0;
-    double sum_los = 0.0, sum_los2 = 0.0, sum_norm = 0.0;
-    Vec3 sum_e = Vec3::Zero();
-    double sum_e2 = 0.0;
-  };
-  std::vector<Acc> acc(params.bin_count);
-
   for (const TrialRecord& trial : trials) {
     for (const DroneRecord& obs : trial.drones) {
       for (const RelativeEstimate& est : obs.estimates) {
@@ -81,28 +73,47 @@ EstimateErrorReport score_estimate_error(const std::vector<TrialRecord>& trials,
         }
         const Vec3 p_true = pb->p_world_m - pa->p_world_m;
         const double dist = p_true.norm();
-        const double rel = (dist - params.min_distance_m) / params.bin_width_m;
-        if (dist < 1e-9 || rel < 0.0 || rel >= static_cast<double>(params.bin_count)) {
+        if (!error_bin_of(dist, params)) {
           ++rep.beyond_bins;
           continue;
         }
-        const std::size_t k = static_cast<std::size_t>(rel);
         const Vec3 e = est.p_rel_m - p_true;
-        const double los = e.dot(p_true / dist);
-        Acc& a = acc[k];
-        ++a.n;
-        a.sum_los += los;
-        a.sum_los2 += los * los;
-        a.sum_norm += e.norm();
-        a.sum_e += e;
-        a.sum_e2 += e.squaredNorm();
         ++rep.used;
-        rep.samples.push_back({obs.name, est.target, est.stamp_s, dist, los, e});
+        rep.samples.push_back({obs.name, est.target, est.stamp_s, dist, e.dot(p_true / dist), e});
       }
     }
   }
+  bin_estimate_errors(rep, params);
+  return rep;
+}
 
-  rep.bins.resize(params.bin_count);
+std::optional<std::size_t> error_bin_of(double true_distance_m, const ErrorBinParams& params) {
+  const double rel = (true_distance_m - params.min_distance_m) / params.bin_width_m;
+  if (!(true_distance_m >= 1e-9) || rel < 0.0 || rel >= static_cast<double>(params.bin_count)) return std::nullopt;
+  return static_cast<std::size_t>(rel);
+}
+
+void bin_estimate_errors(EstimateErrorReport& rep, const ErrorBinParams& params) {
+  params.validate();
+  struct Acc {
+    std::size_t n = 0;
+    double sum_los = 0.0, sum_los2 = 0.0, sum_norm = 0.0;
+    Vec3 sum_e = Vec3::Zero();
+    double sum_e2 = 0.0;
+  };
+  std::vector<Acc> acc(params.bin_count);
+  for (const ErrorSample& s : rep.samples) {
+    const auto k = error_bin_of(s.true_distance_m, params);
+    if (!k) throw std::invalid_argument("bin_estimate_errors: a sample's true distance is outside the bins");
+    Acc& a = acc[*k];
+    ++a.n;
+    a.sum_los += s.los_error_m;
+    a.sum_los2 += s.los_error_m * s.los_error_m;
+    a.sum_norm += s.error_m.norm();
+    a.sum_e += s.error_m;
+    a.sum_e2 += s.error_m.squaredNorm();
+  }
+  rep.bins.assign(params.bin_count, ErrorBin{});
   for (std::size_t k = 0; k < params.bin_count; ++k) {
     ErrorBin& b = rep.bins[k];
     b.lo_m = params.min_distance_m + static_cast<double>(k) * params.bin_width_m;
@@ -118,7 +129,6 @@ EstimateErrorReport score_estimate_error(const std::vector<TrialRecord>& trials,
     b.mean_norm_m = a.sum_norm / n;
     b.std_total_m = std::sqrt(std::max(0.0, a.sum_e2 / n - b.mean_error_m.squaredNorm()));
   }
-  return rep;
 }
 
 // ---------------------------------------------------------------------------------------------

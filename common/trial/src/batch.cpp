@@ -80,22 +80,41 @@ void ProgressBar::finish() {
 const char* to_string(BatchMode m) { return m == BatchMode::Mesh ? "through the mesh" : "in process"; }
 
 void tabulate_batch(BatchResult& out) {
+  out.digests.assign(out.trials.size(), TrialDigest{});
+  for (std::size_t i = 0; i < out.trials.size(); ++i) {
+    if (out.trials[i].error.empty()) out.digests[i] = digest_trial(out.spec, out.trials[i]);
+  }
+  tabulate_digests(out);
+}
+
+void tabulate_digests(BatchResult& out) {
+  if (out.digests.size() != out.trials.size()) {
+    throw std::invalid_argument("tabulate_digests: " + std::to_string(out.digests.size()) + " digests for " +
+                                std::to_string(out.trials.size()) + " trials");
+  }
   out.pairs.clear();
   out.failed = 0;
   out.simulated_time_s = 0.0;
-  std::vector<scoring::TrialRecord> records;
-  records.reserve(out.trials.size());
-  for (const TrialResult& r : out.trials) {
+  out.error = scoring::EstimateErrorReport{};
+  for (std::size_t i = 0; i < out.trials.size(); ++i) {
+    const TrialResult& r = out.trials[i];
     if (!r.error.empty()) {
       ++out.failed;
       continue;
     }
     out.pairs.insert(out.pairs.end(), r.pairs.begin(), r.pairs.end());
     out.simulated_time_s += r.stats.simulated_s;
-    records.push_back(r.record);
+    const scoring::EstimateErrorReport& e = out.digests[i].error;
+    out.error.samples.insert(out.error.samples.end(), e.samples.begin(), e.samples.end());
+    out.error.used += e.used;
+    out.error.outside_truth += e.outside_truth;
+    out.error.beyond_bins += e.beyond_bins;
+    out.error.coasting_skipped += e.coasting_skipped;
+    out.error.non_finite += e.non_finite;
+    out.error.unknown_target += e.unknown_target;
   }
   out.table = scoring::tabulate(out.pairs);
-  out.error = scoring::score_estimate_error(records, out.spec.error_bins);
+  scoring::bin_estimate_errors(out.error, out.spec.error_bins);
 }
 
 BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options) {

@@ -28,28 +28,6 @@ std::ofstream open_out(const std::filesystem::path& p, std::vector<std::string>&
   return out;
 }
 
-// Median spacing of a drone's decisions (its control period).
-double median_period(const scoring::DroneRecord& d) {
-  std::vector<double> dt;
-  for (std::size_t k = 1; k < d.commands.size(); ++k) dt.push_back(d.commands[k].stamp_s - d.commands[k - 1].stamp_s);
-  if (dt.empty()) return 0.0;
-  std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
-  return dt[dt.size() / 2];
-}
-
-// The cooperative and the non-cooperative drone of a noncooperative trial (by spec).
-std::pair<std::string, std::string> noncoop_pair(const ExperimentSpec& spec) {
-  std::string coop, other;
-  for (const world::DroneSpec& d : spec.scenario.drones) {
-    if (d.cooperative && coop.empty()) {
-      coop = d.name;
-    } else if (other.empty()) {
-      other = d.name;
-    }
-  }
-  return {coop, other};
-}
-
 static void write_trajectory_file(const TrialResult& t, const std::filesystem::path& p, std::vector<std::string>& written) {
   std::ofstream out = open_out(p, written);
   out << "trial,seed,kind,drone,target,t_s,x_m,y_m,z_m,ux_mps,uy_mps,uz_mps\n";
@@ -129,11 +107,6 @@ std::optional<std::size_t> first_trial_with(const BatchResult& b, Outcome o) {
   return std::nullopt;
 }
 
-scoring::HalvingFit convergence_fit(const TrialResult& t, const std::string& observer, const std::string& target,
-                                    double floor_mps) {
-  return scoring::fit_halving(scoring::correction_magnitudes(t.record.drone(observer), target), floor_mps);
-}
-
 std::string summary_markdown(const BatchResult& b) {
   const ExperimentSpec& s = b.spec;
   std::ostringstream os;
@@ -146,6 +119,7 @@ std::string summary_markdown(const BatchResult& b) {
   os << "Scenario `" << std::filesystem::path(s.scenario_path).filename().string() << "`, " << b.trials.size()
      << " trials " << to_string(b.mode) << ", seeds " << seed_lo << "–" << seed_hi << ", "
      << fmt("%.1f", b.simulated_time_s) << " s simulated in " << fmt("%.1f", b.wall_time_s) << " s wall time";
+  if (b.shards > 1) os << " (the sum of " << b.shards << " shards)";
   if (b.failed) os << ", **" << b.failed << " trials failed**";
   os << ".\n\n";
   std::size_t world_collisions = 0;
@@ -164,17 +138,17 @@ std::string summary_markdown(const BatchResult& b) {
          << " m; smallest normalised ellipsoid distance: " << fmt("%.3f", min_n) << " (1 = contact).\n\n";
     }
   } else if (s.kind == ExperimentKind::NonCooperative) {
-    const auto [coop, other] = noncoop_pair(s);
+    const auto [coop, other] = noncooperative_pair(s);
     std::vector<double> halvings, periods;
     std::size_t ok = 0;
-    for (const TrialResult& t : b.trials) {
-      if (!t.error.empty() || coop.empty() || other.empty()) continue;
-      const scoring::HalvingFit f = convergence_fit(t, coop, other, 0.02);
-      if (f.ok) {
+    for (std::size_t i = 0; i < b.trials.size(); ++i) {
+      if (!b.trials[i].error.empty() || coop.empty() || other.empty()) continue;
+      const TrialDigest& g = b.digests.at(i);
+      if (g.convergence_fit.ok) {
         ++ok;
-        halvings.push_back(f.halving_time_s);
+        halvings.push_back(g.convergence_fit.halving_time_s);
       }
-      periods.push_back(median_period(t.record.drone(coop)));
+      periods.push_back(g.control_period_s);
     }
     auto median = [](std::vector<double> v) {
       if (v.empty()) return std::nan("");
@@ -256,36 +230,32 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
       }
       throw std::logic_error("write_report: no trial " + std::to_string(k));
     };
-    if (const auto k = first_trial_with(b, Outcome::ReciprocalDance)) {
+    // A batch merged from shards has no records: shard.hpp copies the shard's file instead.
+    if (const auto k = first_trial_with(b, Outcome::ReciprocalDance); k && !by_index(*k).record.drones.empty()) {
       write_trajectory_file(by_index(*k), dir / "trajectory_dance.csv", written);
     }
-    if (const auto k = first_trial_with(b, Outcome::Smooth)) {
+    if (const auto k = first_trial_with(b, Outcome::Smooth); k && !by_index(*k).record.drones.empty()) {
       write_trajectory_file(by_index(*k), dir / "trajectory_smooth.csv", written);
     }
   }
   if (b.spec.kind == ExperimentKind::NonCooperative) {
-    const auto [coop, other] = noncoop_pair(b.spec);
+    const auto [coop, other] = noncooperative_pair(b.spec);
     std::ofstream out = open_out(dir / "convergence.csv", written);
     out << "trial,t_s,u_norm_mps,in_velocity_obstacle,correction_norm_mps\n";
     std::ofstream fit = open_out(dir / "convergence_fit.csv", written);
     fit << "trial,ok,t0_s,amplitude_mps,halving_time_s,r2,used,control_period_s,vehicle_gain_per_s\n";
     const double k = b.spec.scenario.dynamics.velocity_gain_per_s + b.spec.scenario.dynamics.drag_per_s;
-    for (const TrialResult& t : b.trials) {
+    for (std::size_t i = 0; i < b.trials.size(); ++i) {
+      const TrialResult& t = b.trials[i];
       if (!t.error.empty() || coop.empty() || other.empty()) continue;
-      const scoring::DroneRecord& d = t.record.drone(coop);
-      for (const scoring::Correction& c : d.corrections) {
-        if (c.target != other) continue;
-        // The command sample at the same stamp (decisions are recorded together).
-        double corr = 0.0;
-        const auto it = std::lower_bound(d.commands.begin(), d.commands.end(), c.stamp_s,
-                                         [](const scoring::CommandSample& s, double x) { return s.stamp_s < x; });
-        if (it != d.commands.end() && it->stamp_s == c.stamp_s) corr = (it->v_command_mps - it->v_preferred_mps).norm();
-        out << t.index << ',' << c.stamp_s << ',' << c.u_mps.norm() << ',' << (c.in_velocity_obstacle ? 1 : 0) << ','
-            << corr << '\n';
+      const TrialDigest& g = b.digests.at(i);
+      for (const ConvergenceRow& c : g.convergence) {
+        out << t.index << ',' << c.t_s << ',' << c.u_norm_mps << ',' << (c.in_velocity_obstacle ? 1 : 0) << ','
+            << c.correction_norm_mps << '\n';
       }
-      const scoring::HalvingFit f = convergence_fit(t, coop, other, 0.02);
+      const scoring::HalvingFit& f = g.convergence_fit;
       fit << t.index << ',' << (f.ok ? 1 : 0) << ',' << f.t0_s << ',' << f.amplitude << ',' << f.halving_time_s << ','
-          << f.r2 << ',' << f.used << ',' << median_period(d) << ',' << k << '\n';
+          << f.r2 << ',' << f.used << ',' << g.control_period_s << ',' << k << '\n';
     }
   }
   return written;

@@ -5,6 +5,15 @@
 //   orcamesh_experiments [EXPERIMENT.yaml ...] [--out DIR] [--threads N] [--limit N]
 //                        [--no-plots] [--readme README.md]
 //   orcamesh_experiments EXPERIMENT.yaml --write-trial K --out FILE.yaml
+//   orcamesh_experiments EXPERIMENT.yaml ... --shard K/N [--limit N] --out DIR   (one shard)
+//   orcamesh_experiments EXPERIMENT.yaml ... --merge --out DIR                   (then the merge)
+//
+// Shards (trial/shard.hpp): --shard K/N runs only the K-th contiguous block of the batch's trials
+// into DIR/<name>.shards/K-of-N/ (its own report and partial.tsv); --merge reads every shard of
+// DIR/<name>.shards/ and writes DIR/<name>/, results.md, the figures and --readme exactly as the
+// batch run whole would (the same figures; only wall times differ). deploy/slurm/ runs the
+// shards as a Slurm array job and the merge after them. --trials N gives a batch of N trials
+// (seeds first_seed onwards) instead of the file's count, for Monte Carlo at scale.
 //
 // Without experiment files it runs the three shipped ones under
 // deploy/scenarios/experiments/ (table1_head_on, noncooperative, error_vs_distance).
@@ -23,6 +32,7 @@
 // `pipeline:` section (trial::write_trial_scenario); the drones then fly exactly the core
 // parameters the in-process runner gives trial K.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +48,7 @@
 
 #include "orcamesh/trial/batch.hpp"
 #include "orcamesh/trial/report.hpp"
+#include "orcamesh/trial/shard.hpp"
 #ifdef ORCAMESH_HAVE_MESH_LOGS
 #include "orcamesh/trial/mesh_logs.hpp"
 #endif
@@ -275,7 +286,38 @@ int main(int argc, char** argv) {
                  "run nothing: write trial K of the (one) experiment as a plain scenario file (--out FILE), with "
                  "the experiment's pipeline: section, for the mesh's processes")
       ->check(CLI::NonNegativeNumber);
+  std::size_t trials_override = 0;
+  app.add_option("--trials", trials_override,
+                 "the batch has N trials (seeds first_seed .. first_seed + N - 1) instead of the file's count, "
+                 "e.g. Monte Carlo at scale; a merge needs the same N as its shards");
+  std::string shard_text;
+  bool merge = false;
+  app.add_option("--shard", shard_text,
+                 "run only shard K of N (K/N) of each experiment's batch (the K-th contiguous block of its trials, "
+                 "or of the first --limit) into OUT/<name>.shards/K-of-N/, for --merge");
+  app.add_flag("--merge", merge,
+               "run nothing: merge the shards in OUT/<name>.shards/ into OUT/<name>/ (and results.md, figures, "
+               "--readme) with the same figures as the batch run whole");
   CLI11_PARSE(app, argc, argv);
+  std::optional<trial::Shard> shard;
+  if (!shard_text.empty()) {
+    try {
+      shard = trial::parse_shard(shard_text);
+    } catch (const std::exception& e) {
+      std::cerr << "orcamesh_experiments: " << e.what() << "\n";
+      return 2;
+    }
+    if (merge || !readme.empty() || readme_only || !from_logs.empty() || write_trial >= 0) {
+      std::cerr << "orcamesh_experiments: --shard runs one shard only: not with --merge, --readme, --from-logs or "
+                   "--write-trial\n";
+      return 2;
+    }
+  }
+  if (merge && (limit != 0 || !from_logs.empty() || write_trial >= 0 || readme_only)) {
+    std::cerr << "orcamesh_experiments: --merge takes the batch from its shards: not with --limit, --from-logs, "
+                 "--write-trial or --readme-only\n";
+    return 2;
+  }
   if (write_trial >= 0) {
     if (files.size() != 1 || out_option->count() == 0 || !from_logs.empty()) {
       std::cerr << "orcamesh_experiments: --write-trial K needs exactly one experiment file and --out FILE\n";
@@ -419,17 +461,47 @@ int main(int argc, char** argv) {
     trial::ExperimentSpec spec;
     try {
       spec = trial::load_experiment_file(f);
+      if (trials_override > 0) spec.trials = trials_override;
     } catch (const std::exception& e) {
       std::cerr << "orcamesh_experiments: " << e.what() << "\n";
       return 2;
     }
-    trial::BatchOptions opt;
-    opt.threads = threads;
-    opt.limit = limit;
-    opt.progress = quiet ? nullptr : &std::cerr;
-    trial::BatchResult b = trial::run_batch(spec, opt);
     const fs::path dir = out / spec.name;
-    trial::write_report(b, dir.string());
+    trial::BatchResult b;
+    try {
+      if (merge) {
+        trial::MergedBatch m = trial::merge_shards(spec, trial::experiment_fingerprint(f, spec), out.string());
+        trial::write_merged_report(m, dir.string());
+        b = std::move(m.batch);
+      } else {
+        trial::BatchOptions opt;
+        opt.threads = threads;
+        opt.limit = limit;
+        opt.progress = quiet ? nullptr : &std::cerr;
+        const std::size_t batch_trials = limit == 0 ? spec.trials : std::min(limit, spec.trials);
+        if (shard) opt.trial_indices = trial::shard_trials(batch_trials, *shard);
+        if (shard && opt.trial_indices.empty()) {  // more shards than trials: this one has none
+          b.spec = spec;
+          trial::tabulate_batch(b);
+        } else {
+          b = trial::run_batch(spec, opt);
+        }
+        if (shard) {
+          const std::string sdir = trial::shard_dir(out.string(), spec.name, *shard);
+          trial::write_report(b, sdir);
+          trial::write_partial(b, *shard, batch_trials, trial::experiment_fingerprint(f, spec), sdir);
+          std::cout << spec.name << " shard " << shard->index << "/" << shard->count << ": " << b.trials.size()
+                    << " trials in " << b.wall_time_s << " s wall, " << b.table.total_collisions() << " collisions, "
+                    << b.failed << " failed; wrote " << sdir << "/partial.tsv\n";
+          if (b.failed) status = 1;
+          continue;
+        }
+        trial::write_report(b, dir.string());
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "orcamesh_experiments: " << spec.name << ": " << e.what() << "\n";
+      return 2;
+    }
     if (dump_all) {
       for (const trial::TrialResult& t : b.trials) {
         if (t.error.empty()) {
@@ -443,6 +515,8 @@ int main(int argc, char** argv) {
     if (b.failed) status = 1;
     done.emplace_back(std::move(b), dir);
   }
+
+  if (shard) return status;  // a shard's report is its folder; the merge writes the rest
 
   if (!no_plots) {
     const fs::path script = src / "common/trial/tools/plot_experiments.py";

@@ -134,8 +134,19 @@ struct EstimateErrorReport {
   std::size_t unknown_target = 0;  ///< target not a drone of the trial
 };
 
-/// Every estimate of every drone about every other drone of the trial(s).
+/// Every estimate of every drone about every other drone of the trial(s): matched to truth in
+/// trial, drone and stamp order into `samples`, then binned by bin_estimate_errors.
 EstimateErrorReport score_estimate_error(const std::vector<TrialRecord>& trials, const ErrorBinParams& params);
+
+/// The bin of a true distance (m): [min + k width, min + (k + 1) width), k < bin_count; nullopt
+/// beyond the bins, below 1e-9 m or not finite.
+std::optional<std::size_t> error_bin_of(double true_distance_m, const ErrorBinParams& params);
+
+/// Recomputes rep.bins from rep.samples alone, summing in the samples' order (counters are left
+/// as they are). score_estimate_error ends with it, so the samples of several trials,
+/// concatenated in trial order (a batch merged from shards), bin to exactly the same figures as
+/// one call over those trials. Throws std::invalid_argument for a sample outside the bins.
+void bin_estimate_errors(EstimateErrorReport& rep, const ErrorBinParams& params);
 
 // ---------------------------------------------------------------------------------------------
 // Per trial: truth separation and collision

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "orcamesh/scoring/scoring.hpp"
+#include "orcamesh/trial/digest.hpp"
 #include "orcamesh/trial/experiment.hpp"
 #include "orcamesh/trial/runner.hpp"
 
@@ -37,11 +38,16 @@ struct BatchResult {
   /// In trial order; trials[i].index is the trial's index in the experiment (i for a batch of
   /// the first N trials).
   std::vector<TrialResult> trials;
+  /// One per trial, parallel to `trials` (a failed trial's is empty): what the report needs
+  /// of each record (digest.hpp). A batch merged from shards has digests and no records.
+  std::vector<TrialDigest> digests;
   std::vector<scoring::PairOutcome> pairs;    ///< every pair of every trial, trial order
   scoring::OutcomeTable table;                ///< over `pairs` of trials that ran
   scoring::EstimateErrorReport error;         ///< every estimate of every trial
   std::size_t failed = 0;                     ///< trials that threw (TrialResult::error)
-  double wall_time_s = 0.0;                   ///< measured with steady_clock (reporting only)
+  double wall_time_s = 0.0;                   ///< measured with steady_clock (reporting only);
+                                              ///< merged from shards: the shards' sum
+  std::size_t shards = 1;                     ///< the batch was run as this many shards (shard.hpp)
   double simulated_time_s = 0.0;              ///< sum over trials
 };
 
@@ -50,10 +56,15 @@ struct BatchResult {
 /// recorded with its error, not fatal. Throws std::out_of_range for a trial index >= spec.trials.
 BatchResult run_batch(const ExperimentSpec& spec, const BatchOptions& options = {});
 
-/// Fills batch.pairs, table, error, failed and simulated_time_s from batch.trials (trials with
-/// an error are counted as failed and left out of the table); used by run_batch and by the
-/// mesh batch reader, so both are tabulated by the same code.
+/// Fills batch.digests from the trials' records (digest_trial), then tabulate_digests; used by
+/// run_batch and by the mesh batch reader, so both are tabulated by the same code.
 void tabulate_batch(BatchResult& batch);
+
+/// Fills batch.pairs, table, error, failed and simulated_time_s from batch.trials and
+/// batch.digests (trials with an error are counted as failed and left out of the table). Also
+/// how a batch merged from shards is tabulated. Throws std::invalid_argument when digests and
+/// trials differ in number.
+void tabulate_digests(BatchResult& batch);
 
 /// A text progress bar: "[#####.....]  54/108 trials  1m02s elapsed  ~53s left".
 /// Thread-safe: workers call advance(); it redraws at most every 200 ms and at the end.

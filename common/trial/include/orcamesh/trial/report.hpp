@@ -3,6 +3,10 @@
 // numbers (CSV), and the series the figures are drawn from (CSV, plotted by
 // common/trial/tools/plot_experiments.py with matplotlib).
 //
+// Everything is written from the batch's pairs, stats and digests (digest.hpp), never from the
+// trials' records, except the two trajectory files; so a batch merged from shards (shard.hpp)
+// gives the same files as the batch run whole.
+//
 // Files in <dir> (all written by write_report; which depend on the experiment kind):
 //   summary.md              every kind: set-up, counts, wall time, the kind's table
 //   outcomes.csv            every kind: one row per pair per trial (scoring::PairOutcome); last
@@ -42,11 +46,6 @@ std::string summary_markdown(const BatchResult& batch);
 /// Index of the first trial (in trial order) whose first pair has this outcome and no
 /// collision; nullopt when none.
 std::optional<std::size_t> first_trial_with(const BatchResult& batch, scoring::Outcome outcome);
-
-/// The halving fit of drone `observer`'s corrections for `target` in one trial; floor is the
-/// fit's lower cut-off (m/s).
-scoring::HalvingFit convergence_fit(const TrialResult& trial, const std::string& observer, const std::string& target,
-                                    double floor_mps);
 
 /// Writes one trial's truth (100 Hz) and correction pushes as CSV (the trajectory_*.csv format);
 /// returns the path.

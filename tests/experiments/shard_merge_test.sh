@@ -1,0 +1,74 @@
+#!/bin/bash
+# A batch split into shards and merged gives the report of the batch run whole, figure for
+# figure (trial/shard.hpp), for each kind of experiment; and a merge refuses shards that are
+# missing, cut short or run from other files.
+#
+#   shard_merge_test.sh BUILD_DIR SOURCE_DIR
+#
+# Small batches (18 trials in all, seeded): ci_head_on_small (4 trials as 3 shards of 1, 1, 2:
+# Table I, trajectories), noncooperative --limit 3 (3 shards of 1: convergence fits), and
+# error_vs_distance --limit 2 as 3 shards (the first has no trial: error samples and bins).
+set -uo pipefail
+build=$1 src=$2
+bin=$build/common/trial/orcamesh_experiments
+E=$src/deploy/scenarios/experiments
+same="$src/tests/experiments/same_report.py"
+tmp=$(mktemp -d /tmp/orcamesh-shard-test.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fails=0 passes=0
+ok() { echo "ok: $*"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+run() { "$bin" "$@" --no-plots --quiet --threads 2 >"$tmp/last.log" 2>&1 || { cat "$tmp/last.log"; return 1; }; }
+
+check() {  # check EXPERIMENT LIMIT
+  local exp=$1 limit=$2 name k
+  name=$(basename "$exp" .yaml)
+  run "$E/$exp" --limit "$limit" --out "$tmp/whole/$name" || { bad "$name: the batch run whole failed"; return; }
+  for k in 1 2 3; do
+    run "$E/$exp" --limit "$limit" --shard "$k/3" --out "$tmp/split/$name" || { bad "$name: shard $k/3 failed"; return; }
+  done
+  run "$E/$exp" --merge --out "$tmp/split/$name" || { bad "$name: the merge failed"; return; }
+  if /usr/bin/python3 "$same" "$tmp/whole/$name" "$tmp/split/$name"; then
+    ok "$name: 3 shards merged give the report of the batch run whole"
+  else
+    bad "$name: the merged report differs from the batch run whole"
+  fi
+  grep -q "(the sum of 3 shards)" "$tmp/split/$name/$name/summary.md" || bad "$name: the merged summary does not say it was sharded"
+}
+
+check ci_head_on_small.yaml 0
+check noncooperative.yaml 3
+check error_vs_distance.yaml 2
+[ -f "$tmp/split/ci_head_on_small/ci_head_on_small/trajectory_smooth.csv" ] ||
+  bad "the merged head-on batch has no trajectory_smooth.csv"
+
+# What a merge must refuse (no trial is run: copies of the head-on shards).
+expect_refusal() {  # expect_refusal WHAT PATTERN ARGS...
+  local what=$1 pattern=$2
+  shift 2
+  if "$bin" "$@" --no-plots --quiet >"$tmp/refusal.log" 2>&1; then
+    bad "$what: the merge succeeded"
+  elif grep -q -- "$pattern" "$tmp/refusal.log"; then
+    ok "$what: refused ($(grep -m1 -- "$pattern" "$tmp/refusal.log"))"
+  else
+    bad "$what: refused without saying '$pattern':"; cat "$tmp/refusal.log"
+  fi
+}
+shards=$tmp/split/ci_head_on_small/ci_head_on_small.shards
+cp -r "$tmp/split/ci_head_on_small" "$tmp/missing"
+rm -r "$tmp/missing/ci_head_on_small.shards/2-of-3"
+expect_refusal "a missing shard" "shard 2 of 3 is missing" "$E/ci_head_on_small.yaml" --merge --out "$tmp/missing"
+cp -r "$tmp/split/ci_head_on_small" "$tmp/cut"
+sed -i '$d' "$tmp/cut/ci_head_on_small.shards/3-of-3/partial.tsv"
+expect_refusal "a partial.tsv cut short" "cut short" "$E/ci_head_on_small.yaml" --merge --out "$tmp/cut"
+mkdir -p "$tmp/other"
+cp "$E/ci_head_on_small.yaml" "$E/head_on.scenario.yaml" "$tmp/other/"
+sed -i 's/^  trials: 4/  trials: 5/' "$tmp/other/ci_head_on_small.yaml"
+expect_refusal "shards of other experiment files" "fingerprint" "$tmp/other/ci_head_on_small.yaml" --merge \
+  --out "$tmp/split/ci_head_on_small"
+expect_refusal "a shard K > N" "is not K/N" "$E/ci_head_on_small.yaml" --shard 4/3 --out "$tmp/x"
+[ -f "$shards/1-of-3/partial.tsv" ] && [ ! -e "$shards/1-of-3/partial.tsv.tmp" ] ||
+  bad "a shard folder holds no partial.tsv or a leftover temporary file"
+
+echo "shard_merge: $passes checks passed, $fails failed"
+[ "$fails" -eq 0 ]
