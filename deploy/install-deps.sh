@@ -3,6 +3,8 @@
 # Idempotent: when everything is present it prints nothing and exits 0.
 # Works as root or, for another user, through sudo. --fuzz also installs clang and its
 # libFuzzer runtime, for the mutation runs of tests/fuzz (CI replays the corpus with GCC).
+# slurmctld, slurmd and munge serve deploy/slurm/ (experiment batches as a Slurm array) and its
+# test, which starts daemons of its own (tests/slurm/); none is configured or started here.
 set -euo pipefail
 
 packages=(
@@ -13,9 +15,11 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   libsdl2-dev
+  libcivetweb-dev chromium
   iproute2 iputils-ping procps psmisc nftables
   docker-compose
   python3 python3-matplotlib python3-numpy python3-yaml
+  slurmctld slurmd slurm-client munge
 )
 
 [ "${1:-}" = --fuzz ] && packages+=(clang libclang-rt-14-dev)
