@@ -1,5 +1,5 @@
 # DDS-free cores first, in dependency order; the mesh layer (the only Fast DDS user) last.
-set(orcamesh_cores config geometry orca world vision estimation avoidance node drone scoring trial launcher observe)
+set(orcamesh_cores config geometry orca world vision estimation avoidance node drone scoring bag trial launcher observe)
 foreach(core IN LISTS orcamesh_cores)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${core}/CMakeLists.txt)
     add_subdirectory(${core})
