@@ -13,7 +13,7 @@ orcamesh_library(world
   PRIVATE_DEPS opencv_imgproc apriltag::apriltag)
 
 orcamesh_test(world_test
-  SOURCES test/dynamics_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp
+  SOURCES test/dynamics_test.cpp test/actuation_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp
           test/pilot_test.cpp test/pilot_node_test.cpp test/pacing_test.cpp test/sim_run_test.cpp
   DEPS orcamesh::world apriltag::apriltag opencv_imgproc
   LABELS core)

@@ -1,5 +1,6 @@
 #include "orcamesh/avoidance/avoidance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -35,6 +36,7 @@ void Params::validate() const {
   require(in_range(relative_deadline_s, 0.0, 10.0), "relative_deadline_s", "in (0, 10]", relative_deadline_s);
   require(in_range(max_abs_velocity_mps, 0.0, 1e6), "max_abs_velocity_mps", "in (0, 1e6]", max_abs_velocity_mps);
   require(in_range(max_abs_position_m, 0.0, 1e9), "max_abs_position_m", "in (0, 1e9]", max_abs_position_m);
+  require(actuation_delay_s >= 0.0 && actuation_delay_s <= 1.0, "actuation_delay_s", "in [0, 1]", actuation_delay_s);
   if (passing_rule != PassingRule::kPlain && passing_rule != PassingRule::kKeepRight) {
     throw std::invalid_argument("avoidance::Params.passing_rule: must be plain or keep_right");
   }
@@ -154,7 +156,10 @@ Decision AvoidanceCore::update(double now_s) {
   self.max_speed_mps = params_.max_speed_mps;
   self.time_horizon_s = params_.time_horizon_s;
 
-  const double lead_s = now_s - relative_->stamp_s;
+  // When this command takes effect at the earliest (see the header): the data's time plus
+  // the actuation delay, or now if the decision is later than that.
+  const double act_s = std::max(relative_->stamp_s + params_.actuation_delay_s, now_s);
+  const double lead_s = act_s - relative_->stamp_s;
   scratch_.clear();
   for (std::size_t k = 0; k < relative_->tracks.size(); ++k) {
     const RelativeTrack& t = relative_->tracks[k];
@@ -173,7 +178,7 @@ Decision AvoidanceCore::update(double now_s) {
       const RelativeTrack& t = relative_->tracks[k];
       encounter_scratch_.push_back({&t.drone, scratch_[k].p_rel_m, scratch_[k].v_rel_mps, &t.covariance});
     }
-    KeepRightOutput kr = keep_right_->update(now_s, encounter_scratch_);
+    KeepRightOutput kr = keep_right_->update(act_s, encounter_scratch_);
     counters_.keep_right_engagements += kr.new_engagements;
     keep_right_engaged = std::move(kr.engaged);
     self.preferred_velocity_mps += kr.bias_mps;

@@ -221,3 +221,50 @@ TEST(AvoidanceParams, GivenInvalidFieldWhenConstructedThenThrowsNamingIt) {
 
 }  // namespace
 }  // namespace orcamesh::avoidance
+
+namespace orcamesh::avoidance {
+namespace {
+
+// A neighbour closing head-on, near enough that where it is predicted to be moves the command.
+AvoidanceCore closing_core(double actuation_delay_s) {
+  Params p;
+  p.actuation_delay_s = actuation_delay_s;
+  return fed_core({track("drone2", Vec3(2.0, 0.3, 0.0), Vec3(-2.0, 0.0, 0.0))}, p);
+}
+
+TEST(AvoidanceCore, WithAnActuationDelayTheDecisionDependsOnTheDataNotOnWhenItIsMade) {
+  // States stamped 10.0; the command acts at 10.01 at the earliest. Deciding at 10.002 or at
+  // 10.009 predicts the neighbour to the same instant: the same command, bit for bit.
+  AvoidanceCore early = closing_core(0.01), late = closing_core(0.01);
+  const Decision a = early.update(10.002), b = late.update(10.009);
+  ASSERT_EQ(a.mode, Mode::kAvoiding);
+  EXPECT_EQ(a.cmd_velocity_mps, b.cmd_velocity_mps);
+  // Without a delay, the prediction follows the decision's time.
+  AvoidanceCore early0 = closing_core(0.0), late0 = closing_core(0.0);
+  EXPECT_NE(early0.update(10.002).cmd_velocity_mps, late0.update(10.009).cmd_velocity_mps);
+}
+
+TEST(AvoidanceCore, ADecisionLaterThanTheActuationTimePredictsToNow) {
+  // Decided at 10.03, past 10.0 + 0.01: the command cannot act before now, so the neighbour is
+  // predicted to now, as with no delay at all.
+  AvoidanceCore delayed = closing_core(0.01), plain = closing_core(0.0);
+  EXPECT_EQ(delayed.update(10.03).cmd_velocity_mps, plain.update(10.03).cmd_velocity_mps);
+}
+
+TEST(AvoidanceCore, AnActuationDelayOutsideItsRangeIsRefusedByName) {
+  Params p;
+  p.actuation_delay_s = -0.001;
+  EXPECT_THROW(
+      {
+        try {
+          p.validate();
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("actuation_delay_s"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orcamesh::avoidance

@@ -76,6 +76,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   a.max_speed_mps = config.max_speed_mps;
   a.time_horizon_s = config.time_horizon_s;
   a.time_step_s = 1.0 / scenario.camera.rate_hz;
+  a.actuation_delay_s = scenario.dynamics.actuation_delay_s;
   a.responsibility = config.responsibility;
   a.passing_rule = config.passing_rule;
   a.keep_right.bias_speed_mps = config.keep_right_speed_mps;

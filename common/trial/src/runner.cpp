@@ -169,6 +169,7 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
   for (std::size_t i = 0; i < n; ++i) result.record.drones[i].truth = scoring::Trajectory(std::move(truth[i]));
   result.world_collisions = w.collisions();
   result.stats.simulated_s = w.time();
+  result.stats.late_commands = w.late_commands();
   if (n >= 2) result.pairs = scoring::score_trial(result.record, options.outcome);
   result.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;

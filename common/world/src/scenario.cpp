@@ -55,6 +55,7 @@ void DynamicsParams::validate() const {
   in_range(vz_max_mps, 0.0, 5.0, "dynamics.vz_max_mps", true);
   in_range(max_speed_mps, 0.0, 10.0, "dynamics.max_speed_mps", true);
   in_range(command_timeout_s, 0.0, 10.0, "dynamics.command_timeout_s", true);
+  in_range(actuation_delay_s, 0.0, 0.25, "dynamics.actuation_delay_s");
   in_range(gravity_mps2, 1.0, 20.0, "dynamics.gravity_mps2");
 }
 
@@ -212,6 +213,7 @@ void read_dynamics(const Node& n, DynamicsParams& p) {
   p.vz_max_mps = num(n, "vz_max_mps", p.vz_max_mps, 1e-3, 5.0);
   p.max_speed_mps = num(n, "max_speed_mps", p.max_speed_mps, 1e-3, 10.0);
   p.command_timeout_s = num(n, "command_timeout_s", p.command_timeout_s, 1e-3, 10.0);
+  p.actuation_delay_s = num(n, "actuation_delay_s", p.actuation_delay_s, 0.0, 0.25);
   p.gravity_mps2 = num(n, "gravity_mps2", p.gravity_mps2, 1.0, 20.0);
 }
 
@@ -445,6 +447,7 @@ std::string scenario_to_yaml(const Scenario& s) {
   emit_key(out, "vz_max_mps", exact(dy.vz_max_mps));
   emit_key(out, "max_speed_mps", exact(dy.max_speed_mps));
   emit_key(out, "command_timeout_s", exact(dy.command_timeout_s));
+  emit_key(out, "actuation_delay_s", exact(dy.actuation_delay_s));
   emit_key(out, "gravity_mps2", exact(dy.gravity_mps2));
   out << YAML::EndMap;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
 
 namespace orcamesh::world {
@@ -40,9 +41,14 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 struct World::Vehicle {
-  Vec3 v_cmd{0.0, 0.0, 0.0};
+  struct Command {
+    double stamp_s;
+    Vec3 v;
+  };
+  Vec3 v_cmd{0.0, 0.0, 0.0};  // in effect
   double cmd_stamp_s = 0.0;
   bool has_cmd = false;
+  std::deque<Command> queued;  // taken, not yet in effect; in stamp order
   double roll_set = 0.0;
   double pitch_set = 0.0;
   // On-board estimate errors.
@@ -125,10 +131,29 @@ CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_c
     return CommandOutcome::rejected_future_stamp;
   }
   Vehicle& v = vehicles_[i];
-  v.v_cmd = v_cmd_world_mps;
-  v.cmd_stamp_s = stamp_s;
-  v.has_cmd = true;
+  const double newest_s = !v.queued.empty() ? v.queued.back().stamp_s : v.cmd_stamp_s;
+  if ((v.has_cmd || !v.queued.empty()) && stamp_s < newest_s) {
+    ++rejected_commands_;
+    return CommandOutcome::rejected_out_of_order;
+  }
+  const double h = 1.0 / scenario_.physics_rate_hz;
+  if (stamp_s + scenario_.dynamics.actuation_delay_s < time() - 0.5 * h) ++late_commands_;
+  v.queued.push_back({stamp_s, v_cmd_world_mps});
   return CommandOutcome::accepted;
+}
+
+void World::take_due_commands(double h) {
+  // Nearest step: stamps carry a wall-clock conversion's rounding in the mesh (about 1e-7 s),
+  // which must not move a command by a whole step.
+  const double t = time() + 0.5 * h;
+  for (Vehicle& v : vehicles_) {
+    while (!v.queued.empty() && v.queued.front().stamp_s + scenario_.dynamics.actuation_delay_s <= t) {
+      v.v_cmd = v.queued.front().v;
+      v.cmd_stamp_s = v.queued.front().stamp_s;
+      v.has_cmd = true;
+      v.queued.pop_front();
+    }
+  }
 }
 
 StepReport World::step(double dt_s) {
@@ -141,6 +166,7 @@ StepReport World::step(double dt_s) {
   const std::size_t collisions_before = collisions_.size();
   while (pending_s_ >= h * (1.0 - 1e-9)) {
     pending_s_ -= h;
+    take_due_commands(h);
     physics_step(h);
     ++step_count_;
     check_collisions();

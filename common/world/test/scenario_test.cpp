@@ -122,6 +122,7 @@ TEST(Scenario, UnknownKeyIsNamed) {
 TEST(Scenario, OutOfRangeValueIsNamedWithItsRange) {
   expect_error("camera:\n  hfov_deg: 200\n" + kDrones, "camera.hfov_deg", "must be in [10, 170]");
   expect_error("dynamics:\n  tilt_max_rad: -0.1\n" + kDrones, "dynamics.tilt_max_rad", "must be in");
+  expect_error("dynamics:\n  actuation_delay_s: 0.3\n" + kDrones, "dynamics.actuation_delay_s", "must be in [0, 0.25]");
   expect_error("odometry:\n  rate_hz: .nan\n" + kDrones, "odometry.rate_hz", "must be a finite number");
   expect_error("camera:\n  width_px: 640.5\n" + kDrones, "camera.width_px", "integer");
   expect_error("drones:\n  - camera_phase: 1\n", "drones[0].camera_phase", "must be < 1");
@@ -196,6 +197,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(da.vz_max_mps, db.vz_max_mps);
   EXPECT_EQ(da.max_speed_mps, db.max_speed_mps);
   EXPECT_EQ(da.command_timeout_s, db.command_timeout_s);
+  EXPECT_EQ(da.actuation_delay_s, db.actuation_delay_s);
   EXPECT_EQ(da.gravity_mps2, db.gravity_mps2);
   EXPECT_EQ(a.gusts.sigma_mps, b.gusts.sigma_mps);
   EXPECT_EQ(a.gusts.correlation_time_s, b.gusts.correlation_time_s);

@@ -286,6 +286,7 @@ world::SimReport MeshWorld::run(const mesh::ShutdownSignal& stop) {
   r.collisions = w.collisions().size();
   r.slips = pacer.slips();
   r.rejected_commands = w.rejected_commands();
+  r.late_commands = w.late_commands();
   std::vector<mesh::EndpointStats> readers;
   for (const auto& c : m.cmd_readers) readers.push_back(c.stats());
   r.rejected_samples = mesh::rejected_samples(readers);

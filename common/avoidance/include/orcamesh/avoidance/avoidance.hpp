@@ -38,7 +38,10 @@
 // dropped (out of order). Nothing non-finite reaches the solver; the command is always finite.
 // "Older than the deadline" is |now_s - stamp| > deadline: a stamp far in the future (a broken
 // clock) is stale too.
-// Relative positions are predicted to now_s with their own v_rel (p_rel + v_rel·(now - stamp)).
+// Relative positions are predicted, with their own v_rel, to when the command takes effect:
+// the states' stamp plus the vehicle's actuation_delay_s, or now_s if that has passed
+// (p_rel + v_rel·lead). So a decision depends on the data and not on when it was made, within
+// the vehicle's actuation budget; the keep-right rule's clock is that instant too.
 
 #include <cstdint>
 #include <optional>
@@ -70,6 +73,9 @@ struct Params {
   double relative_deadline_s = 0.3;     ///< camera 30 Hz; older -> hover, (0, 10]
   double max_abs_velocity_mps = 20.0;   ///< larger velocities are absurd (dropped), > 0
   double max_abs_position_m = 500.0;    ///< larger relative positions are absurd, > 0
+  /// The vehicle acts on a command this long after its stamp (world::DynamicsParams::
+  /// actuation_delay_s), s, [0, 1].
+  double actuation_delay_s = 0.0;
   PassingRule passing_rule = PassingRule::kPlain;  ///< plain ORCA (the paper) or keep right
   KeepRightParams keep_right;           ///< used when passing_rule == kKeepRight (validated always)
 

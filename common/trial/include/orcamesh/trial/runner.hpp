@@ -50,6 +50,7 @@ struct TrialStats {
   std::uint64_t frames = 0;        ///< images rendered and detected
   std::uint64_t detections = 0;    ///< tags detected (all drones)
   std::uint64_t commands = 0;      ///< commands handed to the world
+  std::uint64_t late_commands = 0; ///< of those, after their actuation time (World::late_commands)
   std::uint64_t physics_steps = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;             ///< steady_clock, for reporting only

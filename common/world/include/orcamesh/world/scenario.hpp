@@ -56,6 +56,13 @@ struct DynamicsParams {
   /// A vehicle whose last command is older than this hovers (zero velocity command) (s),
   /// (0, 10]. Assumption: the flight controller's command watchdog.
   double command_timeout_s = 0.5;
+  /// Fixed latency from a command's stamp (the image it answers) to the step it takes effect
+  /// (s), [0, 0.25]: the command link and the flight controller's input latch. A command
+  /// takes effect at the physics step nearest stamp + actuation_delay_s, or at the next step
+  /// if it arrives after that (counted late). Assumption: 10 ms, above the mesh's control-path
+  /// latency on one host (image stamp -> command at the vehicle, p99 7 ms for two drones), so
+  /// that how long the delivery took, within that budget, changes nothing in the flight.
+  double actuation_delay_s = 0.01;
   /// Gravity (m/s^2), [1, 20].
   double gravity_mps2 = 9.81;
   void validate() const;

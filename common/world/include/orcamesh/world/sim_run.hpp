@@ -9,6 +9,7 @@
 //     cmd_age_median_ms=X cmd_age_p99_ms=X frame_late_median_ms=X frame_late_p99_ms=X
 //     camera_render_median_ms=X camera_render_p99_ms=X camera_write_late_median_ms=X
 //     camera_write_late_p99_ms=X camera_frames_dropped=N odometry_dropped=N mocap_dropped=N
+//     rejected_samples=N late_commands=N
 //     rejected_samples=N
 // (the second is one line). Times: %.3f s; percentiles: %.1f ms, -1.0 for no samples.
 
@@ -83,6 +84,9 @@ struct SimReport {
   /// Commands the readers refused (malformed, or stamped ahead of the world's clock by more
   /// than the vehicle's command timeout) before they reached the world.
   std::uint64_t rejected_samples = 0;
+  /// Commands that reached the world after their actuation time (World::late_commands): the
+  /// control path took longer than dynamics.actuation_delay_s.
+  std::uint64_t late_commands = 0;
 };
 
 /// The `sim_time_s=...` line (no newline).

@@ -15,6 +15,10 @@
 //     a = T * R e_z - g e_z - drag * (v - w)_xy,   w = Ornstein-Uhlenbeck gust
 //   Yaw is held at its start value. The ground (z = 0) stops descent. Commands whose stamp is
 //   more than command_timeout_s from the world time, either way (or none yet), mean hover: v* = 0.
+//   Actuation: a command stamped t takes effect at the physics step nearest t +
+//   actuation_delay_s (a fixed link and latch latency), or at the next step when it arrives
+//   later (counted late). So the vehicle's response does not depend on how long the delivery
+//   took within that budget: the in-process runner and the mesh fly the same flight.
 //   Collisions do not change the motion (no contact forces); they are reported.
 //
 // Sensors (sample n >= 1 appears at the physics step that reaches n / rate, stamped with that
@@ -110,6 +114,7 @@ enum class CommandOutcome {
   rejected_non_finite,
   rejected_bad_index,
   rejected_future_stamp,  ///< stamped more than command_timeout_s after time()
+  rejected_out_of_order,  ///< stamped before a command already taken for this drone
 };
 
 class World {
@@ -135,10 +140,15 @@ class World {
 
   /// Velocity command for drone i (world-aligned axes with the drone's heading estimate),
   /// measured at stamp_s (its age |time() - stamp_s| is judged against command_timeout_s).
-  /// Non-finite commands, and commands stamped more than command_timeout_s in the future
-  /// (a clock that is not the world's), are counted and dropped; the previous command stands.
+  /// It takes effect at the step nearest stamp_s + actuation_delay_s (the next step if that
+  /// has passed: counted in late_commands); until then the previous command stands. Commands
+  /// for the same step take effect in the order given (the last one wins). Non-finite
+  /// commands, commands stamped more than command_timeout_s in the future (a clock that is
+  /// not the world's) and commands stamped before one already taken are counted and dropped.
   CommandOutcome set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps);
   std::uint64_t rejected_commands() const { return rejected_commands_; }
+  /// Accepted commands that arrived after their actuation time (stamp + actuation_delay_s).
+  std::uint64_t late_commands() const { return late_commands_; }
 
   /// Whether drone i's camera frame fell due in the last step() call (render it now). All
   /// drones together when every camera_phase is the same.
@@ -169,6 +179,7 @@ class World {
  private:
   struct Vehicle;
   void physics_step(double h);
+  void take_due_commands(double h);
   void sample_odometry();
   void sample_mocap();
   void check_collisions();
@@ -193,6 +204,7 @@ class World {
   std::vector<std::uint64_t> camera_ticks_;  // per drone
   std::vector<char> camera_due_;             // per drone, set by the last step()
   std::uint64_t rejected_commands_ = 0;
+  std::uint64_t late_commands_ = 0;
 };
 
 /// A seed for stream `stream` of a scenario seed (splitmix64 of both).
