@@ -13,7 +13,7 @@
 #
 # NAME is "<namespace>.<participant>", the participant's name with '.' for '/': the services
 # of drone1 are drone1.detector, drone1.estimator, drone1.avoidance; its pilot drone1.pilot;
-# the world's processes world.sim, world.groundtruth_logger, world.monitor, and the benches'
+# the world's processes world.sim, world.groundtruth_logger, world.monitor, world.liveview, and the benches'
 # observer world.latency_bench (no discovery server:
 # Fast DDS 2.9 cannot reach a secured one, so secure deployments use peers discovery).
 # --drones makes all of these (default drone1,drone2); --identity adds one more with exactly
@@ -141,6 +141,9 @@ sub[world.monitor]="rt/*"
 # The benches' observer (tests/pipeline/control_path_latency): reads, writes nothing.
 pub[world.latency_bench]=""
 sub[world.latency_bench]="rt/*"
+# The browser's live view (services/liveview): reads, writes nothing.
+pub[world.liveview]=""
+sub[world.liveview]="rt/*"
 declare -A expired
 for i in "${!extra_names[@]}"; do
   pub[${extra_names[$i]}]=${extra_pub[$i]}
