@@ -21,6 +21,7 @@ scenario=${1:-head_on}
 export ORCAMESH_MESH_RUN
 ORCAMESH_MESH_RUN="$(pwd)/build/run/$(date -u +%Y%m%dT%H%M%SZ)"
 echo "main: head-on flight through the mesh (scenario $scenario, about 30 s)"
+echo "main: watch it live at http://${ORCAMESH_LIVEVIEW_LISTEN:-127.0.0.1:8090}/ (orcamesh_liveview, while it flies)"
 mkdir -p "$ORCAMESH_MESH_RUN"
 timeout -s TERM -k 5 120 bash deploy/run-mesh.sh build "$scenario" >"$ORCAMESH_MESH_RUN/run-mesh.out" 2>&1 ||
   echo "main: deploy/run-mesh.sh failed (exit $?), see $ORCAMESH_MESH_RUN/run-mesh.out"

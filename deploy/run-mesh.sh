@@ -8,7 +8,9 @@
 #   deploy/run-mesh.sh [BUILD_DIR] [SCENARIO]      default: build, head_on
 #   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...).
 # Logs: BUILD_DIR/run/<utc>/{world,droneN}/<service>.log (or $ORCAMESH_MESH_RUN/...); the
-# DDS domain is $ORCAMESH_DOMAIN (default 0). DDS Security is on: the run's material is made in
+# DDS domain is $ORCAMESH_DOMAIN (default 0). The flight is live in a browser at
+# http://127.0.0.1:8090/ (orcamesh_liveview; $ORCAMESH_LIVEVIEW_LISTEN sets HOST:PORT).
+# DDS Security is on: the run's material is made in
 # <run>/security (or taken from $ORCAMESH_SECURITY_DIR, topped up for the scenario's drones);
 # ORCAMESH_INSECURE=1 runs without it.
 set -euo pipefail
@@ -29,6 +31,9 @@ orcamesh_security_for_run "${ORCAMESH_SECURITY_DIR:-$run/security}" $drones
 common=($ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
         -e ORCAMESH_DISCOVERY=localhost -e "ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/$(basename "$scenario_file")"
         --duration 600)
+# The live view (world.yaml's liveview service) on loopback: $ORCAMESH_LIVEVIEW_LISTEN, default
+# 127.0.0.1:8090.
+liveview=${ORCAMESH_LIVEVIEW_LISTEN:-127.0.0.1:8090}
 pids=()
 stop() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
@@ -42,14 +47,15 @@ for d in $drones; do
     2>"$run/$d/launcher.log" &
   pids+=($!)
 done
-world=(discovery groundtruth_logger sim)
+world=(discovery groundtruth_logger sim liveview)
 for d in $drones; do world+=("pilot_$d"); done
 mkdir -p "$run/world"
 "$launch" -f "$root/deploy/compose/world.yaml" --label world --log-dir "$run/world" --exit-code-from sim \
-  "${common[@]}" "${world[@]}" 2>"$run/world/launcher.log" &
+  -e "ORCAMESH_LIVEVIEW_LISTEN=$liveview" "${common[@]}" "${world[@]}" 2>"$run/world/launcher.log" &
 world_pid=$!
 
 echo "run-mesh: $scenario with drones: $drones; logs in $run"
+echo "run-mesh: live view at http://$liveview/ (while the flight runs)"
 "$build/services/monitor/orcamesh_monitor" --discovery localhost --domain "${ORCAMESH_DOMAIN:-0}" --once --warmup 4 --duration 8 \
   --check-isolation --json "$run/monitor.json" || true
 wait "$world_pid" || true

@@ -1,5 +1,6 @@
 # The world: the discovery server, the simulator (the physical world and the drones' sensors
-# and flight controllers), one pilot per drone, the ground-truth logger and the monitor.
+# and flight controllers), one pilot per drone, the ground-truth logger, the monitor and the
+# live view (the flight in a browser).
 # None of these is in a drone's control path except as the hardware stand-in it replaces
 # (camera, odometry and flight controller in sim; the human operator in pilot).
 #
@@ -42,6 +43,8 @@
 #                              default 20; 0 leaves them time-shared
 #   ORCAMESH_SIM_START_GATE    who the world waits for before its clock starts, default
 #                              drones,pilots,logger; none: start at once
+#   ORCAMESH_LIVEVIEW_LISTEN   HOST:PORT the live view serves its page on, default
+#                              127.0.0.1:8090 (see the liveview service)
 #
 # Discovery without multicast: unicast initial peers (every host's address in ORCAMESH_PEERS),
 # or, insecure only, `fastdds discovery` (Fast DDS discovery server, from the fastdds-tools
@@ -372,6 +375,35 @@ services:
       - --plain
       - --period
       - "5"
+      - --drone
+      - world
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  liveview:
+    <<: *orcamesh-world-service
+    # The flight in a browser (services/liveview): http://${ORCAMESH_LIVEVIEW_LISTEN}/, read-only
+    # on DDS (identity world.liveview: reads rt/*, writes nothing). It listens on the world's
+    # loopback by default; in a container that is the world's own namespace, so to open the page
+    # from elsewhere set ORCAMESH_LIVEVIEW_LISTEN to the world's address (ORCAMESH_ADDR:8090) on
+    # the deployment's network, which only the operator's machines should reach.
+    command:
+      - /usr/local/bin/orcamesh_liveview
+      - --listen
+      - ${ORCAMESH_LIVEVIEW_LISTEN:-127.0.0.1:8090}
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - world
       - --domain

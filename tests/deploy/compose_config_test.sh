@@ -71,9 +71,11 @@ PY
 )
 check "drone.yaml: detector, estimator, avoidance; restart, security, unicast discovery" \
   python3 -c "$props" "$tmp/drone.yaml" detector,estimator,avoidance
-check "world.yaml: discovery, sim, pilots, logger, monitor; restart, security, unicast discovery" \
+check "world.yaml: discovery, sim, pilots, logger, monitor, live view; restart, security, unicast discovery" \
   python3 -c "$props" "$tmp/world.yaml" \
-  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger,monitor
+  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger,monitor,liveview
+check "world.yaml: the live view serves on loopback unless told otherwise" \
+  python3 -c 'import sys, yaml; c = yaml.safe_load(open(sys.argv[1]))["services"]["liveview"]["command"]; sys.exit(c[c.index("--listen") + 1] != "127.0.0.1:8090")' "$tmp/world.yaml"
 check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
 
 # Confinement (deploy/compose/README.md): per file, one service owns the project's network and
