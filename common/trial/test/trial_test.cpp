@@ -53,7 +53,9 @@ TEST(Experiment, ShippedKeepRightFilesAreTheirPlainTwinsWithOnlyThePassingRuleCh
   EXPECT_EQ(load_experiment_file(kExperiments + "/table1_head_on.yaml").pipeline.passing_rule,
             avoidance::PassingRule::kPlain)
       << "Table I stays the paper's plain ORCA";
-  for (const char* twin : {"table1_head_on", "fast_head_on", "crossing_90", "converge_3"}) {
+  for (const char* twin : {"table1_head_on", "fast_head_on", "crossing_90", "converge_3", "crossing_30", "crossing_60",
+                           "crossing_120", "crossing_150", "swap_4", "swap_6", "swap_8", "overtaking",
+                           "altitude_offset"}) {
     SCOPED_TRACE(twin);
     const ExperimentSpec plain = load_experiment_file(kExperiments + "/" + twin + ".yaml");
     const ExperimentSpec kr = load_experiment_file(kExperiments + "/" + twin + "_keep_right.yaml");

@@ -1,0 +1,16 @@
+# crossing_60.scenario.yaml (two drones crossing at 60 deg), 108 seeded trials with Table I's operator variation,
+# avoidance: plain (the paper's ORCA). Compare crossing_60_keep_right.yaml: the same trials with the keep-right rule.
+# Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
+experiment:
+  name: crossing_60
+  kind: head_on
+  scenario: crossing_60.scenario.yaml
+  trials: 108
+  first_seed: 1
+  start_offset_sigma_m: [0.1, 0.1, 0.05]
+  speed_sigma_mps: 0.05
+  stop_after_pass_s: 1.5
+scoring:
+  outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
+            min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
+  error_bins: {min_distance_m: 0.0, bin_width_m: 0.5, bin_count: 16}
