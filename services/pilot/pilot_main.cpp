@@ -90,11 +90,13 @@ int main(int argc, char** argv) {
     auto writer = participant.make_writer<geometry_msgs::msg::TwistStampedPubSubType>(mesh::topics::preferred_velocity,
                                                                                       mesh::QosKind::control);
     using View = std::pair<wire::MocapSample, double>;  // the frame, its wall reception time
-    mesh::Latest<View> latest_view;
+    // Every frame, in order: the node's grid needs the frame at each point, and a pilot woken
+    // late must not lose the frames in between (1 s of 100 Hz motion capture; older dropped).
+    mesh::BoundedQueue<View> views(100);
     mesh::ReaderHandlers<orcamesh_msgs::msg::MocapFrame> h;
-    h.on_sample = [&latest_view](const orcamesh_msgs::msg::MocapFrame& m, const mesh::SampleMeta&) {
+    h.on_sample = [&views](const orcamesh_msgs::msg::MocapFrame& m, const mesh::SampleMeta&) {
       const double received_s = mesh::wall_now_s();
-      if (auto s = wire::decode_mocap(m)) latest_view.put({std::move(s).value(), received_s});
+      if (auto s = wire::decode_mocap(m)) views.put({std::move(s).value(), received_s});
     };
     // The world's stamps never run ahead of the wall clock (the sim stamps measurement time at
     // rate factors up to 1; real motion capture, wall time): a frame stamped further ahead is
@@ -114,17 +116,18 @@ int main(int argc, char** argv) {
     };
     const auto period = std::chrono::duration<double>(1.0 / rate_hz);
     while (!stop.requested()) {
-      if (std::optional<View> v = latest_view.wait_take(period)) {
+      if (std::optional<View> v = views.wait_take(period)) {
         publish(node.on_view(v->first.frame.stamp_s, v->first.names, v->first.frame.bodies, v->second));
       }
       publish(node.tick(mesh::wall_now_s()));
     }
-    latest_view.close();
+    views.close();
     orcamesh::node::CountersLine line{"pilot", cfg.drone, {}};
     line.add("published", static_cast<double>(published)).add("blind", static_cast<double>(node.counters().blind));
     line.add("no_clock", static_cast<double>(node.counters().no_clock));
     line.add("refused_views", static_cast<double>(node.counters().refused_views));
     line.add("clock_resets", static_cast<double>(node.counters().clock_resets));
+    line.add("views_dropped", static_cast<double>(views.dropped()));
     line.add("rejected_samples", static_cast<double>(mesh::rejected_samples(participant.stats())));
     std::printf("%s\n", orcamesh::node::format_counters_line(line).c_str());
     return 0;

@@ -22,17 +22,23 @@ Vec3 HumanPilot::preferred_velocity(const PilotView& view) {
   if (!me.p_world_m.allFinite()) return Vec3::Zero();
   if (held_altitude_m_ < 0.0) held_altitude_m_ = me.p_world_m.z();  // hold the altitude first seen
 
-  // Jitter: OU per axis (vertical at a third), advanced by the time since the last call.
-  const double dt = last_t_ < 0.0 ? 0.0 : std::max(0.0, view.t_s - last_t_);
-  last_t_ = view.t_s;
-  if (dt > 0.0 && spec_.jitter_sigma_mps > 0.0) {
-    const double a = std::exp(-dt / spec_.jitter_time_s);
+  // Jitter: OU per axis (vertical at a third), advanced on its grid up to the view's time (a
+  // view more than 10 min on is a new clock: the grid jumps there, drawing nothing).
+  const double steps_now = std::floor(std::max(0.0, view.t_s) / kJitterStep_s + 1e-6);
+  const auto target = static_cast<std::int64_t>(std::min(steps_now, 1e12));
+  if (target - jitter_steps_ > 60000) jitter_steps_ = target;
+  if (spec_.jitter_sigma_mps > 0.0 && target > jitter_steps_) {
+    const double a = std::exp(-kJitterStep_s / spec_.jitter_time_s);
     const double b = spec_.jitter_sigma_mps * std::sqrt(1.0 - a * a);
-    std::normal_distribution<double> n(0.0, 1.0);
-    jitter_.x() = a * jitter_.x() + b * n(rng_);
-    jitter_.y() = a * jitter_.y() + b * n(rng_);
-    jitter_.z() = a * jitter_.z() + (b / 3.0) * n(rng_);
+    for (; jitter_steps_ < target; ++jitter_steps_) {
+      // One distribution per step: its cached second value must not carry across steps.
+      std::normal_distribution<double> n(0.0, 1.0);
+      jitter_.x() = a * jitter_.x() + b * n(rng_);
+      jitter_.y() = a * jitter_.y() + b * n(rng_);
+      jitter_.z() = a * jitter_.z() + (b / 3.0) * n(rng_);
+    }
   }
+  jitter_steps_ = std::max(jitter_steps_, target);
 
   if (view.t_s < spec_.start_time_s) {
     history_.clear();

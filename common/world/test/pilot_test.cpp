@@ -89,6 +89,35 @@ TEST(Pilot, JitterHasItsSpreadAndIsSeeded) {
   EXPECT_NEAR(std::sqrt(sum_sq / n), 0.1, 0.015);
 }
 
+TEST(Pilot, JitterAtATimeIsTheSameHoweverOftenThePilotWasAsked) {
+  // One pilot asked every 50 ms, one that missed views (asked at 60 ms, 110 ms, ... and with
+  // gaps of up to 0.3 s), one asked at odd times: where two are asked at the same time they
+  // say the same, bit for bit.
+  PilotSpec spec = calm(PilotSpec::Type::straight);
+  spec.jitter_sigma_mps = 0.1;
+  spec.speed_mps = 0.5;
+  StraightPilot every(spec, 0, 7), missing(spec, 0, 7), odd(spec, 0, 7);
+  const auto bodies = two_bodies(Vec3(0, 0, 2), Vec3(5, 0, 2));
+  int compared = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * 0.05;
+    const Vec3 v = every.preferred_velocity({t, &bodies});
+    if (k % 7 == 3 || k % 11 == 5) {
+      // missed views: this one is asked 10 ms late instead (a later frame)
+      missing.preferred_velocity({t + 0.01, &bodies});
+    } else {
+      EXPECT_EQ(v, missing.preferred_velocity({t, &bodies})) << t;
+      ++compared;
+    }
+    if (k % 13 == 0) {
+      EXPECT_EQ(v, odd.preferred_velocity({t, &bodies})) << t;
+    }
+  }
+  EXPECT_GT(compared, 300);
+  // A hostile time far ahead draws nothing for ten minutes of grid: it returns at once.
+  EXPECT_TRUE(every.preferred_velocity({1e15, &bodies}).allFinite());
+}
+
 TEST(Pilot, StationaryPilotNeverMoves) {
   StationaryPilot p;
   const auto bodies = two_bodies(Vec3(0, 0, 2), Vec3(0.5, 0, 2));

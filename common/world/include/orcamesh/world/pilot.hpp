@@ -9,7 +9,9 @@
 // Human model shared by the scripted pilots: the operator acts on what they saw
 // reaction_time_s ago (the intent is delayed), adds stick jitter (an Ornstein-Uhlenbeck
 // velocity per axis, jitter_sigma_mps, jitter_time_s), and holds the vehicle at hover (zero)
-// before start_time_s. All randomness comes from the pilot's seed.
+// before start_time_s. All randomness comes from the pilot's seed. The jitter is a process of
+// the pilot's time on a fixed grid (kJitterStep_s): its value at time t is the same whenever,
+// and however often, the pilot is asked (a view lost or late changes nothing after it).
 
 #include <cstdint>
 #include <deque>
@@ -36,6 +38,9 @@ class Pilot {
   virtual Vec3 preferred_velocity(const PilotView& view) = 0;
 };
 
+/// The jitter's time step (s): its Ornstein-Uhlenbeck process advances on this grid.
+inline constexpr double kJitterStep_s = 0.01;
+
 /// Base of the scripted human pilots: reaction delay, jitter, start time.
 class HumanPilot : public Pilot {
  public:
@@ -56,7 +61,7 @@ class HumanPilot : public Pilot {
   std::size_t self_;
   std::mt19937_64 rng_;
   Vec3 jitter_{0.0, 0.0, 0.0};
-  double last_t_ = -1.0;
+  std::int64_t jitter_steps_ = 0;  // grid steps the jitter has advanced
   std::deque<std::pair<double, Vec3>> history_;  // (time seen, intent)
 };
 
