@@ -81,12 +81,8 @@ int main(int argc, char** argv) {
     }
     if (!scenario_path.empty()) live.contact = orcamesh::world::load_scenario_file(scenario_path).body.contact;
     auto& stop = mesh::ShutdownSignal::install();
-    mesh::MeshConfig cfg = mesh_options.resolve();
-    if (app.count("--drone") == 0 && !(mesh_options.config_file() && mesh_options.config_file()->has("mesh")))
-      cfg.drone = std::string(mesh::topics::world);
-    if (mesh_options.config_file()) mesh_options.config_file()->reject_unknown_keys();
-    // Like the monitor: against a discovery server, a SUPER_CLIENT sees the whole graph.
-    if (cfg.discovery == mesh::DiscoveryMode::server) cfg.discovery_super_client = true;
+    // As the monitor's: the world's namespace, a SUPER_CLIENT against a discovery server.
+    const mesh::MeshConfig cfg = orcamesh::monitor::observer_config(mesh_options, app.count("--drone") > 0);
 
     observe::LiveScene scene(live);
     std::mutex scene_mutex;

@@ -73,14 +73,8 @@ int main(int argc, char** argv) {
     for (const auto& e : expectations_text) checks.expectations.push_back(observe::parse_rate_expectation(e));
     checks.isolation.control_services = std::set<std::string>(control_services.begin(), control_services.end());
     auto& stop = mesh::ShutdownSignal::install();
-    mesh::MeshConfig cfg = mesh_options.resolve();
-    if (app.count("--drone") == 0 && !(mesh_options.config_file() && mesh_options.config_file()->has("mesh")))
-      cfg.drone = std::string(mesh::topics::world);
-    if (mesh_options.config_file()) mesh_options.config_file()->reject_unknown_keys();
-    // The monitor must see the whole graph, not only endpoints matching its own: against a
-    // discovery server it is always a SUPER_CLIENT (a plain client would see almost nothing
-    // and the isolation check would have nothing to check).
-    if (cfg.discovery == mesh::DiscoveryMode::server) cfg.discovery_super_client = true;
+    // In the world's namespace; against a discovery server a SUPER_CLIENT (monitor::observer_config).
+    const mesh::MeshConfig cfg = monitor::observer_config(mesh_options, app.count("--drone") > 0);
     mesh::Participant participant(cfg, "monitor");
     monitor::Monitor m(participant, !no_subscribe);
     if (once || check_isolation) return monitor::run_once(m, stop, ro, checks, once, check_isolation, std::cout);

@@ -86,37 +86,41 @@ void LiveReaders::update() {
   }
 }
 
+namespace {
+
+/// Adds to `into` a reader of `drone`'s `topic` with handlers(...) (best effort, no deadline).
+template <class PubSub, class Decode, class Named, class Apply>
+void add_reader(std::vector<mesh::Reader<PubSub>>& into, mesh::Participant& participant, const std::string& drone,
+                const std::string& topic, Decode decode, Named named, Apply apply) {
+  into.push_back(participant.make_reader<PubSub>(
+      topic, mesh::QosKind::sensor, handlers<typename PubSub::type>(drone, decode, named, apply), {}, drone));
+}
+
+}  // namespace
+
 void LiveReaders::subscribe(const std::string& drone, const std::string& topic) {
+  using States = orcamesh_msgs::msg::RelativeStates;
+  using Twist = geometry_msgs::msg::TwistStamped;
+  using Status = orcamesh_msgs::msg::AvoidanceStatus;
+  const auto unnamed = [](const auto&) { return std::string(); };
   if (topic == mesh::topics::relative_states) {
-    using Msg = orcamesh_msgs::msg::RelativeStates;
-    auto h = handlers<Msg>(
-        drone, [](const Msg& m) { return wire::decode_snapshot(m); }, [](const Msg& m) { return m.drone(); },
-        [this, drone](const estimation::Snapshot& s) {
-          std::lock_guard<std::mutex> lock(scene_mutex_);
-          scene_.on_estimates(drone, s);
-        });
-    readers_->estimates.push_back(participant_.make_reader<orcamesh_msgs::msg::RelativeStatesPubSubType>(
-        topic, mesh::QosKind::sensor, std::move(h), {}, drone));
+    add_reader(readers_->estimates, participant_, drone, topic, [](const States& m) { return wire::decode_snapshot(m); },
+               [](const States& m) { return m.drone(); }, [this, drone](const estimation::Snapshot& s) {
+                 std::lock_guard<std::mutex> lock(scene_mutex_);
+                 scene_.on_estimates(drone, s);
+               });
   } else if (topic == mesh::topics::cmd_velocity) {
-    using Msg = geometry_msgs::msg::TwistStamped;
-    auto h = handlers<Msg>(
-        drone, [](const Msg& m) { return wire::decode_command(m); }, [](const Msg&) { return std::string(); },
-        [this, drone](const estimation::CommandSample& c) {
-          std::lock_guard<std::mutex> lock(scene_mutex_);
-          scene_.on_command(drone, c.stamp_s, c.v_world_mps);
-        });
-    readers_->commands.push_back(participant_.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(
-        topic, mesh::QosKind::sensor, std::move(h), {}, drone));
+    add_reader(readers_->commands, participant_, drone, topic, [](const Twist& m) { return wire::decode_command(m); },
+               unnamed, [this, drone](const estimation::CommandSample& c) {
+                 std::lock_guard<std::mutex> lock(scene_mutex_);
+                 scene_.on_command(drone, c.stamp_s, c.v_world_mps);
+               });
   } else {
-    using Msg = orcamesh_msgs::msg::AvoidanceStatus;
-    auto h = handlers<Msg>(
-        drone, [](const Msg& m) { return wire::decode_status(m); }, [](const Msg& m) { return m.drone(); },
-        [this, drone](const avoidance::Decision& d) {
-          std::lock_guard<std::mutex> lock(scene_mutex_);
-          scene_.on_decision(drone, d);
-        });
-    readers_->decisions.push_back(participant_.make_reader<orcamesh_msgs::msg::AvoidanceStatusPubSubType>(
-        topic, mesh::QosKind::sensor, std::move(h), {}, drone));
+    add_reader(readers_->decisions, participant_, drone, topic, [](const Status& m) { return wire::decode_status(m); },
+               [](const Status& m) { return m.drone(); }, [this, drone](const avoidance::Decision& d) {
+                 std::lock_guard<std::mutex> lock(scene_mutex_);
+                 scene_.on_decision(drone, d);
+               });
   }
 }
 

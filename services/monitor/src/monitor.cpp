@@ -194,6 +194,15 @@ void Monitor::subscribe_stats(TopicState& state, const std::string& ns, const st
   }
 }
 
+mesh::MeshConfig observer_config(mesh::MeshOptions& options, bool drone_option_given) {
+  mesh::MeshConfig cfg = options.resolve();
+  if (!drone_option_given && !(options.config_file() && options.config_file()->has("mesh")))
+    cfg.drone = std::string(mesh::topics::world);
+  if (options.config_file()) options.config_file()->reject_unknown_keys();
+  if (cfg.discovery == mesh::DiscoveryMode::server) cfg.discovery_super_client = true;
+  return cfg;
+}
+
 int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe::ReportChecks checks,
              bool print_report, bool check_isolation, std::ostream& os) {
   if (o.duration_s <= 0.0) o.duration_s = print_report ? 10.0 : 3.0;

@@ -68,6 +68,14 @@ struct RunOptions {
   std::string stalls_path;  ///< once: the machine's stalls (observe::read_stalls); empty: none
 };
 
+/// The mesh configuration of an observer of the whole mesh (the monitor, the live view): the
+/// options resolved (`drone_option_given`: --drone was on the command line), in the world's
+/// namespace unless --drone or the --config file's mesh: section says otherwise, the file's
+/// unknown keys refused, and against a discovery server a SUPER_CLIENT: an observer must see the
+/// whole graph, not only the endpoints matching its own (a plain client would see almost nothing
+/// and the isolation check would have nothing to check). Throws what MeshOptions::resolve throws.
+mesh::MeshConfig observer_config(mesh::MeshOptions& options, bool drone_option_given);
+
 /// --once / --check-isolation: observes for warmup + duration, prints the report (when
 /// `print_report`), the isolation verdict and the rate checks on `os`. Returns the exit code:
 /// 0, 3 when `check_isolation` and isolation does not hold, 4 when a rate check failed.
