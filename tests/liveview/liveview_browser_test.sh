@@ -40,8 +40,9 @@ export ORCAMESH_LIVEVIEW_LISTEN=127.0.0.1:$port
 url=http://$ORCAMESH_LIVEVIEW_LISTEN/
 echo "liveview: run folder $run, DDS domain $domain, page $url"
 
-# Bounded: the scenario is 20 s of simulated time; the mesh is stopped after 75 s whatever happens.
-timeout -s TERM -k 5 75 bash "$root/deploy/run-mesh.sh" "$build" head_on >"$run/run-mesh.out" 2>&1 &
+# Bounded: the scenario is 20 s of simulated time (about 30 s with the start); the mesh is stopped
+# after 100 s whatever happens (a loaded machine slows the simulator down).
+timeout -s TERM -k 5 100 bash "$root/deploy/run-mesh.sh" "$build" head_on >"$run/run-mesh.out" 2>&1 &
 mesh_pid=$!
 
 fails=0
