@@ -207,9 +207,9 @@ TEST_F(SupervisorTest, RecordsJsonNamesEveryService) {
 }
 
 TEST_F(SupervisorTest, CpuTimeAndMemoryOfAFinishedRunAreRecorded) {
-  // A busy loop of about 0.3 s of CPU: at least 0.1 s must be accounted, never more than ran.
-  Supervisor s({sh("busy", "i=0; end=$(( $(date +%s%N) + 300000000 )); while [ $(date +%s%N) -lt $end ]; do i=$((i+1)); done")},
-               quiet());
+  // A fixed amount of work, about 0.25 s of CPU in dash here (a loop bounded by wall time gets
+  // next to no CPU on a loaded machine): at least 0.1 s must be accounted, never more than ran.
+  Supervisor s({sh("busy", "i=0; while [ $i -lt 150000 ]; do i=$((i+1)); done")}, quiet());
   EXPECT_EQ(s.run(), 0);
   const ServiceRecord& r = s.records()[0];
   EXPECT_GT(r.cpu_s, 0.1);
