@@ -42,6 +42,28 @@ check error_vs_distance.yaml 2
 [ -f "$tmp/split/ci_head_on_small/ci_head_on_small/trajectory_smooth.csv" ] ||
   bad "the merged head-on batch has no trajectory_smooth.csv"
 
+# The suite's table (common/trial/tools/suite_table.py) from the batch run whole and from the
+# merge: the same row, with the trial count, and Wilson's bound at known values.
+table=$src/common/trial/tools/suite_table.py
+for d in whole split; do
+  /usr/bin/python3 "$table" "$tmp/$d/ci_head_on_small" >"$tmp/table_$d.md" || bad "suite_table.py failed on $d"
+done
+if cmp -s "$tmp/table_whole.md" "$tmp/table_split.md" && grep -q '^| ci_head_on_small | plain | 4 | ' "$tmp/table_whole.md" &&
+   ! grep -q '| – |' "$tmp/table_whole.md"; then
+  ok "suite table: the same row from the merge as from the batch run whole ($(tail -n 1 "$tmp/table_whole.md"))"
+else
+  bad "suite table rows differ or lack the trials or the pilot's cost:"; cat "$tmp/table_whole.md" "$tmp/table_split.md"
+fi
+if PYTHONPATH=$src/common/trial/tools /usr/bin/python3 -B -c '
+import suite_table as s
+assert abs(s.wilson_upper(0, 3000) - 3.8415 / 3003.8415) < 1e-6
+assert abs(s.wilson_upper(1, 30) - 0.16670) < 1e-4
+assert s.wilson_upper(30, 30) == 1.0'; then
+  ok "Wilson upper bounds: 0 of 3000, 1 of 30, 30 of 30"
+else
+  bad "Wilson upper bounds wrong"
+fi
+
 # What a merge must refuse (no trial is run: copies of the head-on shards).
 expect_refusal() {  # expect_refusal WHAT PATTERN ARGS...
   local what=$1 pattern=$2

@@ -24,10 +24,32 @@ double median_control_period(const scoring::DroneRecord& d) {
   return dt[dt.size() / 2];
 }
 
+PilotCost pilot_cost(const scoring::DroneRecord& d) {
+  constexpr double kMoving_mps = 0.05, kMaxHold_s = 0.2;
+  PilotCost c;
+  c.drone = d.name;
+  scoring::Vec3 off = scoring::Vec3::Zero();
+  for (std::size_t k = 0; k + 1 < d.commands.size(); ++k) {
+    const scoring::CommandSample& s = d.commands[k];
+    const double speed = s.v_preferred_mps.norm();
+    const double dt = std::min(d.commands[k + 1].stamp_s - s.stamp_s, kMaxHold_s);
+    if (!(speed > kMoving_mps) || !(dt > 0.0) || !s.v_command_mps.allFinite()) continue;
+    const scoring::Vec3 u = s.v_preferred_mps / speed;
+    const double along = s.v_command_mps.dot(u);
+    c.time_lost_s += (1.0 - along / speed) * dt;
+    off += (s.v_command_mps - along * u) * dt;
+    c.detour_m = std::max(c.detour_m, off.norm());
+  }
+  return c;
+}
+
 TrialDigest digest_trial(const ExperimentSpec& spec, const TrialResult& t) {
   TrialDigest g;
   g.error = scoring::score_estimate_error({t.record}, spec.error_bins);
   g.error.bins.clear();
+  for (const scoring::DroneRecord& d : t.record.drones) {
+    if (!d.commands.empty()) g.pilot_costs.push_back(pilot_cost(d));
+  }
   if (spec.kind != ExperimentKind::NonCooperative) return g;
   const auto [coop, other] = noncooperative_pair(spec);
   if (coop.empty() || other.empty()) return g;

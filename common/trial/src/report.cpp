@@ -207,6 +207,15 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
     }
   }
   {
+    std::ofstream out = open_out(dir / "pilot_cost.csv", written);
+    out << "trial,drone,detour_m,time_lost_s\n";
+    for (std::size_t i = 0; i < b.trials.size(); ++i) {
+      for (const PilotCost& c : b.digests.at(i).pilot_costs) {
+        out << b.trials[i].index << ',' << c.drone << ',' << c.detour_m << ',' << c.time_lost_s << '\n';
+      }
+    }
+  }
+  {
     std::ofstream out = open_out(dir / "error_bins.csv", written);
     out << "lo_m,hi_m,count,mean_los_m,std_los_m,bias_norm_m,mean_norm_m,std_total_m\n";
     for (const scoring::ErrorBin& e : b.error.bins) {

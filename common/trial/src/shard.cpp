@@ -60,6 +60,11 @@ void convergence_fields(T& c, V&& v) {
   v(c.t_s), v(c.u_norm_mps), v(c.in_velocity_obstacle), v(c.correction_norm_mps);
 }
 
+template <class T, class V>
+void pilot_cost_fields(T& c, V&& v) {
+  v(c.drone), v(c.detour_m), v(c.time_lost_s);
+}
+
 // Writes one line of partial.tsv: a tag, then tab-separated fields.
 class LineWriter {
  public:
@@ -184,6 +189,9 @@ void write_trial_lines(std::vector<std::string>& lines, const TrialResult& t, co
   for (const ConvergenceRow& c : g.convergence) {
     lines.push_back(trial_line("convergence", k, c, [](const auto& r, auto& w) { convergence_fields(r, w); }));
   }
+  for (const PilotCost& c : g.pilot_costs) {
+    lines.push_back(trial_line("pilot_cost", k, c, [](const auto& r, auto& w) { pilot_cost_fields(r, w); }));
+  }
 }
 
 // What one partial.tsv holds.
@@ -224,6 +232,8 @@ void read_trial_line(Partial& p, LineReader& f) {
     read_into(p, f, g, [](auto& r, auto& v) { convergence_fit_fields(r, v); });
   } else if (tag == "convergence") {
     read_into(p, f, g.convergence.emplace_back(), [](auto& r, auto& v) { convergence_fields(r, v); });
+  } else if (tag == "pilot_cost") {
+    read_into(p, f, g.pilot_costs.emplace_back(), [](auto& r, auto& v) { pilot_cost_fields(r, v); });
   } else {
     f.fail("unknown line '" + tag + "'");
   }

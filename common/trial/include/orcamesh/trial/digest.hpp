@@ -22,6 +22,22 @@ struct ConvergenceRow {
   double correction_norm_mps = 0.0;  ///< |v_cmd - v_pref| of the decision at that stamp, 0 when none (m/s)
 };
 
+/// What the avoidance cost one drone's pilot in a trial, from its decisions (commanded against
+/// preferred velocity, each held until the next decision, at most 0.2 s), while the pilot asked
+/// to move (|v_pref| > 0.05 m/s). With u the pilot's direction:
+///   time_lost_s = integral of (1 - v_cmd . u / |v_pref|) dt: the time the pilot's own speed
+///                 would need for the distance not made good along its line (s);
+///   detour_m    = the largest |integral of (v_cmd - (v_cmd . u) u) dt|: how far the commands
+///                 took the drone off its pilot's line, sideways or in height (m).
+/// Commanded, not flown: the vehicle's lag is the same with or without avoidance, so it is left
+/// out. A drone that never deviates costs 0 and 0.
+struct PilotCost {
+  std::string drone;
+  double detour_m = 0.0;
+  double time_lost_s = 0.0;
+};
+PilotCost pilot_cost(const scoring::DroneRecord& drone);
+
 struct TrialDigest {
   /// The trial's estimates matched to truth (samples and counters; bins left empty): the
   /// batch's error report is these, concatenated in trial order and binned.
@@ -32,6 +48,8 @@ struct TrialDigest {
   scoring::HalvingFit convergence_fit;
   double control_period_s = 0.0;
   std::vector<ConvergenceRow> convergence;
+  /// Every drone that made decisions (non-cooperative drones cost 0), in drone order.
+  std::vector<PilotCost> pilot_costs;
 };
 
 /// The digest of a trial that ran (trial.error empty) from its record.

@@ -12,6 +12,7 @@
 //   outcomes.csv            every kind: one row per pair per trial (scoring::PairOutcome); last
 //                           column `mode`: in_process or mesh (BatchResult::mode)
 //   error_bins.csv          every kind: estimate error per true-distance bin
+//   pilot_cost.csv          every kind: each deciding drone's detour and time lost (digest.hpp)
 //   error_samples.csv       error_vs_distance: every matched measured estimate
 //   trajectory_dance.csv    head_on: truth (100 Hz) and corrections of the first dance trial
 //   trajectory_smooth.csv   head_on: the same for the first smooth trial

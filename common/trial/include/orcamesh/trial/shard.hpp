@@ -18,6 +18,7 @@
 //   error_sample <TAB> index observer target stamp_s true_distance_m los_error_m ex ey ez
 //   convergence_fit <TAB> index ok used t0_s amplitude halving_time_s r2 control_period_s
 //   convergence <TAB> index t_s u_norm_mps in_velocity_obstacle correction_norm_mps
+//   pilot_cost <TAB> index drone detour_m time_lost_s
 //   end <TAB> L                                   L = lines before this one (a cut file fails)
 //
 // Every number is written with 17 significant digits, which read back to the same double, so
