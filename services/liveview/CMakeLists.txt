@@ -25,3 +25,8 @@ add_executable(orcamesh_liveview liveview_main.cpp)
 target_link_libraries(orcamesh_liveview PRIVATE orcamesh::liveview_service orcamesh::world_scenario CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(orcamesh_liveview)
 install(TARGETS orcamesh_liveview RUNTIME DESTINATION bin)
+
+# The live view against a peer that plays the world and drone1's estimator and avoidance,
+# hostile samples included (label mesh, without DDS Security like its peer).
+orcamesh_service_dds_test(liveview_hostile_dds_test SOURCE test/liveview_hostile_dds_test.cpp SERVICE orcamesh_liveview
+  SCENARIO ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml DEPS nlohmann_json::nlohmann_json)
