@@ -10,8 +10,9 @@ opened, nothing leaves the machine) and checks, with bounded waits (no timing is
   - it updates: two snapshots of what it shows (the newest mocap stamp and the drone table)
     taken after the page drew more scenes differ;
   - the mesh panel was drawn (isolation status and the topic table).
-A screenshot of the page is written to --screenshot. Prints one line per check; exits 0 when
-all pass, 1 otherwise.
+A screenshot of the page is written to --screenshot. Chromium may be started before the page
+is served: it navigates once the URL answers (bounded by --wait). Prints one line per check;
+exits 0 when all pass, 1 otherwise.
 
   browser_check.py URL --drones drone1,drone2 --screenshot FILE [--chromium chromium] [--wait 30]
                    [--screenshot-when JS]
@@ -24,6 +25,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.request
 
 
 class Browser:
@@ -124,6 +126,17 @@ def main():
                 b.call(m, session=s)
             b.call("Emulation.setDeviceMetricsOverride",
                    {"width": 1400, "height": 1000, "deviceScaleFactor": 1, "mobile": False}, session=s)
+            # Chromium is started before the page is served (its start-up is slow on a loaded
+            # machine): navigate once the server answers.
+            deadline = time.monotonic() + a.wait
+            while True:
+                try:
+                    urllib.request.urlopen(a.url, timeout=2).close()
+                    break
+                except OSError:
+                    if time.monotonic() > deadline:
+                        break  # navigate anyway: the failed load is reported below
+                    time.sleep(0.25)
             b.call("Page.navigate", {"url": a.url}, session=s)
 
             def state():

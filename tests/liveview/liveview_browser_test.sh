@@ -46,21 +46,27 @@ timeout -s TERM -k 5 100 bash "$root/deploy/run-mesh.sh" "$build" head_on >"$run
 mesh_pid=$!
 
 fails=0
-# The page answers once the world's launcher has started the live view (bounded: 30 s).
-for _ in $(seq 1 120); do
+# The browser starts at once, beside the mesh (Chromium's start-up takes long on a loaded
+# machine, and the flight lasts about 30 s); it loads the page as soon as it is served.
+python3 "$here/browser_check.py" "$url" --drones drone1,drone2 --screenshot "$screenshot" --wait 40 \
+  >"$run/browser_check.out" 2>&1 &
+browser_pid=$!
+# The page answers once the world's launcher has started the live view (bounded: 40 s).
+for _ in $(seq 1 160); do
   curl -sf -o /dev/null "${url}state.json" && break
   sleep 0.25
 done
 if curl -sf -o "$run/index.html" "$url"; then
   echo "ok: the live view serves its page at $url"
-  python3 "$here/browser_check.py" "$url" --drones drone1,drone2 --screenshot "$screenshot" --wait 30 || fails=$((fails + 1))
   # Nothing but the page's own files is served: any other path is 404.
   code=$(curl -s -o /dev/null -w '%{http_code}' "${url}etc/passwd")
   [ "$code" = 404 ] && echo "ok: an unknown path is 404" || { echo "FAIL: an unknown path answered $code"; fails=$((fails + 1)); }
 else
-  echo "FAIL: the live view did not serve $url within 30 s"
+  echo "FAIL: the live view did not serve $url within 40 s"
   fails=$((fails + 1))
 fi
+wait "$browser_pid" || fails=$((fails + 1))
+cat "$run/browser_check.out"
 
 wait "$mesh_pid"
 mesh_rc=$?
