@@ -34,6 +34,9 @@ set(orcamesh_idl_files
   orcamesh_msgs/msg/MocapFrame.idl
   orcamesh_msgs/msg/EndpointStats.idl
   orcamesh_msgs/msg/MeshStats.idl
+  rmw_dds_common/msg/Gid.idl
+  rmw_dds_common/msg/NodeEntitiesInfo.idl
+  rmw_dds_common/msg/ParticipantEntitiesInfo.idl
 )
 
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)

@@ -11,6 +11,7 @@ orcamesh_library(mesh
     src/participant.cpp
     src/realtime.cpp
     src/reception.cpp
+    src/ros_graph.cpp
     src/shutdown.cpp
     src/time.cpp
     src/topics.cpp
@@ -31,6 +32,8 @@ if(ORCAMESH_BUILD_TESTS)
     SOURCES test/mesh_unit_test.cpp test/sample_messages.cpp
     DEPS orcamesh::mesh LABELS mesh)
   target_include_directories(mesh_unit_test PRIVATE test)
+  # The ROS 2 graph announcement's layout and the CDR helpers (no DDS traffic).
+  orcamesh_test(ros_graph_test SOURCES test/ros_graph_test.cpp DEPS orcamesh::mesh LABELS mesh)
   target_compile_definitions(mesh_unit_test PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # Real DDS between real processes.

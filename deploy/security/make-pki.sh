@@ -144,6 +144,11 @@ sub[world.latency_bench]="rt/*"
 # The browser's live view (services/liveview): reads, writes nothing.
 pub[world.liveview]=""
 sub[world.liveview]="rt/*"
+# Every participant is a ROS 2 node (common/mesh ros_graph.hpp): it writes its own entry of the
+# ROS 2 graph, ros_discovery_info (rmw_dds_common's topic, no rt/ prefix), which names the node
+# and its endpoints; that is all the logger and the monitor write. An --identity gets exactly
+# the topics it names (add ros_discovery_info there to put it in the graph).
+for name in "${!pub[@]}"; do pub[$name]="${pub[$name]:+${pub[$name]},}ros_discovery_info"; done
 declare -A expired
 for i in "${!extra_names[@]}"; do
   pub[${extra_names[$i]}]=${extra_pub[$i]}
@@ -208,6 +213,7 @@ EOF
   control_data=ENCRYPT
   [ "$protection" = sign ] && control_data=NONE  # --protection sign: every topic signed, none encrypted
   for t in cmd_velocity preferred_velocity relative_states detections; do rule "rt/*/$t" SIGN "$control_data"; done
+  rule "ros_discovery_info" SIGN NONE  # the ROS 2 graph: signed (no forged node names), not secret
   rule "rt/*" SIGN NONE
   rule "*" SIGN NONE
   cat <<EOF

@@ -26,6 +26,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
@@ -38,6 +39,7 @@
 #include <thread>
 
 #include "orcamesh/mesh/messages.hpp"
+#include "orcamesh/mesh/ros_graph.hpp"
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"
 
@@ -174,6 +176,15 @@ class ParticipantImpl : public fdds::DomainParticipantListener {
   mutable std::mutex locators_mutex;
   std::condition_variable locators_cv;
   std::optional<Participant::Locators> own_locators;
+
+  /// Called after an endpoint of this participant was made or deleted (the ROS 2 graph
+  /// publisher re-announces the node's entities); outside `mutex`, from any thread.
+  void endpoints_changed() {
+    std::lock_guard<std::mutex> lock(graph_mutex);
+    if (on_endpoints_changed) on_endpoints_changed();
+  }
+  std::mutex graph_mutex;  // guards on_endpoints_changed (set and cleared by GraphPublisher)
+  std::function<void()> on_endpoints_changed;
 };
 
 namespace {
@@ -187,6 +198,9 @@ fdds::DomainParticipantQos make_participant_qos(const MeshConfig& c, const std::
   }
   q.properties().properties().emplace_back("orcamesh.host", host, true);
   q.properties().properties().emplace_back("orcamesh.drone", c.drone, true);
+  // ROS 2's graph: rmw_fastrtps takes a participant in only with an enclave (ros_graph.hpp).
+  const std::string_view enclave = ros_graph::kUserData;
+  q.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
 
   // Transports: never the builtin ones (they would use every interface).
   q.transport().use_builtin_transports = false;
@@ -542,6 +556,7 @@ class WriterCore : public fdds::DataWriterListener {
       std::lock_guard<std::mutex> lock(participant->mutex);
       participant->release_topic(topic_name);
     }
+    if (writer != nullptr) participant->endpoints_changed();
   }
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
@@ -595,6 +610,7 @@ class ReaderCore : public fdds::DataReaderListener {
       std::lock_guard<std::mutex> lock(participant->mutex);
       participant->release_topic(topic_name);
     }
+    if (reader != nullptr) participant->endpoints_changed();
     if (buffer != nullptr) type.delete_data(buffer);
   }
 
@@ -751,12 +767,126 @@ class StatsPublisher {
   std::thread thread_;  // last: started after everything above exists
 };
 
+// ---------------------------------------------------------------------------------------------
+// ros_discovery_info: the participant's node and its endpoints, for ROS 2 tools (ros_graph.hpp).
+
+namespace {
+ros_graph::Guid guid_bytes(const frtps::GUID_t& g) {
+  ros_graph::Guid out{};
+  std::copy(std::begin(g.guidPrefix.value), std::end(g.guidPrefix.value), out.begin());
+  std::copy(std::begin(g.entityId.value), std::end(g.entityId.value), out.begin() + 12);
+  return out;
+}
+}  // namespace
+
+class GraphPublisher {
+ public:
+  /// Throws MeshError when DDS refuses the writer (e.g. permissions without ros_discovery_info).
+  explicit GraphPublisher(std::shared_ptr<ParticipantImpl> impl)
+      : impl_(std::move(impl)), node_(ros_graph::node_of(impl_->full_name)) {
+    fdds::DataWriterQos q;
+    if (impl_->publisher->get_datawriter_qos_from_profile("status_writer", q) != ReturnCode_t::RETCODE_OK) {
+      throw MeshError("writer '" + std::string(ros_graph::kTopic) + "': profile 'status_writer' not in " + impl_->qos_file);
+    }
+    TypeFactory factory = [] { return new CheckedPubSubType<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>(); };
+    fdds::Topic* t = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(impl_->mutex);
+      fdds::TypeSupport ts;
+      t = impl_->acquire_topic(std::string(ros_graph::kTopic), factory, ts);
+    }
+    writer_ = impl_->publisher->create_datawriter(t, q, nullptr, fdds::StatusMask::none());
+    if (writer_ == nullptr) {
+      std::lock_guard<std::mutex> lock(impl_->mutex);
+      impl_->release_topic(std::string(ros_graph::kTopic));
+      throw MeshError("DDS refused the writer on '" + std::string(ros_graph::kTopic) + "'");
+    }
+    {
+      std::lock_guard<std::mutex> lock(impl_->graph_mutex);
+      impl_->on_endpoints_changed = [this] { mark_dirty(); };
+    }
+    thread_ = std::thread([this] { run(); });
+  }
+  ~GraphPublisher() {
+    {
+      std::lock_guard<std::mutex> lock(impl_->graph_mutex);
+      impl_->on_endpoints_changed = nullptr;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    impl_->publisher->delete_datawriter(writer_);
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->release_topic(std::string(ros_graph::kTopic));
+  }
+  GraphPublisher(const GraphPublisher&) = delete;
+  GraphPublisher& operator=(const GraphPublisher&) = delete;
+
+ private:
+  void mark_dirty() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      dirty_ = true;
+    }
+    cv_.notify_all();
+  }
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      cv_.wait(lock, [this] { return stop_ || dirty_; });
+      if (stop_) return;
+      // A service makes its endpoints in a burst at start-up: one announcement for the burst.
+      cv_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_; });
+      if (stop_) return;
+      dirty_ = false;
+      lock.unlock();
+      publish();
+      lock.lock();
+    }
+  }
+  void publish() {
+    // Strong references are dropped outside the participant mutex (the last one may delete a core).
+    std::vector<std::shared_ptr<WriterCore>> writers;
+    std::vector<std::shared_ptr<ReaderCore>> readers;
+    {
+      std::lock_guard<std::mutex> lock(impl_->mutex);
+      for (const auto& w : impl_->writers) {
+        if (auto c = w.lock()) writers.push_back(std::move(c));
+      }
+      for (const auto& r : impl_->readers) {
+        if (auto c = r.lock()) readers.push_back(std::move(c));
+      }
+    }
+    std::vector<ros_graph::Guid> writer_gids, reader_gids;
+    for (const auto& c : writers) writer_gids.push_back(guid_bytes(c->writer->guid()));
+    for (const auto& c : readers) reader_gids.push_back(guid_bytes(c->reader->guid()));
+    auto info = ros_graph::entities_info(guid_bytes(impl_->participant->guid()), node_, reader_gids, writer_gids);
+    if (writer_->write(&info)) {
+      published_.fetch_add(1);
+    }
+  }
+
+  std::shared_ptr<ParticipantImpl> impl_;
+  ros_graph::NodeName node_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::atomic<std::uint64_t> published_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool dirty_ = true;  // the first announcement, even before any endpoint
+  bool stop_ = false;
+  std::thread thread_;
+};
+
 }  // namespace detail
 
 // -------------------------------------------------------------------------------------------------
 
 Participant::Participant(const MeshConfig& config, const std::string& name)
     : impl_(std::make_shared<detail::ParticipantImpl>(config, name)) {
+  start_ros_graph();
   const std::string stats_topic = topics::name(config.drone, topics::mesh_stats);
   if (config.stats_period_s > 0.0 && !impl_->identity.empty() &&
       !config.security.may_publish(impl_->identity, stats_topic)) {
@@ -778,12 +908,30 @@ Participant::Participant(const MeshConfig& config, const std::string& name)
   }
 }
 
-Participant::~Participant() { stats_publisher_.reset(); }
+Participant::~Participant() {
+  stats_publisher_.reset();
+  graph_publisher_.reset();
+}
+
+void Participant::start_ros_graph() {
+  const std::string topic(ros_graph::kTopic);
+  if (!impl_->identity.empty() && !impl_->config.security.may_publish(impl_->identity, topic)) {
+    detail::log().info("{}: not in the ROS 2 graph (identity '{}' may not write {})", impl_->full_name, impl_->identity,
+                       topic);
+    return;
+  }
+  try {
+    graph_publisher_ = std::make_unique<detail::GraphPublisher>(impl_);
+  } catch (const MeshError& e) {
+    detail::log().warn("{}: not in the ROS 2 graph: {}", impl_->full_name, e.what());
+  }
+}
 
 const MeshConfig& Participant::config() const { return impl_->config; }
 const std::string& Participant::name() const { return impl_->full_name; }
 const std::string& Participant::qos_file() const { return impl_->qos_file; }
 DiscoveryObserver& Participant::discovery() { return impl_->observer; }
+bool Participant::in_ros_graph() const { return graph_publisher_ != nullptr; }
 
 ValidationContext Participant::validation_context(std::string_view ns) const {
   return ValidationContext{ns.empty() ? impl_->config.drone : std::string(ns)};
@@ -891,9 +1039,12 @@ std::shared_ptr<detail::WriterCore> Participant::create_writer(std::string_view 
                                              : "not permitted to identity '" + impl_->identity + "', or inconsistent QoS?") +
                     ")");
   }
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  std::erase_if(impl_->writers, [](const auto& w) { return w.expired(); });
-  impl_->writers.push_back(core);
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    std::erase_if(impl_->writers, [](const auto& w) { return w.expired(); });
+    impl_->writers.push_back(core);
+  }
+  impl_->endpoints_changed();
   return core;
 }
 
@@ -925,9 +1076,12 @@ std::shared_ptr<detail::ReaderCore> Participant::create_reader(std::string_view 
                                              : "not permitted to identity '" + impl_->identity + "', or inconsistent QoS?") +
                     ")");
   }
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  std::erase_if(impl_->readers, [](const auto& r) { return r.expired(); });
-  impl_->readers.push_back(core);
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    std::erase_if(impl_->readers, [](const auto& r) { return r.expired(); });
+    impl_->readers.push_back(core);
+  }
+  impl_->endpoints_changed();
   return core;
 }
 

@@ -152,6 +152,18 @@ TEST(MeshSecurity, PermissionsRefuseWritersOutsideAnIdentitysOwnTopics) {
                                               "drone1"));
 }
 
+TEST(MeshSecurity, EveryDeployedIdentityMayAnnounceItselfInTheRos2Graph) {
+  // make-pki.sh grants every identity ros_discovery_info (and the governance signs it): with
+  // security on, DDS accepts each participant's graph writer, drone services and observers alike.
+  const int domain = test_domain();
+  for (const auto& [ns, name] : std::vector<std::pair<std::string, std::string>>{
+           {"drone1", "detector"}, {"drone2", "avoidance"}, {"drone1", "pilot"}, {"world", "sim"},
+           {"world", "groundtruth_logger"}, {"world", "monitor"}}) {
+    mesh::Participant p(config(domain, ns, pki().genuine()), name);
+    EXPECT_TRUE(p.in_ros_graph()) << ns << "/" << name;
+  }
+}
+
 TEST(MeshSecurity, AnExpiredCertificateIsRefused) {
   const int domain = test_domain();
   EXPECT_THROW(mesh::Participant(config(domain, "drone9", pki().genuine()), "expired"), mesh::MeshError);

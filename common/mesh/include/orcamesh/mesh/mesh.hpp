@@ -53,6 +53,7 @@
 #include "orcamesh/mesh/participant.hpp"
 #include "orcamesh/mesh/realtime.hpp"
 #include "orcamesh/mesh/reception.hpp"
+#include "orcamesh/mesh/ros_graph.hpp"
 #include "orcamesh/mesh/shutdown.hpp"
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"

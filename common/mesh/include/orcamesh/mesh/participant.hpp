@@ -70,6 +70,7 @@ struct EndpointOptions {
 namespace detail {
 class ParticipantImpl;
 class StatsPublisher;
+class GraphPublisher;
 class WriterCore;
 class ReaderCore;
 using TypeFactory = std::function<eprosima::fastdds::dds::TopicDataType*()>;
@@ -197,7 +198,9 @@ class Reader {
 class Participant {
  public:
   /// Creates the participant. `name` identifies the process in discovery and stats, e.g.
-  /// "detector" (the participant is named "<drone>/<name>").
+  /// "detector" (the participant is named "<drone>/<name>"). It is ROS 2 node <name> in
+  /// namespace /<drone>: the participant publishes ros_discovery_info with its endpoints
+  /// (ros_graph.hpp), re-published after each endpoint it makes or deletes.
   /// Throws std::invalid_argument for an invalid config, MeshError when the QoS file cannot be
   /// found or loaded or DDS refuses the participant.
   Participant(const MeshConfig& config, const std::string& name);
@@ -282,6 +285,10 @@ class Participant {
   /// participant's lifetime.
   DiscoveryObserver& discovery();
 
+  /// True when this participant publishes ros_discovery_info (ros_graph.hpp): false only when
+  /// its DDS Security identity may not write it or DDS refused the writer (said in the log).
+  bool in_ros_graph() const;
+
   /// The context the default validators use for topics in namespace `ns` ("" = own drone).
   ValidationContext validation_context(std::string_view ns = {}) const;
 
@@ -296,7 +303,10 @@ class Participant {
                                                     detail::RawValidator validate,
                                                     detail::RawDelivery deliver,
                                                     detail::TypeFactory type);
+  /// Publishes ros_discovery_info (ros_graph.hpp), unless the identity may not write it.
+  void start_ros_graph();
   std::shared_ptr<detail::ParticipantImpl> impl_;
+  std::unique_ptr<detail::GraphPublisher> graph_publisher_;
   std::unique_ptr<detail::StatsPublisher> stats_publisher_;
 };
 
