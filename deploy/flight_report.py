@@ -57,6 +57,10 @@ con = sqlite3.connect(db)
 shape = {n: (r, h) for n, r, h in con.execute("select name, contact_radius_xy_m, contact_half_height_m from drone")}
 names = sorted(shape)
 print(f"flight: database {db}; drones {', '.join(names)}")
+bag = db[:-3] + "_bag"
+if os.path.isdir(bag):
+    print(f"flight: ROS 2 bag {bag} (rosbag2 sqlite3: ros2 bag info/play; scored the same: "
+          f"orcamesh_bag_to_log BAG --db OUT.db, then orcamesh_score_log OUT.db)")
 if len(names) != 2:
     fail(f"expected two drones, the database has {len(names)}")
     sys.exit(1)

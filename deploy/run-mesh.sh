@@ -63,3 +63,4 @@ stop
 echo "run-mesh: ground truth from the simulator:"
 grep -h "^collision\|^sim_time_s" "$run/world/sim.log" || true
 ls "$run"/db/*.db 2>/dev/null | sed 's/^/run-mesh: logger database: /' || true
+ls -d "$run"/db/*_bag 2>/dev/null | sed 's/^/run-mesh: ROS 2 bag (rosbag2 sqlite3): /' || true

@@ -1,8 +1,13 @@
 # orcamesh::logger_recording: what the logger records (recording.hpp, DDS-free) and its readers
 # (recorder.hpp), on orcamesh::scoring_db's LogWriter.
-orcamesh_library(logger_recording SOURCES src/recording.cpp src/recorder.cpp
-  DEPS orcamesh::scoring_db orcamesh::mesh PRIVATE_DEPS orcamesh::world_scenario orcamesh::node)
+# Its ROS 2 bag (bag_topics.hpp) and the database back from the bag (bag_replay.hpp) too.
+orcamesh_library(logger_recording
+  SOURCES src/recording.cpp src/rows.cpp src/recorder.cpp src/bag_topics.cpp src/bag_replay.cpp
+  DEPS orcamesh::scoring_db orcamesh::mesh orcamesh::bag PRIVATE_DEPS orcamesh::world_scenario orcamesh::node)
 orcamesh_test(logger_recording_test SOURCES test/recording_test.cpp DEPS orcamesh::logger_recording orcamesh::node
+              LABELS scoring)
+# Its ROS 2 bag without DDS: samples into a bag and back give the database the live logger writes.
+orcamesh_test(logger_bag_replay_test SOURCES test/bag_replay_test.cpp DEPS orcamesh::logger_recording SQLite::SQLite3
               LABELS scoring)
 if(TARGET logger_recording_test)
   target_compile_definitions(logger_recording_test PRIVATE
@@ -16,6 +21,12 @@ set_target_properties(groundtruth_logger PROPERTIES OUTPUT_NAME orcamesh_groundt
 target_link_libraries(groundtruth_logger PRIVATE orcamesh::logger_recording orcamesh::mesh CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(groundtruth_logger)
 install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
+
+# orcamesh_bag_to_log: the logger's database from its ROS 2 bag (then orcamesh_score_log).
+add_executable(orcamesh_bag_to_log tools/orcamesh_bag_to_log.cpp)
+target_link_libraries(orcamesh_bag_to_log PRIVATE orcamesh::logger_recording CLI11::CLI11)
+orcamesh_warnings(orcamesh_bag_to_log)
+install(TARGETS orcamesh_bag_to_log RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
   add_test(NAME groundtruth_logger.records_mocap_and_preferred_velocity_over_dds_drops_nothing_refuses_overwrite_restarts_into_a_new_file

@@ -15,9 +15,17 @@
 // SIGINT/SIGTERM: flush, close, exit 0; exit 1 when the closing row (closed_unix_s) could not
 // be written (the file holds every committed transaction; the final line is the account).
 // Score the database afterwards with `orcamesh_score_log DB`.
+//
+// Beside it (unless --no-bag) a ROS 2 bag of the run in rosbag2's sqlite3 format: folder
+// <DB without .db>_bag (or --bag-dir) with <folder name>_0.db3 and metadata.yaml, holding the
+// --bag-topics (bag_topics.hpp) of every recorded drone; `ros2 bag info`/`play` open it, and
+// `orcamesh_bag_to_log BAG --db OUT.db` gives back the database it was written beside.
+// stdout then also says `groundtruth_logger: ROS 2 bag BAG` and, at the stop,
+// `groundtruth_logger: bag BAG messages=N dropped=N metadata=1`.
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +33,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "orcamesh/bag/writer.hpp"
+#include "orcamesh/groundtruth_logger/bag_topics.hpp"
 #include "orcamesh/groundtruth_logger/recorder.hpp"
 #include "orcamesh/mesh/mesh.hpp"
 
@@ -52,6 +62,15 @@ int main(int argc, char** argv) {
   app.add_option("--seed", ro.seed, "seed of the run (metadata; default: the scenario's)");
   app.add_option("--notes", ro.notes, "free text stored with the run");
   app.add_option("--queue", queue_capacity, "rows that may wait for the disk before rows are dropped");
+  std::string bag_dir;
+  bool no_bag = false;
+  std::vector<std::string> bag_topics = {};
+  app.add_option("--bag-dir", bag_dir, "the ROS 2 bag's folder (must not exist; default <database without .db>_bag)");
+  app.add_flag("--no-bag", no_bag, "write no ROS 2 bag");
+  app.add_option("--bag-topics", bag_topics,
+                 std::string("topics of each drone in the bag, or all (adds camera/image); default ") +
+                     gtl::kDefaultBagTopics)
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -63,9 +82,21 @@ int main(int argc, char** argv) {
     logdb::LogWriter log = db_path.empty() ? logdb::LogWriter(logdb::UniqueFileIn{".", "groundtruth_"}, recording.meta, wp)
                                            : logdb::LogWriter(db_path, recording.meta, wp);
     db_path = log.path();
+    std::unique_ptr<orcamesh::bag::BagWriter> bag;
+    std::unique_ptr<gtl::BagSink> bag_sink;
+    if (!no_bag) {
+      if (bag_topics.empty()) bag_topics = gtl::default_bag_topics();
+      const auto topics = gtl::select_bag_topics(bag_topics, recording.drones);
+      if (bag_dir.empty()) bag_dir = (db_path.size() > 3 && db_path.ends_with(".db") ? db_path.substr(0, db_path.size() - 3) : db_path) + "_bag";
+      std::vector<orcamesh::bag::TopicInfo> infos;
+      for (const auto& t : topics) infos.push_back(t.info);
+      bag = std::make_unique<orcamesh::bag::BagWriter>(bag_dir, std::move(infos), gtl::bag_custom_data(recording));
+      bag_sink = std::make_unique<gtl::BagSink>(*bag, topics);
+    }
     mesh::Participant participant(cfg, "groundtruth_logger");
-    auto recorder = std::make_unique<gtl::Recorder>(participant, log, recording);
+    auto recorder = std::make_unique<gtl::Recorder>(participant, log, recording, bag_sink.get());
     std::printf("groundtruth_logger: recording %zu drone(s) into %s\n", recording.drones.size(), db_path.c_str());
+    if (bag) std::printf("groundtruth_logger: ROS 2 bag %s\n", bag->dir().c_str());
     std::fflush(stdout);
 
     std::uint64_t failed_before = 0;
@@ -82,9 +113,23 @@ int main(int argc, char** argv) {
       }
     }
     const std::uint64_t rejected = recorder->rejected_samples();
-    recorder.reset();  // readers first (no more callbacks), then the log
+    recorder.reset();  // readers first (no more callbacks), then the log and the bag
     const logdb::WriterCounters c = log.close();
     std::printf("groundtruth_logger: closed %s\n", db_path.c_str());
+    if (bag) {
+      const orcamesh::bag::BagCounters b = bag->close();
+      std::uint64_t written = 0, dropped = 0;
+      for (std::size_t i = 0; i < b.written.size(); ++i) {
+        written += b.written[i];
+        dropped += b.dropped[i];
+      }
+      std::printf("groundtruth_logger: bag %s messages=%llu dropped=%llu metadata=%d\n", bag->dir().c_str(),
+                  static_cast<unsigned long long>(written), static_cast<unsigned long long>(dropped),
+                  b.metadata_written ? 1 : 0);
+      if (!b.metadata_written || b.transactions_failed > 0) {
+        spdlog::error("groundtruth_logger: the ROS 2 bag {} is incomplete: {}", bag->dir(), b.last_error);
+      }
+    }
     if (!c.closing_row_written) {
       spdlog::error("groundtruth_logger: could NOT write the closing row (closed_unix_s) and the final counts to {} "
                     "after {} attempts: {}. The file holds every committed transaction; the counters line on "

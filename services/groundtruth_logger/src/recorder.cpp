@@ -3,18 +3,13 @@
 #include <string>
 #include <vector>
 
+#include "orcamesh/groundtruth_logger/rows.hpp"
 #include "orcamesh/node/timing.hpp"
 
 namespace orcamesh::groundtruth_logger {
 
 namespace logdb = scoring::logdb;
-using geometry::Quat;
-using geometry::Vec3;
-
 namespace {
-
-Vec3 vec(const geometry_msgs::msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 vec(const geometry_msgs::msg::Point& v) { return {v.x(), v.y(), v.z()}; }
 
 // Events of one reader -> event rows.
 mesh::EndpointEvents events_for(logdb::LogWriter& log, const std::string& drone, const std::string& topic) {
@@ -42,6 +37,20 @@ std::function<std::optional<std::string>(const Msg&)> stamp_guard() {
   return mesh::stamp_guard<Msg>(node::timing::kMaxStampAhead_s);
 }
 
+// A reader of a topic only the bag wants (odometry, camera): every sample into the bag.
+template <class PubSubType>
+mesh::Reader<PubSubType> bag_only_reader(mesh::Participant& participant, BagSink& bag, const std::string& drone,
+                                         std::string_view topic, mesh::QosKind kind) {
+  using Msg = typename PubSubType::type;
+  const std::string dds_topic = mesh::topics::name(drone, topic);
+  mesh::ReaderHandlers<Msg> h;
+  h.on_sample = [&bag, dds_topic](const Msg& m, const mesh::SampleMeta& meta) {
+    bag.record<PubSubType>(dds_topic, m, meta);
+  };
+  h.validate = stamp_guard<Msg>();
+  return participant.make_reader<PubSubType>(topic, kind, std::move(h), {}, drone);
+}
+
 }  // namespace
 
 struct Recorder::Readers {
@@ -50,88 +59,100 @@ struct Recorder::Readers {
   std::vector<mesh::Reader<orcamesh_msgs::msg::RelativeStatesPubSubType>> relative_states;
   std::vector<mesh::Reader<geometry_msgs::msg::TwistStampedPubSubType>> velocities;
   std::vector<mesh::Reader<orcamesh_msgs::msg::AvoidanceStatusPubSubType>> status;
+  // Only for the bag.
+  std::vector<mesh::Reader<nav_msgs::msg::OdometryPubSubType>> odometry;
+  std::vector<mesh::Reader<sensor_msgs::msg::CameraInfoPubSubType>> camera_info;
+  std::vector<mesh::Reader<sensor_msgs::msg::ImagePubSubType>> images;
 };
 
-Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const Recording& recording)
+namespace {
+// Rows of a sample into the log and, when the bag holds its topic, the sample into the bag.
+template <class PubSubType, class Rows>
+std::function<void(const typename PubSubType::type&, const mesh::SampleMeta&)> record_into(BagSink* bag,
+                                                                                           std::string dds_topic,
+                                                                                           Rows rows) {
+  return [bag, dds_topic = std::move(dds_topic), rows](const typename PubSubType::type& m, const mesh::SampleMeta& meta) {
+    rows(m);
+    if (bag != nullptr) bag->record<PubSubType>(dds_topic, m, meta);
+  };
+}
+}  // namespace
+
+Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const Recording& recording, BagSink* bag)
     : readers_(std::make_unique<Readers>()) {
   Readers& r = *readers_;
   mesh::EndpointOptions control_opt;
   control_opt.deadline_s = 0.5;  // >= every writer's offer; a miss means a service stalled
+  namespace topics = mesh::topics;
+  using orcamesh_msgs::msg::AvoidanceStatusPubSubType;
+  using orcamesh_msgs::msg::DetectionsPubSubType;
+  using orcamesh_msgs::msg::MocapFramePubSubType;
+  using orcamesh_msgs::msg::RelativeStatesPubSubType;
+  using geometry_msgs::msg::TwistStampedPubSubType;
 
   mesh::ReaderHandlers<orcamesh_msgs::msg::MocapFrame> mocap_h;
-  mocap_h.on_sample = [&log](const orcamesh_msgs::msg::MocapFrame& f, const mesh::SampleMeta&) {
-    const double t = mesh::to_seconds(f.header().stamp());
-    for (const auto& b : f.bodies()) {
-      const auto& q = b.pose_world_body().orientation();
-      log.push(logdb::MocapRow{t, b.name(), vec(b.pose_world_body().position()), vec(b.v_world()),
-                               Quat(q.w(), q.x(), q.y(), q.z())});
-    }
-  };
+  mocap_h.on_sample = record_into<MocapFramePubSubType>(bag, topics::name(topics::world, topics::mocap),
+                                                        [&log](const auto& f) { push_rows(log, f); });
   mocap_h.events = events_for(log, "world", "mocap");
   mocap_h.validate = stamp_guard<orcamesh_msgs::msg::MocapFrame>();
-  r.mocap = participant.make_reader<orcamesh_msgs::msg::MocapFramePubSubType>(
-      mesh::topics::mocap, mesh::QosKind::control, std::move(mocap_h), control_opt, mesh::topics::world);
+  r.mocap = participant.make_reader<MocapFramePubSubType>(topics::mocap, mesh::QosKind::control, std::move(mocap_h),
+                                                          control_opt, topics::world);
 
   const std::map<int, std::string>* tags = &recording.tag_to_drone;
   for (const std::string& d : recording.drones) {
     mesh::ReaderHandlers<orcamesh_msgs::msg::Detections> det_h;
-    det_h.on_sample = [&log, d, tags](const orcamesh_msgs::msg::Detections& m, const mesh::SampleMeta&) {
-      const double t = mesh::to_seconds(m.header().stamp());
-      for (const auto& x : m.detections()) {
-        // The detector names the drone (other_drone); older writers left it empty: then the map.
-        log.push(logdb::DetectionRow{t, d, detection_target(x.other_drone(), x.tag_id(), *tags), x.tag_id(),
-                                     x.center().x_px(), x.center().y_px(), x.distance_m(), x.decision_margin()});
-      }
-    };
+    det_h.on_sample = record_into<DetectionsPubSubType>(bag, topics::name(d, topics::detections),
+                                                        [&log, d, tags](const auto& m) { push_rows(log, d, m, *tags); });
     det_h.events = events_for(log, d, "detections");
     det_h.validate = stamp_guard<orcamesh_msgs::msg::Detections>();
-    r.detections.push_back(participant.make_reader<orcamesh_msgs::msg::DetectionsPubSubType>(
-        mesh::topics::detections, mesh::QosKind::control, std::move(det_h), control_opt, d));
+    r.detections.push_back(participant.make_reader<DetectionsPubSubType>(topics::detections, mesh::QosKind::control,
+                                                                         std::move(det_h), control_opt, d));
 
     mesh::ReaderHandlers<orcamesh_msgs::msg::RelativeStates> rel_h;
-    rel_h.on_sample = [&log, d](const orcamesh_msgs::msg::RelativeStates& m, const mesh::SampleMeta&) {
-      const double t = mesh::to_seconds(m.header().stamp());
-      for (const auto& s : m.states()) {
-        log.push(logdb::RelativeStateRow{t, d, s.other_drone(), vec(s.p_rel_world()), vec(s.v_rel_world()),
-                                         s.tracked(), s.age_s()});
-      }
-    };
+    rel_h.on_sample = record_into<RelativeStatesPubSubType>(bag, topics::name(d, topics::relative_states),
+                                                            [&log, d](const auto& m) { push_rows(log, d, m); });
     rel_h.events = events_for(log, d, "relative_states");
     rel_h.validate = stamp_guard<orcamesh_msgs::msg::RelativeStates>();
-    r.relative_states.push_back(participant.make_reader<orcamesh_msgs::msg::RelativeStatesPubSubType>(
-        mesh::topics::relative_states, mesh::QosKind::control, std::move(rel_h), control_opt, d));
+    r.relative_states.push_back(participant.make_reader<RelativeStatesPubSubType>(
+        topics::relative_states, mesh::QosKind::control, std::move(rel_h), control_opt, d));
 
     for (const auto kind : {logdb::VelocityRow::Kind::Preferred, logdb::VelocityRow::Kind::Command}) {
       const bool pref = kind == logdb::VelocityRow::Kind::Preferred;
+      const std::string_view topic = pref ? topics::preferred_velocity : topics::cmd_velocity;
       mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
-      h.on_sample = [&log, d, kind](const geometry_msgs::msg::TwistStamped& m, const mesh::SampleMeta&) {
-        log.push(logdb::VelocityRow{mesh::to_seconds(m.header().stamp()), d, kind, vec(m.twist().linear())});
-      };
-      h.events = events_for(log, d, pref ? "preferred_velocity" : "cmd_velocity");
+      h.on_sample = record_into<TwistStampedPubSubType>(bag, topics::name(d, topic),
+                                                        [&log, d, kind](const auto& m) { push_rows(log, d, kind, m); });
+      h.events = events_for(log, d, std::string(topic));
       h.validate = stamp_guard<geometry_msgs::msg::TwistStamped>();
       // The preferred velocity is user input (QosKind::input): no deadline, so that a ROS 2
       // writer with default QoS is recorded too.
-      r.velocities.push_back(participant.make_reader<geometry_msgs::msg::TwistStampedPubSubType>(
-          pref ? mesh::topics::preferred_velocity : mesh::topics::cmd_velocity,
-          pref ? mesh::QosKind::input : mesh::QosKind::control, std::move(h),
+      r.velocities.push_back(participant.make_reader<TwistStampedPubSubType>(
+          topic, pref ? mesh::QosKind::input : mesh::QosKind::control, std::move(h),
           pref ? mesh::EndpointOptions{} : control_opt, d));
     }
 
     mesh::ReaderHandlers<orcamesh_msgs::msg::AvoidanceStatus> st_h;
-    st_h.on_sample = [&log, d](const orcamesh_msgs::msg::AvoidanceStatus& s, const mesh::SampleMeta&) {
-      const double t = mesh::to_seconds(s.header().stamp());
-      const Vec3 pref = vec(s.v_pref_world());
-      log.push(logdb::AvoidanceRow{t, d, s.mode(), s.mode_reason(), pref, vec(s.v_cmd_world()), s.feasible(),
-                                   s.largest_violation_mps()});
-      for (const auto& n : s.neighbours()) {
-        log.push(logdb::correction_row(t, d, n.other_drone(), vec(n.u()), vec(n.plane_point()), vec(n.plane_normal()),
-                                       n.active(), pref));
-      }
-    };
+    st_h.on_sample = record_into<AvoidanceStatusPubSubType>(bag, topics::name(d, topics::avoidance_status),
+                                                            [&log, d](const auto& s) { push_rows(log, d, s); });
     st_h.events = events_for(log, d, "avoidance/status");
     st_h.validate = stamp_guard<orcamesh_msgs::msg::AvoidanceStatus>();
-    r.status.push_back(participant.make_reader<orcamesh_msgs::msg::AvoidanceStatusPubSubType>(
-        mesh::topics::avoidance_status, mesh::QosKind::status, std::move(st_h), {}, d));
+    r.status.push_back(participant.make_reader<AvoidanceStatusPubSubType>(topics::avoidance_status,
+                                                                          mesh::QosKind::status, std::move(st_h), {}, d));
+
+    if (bag == nullptr) continue;
+    if (bag->has(topics::name(d, topics::odometry))) {
+      r.odometry.push_back(
+          bag_only_reader<nav_msgs::msg::OdometryPubSubType>(participant, *bag, d, topics::odometry, mesh::QosKind::sensor));
+    }
+    if (bag->has(topics::name(d, topics::camera_info))) {
+      r.camera_info.push_back(bag_only_reader<sensor_msgs::msg::CameraInfoPubSubType>(participant, *bag, d,
+                                                                                      topics::camera_info,
+                                                                                      mesh::QosKind::status));
+    }
+    if (bag->has(topics::name(d, topics::camera_image))) {
+      r.images.push_back(bag_only_reader<sensor_msgs::msg::ImagePubSubType>(participant, *bag, d, topics::camera_image,
+                                                                            mesh::QosKind::sensor));
+    }
   }
 }
 
@@ -147,6 +168,9 @@ std::uint64_t Recorder::rejected_samples() const {
 Recorder::~Recorder() {
   // In the order the shell used to close them; each Reader's destructor waits for a callback
   // in progress.
+  readers_->images.clear();
+  readers_->camera_info.clear();
+  readers_->odometry.clear();
   readers_->status.clear();
   readers_->velocities.clear();
   readers_->relative_states.clear();

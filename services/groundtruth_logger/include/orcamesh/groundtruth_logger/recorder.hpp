@@ -10,7 +10,13 @@
 //          rt/D/preferred_velocity        geometry_msgs/TwistStamped     control
 //          rt/D/cmd_velocity              geometry_msgs/TwistStamped     control
 //          rt/D/avoidance/status          orcamesh_msgs/AvoidanceStatus  status
+//   and, only when its ROS 2 bag holds them (bag_topics.hpp):
+//          rt/D/odometry                  nav_msgs/Odometry              sensor
+//          rt/D/camera/camera_info        sensor_msgs/CameraInfo         status
+//          rt/D/camera/image              sensor_msgs/Image              sensor
 //   writes nothing (an observer: no drone reads anything of it).
+// Each sample of a topic in the bag goes into it as it is turned into rows, so the bag holds
+// exactly the samples the database was written from (bag_replay.hpp reads them back).
 //
 // Callbacks only convert a sample to rows and push them into the writer's bounded queue (never
 // waiting for the disk). Deadline misses (control readers: 0.5 s, at least every writer's
@@ -22,6 +28,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "orcamesh/groundtruth_logger/bag_topics.hpp"
 #include "orcamesh/groundtruth_logger/recording.hpp"
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/scoring/logdb.hpp"
@@ -30,9 +37,11 @@ namespace orcamesh::groundtruth_logger {
 
 class Recorder {
  public:
-  /// Subscribes on `participant` and pushes rows into `log`; both, and `recording`, must
-  /// outlive this object. Throws what the mesh throws when a reader cannot be created.
-  Recorder(mesh::Participant& participant, scoring::logdb::LogWriter& log, const Recording& recording);
+  /// Subscribes on `participant` and pushes rows into `log`, and samples of the bag's topics into
+  /// `bag` (none when null); all of them, and `recording`, must outlive this object. Throws what
+  /// the mesh throws when a reader cannot be created.
+  Recorder(mesh::Participant& participant, scoring::logdb::LogWriter& log, const Recording& recording,
+           BagSink* bag = nullptr);
   /// Closes every reader: no callback runs after it (close the log after this).
   ~Recorder();
   /// Samples the readers refused: malformed (mesh::check), or stamped more than
