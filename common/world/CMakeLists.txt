@@ -2,7 +2,7 @@
 # writer, and the camera / tag-cube geometry (camera_geometry.hpp). No renderer, no dynamics, no
 # OpenCV or AprilTag: what the on-board setup (common/drone) reads.
 orcamesh_library(world_scenario
-  SOURCES src/scenario.cpp src/camera_geometry.cpp
+  SOURCES src/scenario.cpp src/camera_geometry.cpp src/rig.cpp src/yaw.cpp
   DEPS orcamesh::geometry orcamesh::config Eigen3::Eigen)
 
 # The simulated world: quadrotor dynamics, cameras with real AprilTags, odometry, motion
@@ -13,7 +13,7 @@ orcamesh_library(world
   PRIVATE_DEPS opencv_imgproc apriltag::apriltag)
 
 orcamesh_test(world_test
-  SOURCES test/dynamics_test.cpp test/actuation_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp
+  SOURCES test/dynamics_test.cpp test/actuation_test.cpp test/render_test.cpp test/world_test.cpp test/scenario_test.cpp test/rig_test.cpp
           test/pilot_test.cpp test/pilot_node_test.cpp test/pacing_test.cpp test/sim_run_test.cpp
   DEPS orcamesh::world apriltag::apriltag opencv_imgproc
   LABELS core)

@@ -98,9 +98,14 @@ std::vector<std::uint8_t> tag36h11_cells(int id) {
 
 CameraPose camera_pose(const Vec3& p_world_body, const Quat& q_world_body, const Vec3& v_world,
                        const CameraParams& camera) {
+  return camera_pose(p_world_body, q_world_body, v_world, forward_camera(camera));
+}
+
+CameraPose camera_pose(const Vec3& p_world_body, const Quat& q_world_body, const Vec3& v_world,
+                       const RigCamera& camera) {
   CameraPose pose;
   const Mat3 r_wb = q_world_body.toRotationMatrix();
-  pose.R_world_cam = r_wb * geometry::rotation_body_camera();
+  pose.R_world_cam = r_wb * camera.rotation_body_camera();
   pose.p_world_cam_m = p_world_body + r_wb * camera.position_body_m;
   pose.v_world_cam_mps = v_world;
   return pose;

@@ -129,6 +129,8 @@ void Scenario::validate() const {
   gusts.validate();
   body.validate();
   camera.validate();
+  validate_rig(rig);
+  yaw.validate();
   odometry.validate();
   mocap.validate();
   check(!drones.empty(), "drones", "must name at least one drone");
@@ -340,6 +342,11 @@ Scenario scenario_from_yaml(const Node& root) {
   if (auto n = root.optional_child("gusts")) read_gusts(*n, s.gusts);
   if (auto n = root.optional_child("body")) read_body(*n, s.body);
   if (auto n = root.optional_child("camera")) read_camera(*n, s.camera);
+  if (auto n = root.optional_child("rig")) s.rig = rig_from_yaml(*n, s.camera);
+  if (auto n = root.optional_child("yaw")) {
+    s.yaw.max_rate_radps = n->number_in("max_rate_radps", s.yaw.max_rate_radps, 1e-3, 6.0);
+    s.yaw.time_constant_s = n->number_in("time_constant_s", s.yaw.time_constant_s, 1e-3, 2.0);
+  }
   if (auto n = root.optional_child("odometry")) read_odometry(*n, s.odometry);
   if (auto n = root.optional_child("mocap")) read_mocap(*n, s.mocap);
 
@@ -503,6 +510,15 @@ std::string scenario_to_yaml(const Scenario& s) {
   emit_key(out, "altitude_noise_m", exact(o.altitude_noise_m));
   emit_key(out, "magnetic_heading_error_rad", exact(o.magnetic_heading_error_rad));
   emit_key(out, "magnetic_wavelength_m", exact(o.magnetic_wavelength_m));
+  out << YAML::EndMap;
+
+  if (!s.rig.empty()) {
+    out << YAML::Key << "rig" << YAML::Value;
+    emit_rig(out, s.rig);
+  }
+  out << YAML::Key << "yaw" << YAML::Value << YAML::BeginMap;
+  emit_key(out, "max_rate_radps", exact(s.yaw.max_rate_radps));
+  emit_key(out, "time_constant_s", exact(s.yaw.time_constant_s));
   out << YAML::EndMap;
 
   out << YAML::Key << "mocap" << YAML::Value << YAML::BeginMap;

@@ -92,11 +92,9 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
     const bool backlit = u01(init) < c.backlit_probability;
     const double glare = c.backlit_glare_min + (c.backlit_glare_max - c.backlit_glare_min) * u01(init);
     v.glare = backlit ? glare : 0.0;
-    camera_rngs_.emplace_back(derive_seed(scenario_.seed, kCamera * 1000 + i));
-    camera_ticks_.push_back(1);
-    camera_due_.push_back(0);
     for (const TagSpec& tag : d.tags) tag_ids.push_back(tag.id);
   }
+  init_cameras();
   mocap_rng_.seed(derive_seed(scenario_.seed, kMocap));
   {
     std::mt19937_64 room(derive_seed(scenario_.seed, kRoom));
@@ -104,16 +102,84 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
     magnetic_phase_x_ = phase(room);
     magnetic_phase_y_ = phase(room);
   }
-  renderer_ = std::make_unique<Renderer>(scenario_.camera, scenario_.body, tag_ids,
-                                         derive_seed(scenario_.seed, kNoiseTable));
+  init_renderers(tag_ids);
+}
+
+// Camera 0 of every drone keeps the streams of the single-camera world; each further camera of
+// the rig has streams of its own (kRigStream apart), so adding a camera changes no draw of the
+// cameras before it.
+namespace {
+constexpr std::uint64_t kRigStream = 1000000;
+}
+
+void World::init_cameras() {
+  rig_ = rig_of(scenario_);
+  const std::size_t n = truth_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t c = 0; c < rig_.size(); ++c) {
+      camera_rngs_.emplace_back(derive_seed(scenario_.seed, kCamera * 1000 + i + kRigStream * c));
+      camera_ticks_.push_back(1);
+      camera_due_.push_back(0);
+      double glare = vehicles_[i].glare;
+      if (c > 0) {
+        std::mt19937_64 draw(derive_seed(scenario_.seed, kVehicle * 1000 + i + kRigStream * c));
+        const CameraParams& p = scenario_.camera;
+        std::uniform_real_distribution<double> u01(0.0, 1.0);
+        const bool backlit = u01(draw) < p.backlit_probability;
+        glare = backlit ? p.backlit_glare_min + (p.backlit_glare_max - p.backlit_glare_min) * u01(draw) : 0.0;
+      }
+      camera_glare_.push_back(glare);
+    }
+  }
+  yaw_loops_.resize(n);
+}
+
+void World::init_renderers(const std::vector<int>& tag_ids) {
+  for (std::size_t c = 0; c < rig_.size(); ++c) {
+    std::shared_ptr<const Renderer> r;
+    for (std::size_t k = 0; k < c && !r; ++k) {
+      const RigCamera& a = rig_[k];
+      const RigCamera& b = rig_[c];
+      if (a.width_px == b.width_px && a.height_px == b.height_px && a.hfov_deg == b.hfov_deg) r = renderers_[k];
+    }
+    if (!r) {
+      const std::uint64_t stream = c == 0 ? kNoiseTable : kNoiseTable + kRigStream * c;
+      r = std::make_shared<const Renderer>(rig_[c].params(scenario_.camera), scenario_.body, tag_ids,
+                                           derive_seed(scenario_.seed, stream));
+    }
+    renderers_.push_back(std::move(r));
+  }
 }
 
 World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
-const CameraIntrinsics& World::camera_intrinsics() const { return renderer_->intrinsics(); }
-const Renderer& World::renderer() const { return *renderer_; }
+const CameraIntrinsics& World::camera_intrinsics(std::size_t c) const { return renderers_.at(c)->intrinsics(); }
+const Renderer& World::renderer(std::size_t c) const { return *renderers_.at(c); }
+
+CommandOutcome World::set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps) {
+  CommandOutcome o = CommandOutcome::accepted;
+  if (i >= yaw_loops_.size()) {
+    o = CommandOutcome::rejected_bad_index;
+  } else if (stamp_s - time() > scenario_.dynamics.command_timeout_s) {
+    o = CommandOutcome::rejected_future_stamp;
+  } else if (!yaw_loops_[i].command(stamp_s, yaw_rate_radps)) {
+    o = CommandOutcome::rejected_non_finite;
+  }
+  if (o != CommandOutcome::accepted) ++rejected_commands_;
+  return o;
+}
+
+void World::yaw_step(double h) {
+  for (std::size_t i = 0; i < yaw_loops_.size(); ++i) {
+    if (!yaw_loops_[i].engaged()) continue;
+    DroneTruth& s = truth_[i];
+    s.omega_body_radps.z() =
+        yaw_loops_[i].step(scenario_.yaw, scenario_.dynamics.command_timeout_s, time(), h, s.yaw_rad);
+    s.q_world_body = geometry::quaternion_from_rpy(s.roll_rad, s.pitch_rad, s.yaw_rad);
+  }
+}
 
 CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps) {
   if (i >= vehicles_.size()) {
@@ -168,6 +234,7 @@ StepReport World::step(double dt_s) {
     pending_s_ -= h;
     take_due_commands(h);
     physics_step(h);
+    yaw_step(h);
     ++step_count_;
     check_collisions();
     const double t = time();
@@ -187,13 +254,13 @@ StepReport World::step(double dt_s) {
       sample_mocap();
       ++report.mocap_ticks;
     }
-    for (std::size_t i = 0; i < camera_ticks_.size(); ++i) {
-      // Frame n of drone i is due at (n + phase_i) / rate.
-      const double phase = scenario_.drones[i].camera_phase;
-      if (t + 1e-9 >= (static_cast<double>(camera_ticks_[i]) + phase) / scenario_.camera.rate_hz) {
-        ++camera_ticks_[i];
-        if (!camera_due_[i]) ++report.camera_ticks;
-        camera_due_[i] = 1;
+    for (std::size_t k = 0; k < camera_ticks_.size(); ++k) {
+      // Frame n of camera c of drone i is due at (n + phase_i) / rate_c.
+      const double phase = scenario_.drones[k / rig_.size()].camera_phase;
+      if (t + 1e-9 >= (static_cast<double>(camera_ticks_[k]) + phase) / rig_[k % rig_.size()].rate_hz) {
+        ++camera_ticks_[k];
+        if (!camera_due_[k]) ++report.camera_ticks;
+        camera_due_[k] = 1;
       }
     }
   }
@@ -349,15 +416,22 @@ double World::magnetic_heading_error(const Vec3& p_world_m) const {
          std::sqrt(2.0);
 }
 
-double World::camera_glare(std::size_t i) const { return vehicles_.at(i).glare; }
-
-CameraPose World::camera_pose_of(std::size_t i) const {
-  const DroneTruth& s = truth_.at(i);
-  return camera_pose(s.p_world_m, s.q_world_body, s.v_world_mps, scenario_.camera);
+double World::camera_glare(std::size_t i, std::size_t c) const {
+  return camera_glare_.at(i * rig_.size() + rig_index(c));
 }
 
-double World::render_camera(std::size_t i, cv::Mat& out_gray) {
-  const CameraPose pose = camera_pose_of(i);
+std::size_t World::rig_index(std::size_t c) const {
+  if (c >= rig_.size()) throw std::out_of_range("World: no camera " + std::to_string(c) + " in the rig");
+  return c;
+}
+
+CameraPose World::camera_pose_of(std::size_t i, std::size_t c) const {
+  const DroneTruth& s = truth_.at(i);
+  return camera_pose(s.p_world_m, s.q_world_body, s.v_world_mps, rig_.at(c));
+}
+
+double World::render_camera(std::size_t i, std::size_t c, cv::Mat& out_gray) {
+  const CameraPose pose = camera_pose_of(i, c);
   std::vector<RenderTarget> targets;
   targets.reserve(truth_.size());
   for (std::size_t j = 0; j < truth_.size(); ++j) {
@@ -370,8 +444,8 @@ double World::render_camera(std::size_t i, cv::Mat& out_gray) {
     t.tags = &scenario_.drones[j].tags;
     targets.push_back(t);
   }
-  renderer_->render(pose, targets, camera_rngs_[i], out_gray);
-  const double g = vehicles_[i].glare;
+  renderers_[c]->render(pose, targets, camera_rngs_[i * rig_.size() + c], out_gray);
+  const double g = camera_glare(i, c);
   if (g > 0.0) {
     // Veiling glare of a back-lit scene: stray light adds a uniform level and the exposure
     // control scales the rest down, so the image keeps its range but loses contrast.

@@ -95,9 +95,12 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Camera pose of a drone from its body pose and the camera mount.
+/// Camera pose of a drone from its body pose and the camera mount: the forward camera at
+/// camera.position_body_m, or a camera of the rig (its position and mount rotation).
 CameraPose camera_pose(const Vec3& p_world_body, const Quat& q_world_body, const Vec3& v_world,
                        const CameraParams& camera);
+CameraPose camera_pose(const Vec3& p_world_body, const Quat& q_world_body, const Vec3& v_world,
+                       const RigCamera& camera);
 
 /// The tag36h11 code of `id` as a 10x10 cell grid (row-major, top row first; 1 = white,
 /// 0 = black), built from libapriltag's code words and bit positions. Throws for a bad id.

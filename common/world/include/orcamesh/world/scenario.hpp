@@ -26,6 +26,8 @@
 #include <vector>
 
 #include "orcamesh/geometry/geometry.hpp"
+#include "orcamesh/world/rig.hpp"
+#include "orcamesh/world/yaw.hpp"
 
 namespace orcamesh::config {
 class Node;
@@ -233,6 +235,11 @@ struct Scenario {
   GustParams gusts;
   BodyParams body;
   CameraParams camera;
+  /// The camera rig of every drone (rig.hpp); empty: the paper's single forward camera, the
+  /// `camera:` section's geometry (rig_of()).
+  std::vector<RigCamera> rig;
+  /// The vehicles' yaw-rate loop (yaw.hpp), used once a drone is given yaw-rate commands.
+  YawParams yaw;
   OdometryParams odometry;
   MocapParams mocap;
   std::vector<DroneSpec> drones;

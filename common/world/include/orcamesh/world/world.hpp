@@ -13,7 +13,8 @@
 //     roll, pitch -> roll*, pitch*  first order with attitude_time_constant_s
 //     thrust T per unit mass holds the vertical-speed loop: T cos(roll) cos(pitch) = g + (vz* - vz)/tau_z
 //     a = T * R e_z - g e_z - drag * (v - w)_xy,   w = Ornstein-Uhlenbeck gust
-//   Yaw is held at its start value. The ground (z = 0) stops descent. Commands whose stamp is
+//   Yaw is held at its start value unless the drone is given yaw-rate commands
+//   (set_yaw_rate_command, the yaw-rate loop of yaw.hpp). The ground (z = 0) stops descent. Commands whose stamp is
 //   more than command_timeout_s from the world time, either way (or none yet), mean hover: v* = 0.
 //   Actuation: a command stamped t takes effect at the physics step nearest t +
 //   actuation_delay_s (a fixed link and latch latency), or at the next step when it arrives
@@ -23,8 +24,9 @@
 //
 // Sensors (sample n >= 1 appears at the physics step that reaches n / rate, stamped with that
 // step's time; with the default rates every tick falls exactly on a physics step):
-//   odometry at odometry.rate_hz per drone, motion capture at mocap.rate_hz, camera frames at
-//   camera.rate_hz (the caller renders on demand when step() reports a frame tick).
+//   odometry at odometry.rate_hz per drone, motion capture at mocap.rate_hz, camera frames of
+//   each camera c of the rig (rig.hpp; the forward camera alone by default) at its rate_hz
+//   (the caller renders on demand when step() reports a frame tick).
 
 #include <cstdint>
 #include <memory>
@@ -49,7 +51,7 @@ struct DroneTruth {
   double pitch_rad = 0.0;
   double yaw_rad = 0.0;
   /// Body rates (rad/s, body axes) from the roll/pitch rates of the last physics step (the
-  /// small-angle relation; yaw is held).
+  /// small-angle relation) and the yaw rate of the yaw-rate loop.
   Vec3 omega_body_radps{0.0, 0.0, 0.0};
   Vec3 wind_world_mps{0.0, 0.0, 0.0};
   bool hovering = true;  ///< true while the command is missing or timed out
@@ -104,7 +106,7 @@ struct CollisionEvent {
 struct StepReport {
   int odometry_ticks = 0;  ///< new odometry samples (per drone)
   int mocap_ticks = 0;
-  int camera_ticks = 0;    ///< drones whose camera frame is due (see World::camera_due): render them now (stamp = time())
+  int camera_ticks = 0;    ///< (drone, camera) frames due (see World::camera_due): render them now (stamp = time())
   int new_collisions = 0;
 };
 
@@ -150,22 +152,31 @@ class World {
   /// Accepted commands that arrived after their actuation time (stamp + actuation_delay_s).
   std::uint64_t late_commands() const { return late_commands_; }
 
-  /// Whether drone i's camera frame fell due in the last step() call (render it now). All
+  /// Yaw-rate command for drone i (rad/s, about world z), measured at stamp_s; the yaw-rate
+  /// loop (yaw.hpp) ages it against command_timeout_s like a velocity command. Non-finite
+  /// commands and commands stamped more than command_timeout_s in the future are counted
+  /// (rejected_commands) and dropped. Until the first one, drone i's yaw is held.
+  CommandOutcome set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps);
+
+  /// The rig every drone carries (rig_of(scenario()); camera 0 first).
+  const std::vector<RigCamera>& rig() const { return rig_; }
+  /// Whether camera c of drone i fell due in the last step() call (render it now). All
   /// drones together when every camera_phase is the same.
-  bool camera_due(std::size_t i) const { return camera_due_.at(i) != 0; }
-  /// Renders drone i's forward camera at the current time into out (CV_8UC1).
-  /// Returns the stamp (time()).
-  double render_camera(std::size_t i, cv::Mat& out_gray);
-  const CameraIntrinsics& camera_intrinsics() const;
-  /// Camera pose of drone i now (for tests and visualisation).
-  CameraPose camera_pose_of(std::size_t i) const;
+  bool camera_due(std::size_t i, std::size_t c = 0) const { return camera_due_.at(i * rig_.size() + rig_index(c)) != 0; }
+  /// Renders camera c of drone i at the current time into out (CV_8UC1). Returns the stamp
+  /// (time()).
+  double render_camera(std::size_t i, std::size_t c, cv::Mat& out_gray);
+  double render_camera(std::size_t i, cv::Mat& out_gray) { return render_camera(i, 0, out_gray); }
+  const CameraIntrinsics& camera_intrinsics(std::size_t c = 0) const;
+  /// Pose of camera c of drone i now (for tests and visualisation).
+  CameraPose camera_pose_of(std::size_t i, std::size_t c = 0) const;
   /// Heading error (rad) the indoor magnetic distortion gives an on-board estimate at this
   /// true position (OdometryParams::magnetic_heading_error_rad); 0 when that is 0.
   double magnetic_heading_error(const Vec3& p_world_m) const;
-  /// Veiling-glare fraction of drone i's camera for this trial (CameraParams::backlit_*), 0 if
-  /// the drone is not back-lit.
-  double camera_glare(std::size_t i) const;
-  const Renderer& renderer() const;
+  /// Veiling-glare fraction of camera c of drone i for this trial (CameraParams::backlit_*,
+  /// drawn per camera), 0 if that camera is not back-lit.
+  double camera_glare(std::size_t i, std::size_t c = 0) const;
+  const Renderer& renderer(std::size_t c = 0) const;
 
   /// Latest odometry of drone i (seq 0 before the first tick).
   const OdometrySample& odometry(std::size_t i) const { return odometry_.at(i); }
@@ -180,6 +191,10 @@ class World {
   struct Vehicle;
   void physics_step(double h);
   void take_due_commands(double h);
+  void yaw_step(double h);
+  void init_cameras();
+  void init_renderers(const std::vector<int>& tag_ids);
+  std::size_t rig_index(std::size_t c) const;
   void sample_odometry();
   void sample_mocap();
   void check_collisions();
@@ -191,7 +206,9 @@ class World {
   MocapFrame mocap_;
   std::vector<CollisionEvent> collisions_;
   std::vector<long> open_collision_;  // per pair: index into collisions_ or -1
-  std::unique_ptr<Renderer> renderer_;
+  std::vector<RigCamera> rig_;
+  std::vector<std::shared_ptr<const Renderer>> renderers_;  // per rig camera; equal geometries share one
+  // Per drone and rig camera, at index i * rig_.size() + c:
   std::vector<std::mt19937_64> camera_rngs_;
   std::mt19937_64 mocap_rng_;
   double magnetic_phase_x_ = 0.0;
@@ -201,8 +218,10 @@ class World {
   // Index of the next tick of each sensor: tick n is due at n / rate, n >= 1.
   std::uint64_t odometry_ticks_ = 1;
   std::uint64_t mocap_ticks_ = 1;
-  std::vector<std::uint64_t> camera_ticks_;  // per drone
-  std::vector<char> camera_due_;             // per drone, set by the last step()
+  std::vector<std::uint64_t> camera_ticks_;
+  std::vector<char> camera_due_;             // set by the last step()
+  std::vector<double> camera_glare_;         // camera 0's is the vehicle's (drawn with its errors)
+  std::vector<YawLoop> yaw_loops_;           // per drone
   std::uint64_t rejected_commands_ = 0;
   std::uint64_t late_commands_ = 0;
 };
