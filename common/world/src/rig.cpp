@@ -10,20 +10,14 @@
 
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/world/scenario.hpp"
+#include "field_checks.hpp"
 
 namespace orcamesh::world {
 
 namespace {
 
-void check(bool ok, const std::string& field, const std::string& reason) {
-  if (!ok) throw std::invalid_argument(field + ": " + reason);
-}
-
-void in_range(double v, double lo, double hi, const std::string& field, bool open_lo = false) {
-  std::ostringstream os;
-  os << "must be in " << (open_lo ? "(" : "[") << lo << ", " << hi << "], got " << v;
-  check(std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi, field, os.str());
-}
+using detail::check;
+using detail::in_range;
 
 bool good_name(const std::string& s) {
   if (s.empty() || s.size() > 32) return false;

@@ -7,20 +7,14 @@
 #include <stdexcept>
 
 #include "orcamesh/config/config.hpp"
+#include "field_checks.hpp"
 
 namespace orcamesh::world {
 
 namespace {
 
-void check(bool ok, const std::string& field, const std::string& reason) {
-  if (!ok) throw std::invalid_argument(field + ": " + reason);
-}
-
-void in_range(double v, double lo, double hi, const std::string& field, bool open_lo = false) {
-  std::ostringstream os;
-  os << "must be in " << (open_lo ? "(" : "[") << lo << ", " << hi << "], got " << v;
-  check(std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi, field, os.str());
-}
+using detail::check;
+using detail::in_range;
 
 constexpr int kTagIdMax = 586;  // tag36h11 has 587 codes
 
