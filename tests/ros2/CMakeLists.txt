@@ -49,6 +49,9 @@ set(ros2_idl_files
   orcamesh_msgs/msg/dds_/MocapFrame_.idl
   orcamesh_msgs/msg/dds_/EndpointStats_.idl
   orcamesh_msgs/msg/dds_/MeshStats_.idl
+  rmw_dds_common/msg/dds_/Gid_.idl
+  rmw_dds_common/msg/dds_/NodeEntitiesInfo_.idl
+  rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.idl
 )
 list(TRANSFORM ros2_idl_files PREPEND ${ros2_idl_root}/)
 # final (plain CDR, XCDR1) and no type information in discovery: what rmw_cyclonedds_cpp does.
@@ -66,6 +69,7 @@ add_executable(orcamesh_ros2_client
   topic_table.cpp
   payload_checks.cpp
   client_report.cpp
+  ros_graph_check.cpp
 )
 target_link_libraries(orcamesh_ros2_client PRIVATE ros2_cyclone_msgs CLI11::CLI11)
 orcamesh_warnings(orcamesh_ros2_client)

@@ -6,6 +6,8 @@
 //   - reads every rt/ topic with the rclcpp profile a ROS 2 node would use (SensorDataQoS for
 //     images and odometry, QoS(10) for the control path, transient local for latched status) and
 //     checks every payload (payload_checks.cpp), the stamps per writer and against motion capture;
+//   - reads ros_discovery_info as ROS 2 tools do (ros_graph_check.hpp) and checks that every
+//     --participant is announced as node /<ns>/<name> with exactly its discovered endpoints;
 //   - flies --pilot-drone as a ROS 2 teleop node would: writes its preferred_velocity (world frame,
 //     geometry_msgs/TwistStamped) and checks, from the drone's avoidance/status and cmd_velocity,
 //     that its avoidance took each of two velocities in turn, and which participants read it.
@@ -20,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
@@ -29,6 +32,8 @@
 #include "client_report.hpp"
 #include "cyclone_config.hpp"
 #include "payload_checks.hpp"
+#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
+#include "ros_graph_check.hpp"
 #include "topic_table.hpp"
 
 namespace orcamesh::ros2_client {
@@ -138,6 +143,17 @@ class Client {
     check_dds(participants_reader_, "reader of DCPSParticipant");
     publications_reader_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
     check_dds(publications_reader_, "reader of DCPSPublication");
+    subscriptions_reader_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+    check_dds(subscriptions_reader_, "reader of DCPSSubscription");
+    // As rmw reads it: reliable, transient local, keep all (one keyless instance for every writer).
+    dds_qos_t* gq = dds_create_qos();
+    dds_qset_reliability(gq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_durability(gq, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(gq, DDS_HISTORY_KEEP_ALL, 0);
+    graph_reader_ = dds_create_reader(
+        participant_, topic_for(kGraphTopic, &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc), gq, nullptr);
+    dds_delete_qos(gq);
+    check_dds(graph_reader_, "reader of ros_discovery_info");
 
     pilot_topic_name_ = "rt/" + o.pilot_drone + "/preferred_velocity";
     dds_qos_t* wq = pilot_writer_qos(o.writer_qos);
@@ -183,6 +199,8 @@ class Client {
            std::chrono::steady_clock::now() - start < std::chrono::duration<double>(o_.timeout_s)) {
       take_participants();
       take_publications();
+      take_subscriptions();
+      take_graph();
       take_samples();
       if (std::chrono::steady_clock::now() >= next_write) {
         write_preferred();
@@ -210,32 +228,96 @@ class Client {
     return std::memcmp(participant_key.v, own_guid_.v, sizeof own_guid_.v) == 0;
   }
 
-  void take_participants() {
+  // Takes what `reader` holds (16 at a time) and calls fn(sample, info) for each.
+  template <class Fn>
+  static void take_each(dds_entity_t reader, Fn fn) {
     void* ptrs[16] = {nullptr};
     dds_sample_info_t infos[16];
-    const int n = dds_take(participants_reader_, ptrs, infos, 16, 16);
-    for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto* p = static_cast<const dds_builtintopic_participant_t*>(ptrs[i]);
-      if (own(p->key)) continue;
-      char* name = nullptr;
-      participant_names_[guid_text(p->key)] = dds_qget_entity_name(p->qos, &name) && name ? name : "?";
-      dds_free(name);
-    }
-    if (n > 0) dds_return_loan(participants_reader_, ptrs, n);
+    const int n = dds_take(reader, ptrs, infos, 16, 16);
+    for (int i = 0; i < n; ++i) fn(ptrs[i], infos[i]);
+    if (n > 0) dds_return_loan(reader, ptrs, n);
   }
 
-  void take_publications() {
-    void* ptrs[16] = {nullptr};
-    dds_sample_info_t infos[16];
-    const int n = dds_take(publications_reader_, ptrs, infos, 16, 16);
-    for (int i = 0; i < n; ++i) {
-      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(ptrs[i]);
-      if (own(e->participant_key) || std::strncmp(e->topic_name, "rt/", 3) != 0) continue;
+  void take_participants() {
+    take_each(participants_reader_, [this](const void* sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(sample);
+      if (own(p->key)) return;
+      char* name = nullptr;
+      const std::string guid = guid_text(p->key);
+      participant_names_[guid] = dds_qget_entity_name(p->qos, &name) && name ? name : "?";
+      dds_free(name);
+      void* user_data = nullptr;
+      std::size_t size = 0;
+      Discovered& d = discovered_[guid];
+      d.name = participant_names_[guid];
+      if (dds_qget_userdata(p->qos, &user_data, &size) && user_data != nullptr) {
+        d.user_data.assign(static_cast<const char*>(user_data), size);
+      }
+      dds_free(user_data);
+    });
+  }
+
+  void take_publications() { take_endpoints(publications_reader_, true); }
+  void take_subscriptions() { take_endpoints(subscriptions_reader_, false); }
+
+  // Every endpoint of every participant (for the graph check), and each rt/ publication's checks.
+  void take_endpoints(dds_entity_t builtin_reader, bool writers) {
+    take_each(builtin_reader, [this, writers](const void* sample, const dds_sample_info_t& info) {
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(sample);
+      const bool alive = info.instance_state == DDS_IST_ALIVE;
+      if (!alive) {  // a deleted endpoint: only its key is valid
+        for (auto& [guid, d] : discovered_) (writers ? d.writers : d.readers).erase(guid_text(e->key));
+      }
+      if (!info.valid_data || !alive || own(e->participant_key)) return;
+      if (std::strcmp(e->topic_name, kGraphTopic) != 0) {
+        auto& d = discovered_[guid_text(e->participant_key)];
+        (writers ? d.writers : d.readers).insert(guid_text(e->key));
+      }
+      if (!writers || std::strncmp(e->topic_name, "rt/", 3) != 0) return;
       on_publication(e->topic_name, guid_text(e->key), e->type_name, qos_view(e->qos));
+    });
+  }
+
+  static std::string gid_text(const rmw_dds_common_msg_dds__Gid_& g) {
+    dds_guid_t guid;
+    std::memcpy(guid.v, g.data, sizeof guid.v);
+    return guid_text(guid);
+  }
+  static std::set<std::string> gid_set(const dds_sequence_rmw_dds_common_msg_dds__Gid_& seq) {
+    std::set<std::string> out;
+    for (std::uint32_t i = 0; i < seq._length; ++i) out.insert(gid_text(seq._buffer[i]));
+    return out;
+  }
+  void take_graph() {
+    take_each(graph_reader_, [this](const void* sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const auto* m = static_cast<const rmw_dds_common_msg_dds__ParticipantEntitiesInfo_*>(sample);
+      Announced& a = announced_[gid_text(m->gid)];
+      a.gid = gid_text(m->gid);
+      a.nodes.clear();
+      ++a.samples;
+      for (std::uint32_t k = 0; k < m->node_entities_info_seq._length; ++k) {
+        const auto& node = m->node_entities_info_seq._buffer[k];
+        a.nodes.push_back({node.node_namespace, node.node_name, gid_set(node.reader_gid_seq), gid_set(node.writer_gid_seq)});
+      }
+    });
+  }
+
+  // Graph errors of every --participant, by name (its discovered endpoints against its announcement).
+  std::vector<std::string> graph_fails() const {
+    std::vector<std::string> fails;
+    for (const auto& name : o_.participants) {
+      bool found = false;
+      for (const auto& [guid, d] : discovered_) {
+        if (d.name != name) continue;
+        found = true;
+        const auto it = announced_.find(guid);
+        for (auto& e : graph_errors(d, it == announced_.end() ? nullptr : &it->second)) fails.push_back(std::move(e));
+      }
+      if (!found) fails.push_back(name + ": not discovered (no graph to check)");
     }
-    if (n > 0) dds_return_loan(publications_reader_, ptrs, n);
+    return fails;
   }
 
   void on_publication(const std::string& topic, const std::string& writer, const std::string& type,
@@ -320,7 +402,8 @@ class Client {
     for (const auto& p : o_.pilot_readers) {
       if (readers.count(p) == 0) return false;
     }
-    return pilot_.done() && pilot_.phases.back().commands > 0 && pilot_.hovers_after_stop > 0;
+    if (graph_fails().empty()) graph_consistent_ = true;  // every announcement matched discovery at once
+    return graph_consistent_ && pilot_.done() && pilot_.phases.back().commands > 0 && pilot_.hovers_after_stop > 0;
   }
 
   std::vector<std::string> judge() {
@@ -344,6 +427,19 @@ class Client {
     std::printf("participants %zu:%s\n", names.size(), listed.c_str());
     for (const auto& p : o_.participants) {
       if (names.count(p) == 0) fails.push_back("participant " + p + " not discovered");
+    }
+    for (const auto& [guid, d] : discovered_) {
+      if (std::find(o_.participants.begin(), o_.participants.end(), d.name) == o_.participants.end()) continue;
+      const auto it = announced_.find(guid);
+      std::printf("ros2 graph: participant %s gid %s node %s; discovered readers %zu writers %zu\n", d.name.c_str(),
+                  guid.c_str(), describe(it == announced_.end() ? nullptr : &it->second).c_str(), d.readers.size(),
+                  d.writers.size());
+    }
+    const auto graph_now = graph_fails();
+    std::printf("ros2 graph: every participant's announcement matched its discovered endpoints: %s (now: %zu differences)\n",
+                graph_consistent_ ? "yes" : "never", graph_now.size());
+    if (!graph_consistent_) {
+      for (const auto& f : graph_now) fails.push_back("ros_discovery_info: " + f);
     }
 
     dds_offered_incompatible_qos_status_t wq{};
@@ -378,8 +474,13 @@ class Client {
     return fails;
   }
 
+  static constexpr const char* kGraphTopic = "ros_discovery_info";  // no rt/: rmw's own topic
   Options o_;
-  dds_entity_t participant_ = 0, participants_reader_ = 0, publications_reader_ = 0, writer_ = 0;
+  dds_entity_t participant_ = 0, participants_reader_ = 0, publications_reader_ = 0, subscriptions_reader_ = 0,
+               graph_reader_ = 0, writer_ = 0;
+  std::map<std::string, Discovered> discovered_;  ///< participant GUID -> what discovery shows
+  std::map<std::string, Announced> announced_;    ///< participant GID -> its ros_discovery_info
+  mutable bool graph_consistent_ = false;
   dds_guid_t own_guid_{};
   std::string pilot_topic_name_;
   std::vector<std::string> required_;
