@@ -9,6 +9,9 @@
 #   - both resume their pilots' velocity: from 1.5 s after the pass, >= 90 % of each drone's
 #     commands within 0.05 m/s of its preferred velocity
 #   - the monitor's isolation check passes and saw all 6 control-path participants
+#   - the logger's ROS 2 bag is in rosbag2's format, every message in it decodes, and the flight
+#     scored from the bag equals the flight scored from the logger's database; every participant
+#     of the (secured) flight is in the ROS 2 graph (tests/bag/flight_bag_check.sh)
 # and that no process of the run is left. The run folder is made under BUILD_DIR/Testing and
 # removed when the test passes (kept, with its logs, when it fails).
 #
@@ -48,6 +51,8 @@ report=(python3 "$root/deploy/flight_report.py" "$run" --check)
 if ! "${report[@]}"; then
   fails=$((fails + 1))
 fi
+
+bash "$root/tests/bag/flight_bag_check.sh" "$run" "$build" drone1 drone2 || fails=$((fails + 1))
 
 # Nothing of the run may be left: no process whose command line names this build's services
 # or the run folder.
