@@ -14,6 +14,10 @@
 // Odometry and the pilot's velocity go through the same writer paths as the image's
 // (sensor thread; a time-shared pilot): a few tenths of a millisecond.
 // Every hop's numbers are configurable (trial options, experiment `delivery:` section).
+// Since the vehicle acts on a command a fixed dynamics.actuation_delay_s (10 ms) after its
+// stamp, and each node decides on the data's stamps, these delays change nothing in a flight
+// as long as image + detect + detections + states + command stays within that budget and no
+// hop reorders two inputs of a node; they still order the inputs as the mesh does.
 
 #include <cstdint>
 #include <random>
