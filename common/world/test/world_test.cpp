@@ -108,12 +108,12 @@ TEST(World, CameraPhasesPutEachDronesFramesAtTheirOwnTimes) {
   EXPECT_EQ(both, 0);
   const double h = 1.0 / s.physics_rate_hz;  // a frame falls due at the first physics step at or after its time
   for (std::size_t k = 0; k < due0.size(); ++k) {
-    EXPECT_GE(due0[k] + 1e-9, (k + 1.0) / rate);
-    EXPECT_LT(due0[k], (k + 1.0) / rate + h);
+    EXPECT_GE(due0[k] + 1e-9, (static_cast<double>(k) + 1.0) / rate);
+    EXPECT_LT(due0[k], (static_cast<double>(k) + 1.0) / rate + h);
   }
   for (std::size_t k = 0; k < due1.size(); ++k) {
-    EXPECT_GE(due1[k] + 1e-9, (k + 1.5) / rate);
-    EXPECT_LT(due1[k], (k + 1.5) / rate + h);
+    EXPECT_GE(due1[k] + 1e-9, (static_cast<double>(k) + 1.5) / rate);
+    EXPECT_LT(due1[k], (static_cast<double>(k) + 1.5) / rate + h);
   }
 }
 
