@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "orcamesh/world/world.hpp"
+#include "quiet_world.hpp"
 
 namespace orcamesh::world {
 namespace {
@@ -14,17 +15,8 @@ namespace {
 constexpr double kH = 1.0 / 600.0;  // the default physics step
 
 Scenario one_quiet_drone(double actuation_delay_s) {
-  Scenario s;
-  s.gusts.sigma_mps = 0.0;
-  s.odometry.velocity_bias_sigma_mps = 0.0;
-  s.odometry.velocity_scale_sigma = 0.0;
-  s.odometry.yaw_bias_sigma_rad = 0.0;
-  s.odometry.magnetic_heading_error_rad = 0.0;
+  Scenario s = testing::quiet_single();
   s.dynamics.actuation_delay_s = actuation_delay_s;
-  DroneSpec d;
-  d.name = "drone1";
-  d.tags = default_tags(0);
-  s.drones.push_back(d);
   return s;
 }
 
