@@ -18,6 +18,10 @@ bool in(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && 
 bool pos(double x, double hi) { return std::isfinite(x) && x > 0.0 && x <= hi; }
 bool good_stamp(double s) { return std::isfinite(s) && s >= 0.0; }
 
+bool is_rotation(const Mat3& r) {
+  return r.allFinite() && (r.transpose() * r - Mat3::Identity()).norm() < 1e-9 && r.determinant() > 0.0;
+}
+
 constexpr int kOwn = 0;  // offset of v_i in the state
 int track_offset(std::size_t k) { return 3 + 6 * static_cast<int>(k); }
 
@@ -32,6 +36,19 @@ void EstimatorParams::validate() const {
   }
   require(geometry::all_finite(t_body_camera_m) && t_body_camera_m.norm() <= 2.0, "t_body_camera_m",
           "must be finite with norm <= 2 m");
+  require(is_rotation(r_body_camera), "r_body_camera", "must be a rotation matrix");
+  for (std::size_t c = 0; c < more_cameras.size(); ++c) {
+    const std::string field = "more_cameras[" + std::to_string(c) + "]";
+    try {
+      more_cameras[c].camera.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("EstimatorParams." + field + ".camera: " + e.what());
+    }
+    const CameraMount& m = more_cameras[c];
+    require(geometry::all_finite(m.t_body_camera_m) && m.t_body_camera_m.norm() <= 2.0,
+            (field + ".t_body_camera_m").c_str(), "must be finite with norm <= 2 m");
+    require(is_rotation(m.r_body_camera), (field + ".r_body_camera").c_str(), "must be a rotation matrix");
+  }
   require(pos(velocity_gain_per_s, 100.0), "velocity_gain_per_s", "must be in (0, 100]");
   require(pos(own_accel_psd, 100.0), "own_accel_psd", "must be in (0, 100]");
   require(pos(other_accel_psd, 100.0), "other_accel_psd", "must be in (0, 100]");
@@ -57,18 +74,26 @@ void EstimatorParams::validate() const {
   require(max_tracks >= 1 && max_tracks <= 64, "max_tracks", "must be in [1, 64]");
 }
 
+CameraMount EstimatorParams::mount(std::size_t c) const {
+  if (c == 0) return {camera, t_body_camera_m, r_body_camera};
+  if (c > more_cameras.size()) throw std::out_of_range("EstimatorParams: no camera " + std::to_string(c));
+  return more_cameras[c - 1];
+}
+
 OdometrySample OdometrySample::from_body_velocity(double stamp_s, const Vec3& v_body_mps, const Quat& q_world_body) {
   return {stamp_s, q_world_body.normalized() * v_body_mps, q_world_body};
 }
 
 bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, const Vec3& p_rel, const Vec3& w_other,
-                       const Vec3& v_own, double lag_s, Eigen::Vector3d& uvd, Eigen::Matrix<double, 3, 9>* jacobian) {
-  const Mat3 r_cam_world = geometry::rotation_body_camera().transpose() * r_world_body.transpose();
-  const Vec3 r = p_rel - lag_s * (w_other - v_own) - r_world_body * params.t_body_camera_m;
+                       const Vec3& v_own, double lag_s, Eigen::Vector3d& uvd, Eigen::Matrix<double, 3, 9>* jacobian,
+                       std::size_t camera) {
+  const CameraMount m = params.mount(camera);
+  const Mat3 r_cam_world = m.r_body_camera.transpose() * r_world_body.transpose();
+  const Vec3 r = p_rel - lag_s * (w_other - v_own) - r_world_body * m.t_body_camera_m;
   const Vec3 q = r_cam_world * r;
   const double range = r.norm();
   if (!(q.z() > 1e-6) || !(range > 1e-9)) return false;
-  const auto& cam = params.camera;
+  const auto& cam = m.camera;
   uvd = Eigen::Vector3d(cam.fx_px * q.x() / q.z() + cam.cx_px, cam.fy_px * q.y() / q.z() + cam.cy_px,
                         range - params.hull_offset_m);
   if (jacobian != nullptr) {
@@ -86,14 +111,15 @@ bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, 
 }
 
 Vec3 invert_detection(const EstimatorParams& params, const Mat3& r_world_body, const Eigen::Vector3d& uvd,
-                      Mat3* jacobian) {
-  const auto& cam = params.camera;
-  const Mat3 r_world_cam = r_world_body * geometry::rotation_body_camera();
+                      Mat3* jacobian, std::size_t camera) {
+  const CameraMount m = params.mount(camera);
+  const auto& cam = m.camera;
+  const Mat3 r_world_cam = r_world_body * m.r_body_camera;
   const Vec3 n = cam.ray(Eigen::Vector2d(uvd.x(), uvd.y()));
   const double n_norm = n.norm();
   const Vec3 n_hat = n / n_norm;
   const double range = uvd.z() + params.hull_offset_m;
-  const Vec3 p = r_world_cam * n_hat * range + r_world_body * params.t_body_camera_m;
+  const Vec3 p = r_world_cam * n_hat * range + r_world_body * m.t_body_camera_m;
   if (jacobian != nullptr) {
     const Mat3 d_nhat_dn = (Mat3::Identity() - n_hat * n_hat.transpose()) / n_norm;
     jacobian->col(0) = range * r_world_cam * d_nhat_dn * Vec3(1.0 / cam.fx_px, 0.0, 0.0);
@@ -353,6 +379,13 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
     out.frame = Outcome::kIgnored;
     return out;
   }
+  if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= params_.camera_count()) {
+    ++counters_.rejected_non_finite;
+    out.frame = Outcome::kRejectedCamera;
+    out.detections.assign(frame.detections.size(), Outcome::kRejectedCamera);
+    return out;
+  }
+  const auto camera = static_cast<std::size_t>(frame.camera);
   if (const Outcome o = move_to(frame.stamp_s); o != Outcome::kApplied) {
     out.frame = o;
     out.detections.assign(frame.detections.size(), o);
@@ -374,13 +407,14 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
       ++counters_.no_attitude;
       o = Outcome::kNoAttitude;
     } else {
-      o = update_detection(det, lag, *r_world_body);
+      o = update_detection(det, lag, *r_world_body, camera);
     }
   }
   return out;
 }
 
-Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body) {
+Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body,
+                                            std::size_t camera) {
   const Eigen::Vector3d z(det.centre_px.x(), det.centre_px.y(), det.distance_m);
   const auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.drone == det.drone; });
   if (it == tracks_.end()) {
@@ -388,7 +422,7 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
       ++counters_.refused_track_limit;
       return Outcome::kRefusedTrackLimit;
     }
-    birth(det.drone, z, lag_s, r_world_body);
+    birth(det.drone, z, lag_s, r_world_body, camera);
     ++counters_.tracks_born;
     ++counters_.detections_applied;
     return Outcome::kApplied;
@@ -401,7 +435,7 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
   bool accepted = false;
   double nis = 0.0;
   if (predict_detection(params_, r_world_body, x_.segment<3>(o), x_.segment<3>(o + 3), x_.segment<3>(kOwn), lag_s,
-                        predicted, &j)) {
+                        predicted, &j, camera)) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(3, x_.size());
     h.block<3, 3>(0, o) = j.block<3, 3>(0, 0);
     h.block<3, 3>(0, o + 3) = j.block<3, 3>(0, 3);
@@ -413,7 +447,7 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
   if (!accepted) {
     ++counters_.rejected_gate_detection;
     if (++track.consecutive_rejections < params_.reinit_after_rejections) return Outcome::kRejectedGate;
-    init_track_block(k, z, lag_s, r_world_body);
+    init_track_block(k, z, lag_s, r_world_body, camera);
     ++counters_.tracks_reinitialised;
   }
   track.consecutive_rejections = 0;
@@ -424,7 +458,7 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
 }
 
 void RelativeEstimator::birth(const std::string& drone, const Eigen::Vector3d& uvd, double lag_s,
-                              const Mat3& r_world_body) {
+                              const Mat3& r_world_body, std::size_t camera) {
   const int n = static_cast<int>(x_.size());
   x_.conservativeResize(n + 6);
   x_.tail<6>().setZero();
@@ -432,11 +466,11 @@ void RelativeEstimator::birth(const std::string& drone, const Eigen::Vector3d& u
   p_.rightCols<6>().setZero();
   p_.bottomRows<6>().setZero();
   tracks_.push_back(Track{drone, t_s_ - lag_s, t_s_ - lag_s, 1, 0});
-  init_track_block(tracks_.size() - 1, uvd, lag_s, r_world_body);
+  init_track_block(tracks_.size() - 1, uvd, lag_s, r_world_body, camera);
 }
 
 void RelativeEstimator::init_track_block(std::size_t k, const Eigen::Vector3d& uvd, double lag_s,
-                                         const Mat3& r_world_body) {
+                                         const Mat3& r_world_body, std::size_t camera) {
   const int n = static_cast<int>(x_.size());
   const int o = track_offset(k);
   // w_k: prior N(0, sigma^2 I), independent of everything.
@@ -447,7 +481,7 @@ void RelativeEstimator::init_track_block(std::size_t k, const Eigen::Vector3d& u
   p_.block<3, 3>(o + 3, o + 3) = Mat3::Identity() * sw * sw;
   // p_k at the filter time: p_det + tau (w_k - v_i), with p_det from the inverse model.
   Mat3 j;
-  const Vec3 p_det = invert_detection(params_, r_world_body, uvd, &j);
+  const Vec3 p_det = invert_detection(params_, r_world_body, uvd, &j, camera);
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, n);
   a.block<3, 3>(0, o + 3) = lag_s * Mat3::Identity();
   a.block<3, 3>(0, kOwn) = -lag_s * Mat3::Identity();

@@ -1,6 +1,7 @@
 #include "orcamesh/node/avoidance_node.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -12,6 +13,7 @@ std::size_t index(AvoidanceInput input) { return static_cast<std::size_t>(input)
 
 void AvoidanceNodeParams::validate() const {
   core.validate();
+  gaze.validate();
   timing.validate();
   if (!(timing.decide_alone_after_s < core.relative_deadline_s)) {
     throw std::invalid_argument(
@@ -21,7 +23,7 @@ void AvoidanceNodeParams::validate() const {
 }
 
 AvoidanceNode::AvoidanceNode(AvoidanceNodeParams params)
-    : params_((params.validate(), std::move(params))), core_(params_.core) {}
+    : params_((params.validate(), std::move(params))), core_(params_.core), gaze_(params_.gaze) {}
 
 double AvoidanceNode::clock(double now_s) { return clock_.advance(now_s); }
 
@@ -29,7 +31,7 @@ bool AvoidanceNode::stamp_ok(double stamp_s, double now_s) {
   return timing::admit_stamp(stamp_s, now_s, params_.timing, counters_.dropped_stamp_ahead, counters_.dropped_stamp_old);
 }
 
-bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now_s) {
+bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now_s, std::optional<double> yaw_rad) {
   const double now = clock(now_s);
   ++counters_.odometry_in;
   if (!stamp_ok(own.stamp_s, now)) return false;
@@ -38,6 +40,7 @@ bool AvoidanceNode::on_odometry(const avoidance::VelocitySample& own, double now
     return false;
   }
   arrived_s_[index(AvoidanceInput::kOdometry)] = now;
+  if (yaw_rad && std::isfinite(*yaw_rad)) yaw_rad_ = yaw_rad;
   track_lost(now);
   return true;
 }
@@ -65,6 +68,7 @@ std::optional<AvoidanceOutput> AvoidanceNode::on_relative_states(const avoidance
     return std::nullopt;
   }
   arrived_s_[index(AvoidanceInput::kRelativeStates)] = now;
+  if (params_.gaze.enabled) states_ = states;
   track_lost(now);
   ++counters_.decisions_on_states;
   if (counters_.decisions_on_states > 1) counters_.decisions_alone_between_states += alone_since_states_;
@@ -93,6 +97,11 @@ AvoidanceOutput AvoidanceNode::decide(DecisionCause cause, double now_s, double 
   out.cause = cause;
   out.stamp_s = data_stamp_s;
   out.decision = core_.update(now_s);
+  if (params_.gaze.enabled && yaw_rad_ && !lost_[index(AvoidanceInput::kOdometry)]) {
+    const avoidance::GazeDecision g = gaze_.decide(now_s, *yaw_rad_, out.decision.preferred_velocity_mps, states_);
+    out.yaw_rate_radps = g.yaw_rate_radps;
+    out.gaze = g.mode;
+  }
   return out;
 }
 

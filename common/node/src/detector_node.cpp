@@ -15,6 +15,23 @@ void DetectorNodeParams::validate() const {
   if (!std::isfinite(gap_reset_s) || gap_reset_s <= 0.0) {
     throw std::invalid_argument("DetectorNodeParams.gap_reset_s: must be finite and > 0");
   }
+  if (camera < 0 || camera > 7) throw std::invalid_argument("DetectorNodeParams.camera: must be in [0, 7]");
+}
+
+DetectorNodeCounters& DetectorNodeCounters::operator+=(const DetectorNodeCounters& o) {
+  images_in += o.images_in;
+  detected += o.detected;
+  bad_images += o.bad_images;
+  skipped_stamp_ahead += o.skipped_stamp_ahead;
+  skipped_too_old += o.skipped_too_old;
+  skipped_out_of_order += o.skipped_out_of_order;
+  tracking_resets += o.tracking_resets;
+  detections += o.detections;
+  full_frame_searches += o.full_frame_searches;
+  window_searches += o.window_searches;
+  camera_info_seen += o.camera_info_seen;
+  camera_info_mismatches += o.camera_info_mismatches;
+  return *this;
 }
 
 DetectorNode::DetectorNode(DetectorNodeParams params)
@@ -38,6 +55,7 @@ std::optional<vision::DetectionFrame> DetectorNode::on_image(const cv::Mat& grey
   }
   last_stamp_s_ = stamp_s;
   vision::DetectionFrame f = detector_.detect(grey, stamp_s);
+  f.camera = params_.camera;
   if (f.status != vision::FrameStatus::kOk) {
     ++counters_.bad_images;
     return std::nullopt;

@@ -34,6 +34,19 @@ TEST(DetectorNode, GivenImagesInOrderThenEveryOneIsDetectedAlsoWhenEmpty) {
   EXPECT_EQ(node.counters().images_in, 10u);
 }
 
+TEST(DetectorNode, GivenTheNodeOfARigCameraThenEveryFrameNamesThatCamera) {
+  DetectorNodeParams p = params();
+  p.camera = 2;
+  DetectorNode node(p);
+  const cv::Mat grey(36, 64, CV_8UC1, cv::Scalar(128));
+  const auto f = node.on_image(grey, kT0, kT0 + 0.002);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->camera, 2);
+  EXPECT_EQ(DetectorNode(params()).on_image(grey, kT0, kT0 + 0.002)->camera, 0);
+  p.camera = 8;
+  EXPECT_THROW(DetectorNode{p}, std::invalid_argument);
+}
+
 TEST(DetectorNode, GivenStaleAheadOrOutOfOrderImagesThenSkippedAndCounted) {
   DetectorNode node(params());
   const cv::Mat grey(36, 64, CV_8UC1, cv::Scalar(128));

@@ -43,7 +43,9 @@
 // With tau = t_filter - t_detection >= 0 (the detection's lag behind the filter), the
 // drone's relative position at the detection time is p_k - tau (w_k - v_i). With the camera
 // centre c = R_world_body t_body_camera and R_cam_world = R_body_cam^T R_world_body^T
-// (R_body_cam = geometry::rotation_body_camera()):
+// (R_body_cam and t_body_camera of the camera that took the frame, DetectionFrame::camera: a
+// drone may carry a rig of several cameras, each with its own intrinsics and mount; the
+// forward camera's R_body_cam is geometry::rotation_body_camera()):
 //   r = p_k - tau (w_k - v_i) - c          line of sight, camera centre -> drone centre
 //   q = R_cam_world r                       camera optical frame, q_z > 0 in view
 //   u = fx q_x / q_z + cx,   v = fy q_y / q_z + cy    (the paper's b_j = R^T p f / (R^T p)_z)
@@ -103,10 +105,26 @@ using geometry::Quat;
 using geometry::Vec3;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
+/// One camera of the drone's rig as the estimator needs it: the intrinsics of its detections'
+/// pixels and its mount on the body.
+struct CameraMount {
+  vision::CameraModel camera;           ///< validated
+  Vec3 t_body_camera_m = Vec3::Zero();  ///< camera centre in the body frame, m, |.| <= 2
+  Mat3 r_body_camera = geometry::rotation_body_camera();  ///< optical axes in the body frame (a rotation)
+};
+
 struct EstimatorParams {
   std::string own_drone;  ///< this drone's name; detections of it are ignored. Non-empty.
-  vision::CameraModel camera;  ///< intrinsics of the detections' pixels (validated)
-  Vec3 t_body_camera_m = Vec3::Zero();  ///< camera centre in the body frame, m, |.| <= 2
+  /// Camera 0 of the rig (the forward camera by default): intrinsics of its detections' pixels
+  /// (validated), its centre in the body frame (m, |.| <= 2) and its mount rotation.
+  vision::CameraModel camera;
+  Vec3 t_body_camera_m = Vec3::Zero();
+  Mat3 r_body_camera = geometry::rotation_body_camera();
+  /// Cameras 1, 2, ... of the rig (none by default: the paper's single forward camera).
+  std::vector<CameraMount> more_cameras;
+  /// Camera c of the rig (0: the fields above); throws std::out_of_range.
+  CameraMount mount(std::size_t c) const;
+  std::size_t camera_count() const { return 1 + more_cameras.size(); }
 
   double velocity_gain_per_s = 2.0;  ///< k of dv_i/dt = k (v_i* - v_i), 1/s, in (0, 100]
   double own_accel_psd = 0.5;        ///< q_i, m^2/s^3, in (0, 100]
@@ -159,6 +177,7 @@ enum class Outcome {
   kRejectedGate,      ///< failed the Mahalanobis gate
   kNoAttitude,        ///< detection with no attitude at its stamp yet
   kIgnored,           ///< own drone, unmapped tag (empty drone name), behind the camera
+  kRejectedCamera,    ///< a frame from a camera index the rig does not have (counted as non-finite)
   kRefusedTrackLimit, ///< would be a new track beyond max_tracks
 };
 
@@ -198,17 +217,18 @@ struct Counters {
   double detection_nis_sum = 0.0, odometry_nis_sum = 0.0;
 };
 
-/// Expected (u, v, d) of a detection and, when `jacobian` is non-null, its derivative with
-/// respect to (p_k, w_k, v_i) (3 x 9), per the model above. Returns false (outputs untouched)
-/// when the drone is not in front of the camera (q_z <= 1e-6) or r = 0.
+/// Expected (u, v, d) of a detection by camera `camera` of the rig and, when `jacobian` is
+/// non-null, its derivative with respect to (p_k, w_k, v_i) (3 x 9), per the model above.
+/// Returns false (outputs untouched) when the drone is not in front of the camera
+/// (q_z <= 1e-6) or r = 0. Throws std::out_of_range for a camera not in the rig.
 bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, const Vec3& p_rel, const Vec3& w_other,
                        const Vec3& v_own, double lag_s, Eigen::Vector3d& uvd,
-                       Eigen::Matrix<double, 3, 9>* jacobian = nullptr);
+                       Eigen::Matrix<double, 3, 9>* jacobian = nullptr, std::size_t camera = 0);
 
 /// Inverse of predict_detection at lag 0 with w_k = v_i: p_rel from (u, v, d), and
 /// d p_rel / d (u, v, d) when `jacobian` is non-null.
 Vec3 invert_detection(const EstimatorParams& params, const Mat3& r_world_body, const Eigen::Vector3d& uvd,
-                      Mat3* jacobian = nullptr);
+                      Mat3* jacobian = nullptr, std::size_t camera = 0);
 
 class RelativeEstimator {
  public:
@@ -252,9 +272,11 @@ class RelativeEstimator {
   void drop_old_tracks();
   Vec3 command_now() const;
   std::optional<Mat3> attitude_at(double stamp_s) const;
-  Outcome update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body);
-  void birth(const std::string& drone, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body);
-  void init_track_block(std::size_t k, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body);
+  Outcome update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body, std::size_t camera);
+  void birth(const std::string& drone, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body,
+             std::size_t camera);
+  void init_track_block(std::size_t k, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body,
+                        std::size_t camera);
   void remove_track(std::size_t k);
   Eigen::Matrix3d detection_noise(double predicted_range_m) const;
   // Joseph-form update of the joint state with a 3-d measurement; returns false when gated.

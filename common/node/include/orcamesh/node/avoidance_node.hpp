@@ -22,6 +22,11 @@
 // before now_s is "lost"; the change (lost / back) is reported once per episode, for the
 // shell's log.
 //
+// Active perception (avoidance/gaze.hpp, off by default): every decision also carries a
+// yaw-rate command from avoidance::Gaze, on the newest heading the odometry gave (on_odometry's
+// yaw_rad), the pilot's preferred velocity and the newest accepted relative states; 0 while
+// gaze is off, before any heading, or while odometry is lost.
+//
 // Thread-compatible; the shell calls it from its one worker thread. now_s must not go
 // backwards between calls (a clock that does is clamped to the newest now_s seen).
 
@@ -31,12 +36,14 @@
 #include <vector>
 
 #include "orcamesh/avoidance/avoidance.hpp"
+#include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/node/timing.hpp"
 
 namespace orcamesh::node {
 
 struct AvoidanceNodeParams {
   avoidance::Params core;
+  avoidance::GazeParams gaze;  ///< active perception; disabled by default
   timing::NodeTiming timing;
   /// Throws std::invalid_argument naming the field (the core's, the contract's, and
   /// decide_alone_after_s < core.relative_deadline_s).
@@ -64,6 +71,9 @@ struct AvoidanceOutput {
   /// vehicle ages the command from it (image capture -> actuation).
   double stamp_s = 0.0;
   avoidance::Decision decision;  ///< what to command (cmd_velocity) and report (status); decided at now_s
+  /// Yaw-rate command (rad/s about world z; cmd_velocity's angular.z) and why (gaze.hpp).
+  double yaw_rate_radps = 0.0;
+  avoidance::GazeMode gaze = avoidance::GazeMode::kOff;
 };
 
 /// Every count of the node, with the core's. Printed by the service as its final line.
@@ -86,8 +96,9 @@ class AvoidanceNode {
   /// Throws std::invalid_argument for bad params.
   explicit AvoidanceNode(AvoidanceNodeParams params);
 
-  /// Own velocity (world-aligned), received at now_s. True when the core took it.
-  bool on_odometry(const avoidance::VelocitySample& own, double now_s);
+  /// Own velocity (world-aligned) and, when known, the heading estimate (rad, world z) of the
+  /// same sample, received at now_s. True when the core took it.
+  bool on_odometry(const avoidance::VelocitySample& own, double now_s, std::optional<double> yaw_rad = std::nullopt);
   /// The pilot's preferred velocity, received at now_s. True when the core took it.
   bool on_preferred(const avoidance::VelocitySample& preferred, double now_s);
   /// The estimator's states, received at now_s: a decision when accepted.
@@ -112,6 +123,9 @@ class AvoidanceNode {
 
   AvoidanceNodeParams params_;
   avoidance::AvoidanceCore core_;
+  avoidance::Gaze gaze_;
+  std::optional<double> yaw_rad_;        // heading of the newest accepted odometry
+  avoidance::RelativeStates states_;     // newest accepted states (for the gaze)
   AvoidanceNodeCounters counters_;
   timing::NodeClock clock_;
   std::optional<double> last_decision_s_;  // clock of the newest decision

@@ -31,6 +31,9 @@ struct DetectorNodeParams {
   timing::NodeTiming timing;
   double max_image_age_s = timing::kMaxImageAge_s;  ///< (0, timing.max_stamp_age_s]
   double gap_reset_s = 0.5;                         ///< > 0
+  /// Which camera of the drone's rig this node detects, [0, 7]: written into every frame it
+  /// returns (DetectionFrame::camera). A drone runs one node per camera of its rig.
+  int camera = 0;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -46,6 +49,8 @@ struct DetectorNodeCounters {
   std::uint64_t detections = 0;         ///< tags in the returned frames
   std::uint64_t full_frame_searches = 0, window_searches = 0;
   std::uint64_t camera_info_seen = 0, camera_info_mismatches = 0;
+  /// Field by field: the counts of a drone's detector nodes, one per rig camera, together.
+  DetectorNodeCounters& operator+=(const DetectorNodeCounters& o);
 };
 
 /// What a received camera_info says against the detector's camera (the scenario's).

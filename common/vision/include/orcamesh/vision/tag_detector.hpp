@@ -147,6 +147,10 @@ enum class SearchMode {
 
 struct DetectionFrame {
   double stamp_s = 0.0;  ///< the image's measurement time, copied from the input
+  /// Which camera of the drone's rig took the image (index into the rig, 0 = the first, the
+  /// forward camera by default): the estimator places the detections with that camera's
+  /// intrinsics and extrinsics. Set by the detector node (node::DetectorNodeParams::camera).
+  int camera = 0;
   FrameStatus status = FrameStatus::kOk;
   SearchMode search = SearchMode::kFullFrame;
   int windows_searched = 0;          ///< merged windows searched (0 for a full-frame search)

@@ -1,0 +1,96 @@
+#include "orcamesh/avoidance/gaze.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace orcamesh::avoidance {
+
+namespace {
+
+void require(bool ok, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("GazeParams.") + field + ": " + what);
+}
+bool in(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+
+// Triangle wave of period 1: 0 at 0, +1 at 1/4, 0 at 1/2, -1 at 3/4.
+double triangle(double phase) {
+  const double f = phase - std::floor(phase);
+  if (f < 0.25) return 4.0 * f;
+  if (f < 0.75) return 2.0 - 4.0 * f;
+  return 4.0 * f - 4.0;
+}
+
+}  // namespace
+
+void GazeParams::validate() const {
+  require(in(scan_amplitude_rad, 0.0, M_PI), "scan_amplitude_rad", "must be in [0, pi]");
+  require(in(scan_period_s, 1e-6, 60.0), "scan_period_s", "must be in (0, 60]");
+  require(in(attend_range_m, 0.0, 100.0), "attend_range_m", "must be in [0, 100]");
+  require(in(gain_per_s, 1e-6, 20.0), "gain_per_s", "must be in (0, 20]");
+  require(in(max_rate_radps, 1e-6, 6.0), "max_rate_radps", "must be in (0, 6]");
+  require(in(min_course_speed_mps, 1e-6, 5.0), "min_course_speed_mps", "must be in (0, 5]");
+  require(!attend_camera_yaw_rad.empty(), "attend_camera_yaw_rad", "must name at least one camera");
+  for (double y : attend_camera_yaw_rad) require(in(y, -M_PI, M_PI), "attend_camera_yaw_rad", "each in [-pi, pi]");
+}
+
+double wrap_angle(double a_minus_b_rad) {
+  double d = std::remainder(a_minus_b_rad, 2.0 * M_PI);
+  if (d <= -M_PI) d += 2.0 * M_PI;
+  return d;
+}
+
+Gaze::Gaze(GazeParams params) : params_((params.validate(), std::move(params))) {}
+
+GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps,
+                          const RelativeStates& states) {
+  GazeDecision d;
+  if (!params_.enabled || !std::isfinite(now_s) || !std::isfinite(yaw_rad) || !v_preferred_world_mps.allFinite()) {
+    return d;
+  }
+  if (std::hypot(v_preferred_world_mps.x(), v_preferred_world_mps.y()) >= params_.min_course_speed_mps) {
+    course_rad_ = std::atan2(v_preferred_world_mps.y(), v_preferred_world_mps.x());
+  }
+  if (!course_rad_) course_rad_ = yaw_rad;
+
+  const RelativeTrack* attend = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (const RelativeTrack& t : states.tracks) {
+    if (!t.p_rel_world_m.allFinite()) continue;
+    const double r = std::hypot(t.p_rel_world_m.x(), t.p_rel_world_m.y());
+    if (r > params_.attend_range_m || r < 1e-6) continue;
+    // Coasting tracks first: rank by (tracked, distance).
+    const double rank = r + (t.coasting ? 0.0 : 1e6);
+    if (rank < best) {
+      best = rank;
+      attend = &t;
+    }
+  }
+  if (attend != nullptr) {
+    const double bearing = std::atan2(attend->p_rel_world_m.y(), attend->p_rel_world_m.x());
+    // The camera whose optical axis needs the least turn to centre the track.
+    double target = bearing;
+    double least = std::numeric_limits<double>::infinity();
+    for (double mount : params_.attend_camera_yaw_rad) {
+      const double candidate = bearing - mount;
+      const double turn = std::abs(wrap_angle(candidate - yaw_rad));
+      if (turn < least) {
+        least = turn;
+        target = candidate;
+      }
+    }
+    d.mode = GazeMode::kAttend;
+    d.target_yaw_rad = wrap_angle(target);
+  } else {
+    d.mode = GazeMode::kScan;
+    d.target_yaw_rad =
+        wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle(now_s / params_.scan_period_s));
+  }
+  d.yaw_rate_radps = std::clamp(params_.gain_per_s * wrap_angle(d.target_yaw_rad - yaw_rad), -params_.max_rate_radps,
+                                params_.max_rate_radps);
+  return d;
+}
+
+}  // namespace orcamesh::avoidance

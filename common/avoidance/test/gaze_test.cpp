@@ -1,0 +1,108 @@
+// Active perception (gaze.hpp): the scan about the course, attending the nearest track
+// (coasting first) with the camera that needs the least turn, limits and bad input.
+#include "orcamesh/avoidance/gaze.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace orcamesh::avoidance {
+namespace {
+
+GazeParams on() {
+  GazeParams p;
+  p.enabled = true;
+  return p;
+}
+
+RelativeTrack track(const char* name, const Vec3& p_rel, bool coasting) {
+  RelativeTrack t;
+  t.drone = name;
+  t.p_rel_world_m = p_rel;
+  t.coasting = coasting;
+  return t;
+}
+
+TEST(Gaze, DisabledItNeverCommandsAYawRate) {
+  Gaze g(GazeParams{});
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(0.0, 2.0, 0.0), true));
+  const GazeDecision d = g.decide(1.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_EQ(d.mode, GazeMode::kOff);
+  EXPECT_EQ(d.yaw_rate_radps, 0.0);
+}
+
+TEST(Gaze, WithNoTrackItSweepsTheCourseByTheAmplitudeEachWay) {
+  Gaze g(on());
+  const GazeParams& p = g.params();
+  double lo = 10.0, hi = -10.0;
+  for (int k = 0; k <= 400; ++k) {
+    const GazeDecision d = g.decide(k * p.scan_period_s / 400.0, 0.0, Vec3(0.0, 0.7, 0.0), {});  // course +y
+    EXPECT_EQ(d.mode, GazeMode::kScan);
+    lo = std::min(lo, d.target_yaw_rad);
+    hi = std::max(hi, d.target_yaw_rad);
+  }
+  EXPECT_NEAR(lo, M_PI / 2.0 - p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi, M_PI / 2.0 + p.scan_amplitude_rad, 1e-9);
+}
+
+TEST(Gaze, ItAttendsTheNearestCoastingTrackBeforeANearerTrackedOne) {
+  Gaze g(on());
+  RelativeStates s;
+  s.tracks.push_back(track("near_tracked", Vec3(1.0, 0.0, 0.0), false));
+  s.tracks.push_back(track("coasting", Vec3(0.0, -3.0, 0.0), true));
+  s.tracks.push_back(track("far_coasting", Vec3(-20.0, 0.0, 0.0), true));  // beyond attend_range_m
+  const GazeDecision d = g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_EQ(d.mode, GazeMode::kAttend);
+  EXPECT_NEAR(d.target_yaw_rad, -M_PI / 2.0, 1e-12);
+  EXPECT_EQ(d.yaw_rate_radps, -g.params().max_rate_radps);  // 2/s * 1.57 rad, clamped to 1 rad/s
+  s.tracks[1].coasting = false;  // both tracked: the nearer
+  EXPECT_NEAR(g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, 0.0, 1e-12);
+}
+
+TEST(Gaze, ItCentresTheTrackInTheCameraThatNeedsTheLeastTurn) {
+  GazeParams p = on();
+  p.attend_camera_yaw_rad = {0.0, M_PI / 2.0, -M_PI / 2.0};  // front, left, right
+  Gaze g(p);
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(-0.5, 2.0, 0.0), true));  // bearing ~104 deg: left camera
+  const GazeDecision d = g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_NEAR(d.target_yaw_rad, std::atan2(2.0, -0.5) - M_PI / 2.0, 1e-12);
+  EXPECT_NEAR(d.yaw_rate_radps, p.gain_per_s * d.target_yaw_rad, 1e-12);
+}
+
+TEST(Gaze, TheHeadingErrorIsWrappedSoItTurnsTheShortWay) {
+  Gaze g(on());
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(-2.0, -0.1, 0.0), false));  // bearing ~ -177 deg
+  const GazeDecision d = g.decide(0.0, 3.0, Vec3(0.7, 0.0, 0.0), s);  // yaw 172 deg: 11 deg to the left
+  EXPECT_GT(d.yaw_rate_radps, 0.0);
+  EXPECT_LT(d.yaw_rate_radps, 0.5);
+}
+
+TEST(Gaze, WhenThePilotStopsItKeepsScanningAboutTheLastCourse) {
+  Gaze g(on());
+  g.decide(0.0, 0.0, Vec3(-0.7, 0.0, 0.0), {});
+  const GazeDecision d = g.decide(0.0, 0.0, Vec3::Zero(), {});  // triangle(0) = 0: the course itself
+  EXPECT_NEAR(std::abs(d.target_yaw_rad), M_PI, 1e-12);
+}
+
+TEST(Gaze, NonFiniteInputGivesNoYawRateAndBadParamsNameTheField) {
+  Gaze g(on());
+  EXPECT_EQ(g.decide(0.0, std::nan(""), Vec3::Zero(), {}).yaw_rate_radps, 0.0);
+  EXPECT_EQ(g.decide(0.0, 0.0, Vec3(std::nan(""), 0.0, 0.0), {}).yaw_rate_radps, 0.0);
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(std::nan(""), 0.0, 0.0), true));
+  EXPECT_EQ(g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s).mode, GazeMode::kScan);
+  GazeParams p = on();
+  p.max_rate_radps = 0.0;
+  try {
+    Gaze bad(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("GazeParams.max_rate_radps"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace orcamesh::avoidance
