@@ -11,7 +11,7 @@ orcamesh_library(drone
   PRIVATE_DEPS CLI11::CLI11)
 
 orcamesh_test(drone_test
-  SOURCES test/pipeline_config_test.cpp test/drone_setup_test.cpp
+  SOURCES test/pipeline_config_test.cpp test/drone_setup_test.cpp test/rig_params_test.cpp
   DEPS orcamesh::drone
   LABELS core)
 if(TARGET drone_test)

@@ -9,7 +9,7 @@ orcamesh_library(trial
        orcamesh::scoring orcamesh::config Threads::Threads opencv_core CLI11::CLI11)
 
 orcamesh_test(trial_test
-  SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp test/shard_test.cpp
+  SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp test/shard_test.cpp test/rig_trial_test.cpp
   DEPS orcamesh::trial
   LABELS core
   TIMEOUT 600)
@@ -26,6 +26,11 @@ if(TARGET orcamesh::scoring_db)
   orcamesh_test(mesh_logs_test SOURCES test/mesh_logs_test.cpp DEPS orcamesh::trial_logs LABELS core)
   target_compile_definitions(mesh_logs_test PRIVATE ORCAMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 endif()
+
+# What each sensing option (camera rig, active yaw) costs a drone on board, in process.
+add_executable(orcamesh_sensing_cpu bench/sensing_cpu.cpp)
+target_link_libraries(orcamesh_sensing_cpu PRIVATE orcamesh::trial CLI11::CLI11)
+orcamesh_warnings(orcamesh_sensing_cpu)
 
 add_executable(orcamesh_experiments tools/orcamesh_experiments.cpp)
 target_link_libraries(orcamesh_experiments PRIVATE orcamesh::trial CLI11::CLI11)

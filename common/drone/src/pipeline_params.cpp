@@ -8,9 +8,30 @@
 
 namespace orcamesh::drone {
 
+namespace {
+
+vision::CameraModel camera_model(const world::RigCamera& c) {
+  const world::CameraIntrinsics k = world::CameraIntrinsics::from_hfov(c.width_px, c.height_px, c.hfov_deg * M_PI / 180.0);
+  vision::CameraModel cam;
+  cam.fx_px = k.fx_px;
+  cam.fy_px = k.fy_px;
+  cam.cx_px = k.cx_px;
+  cam.cy_px = k.cy_px;
+  cam.width_px = k.width_px;
+  cam.height_px = k.height_px;
+  return cam;
+}
+
+}  // namespace
+
 void PipelineParams::validate() const {
   if (drone.empty()) throw std::invalid_argument("PipelineParams.drone: must not be empty");
   detector.validate();
+  for (const vision::TagDetectorParams& d : more_detectors) d.validate();
+  gaze.validate();
+  if (more_detectors.size() != estimator.more_cameras.size()) {
+    throw std::invalid_argument("PipelineParams.more_detectors: one per camera of the estimator's rig");
+  }
   estimator.validate();
   avoidance.validate();
 }
@@ -21,16 +42,9 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   PipelineParams p;
   p.drone = self.name;
 
-  // The camera as the simulator renders it (the camera-info topic carries the same numbers).
-  const world::CameraIntrinsics k = world::CameraIntrinsics::from_hfov(
-      scenario.camera.width_px, scenario.camera.height_px, scenario.camera.hfov_deg * M_PI / 180.0);
-  vision::CameraModel cam;
-  cam.fx_px = k.fx_px;
-  cam.fy_px = k.fy_px;
-  cam.cx_px = k.cx_px;
-  cam.cy_px = k.cy_px;
-  cam.width_px = k.width_px;
-  cam.height_px = k.height_px;
+  // The cameras as the simulator renders them (the camera-info topics carry the same numbers).
+  const std::vector<world::RigCamera> rig = world::rig_of(scenario);
+  const vision::CameraModel cam = camera_model(rig.front());
 
   p.detector.family = "tag36h11";
   p.detector.decimate = config.detector_decimate;
@@ -58,7 +72,20 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   estimation::EstimatorParams& e = p.estimator;
   e.own_drone = self.name;
   e.camera = cam;
-  e.t_body_camera_m = scenario.camera.position_body_m;
+  e.t_body_camera_m = rig.front().position_body_m;
+  e.r_body_camera = rig.front().rotation_body_camera();
+  p.gaze.enabled = config.active_yaw;
+  p.gaze.scan_amplitude_rad = config.active_yaw_scan_amplitude_rad;
+  p.gaze.scan_period_s = config.active_yaw_scan_period_s;
+  p.gaze.attend_range_m = config.active_yaw_attend_range_m;
+  p.gaze.max_rate_radps = config.active_yaw_max_rate_radps;
+  p.gaze.attend_camera_yaw_rad.clear();
+  for (const world::RigCamera& c : rig) p.gaze.attend_camera_yaw_rad.push_back(c.yaw_deg * M_PI / 180.0);
+  for (std::size_t c = 1; c < rig.size(); ++c) {
+    e.more_cameras.push_back({camera_model(rig[c]), rig[c].position_body_m, rig[c].rotation_body_camera()});
+    p.more_detectors.push_back(p.detector);
+    p.more_detectors.back().camera = e.more_cameras.back().camera;
+  }
   // The vehicle's closed loop: a = k_v (v* - v_est) + drag v* - drag v = (k_v + drag)(v* - v).
   e.velocity_gain_per_s = scenario.dynamics.velocity_gain_per_s + scenario.dynamics.drag_per_s;
   e.command_timeout_s = scenario.dynamics.command_timeout_s;

@@ -53,6 +53,21 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(aa.responsibility, ab.responsibility);
   EXPECT_EQ(aa.passing_rule, ab.passing_rule);
   EXPECT_EQ(aa.keep_right.bias_speed_mps, ab.keep_right.bias_speed_mps);
+  EXPECT_EQ(ea.r_body_camera, eb.r_body_camera);
+  ASSERT_EQ(ea.more_cameras.size(), eb.more_cameras.size());
+  ASSERT_EQ(a.more_detectors.size(), b.more_detectors.size());
+  for (std::size_t c = 0; c < ea.more_cameras.size(); ++c) {
+    expect_same_camera(ea.more_cameras[c].camera, eb.more_cameras[c].camera);
+    expect_same_camera(a.more_detectors[c].camera, b.more_detectors[c].camera);
+    EXPECT_EQ(ea.more_cameras[c].t_body_camera_m, eb.more_cameras[c].t_body_camera_m);
+    EXPECT_EQ(ea.more_cameras[c].r_body_camera, eb.more_cameras[c].r_body_camera);
+  }
+  EXPECT_EQ(a.gaze.enabled, b.gaze.enabled);
+  EXPECT_EQ(a.gaze.scan_amplitude_rad, b.gaze.scan_amplitude_rad);
+  EXPECT_EQ(a.gaze.scan_period_s, b.gaze.scan_period_s);
+  EXPECT_EQ(a.gaze.attend_range_m, b.gaze.attend_range_m);
+  EXPECT_EQ(a.gaze.max_rate_radps, b.gaze.max_rate_radps);
+  EXPECT_EQ(a.gaze.attend_camera_yaw_rad, b.gaze.attend_camera_yaw_rad);
 }
 
 }  // namespace orcamesh::drone::testing

@@ -16,7 +16,9 @@ DroneControlPath::DroneControlPath(const PipelineParams& params, const drone::No
       delivery_(delivery, seed),
       detector_(nodes_.detector),
       estimator_(nodes_.estimator),
-      avoidance_(nodes_.avoidance) {}
+      avoidance_(nodes_.avoidance) {
+  for (const node::DetectorNodeParams& d : nodes_.more_detectors) more_detectors_.emplace_back(d);
+}
 
 void DroneControlPath::send(double arrival_s, Payload p) {
   double& last = last_arrival_[p.index()];
@@ -25,14 +27,14 @@ void DroneControlPath::send(double arrival_s, Payload p) {
   queue_.push({arrival_s, seq_++, std::move(p)});
 }
 
-void DroneControlPath::image(const cv::Mat& grey, double stamp_s) {
-  send(stamp_s + delivery_.delay(delivery_.params().image), ImageIn{grey.clone(), stamp_s});
+void DroneControlPath::image(const cv::Mat& grey, double stamp_s, int camera) {
+  send(stamp_s + delivery_.delay(delivery_.params().image), ImageIn{grey.clone(), stamp_s, camera});
 }
 
 void DroneControlPath::odometry(const estimation::OdometrySample& s) {
   const DeliveryParams& d = delivery_.params();
   send(s.stamp_s + delivery_.delay(d.odometry), OdometryAtEstimator{s});
-  send(s.stamp_s + delivery_.delay(d.odometry), OdometryAtAvoidance{{s.stamp_s, s.v_world_mps}});
+  send(s.stamp_s + delivery_.delay(d.odometry), OdometryAtAvoidance{{s.stamp_s, s.v_world_mps}, geometry::yaw_of(s.q_world_body)});
 }
 
 void DroneControlPath::preferred(const Vec3& v_world_mps, double stamp_s) {
@@ -58,7 +60,7 @@ void DroneControlPath::decided(const node::AvoidanceOutput& out, double now_s, C
   }
   events.decisions.push_back(std::move(a));
   const DeliveryParams& p = delivery_.params();
-  send(now_s + delivery_.delay(p.command), CommandAtVehicle{out.stamp_s, d.cmd_velocity_mps});
+  send(now_s + delivery_.delay(p.command), CommandAtVehicle{out.stamp_s, d.cmd_velocity_mps, out.yaw_rate_radps});
   send(now_s + delivery_.delay(p.command), CommandAtEstimator{out.stamp_s, d.cmd_velocity_mps});
 }
 
@@ -66,7 +68,9 @@ void DroneControlPath::deliver(Pending p, ControlPathEvents& events) {
   const double now = p.arrival_s;
   const DeliveryParams& d = delivery_.params();
   if (auto* img = std::get_if<ImageIn>(&p.payload)) {
-    if (std::optional<vision::DetectionFrame> f = detector_.on_image(img->grey, img->stamp_s, now)) {
+    node::DetectorNode& detector =
+        img->camera == 0 ? detector_ : more_detectors_.at(static_cast<std::size_t>(img->camera - 1));
+    if (std::optional<vision::DetectionFrame> f = detector.on_image(img->grey, img->stamp_s, now)) {
       events.frames.push_back(*f);
       send(now + d.detect_s + delivery_.delay(d.detections), FrameIn{std::move(*f)});
     }
@@ -86,11 +90,12 @@ void DroneControlPath::deliver(Pending p, ControlPathEvents& events) {
   } else if (auto* st = std::get_if<StatesIn>(&p.payload)) {
     if (auto out = avoidance_.on_relative_states(node::to_relative_states(st->states), now)) decided(*out, now, events);
   } else if (auto* oa = std::get_if<OdometryAtAvoidance>(&p.payload)) {
-    avoidance_.on_odometry(oa->s, now);
+    avoidance_.on_odometry(oa->s, now, oa->yaw_rad);
   } else if (auto* pr = std::get_if<PreferredIn>(&p.payload)) {
     avoidance_.on_preferred(pr->s, now);
   } else if (auto* cv = std::get_if<CommandAtVehicle>(&p.payload)) {
     events.commands_at_vehicle.emplace_back(cv->stamp_s, cv->v);
+    if (nodes_.avoidance.gaze.enabled) events.yaw_rates_at_vehicle.emplace_back(cv->stamp_s, cv->yaw_rate_radps);
   }
   // The service wakes on every input, and checks whether it must decide on its own.
   if (auto out = avoidance_.poll(now)) decided(*out, now, events);

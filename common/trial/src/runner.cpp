@@ -1,6 +1,7 @@
 #include "orcamesh/trial/runner.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -29,6 +30,12 @@ void TrialOptions::validate() const {
 }
 
 namespace {
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Records what the mesh's logger would record of one drone's control path.
 void record(const ControlPathEvents& e, scoring::DroneRecord& rec, TrialStats& stats) {
@@ -151,18 +158,25 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
     }
 
     if (rep.camera_ticks > 0) {
+      const double cpu0 = thread_cpu_s();
       for (std::size_t i = 0; i < n; ++i) {
-        if (!paths[i] || !w.camera_due(i)) continue;
-        const double stamp = w.render_camera(i, image);
-        paths[i]->image(image, stamp);
+        for (std::size_t c = 0; paths[i] && c < w.rig().size(); ++c) {
+          if (!w.camera_due(i, c)) continue;
+          const double stamp = w.render_camera(i, c, image);
+          paths[i]->image(image, stamp, static_cast<int>(c));
+        }
       }
+      result.stats.render_cpu_s += thread_cpu_s() - cpu0;
     }
 
     for (std::size_t i = 0; i < n; ++i) {
       if (!paths[i]) continue;
+      const double cpu0 = thread_cpu_s();
       const ControlPathEvents e = paths[i]->run_until(t);
+      result.stats.onboard_cpu_s += thread_cpu_s() - cpu0;
       record(e, result.record.drones[i], result.stats);
       for (const auto& [stamp_s, v] : e.commands_at_vehicle) w.set_command(i, stamp_s, v);
+      for (const auto& [stamp_s, rate] : e.yaw_rates_at_vehicle) w.set_yaw_rate_command(i, stamp_s, rate);
     }
   }
 

@@ -3,6 +3,8 @@
 // pipeline parameters: what the services and the in-process runner both construct, so the
 // two run one control path.
 
+#include <vector>
+
 #include "orcamesh/drone/pipeline_params.hpp"
 #include "orcamesh/node/avoidance_node.hpp"
 #include "orcamesh/node/detector_node.hpp"
@@ -11,7 +13,11 @@
 namespace orcamesh::drone {
 
 struct NodeParams {
-  node::DetectorNodeParams detector;
+  node::DetectorNodeParams detector;  ///< camera 0 of the rig
+  /// Cameras 1, 2, ... of the rig (their camera index set): a drone detects every camera.
+  std::vector<node::DetectorNodeParams> more_detectors;
+  /// Every camera's detector node, camera c at index c.
+  std::vector<node::DetectorNodeParams> detectors() const;
   node::EstimatorNodeParams estimator;
   node::AvoidanceNodeParams avoidance;
 };

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/avoidance/keep_right.hpp"
 #include "orcamesh/geometry/geometry.hpp"
 #include "orcamesh/node/estimator_node.hpp"
@@ -49,6 +50,18 @@ struct PipelineConfig {
   /// keep_right: the sideways speed it adds to the preferred velocity while engaged, (0, 2] m/s
   /// (avoidance::KeepRightParams::bias_speed_mps). YAML `keep_right_speed_mps`.
   double keep_right_speed_mps = avoidance::KeepRightParams{}.bias_speed_mps;
+
+  // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
+  // and to keep the nearest track (coasting first) in a camera's centre. YAML `active_yaw:
+  // true | false` (false by default: the paper's drones never yaw) and the gaze's parameters
+  // (defaults avoidance::GazeParams'): `active_yaw_scan_amplitude_rad` [0, pi],
+  // `active_yaw_scan_period_s` (0, 60], `active_yaw_attend_range_m` [0, 100],
+  // `active_yaw_max_rate_radps` (0, 6]. The cameras to centre a track in are the rig's.
+  bool active_yaw = false;
+  double active_yaw_scan_amplitude_rad = avoidance::GazeParams{}.scan_amplitude_rad;
+  double active_yaw_scan_period_s = avoidance::GazeParams{}.scan_period_s;
+  double active_yaw_attend_range_m = avoidance::GazeParams{}.attend_range_m;
+  double active_yaw_max_rate_radps = avoidance::GazeParams{}.max_rate_radps;
 
   /// When the estimator publishes relative states (node/estimator_node.hpp): inputs (after
   /// every applied frame and odometry sample: 90 Hz with the paper's sensors) or frames (after

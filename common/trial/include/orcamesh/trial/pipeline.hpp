@@ -4,7 +4,8 @@
 // drone::make_node_params exactly as the services build them), with the mesh's delivery
 // between them modelled (delivery.hpp):
 //
-//   image --[image hop]--> detector --(detect_s)--[detections hop]--> estimator
+//   image --[image hop]--> detector --(detect_s)--[detections hop]--> estimator   (a detector
+//         node per camera of the drone's rig, each frame naming its camera)
 //         odometry --[odometry hop]--> estimator, avoidance
 //         estimator --[states hop]--> avoidance --[command hop]--> vehicle, estimator
 //         pilot --[preferred hop]--> avoidance;   avoidance polled on every step (decide alone)
@@ -67,6 +68,8 @@ struct ControlPathEvents {
   std::vector<AvoidanceDecision> decisions;
   /// Commands that reached the vehicle: (command stamp, velocity).
   std::vector<std::pair<double, geometry::Vec3>> commands_at_vehicle;
+  /// With active yaw (the avoidance node's gaze) only: the same commands' yaw rates, (stamp, rad/s).
+  std::vector<std::pair<double, double>> yaw_rates_at_vehicle;
 };
 
 class DroneControlPath {
@@ -77,7 +80,7 @@ class DroneControlPath {
 
   /// The sensors and the pilot, stamped with their measurement time (the sim's and the
   /// pilot's stamps), queued for delivery after their hop.
-  void image(const cv::Mat& grey, double stamp_s);
+  void image(const cv::Mat& grey, double stamp_s, int camera = 0);
   void odometry(const estimation::OdometrySample& s);
   void preferred(const geometry::Vec3& v_world_mps, double stamp_s);
 
@@ -88,16 +91,18 @@ class DroneControlPath {
   const drone::NodeParams& node_params() const { return nodes_; }
   const node::EstimatorNode& estimator() const { return estimator_; }
   const node::AvoidanceNode& avoidance() const { return avoidance_; }
-  const node::DetectorNode& detector() const { return detector_; }
+  const node::DetectorNode& detector(std::size_t camera = 0) const {
+    return camera == 0 ? detector_ : more_detectors_.at(camera - 1);
+  }
 
  private:
-  struct ImageIn { cv::Mat grey; double stamp_s; };
+  struct ImageIn { cv::Mat grey; double stamp_s; int camera; };
   struct FrameIn { vision::DetectionFrame frame; };
   struct StatesIn { estimation::Snapshot states; };
-  struct CommandAtVehicle { double stamp_s; geometry::Vec3 v; };
+  struct CommandAtVehicle { double stamp_s; geometry::Vec3 v; double yaw_rate_radps; };
   struct CommandAtEstimator { double stamp_s; geometry::Vec3 v; };
   struct OdometryAtEstimator { estimation::OdometrySample s; };
-  struct OdometryAtAvoidance { avoidance::VelocitySample s; };
+  struct OdometryAtAvoidance { avoidance::VelocitySample s; double yaw_rad; };
   struct PreferredIn { avoidance::VelocitySample s; };
   using Payload = std::variant<ImageIn, FrameIn, StatesIn, CommandAtVehicle, CommandAtEstimator, OdometryAtEstimator,
                                OdometryAtAvoidance, PreferredIn>;
@@ -115,6 +120,7 @@ class DroneControlPath {
   drone::NodeParams nodes_;
   Delivery delivery_;
   node::DetectorNode detector_;
+  std::vector<node::DetectorNode> more_detectors_;  // cameras 1, 2, ... of the rig
   node::EstimatorNode estimator_;
   node::AvoidanceNode avoidance_;
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> queue_;

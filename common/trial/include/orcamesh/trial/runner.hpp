@@ -54,6 +54,11 @@ struct TrialStats {
   std::uint64_t physics_steps = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;             ///< steady_clock, for reporting only
+  /// Thread CPU time (s) in the drones' control paths (every rig camera's detector, the
+  /// estimator and the avoidance nodes: what a drone runs on board), and in rendering the
+  /// cameras (the simulator's). For reporting only (tools/sensing_cpu).
+  double onboard_cpu_s = 0.0;
+  double render_cpu_s = 0.0;
 };
 
 struct TrialResult {
