@@ -122,14 +122,17 @@ mkdir -p "$ca/issued"
 declare -A pub sub
 for d in "${drone_list[@]}"; do
   pub[$d.detector]="rt/$d/detections,rt/$d/mesh/stats"
-  sub[$d.detector]="rt/$d/camera/image,rt/$d/camera/camera_info"
+  # camera/image is camera 0 of the drone's rig (the forward camera); camera/<name>/image each
+  # further rig camera (world/rig.hpp).
+  sub[$d.detector]="rt/$d/camera/image,rt/$d/camera/camera_info,rt/$d/camera/*/image,rt/$d/camera/*/camera_info"
   pub[$d.estimator]="rt/$d/relative_states,rt/$d/mesh/stats"
   sub[$d.estimator]="rt/$d/detections,rt/$d/odometry,rt/$d/cmd_velocity,rt/$d/camera/camera_info"
   pub[$d.avoidance]="rt/$d/cmd_velocity,rt/$d/avoidance/status,rt/$d/mesh/stats"
   sub[$d.avoidance]="rt/$d/relative_states,rt/$d/odometry,rt/$d/preferred_velocity"
   pub[$d.pilot]="rt/$d/preferred_velocity"
   sub[$d.pilot]="rt/world/mocap"
-  pub[world.sim]+="rt/$d/camera/image,rt/$d/camera/camera_info,rt/$d/odometry,"
+  pub[world.sim]+="rt/$d/camera/image,rt/$d/camera/camera_info,rt/$d/camera/*/image,rt/$d/camera/*/camera_info,"
+  pub[world.sim]+="rt/$d/odometry,"
   sub[world.sim]+="rt/$d/cmd_velocity,rt/$d/preferred_velocity,"
 done
 pub[world.sim]+="rt/world/mocap,rt/world/mesh/stats"

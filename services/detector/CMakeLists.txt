@@ -32,3 +32,7 @@ endif()
 # The service against a peer that plays its camera, hostile images and stamps included.
 orcamesh_service_dds_test(detector_dds_test SOURCE test/detector_dds_test.cpp SERVICE orcamesh_detector
   SCENARIO ${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml)
+
+# With a camera rig: a node per camera, each camera's own topic, frames naming their camera.
+orcamesh_service_dds_test(detector_rig_dds_test SOURCE test/detector_rig_dds_test.cpp SERVICE orcamesh_detector
+  SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/test/rig.yaml)

@@ -2,11 +2,13 @@
 // node::DetectorNode (which images to detect, when to forget tracked tags), run
 // (src/detector_loop.hpp: the source, the endpoints and the worker), report.
 //
-//   reads  rt/<drone>/camera/image and camera_info, or a camera device / video file (--source)
+//   reads  rt/<drone>/camera/image and camera_info (and camera/<name>/image, camera_info of every
+//          further camera of the scenario's rig), or a camera device / video file (--source)
 //   writes rt/<drone>/detections, one per detected image; each detection names its tag's drone
 // Final line: node::CountersLine (counters.hpp).
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -44,17 +46,21 @@ int main(int argc, char** argv) {
     const orcamesh::drone::DroneSetup setup = setup_options.load(cfg.drone);
     const auto params = orcamesh::drone::make_node_params(setup.params, setup.pipeline.states_on,
                                                           setup.scenario.camera.rate_hz);
-    node::DetectorNode det(params.detector);
+    std::vector<node::DetectorNode> dets;  // one per camera of the drone's rig
+    for (const node::DetectorNodeParams& p : params.detectors()) dets.emplace_back(p);
+    const std::vector<orcamesh::world::RigCamera> rig = orcamesh::world::rig_of(setup.scenario);
     const auto& camera = params.detector.core.camera;
     mesh::apply_rt_priority(rt_priority, "detector " + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "detector");
     orcamesh::detector_service::Source images = orcamesh::detector_service::open_source(source, camera);
-    spdlog::info("detector[{}]: up ({}), source {}, {}, decimate {}, full-frame period {}, camera {}x{} fx={:.3f} px",
+    spdlog::info("detector[{}]: up ({}), source {}, {}, decimate {}, full-frame period {}, camera {}x{} fx={:.3f} px, "
+                 "{} camera(s) in the rig",
                  cfg.drone, setup.source, source, params.detector.core.family, params.detector.core.decimate,
-                 params.detector.core.full_frame_period, camera.width_px, camera.height_px, camera.fx_px);
-    const auto loop = orcamesh::detector_service::run_detector(det, images, participant, cfg.drone, duration_s, stop);
+                 params.detector.core.full_frame_period, camera.width_px, camera.height_px, camera.fx_px, rig.size());
+    const auto loop =
+        orcamesh::detector_service::run_detector(dets, rig, images, participant, cfg.drone, duration_s, stop);
     node::CountersLine line{"detector", cfg.drone, {}};
-    node::add_fields(line, det.counters());
+    node::add_fields(line, orcamesh::detector_service::total_counters(dets));
     loop.add_to(line);
     std::printf("%s\n", node::format_counters_line(line).c_str());
     return 0;

@@ -112,6 +112,7 @@ std::string check_detections(const orcamesh_msgs_msg_dds__Detections_& m, const 
   if (auto h = check_header(m.header); !h.empty()) return h;
   if (auto d = check_own_drone(m.drone, ns); !d.empty()) return d;
   if (m.image_width_px != e.image_width_px || m.image_height_px != e.image_height_px) return "image size differs from the camera";
+  if (m.camera != 0) return "camera " + std::to_string(m.camera) + " (the flight's drones carry the forward camera alone)";
   for (std::uint32_t i = 0; i < m.detections._length; ++i) {
     const auto& t = m.detections._buffer[i];
     if (t.tag_id < 0) return "tag_id < 0";

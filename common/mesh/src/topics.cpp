@@ -45,6 +45,14 @@ std::string name(std::string_view ns, std::string_view topic) {
   return out;
 }
 
+std::string rig_camera_image(std::size_t c, std::string_view name) {
+  return c == 0 ? std::string(camera_image) : "camera/" + std::string(name) + "/image";
+}
+
+std::string rig_camera_info(std::size_t c, std::string_view name) {
+  return c == 0 ? std::string(camera_info) : "camera/" + std::string(name) + "/camera_info";
+}
+
 bool split(std::string_view dds_topic, std::string& ns, std::string& topic) {
   if (dds_topic.substr(0, 3) != "rt/") return false;
   std::string_view rest = dds_topic.substr(3);

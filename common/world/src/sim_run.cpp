@@ -1,11 +1,15 @@
 #include "orcamesh/world/sim_run.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cstdio>
 
 namespace orcamesh::world {
 
-OutboxLayout::OutboxLayout(std::size_t drones) : n_(drones) {}
+OutboxLayout::OutboxLayout(std::size_t drones, std::size_t cameras_per_drone)
+    : n_(drones), cameras_(cameras_per_drone) {
+  if (cameras_ == 0) throw std::invalid_argument("OutboxLayout: at least one camera per drone");
+}
 
 double SampleSeries::percentile_ms(double q) const {
   if (values_.empty()) return -1.0;

@@ -4,30 +4,50 @@
 
 #include <regex>
 #include <set>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
 namespace orcamesh::world {
 namespace {
 
-TEST(OutboxLayout, EverySensorOfEveryDroneHasItsOwnSlotsAndTheyCoverTheOutboxOnce) {
-  const OutboxLayout l(3);
+// Every slot of every sensor of `l`, each ring taken to its depth.
+std::multiset<std::size_t> every_slot(const OutboxLayout& l) {
   std::multiset<std::size_t> used;
   auto take_all = [&](SlotRing r, std::size_t depth) {
     for (std::size_t k = 0; k < depth; ++k) used.insert(r.take());
   };
-  for (std::size_t i = 0; i < 3; ++i) {
-    take_all(l.image_ring(i), OutboxLayout::kImageDepth);
-    take_all(l.odometry_ring(i), OutboxLayout::kOdometryDepth);
-    used.insert(l.camera_info_slot(i));
+  for (std::size_t k = 0; k < l.camera_streams(); ++k) {
+    take_all(l.image_ring(k), OutboxLayout::kImageDepth);
+    used.insert(l.camera_info_slot(k));
   }
+  for (std::size_t i = 0; i < l.drones(); ++i) take_all(l.odometry_ring(i), OutboxLayout::kOdometryDepth);
   take_all(l.mocap_ring(), OutboxLayout::kMocapDepth);
+  return used;
+}
+
+void expect_each_slot_once(const OutboxLayout& l) {
+  const std::multiset<std::size_t> used = every_slot(l);
   ASSERT_EQ(used.size(), l.size());
   for (std::size_t s = 0; s < l.size(); ++s) EXPECT_EQ(used.count(s), 1u) << "slot " << s;
+}
+
+TEST(OutboxLayout, EverySensorOfEveryDroneHasItsOwnSlotsAndTheyCoverTheOutboxOnce) {
+  const OutboxLayout l(3);
+  expect_each_slot_once(l);
   EXPECT_EQ(l.images_end(), 9u);
   EXPECT_EQ(l.odometry_end(), 27u);
   EXPECT_EQ(l.mocap_end(), 59u);
   EXPECT_EQ(l.odometry_ring(1).first(), 15u);
+}
+
+TEST(OutboxLayout, WithARigEveryCameraStreamHasItsOwnImageSlotsAndCameraInfoSlot) {
+  const OutboxLayout l(2, 3);  // two drones, three cameras each: streams k = drone * 3 + camera
+  EXPECT_EQ(l.camera_streams(), 6u);
+  expect_each_slot_once(l);
+  EXPECT_EQ(l.images_end(), 18u);
+  EXPECT_EQ(l.camera_info_slot(5), l.mocap_end() + 5);
+  EXPECT_THROW(OutboxLayout(2, 0), std::invalid_argument);
 }
 
 TEST(SampleSeries, PercentileIsTheSampleAtRankFloorQTimesNMinusOneInMsAndMinusOneWhenEmpty) {

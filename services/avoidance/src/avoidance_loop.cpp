@@ -53,7 +53,8 @@ LoopCounters run_avoidance(node::AvoidanceNode& avoid, mesh::Participant& partic
     d.stamp_s = out->stamp_s;  // stamped with its data's measurement time
     if (d.mode != mode) spdlog::info("avoidance[{}]: mode {} -> {}", drone, to_string(mode), to_string(d.mode));
     mode = d.mode;
-    (cmd_w.write(wire::encode_velocity({d.stamp_s, d.cmd_velocity_mps})) ? c.commands_written : c.write_failures) += 1;
+    const auto cmd = wire::encode_velocity({d.stamp_s, d.cmd_velocity_mps}, out->yaw_rate_radps);
+    (cmd_w.write(cmd) ? c.commands_written : c.write_failures) += 1;
     (status_w.write(wire::encode_status(d, drone)) ? c.status_written : c.write_failures) += 1;
   };
   while (!stop.requested()) {
@@ -63,7 +64,12 @@ LoopCounters run_avoidance(node::AvoidanceNode& avoid, mesh::Participant& partic
     const double t = mesh::wall_now_s();
     if (in) {
       if (const auto* o = std::get_if<nav_msgs::msg::Odometry>(&*in)) {
-        if (auto v = wire::decode_own_velocity(*o)) avoid.on_odometry(*v, t); else ++c.refused_decode;
+        // The heading too: the gaze (active yaw) turns from it; the velocity as decode_own_velocity's.
+        if (auto v = wire::decode_odometry(*o)) {
+          avoid.on_odometry({v->stamp_s, v->v_world_mps}, t, geometry::yaw_of(v->q_world_body));
+        } else {
+          ++c.refused_decode;
+        }
       } else if (const auto* p = std::get_if<Preferred>(&*in)) {
         if (auto v = wire::decode_velocity(p->m)) avoid.on_preferred(*v, t); else ++c.refused_decode;
       } else if (const auto* r = std::get_if<orcamesh_msgs::msg::RelativeStates>(&*in)) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
@@ -35,36 +36,80 @@ void LoopCounters::add_to(node::CountersLine& line) const {
   line.add("median_detect_ms", sorted.empty() ? -1.0 : sorted[sorted.size() / 2]);
 }
 
-LoopCounters run_detector(node::DetectorNode& det, Source& source, mesh::Participant& participant,
-                          const std::string& drone, double duration_s, const mesh::ShutdownSignal& stop) {
-  const node::DetectorNodeParams& params = det.params();
-  const vision::CameraModel& camera = params.core.camera;
-  auto writer = participant.make_writer<orcamesh_msgs::msg::DetectionsPubSubType>(mesh::topics::detections,
-                                                                                 mesh::QosKind::control);
+node::DetectorNodeCounters total_counters(const std::vector<node::DetectorNode>& dets) {
+  node::DetectorNodeCounters sum;
+  for (const node::DetectorNode& d : dets) sum += d.counters();
+  return sum;
+}
+
+namespace {
+
+// One camera of the rig on the mesh: its latest-only slots and readers.
+struct CameraInput {
   mesh::Latest<sensor_msgs::msg::Image> image_slot;
   mesh::Latest<sensor_msgs::msg::CameraInfo> info_slot;
   mesh::Reader<sensor_msgs::msg::ImagePubSubType> image_r;
   mesh::Reader<sensor_msgs::msg::CameraInfoPubSubType> info_r;
+};
+
+// Opens camera c's readers; every image also wakes the worker (`wake`).
+void open_camera(CameraInput& in, std::size_t c, const world::RigCamera& camera, const node::DetectorNodeParams& params,
+                 mesh::Participant& participant, mesh::Latest<std::size_t>& wake) {
+  mesh::ReaderHandlers<sensor_msgs::msg::Image> hi;
+  hi.on_sample = [&in, &wake, c](const sensor_msgs::msg::Image& m, const mesh::SampleMeta&) {
+    in.image_slot.put(m);
+    wake.put(c);
+  };
+  // The node's stamp bounds, at reception too: an image stamped ahead or too old never
+  // displaces a genuine one from the latest-only slot (the node judges again at the take).
+  hi.validate = mesh::stamp_guard<sensor_msgs::msg::Image>(params.timing.max_stamp_ahead_s, params.max_image_age_s);
+  in.image_r = participant.make_reader<sensor_msgs::msg::ImagePubSubType>(
+      mesh::topics::rig_camera_image(c, camera.name), mesh::QosKind::sensor, std::move(hi));
+  mesh::ReaderHandlers<sensor_msgs::msg::CameraInfo> hc;
+  hc.on_sample = [&in](const sensor_msgs::msg::CameraInfo& m, const mesh::SampleMeta&) { in.info_slot.put(m); };
+  // Latched (a late joiner gets an old one): only stamps ahead are refused.
+  hc.validate = mesh::stamp_guard<sensor_msgs::msg::CameraInfo>(params.timing.max_stamp_ahead_s);
+  in.info_r = participant.make_reader<sensor_msgs::msg::CameraInfoPubSubType>(
+      mesh::topics::rig_camera_info(c, camera.name), mesh::QosKind::status, std::move(hc));
+}
+
+void check_camera_info(node::DetectorNode& det, CameraInput& in, const std::string& drone, const std::string& camera) {
+  auto info = in.info_slot.try_take();
+  if (!info) return;
+  const auto cam = wire::decode_camera_info(*info);
+  if (det.on_camera_info(cam ? std::optional<vision::CameraModel>(*cam) : std::nullopt) ==
+      node::CameraInfoCheck::kNewMismatch) {
+    spdlog::warn("detector[{}]: camera {} camera_info {}x{} fx={} fy={} cx={} cy={} px{} differs from the scenario's "
+                 "camera; keeping the scenario's (fix the scenario's camera: / rig: section)", drone, camera,
+                 info->width(), info->height(), info->k()[0], info->k()[4], info->k()[2], info->k()[5],
+                 cam ? "" : " (invalid)");
+  }
+}
+
+}  // namespace
+
+LoopCounters run_detector(std::vector<node::DetectorNode>& dets, const std::vector<world::RigCamera>& rig,
+                          Source& source, mesh::Participant& participant, const std::string& drone,
+                          double duration_s, const mesh::ShutdownSignal& stop) {
+  if (dets.empty() || dets.size() != rig.size()) {
+    throw std::invalid_argument("run_detector: one detector node per rig camera");
+  }
+  auto writer = participant.make_writer<orcamesh_msgs::msg::DetectionsPubSubType>(mesh::topics::detections,
+                                                                                 mesh::QosKind::control);
+  mesh::Latest<std::size_t> wake;
+  std::vector<std::unique_ptr<CameraInput>> inputs;
   if (!source.video) {
-    mesh::ReaderHandlers<sensor_msgs::msg::Image> hi;
-    hi.on_sample = [&](const sensor_msgs::msg::Image& m, const mesh::SampleMeta&) { image_slot.put(m); };
-    // The node's stamp bounds, at reception too: an image stamped ahead or too old never
-    // displaces a genuine one from the latest-only slot (the node judges again at the take).
-    hi.validate = mesh::stamp_guard<sensor_msgs::msg::Image>(params.timing.max_stamp_ahead_s, params.max_image_age_s);
-    image_r = participant.make_reader<sensor_msgs::msg::ImagePubSubType>(mesh::topics::camera_image,
-                                                                         mesh::QosKind::sensor, std::move(hi));
-    mesh::ReaderHandlers<sensor_msgs::msg::CameraInfo> hc;
-    hc.on_sample = [&](const sensor_msgs::msg::CameraInfo& m, const mesh::SampleMeta&) { info_slot.put(m); };
-    // Latched (a late joiner gets an old one): only stamps ahead are refused.
-    hc.validate = mesh::stamp_guard<sensor_msgs::msg::CameraInfo>(params.timing.max_stamp_ahead_s);
-    info_r = participant.make_reader<sensor_msgs::msg::CameraInfoPubSubType>(mesh::topics::camera_info,
-                                                                             mesh::QosKind::status, std::move(hc));
+    for (std::size_t c = 0; c < rig.size(); ++c) {
+      inputs.push_back(std::make_unique<CameraInput>());
+      open_camera(*inputs.back(), c, rig[c], dets[c].params(), participant, wake);
+    }
   }
 
-  const wire::DetectionSource src{drone, params.core.family, camera.width_px, camera.height_px};
   LoopCounters c;
   cv::Mat storage;
-  auto detect = [&](const cv::Mat& grey, double stamp_s) {
+  auto detect = [&](node::DetectorNode& det, const cv::Mat& grey, double stamp_s) {
+    const vision::CameraModel& camera = det.params().core.camera;
+    const wire::DetectionSource src{drone, det.params().core.family, camera.width_px, camera.height_px};
     const auto t0 = std::chrono::steady_clock::now();
     const std::optional<vision::DetectionFrame> f = det.on_image(grey, stamp_s, mesh::wall_now_s());
     if (!f) return;
@@ -89,31 +134,29 @@ LoopCounters run_detector(node::DetectorNode& det, Source& source, mesh::Partici
         const double wait_s = frame.stamp_s - mesh::wall_now_s();
         if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait_s, 1.0)));
       }
-      detect(frame.image, frame.stamp_s);
+      detect(dets[0], frame.image, frame.stamp_s);
       continue;
     }
-    if (auto info = info_slot.try_take()) {
-      const auto cam = wire::decode_camera_info(*info);
-      if (det.on_camera_info(cam ? std::optional<vision::CameraModel>(*cam) : std::nullopt) ==
-          node::CameraInfoCheck::kNewMismatch) {
-        spdlog::warn("detector[{}]: camera_info {}x{} fx={} fy={} cx={} cy={} px{} differs from the scenario's camera; "
-                     "keeping the scenario's (fix the scenario's camera: section)", drone, info->width(),
-                     info->height(), info->k()[0], info->k()[4], info->k()[2], info->k()[5], cam ? "" : " (invalid)");
+    for (std::size_t k = 0; k < inputs.size(); ++k) check_camera_info(dets[k], *inputs[k], drone, rig[k].name);
+    if (!wake.wait_take(std::chrono::milliseconds(100))) continue;
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      std::optional<sensor_msgs::msg::Image> img = inputs[k]->image_slot.try_take();
+      if (!img) continue;
+      const auto grey = wire::decode_grey(*img, storage);
+      const auto stamp = wire::decode_stamp(img->header().stamp());
+      if (!grey || !stamp) {
+        ++c.refused_decode;
+        continue;
       }
+      detect(dets[k], *grey, *stamp);
     }
-    std::optional<sensor_msgs::msg::Image> img = image_slot.wait_take(std::chrono::milliseconds(100));
-    if (!img) continue;
-    const auto grey = wire::decode_grey(*img, storage);
-    const auto stamp = wire::decode_stamp(img->header().stamp());
-    if (!grey || !stamp) {
-      ++c.refused_decode;
-      continue;
-    }
-    detect(*grey, *stamp);
   }
-  image_slot.close();
-  info_slot.close();
-  c.images_overwritten = image_slot.overwritten();
+  wake.close();
+  for (auto& in : inputs) {
+    in->image_slot.close();
+    in->info_slot.close();
+    c.images_overwritten += in->image_slot.overwritten();
+  }
   c.rejected_samples = mesh::rejected_samples(participant.stats());
   return c;
 }

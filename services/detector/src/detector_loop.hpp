@@ -3,10 +3,13 @@
 //
 //   reads  rt/<drone>/camera/image        sensor_msgs/Image        sensor QoS (latest only)
 //          rt/<drone>/camera/camera_info  sensor_msgs/CameraInfo   status QoS (checked, never applied)
+//          and for every further camera of the drone's rig (world/rig.hpp) the same pair on
+//          rt/<drone>/camera/<name>/image and .../camera_info, each detected by its own node
 //     or   a camera device / video file through OpenCV VideoCapture (--source)
 //   writes rt/<drone>/detections          orcamesh_msgs/Detections control QoS, one per detected
 //                                         image, also when no tag was seen; each detection names
-//                                         the drone its tag belongs to
+//                                         the drone its tag belongs to, each frame the rig
+//                                         camera that took it
 // The callback keeps only the newest image (a frame that arrives while one is detected replaces
 // the unread one: counted as images_overwritten); the worker decodes (wire::decode_grey) and
 // hands it to the node. Images the validator refuses (layout, sizes beyond 4096 px or 64 MiB)
@@ -24,6 +27,7 @@
 #include "orcamesh/node/counters.hpp"
 #include "orcamesh/node/detector_node.hpp"
 #include "orcamesh/vision/frame_source.hpp"
+#include "orcamesh/world/rig.hpp"
 
 namespace orcamesh::detector_service {
 
@@ -47,9 +51,15 @@ struct LoopCounters {
   void add_to(node::CountersLine& line) const;
 };
 
-/// Runs `det` on `source` until `stop`, the end of a video or `duration_s` (> 0), writing
-/// detections on `participant` (the drone's namespace); returns the counters.
-LoopCounters run_detector(node::DetectorNode& det, Source& source, mesh::Participant& participant,
-                          const std::string& drone, double duration_s, const mesh::ShutdownSignal& stop);
+/// Runs `dets` (one node per camera of `rig`, camera c's at index c) until `stop`, the end of a
+/// video or `duration_s` (> 0), writing detections on `participant` (the drone's namespace);
+/// returns the counters. A video source (--source) feeds camera 0 alone. The newest image of
+/// each camera is detected in camera order whenever any camera's image arrives.
+LoopCounters run_detector(std::vector<node::DetectorNode>& dets, const std::vector<world::RigCamera>& rig,
+                          Source& source, mesh::Participant& participant, const std::string& drone,
+                          double duration_s, const mesh::ShutdownSignal& stop);
+
+/// The counts of every camera's node together (the counters line's node fields).
+node::DetectorNodeCounters total_counters(const std::vector<node::DetectorNode>& dets);
 
 }  // namespace orcamesh::detector_service

@@ -43,6 +43,7 @@ double steady_s() { return std::chrono::duration<double>(clock::now().time_since
 struct Command {
   double stamp_s = 0.0;  // world time
   world::Vec3 v{0.0, 0.0, 0.0};
+  double yaw_rate_radps = 0.0;  // twist.angular.z (the avoidance's active yaw; 0 without it)
 };
 
 // A sample for the sensor thread: its stamp (the write order) and the write itself.
@@ -55,7 +56,7 @@ struct Outgoing {
 
 struct MeshWorld::Impl {
   Impl(world::World& world_, MeshWorldOptions opt)
-      : w(world_), options(opt), layout(world_.size()), outbox(layout.size()) {}
+      : w(world_), options(opt), layout(world_.size(), world_.rig().size()), outbox(layout.size()) {}
 
   world::World& w;
   MeshWorldOptions options;
@@ -81,13 +82,14 @@ struct MeshWorld::Impl {
   std::vector<world::SlotRing> image_ring, odom_ring;
   world::SlotRing mocap_ring;
   mesh::LatestPerSlot<Outgoing> outbox;
-  std::vector<std::uint64_t> frames_taken;  // physics thread: frame index per camera
+  std::vector<std::uint64_t> frames_taken;  // physics thread: frame index per camera stream
   std::uint64_t info_every = 1;             // camera_info once per this many frames (1 s)
   std::thread sensor_thread;
   world::SimReport report;
 
   void sensor_loop();
-  void send_frame(std::size_t i, double stamp_s, cv::Mat image);
+  // Camera stream k = drone * rig size + camera (the writers, messages, rings and counts below).
+  void send_frame(std::size_t k, double stamp_s, cv::Mat image);
   void apply_commands();
   void send_samples(const world::StepReport& r);
   void join_sensor() {
@@ -102,15 +104,21 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
   Impl& m = *impl_;
   const world::Scenario& sc = w.scenario();
   const std::size_t n = w.size();
-  m.images.resize(n);
+  const std::vector<world::RigCamera>& rig = w.rig();
+  m.images.resize(n * rig.size());
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& d = w.name(i);
-    m.image_writers.push_back(participant.make_writer<ImageT>(mesh::topics::camera_image, mesh::QosKind::sensor, {}, {}, d));
-    m.info_writers.push_back(participant.make_writer<InfoT>(mesh::topics::camera_info, mesh::QosKind::status, {}, {}, d));
+    for (std::size_t c = 0; c < rig.size(); ++c) {
+      const std::string image_topic = mesh::topics::rig_camera_image(c, rig[c].name);
+      const std::string info_topic = mesh::topics::rig_camera_info(c, rig[c].name);
+      m.image_writers.push_back(participant.make_writer<ImageT>(image_topic, mesh::QosKind::sensor, {}, {}, d));
+      m.info_writers.push_back(participant.make_writer<InfoT>(info_topic, mesh::QosKind::status, {}, {}, d));
+      m.infos.push_back(wire::encode_camera_info(w.camera_intrinsics(c), 0.0, d));  // stamped per write
+      m.image_ring.push_back(m.layout.image_ring(i * rig.size() + c));
+    }
     m.odom_writers.push_back(participant.make_writer<OdomT>(mesh::topics::odometry, mesh::QosKind::sensor, {}, {}, d));
     m.commands.push_back(std::make_unique<mesh::Latest<Command>>());
     m.hover_now.push_back(std::make_unique<std::atomic<bool>>(false));
-    m.infos.push_back(wire::encode_camera_info(w.camera_intrinsics(), 0.0, d));  // stamped per write
     mesh::ReaderHandlers<geometry_msgs::msg::TwistStamped> h;
     mesh::Latest<Command>* slot = m.commands.back().get();
     std::atomic<bool>* hover = m.hover_now.back().get();
@@ -119,6 +127,7 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
       Command c;
       c.stamp_s = mesh::to_seconds(t.header().stamp()) - epoch_s->load();
       c.v = world::Vec3(t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z());
+      c.yaw_rate_radps = t.twist().angular().z();
       slot->put(c);
     };
     h.events.on_deadline_missed = [hover](const mesh::DeadlineMissed&) { hover->store(true); };
@@ -135,12 +144,11 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
         sc.drones[i].cooperative ? mesh::topics::cmd_velocity : mesh::topics::preferred_velocity;
     m.cmd_readers.push_back(participant.make_reader<TwistT>(cmd_topic, mesh::QosKind::control, std::move(h), opt, d));
     m.body_names.push_back(d);
-    m.image_ring.push_back(m.layout.image_ring(i));
     m.odom_ring.push_back(m.layout.odometry_ring(i));
   }
   m.mocap_writer = participant.make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
   m.mocap_ring = m.layout.mocap_ring();
-  m.frames_taken.assign(n, 0);
+  m.frames_taken.assign(n * rig.size(), 0);
   m.info_every = static_cast<std::uint64_t>(std::max(1.0, std::round(sc.camera.rate_hz)));
 }
 
@@ -170,16 +178,17 @@ void MeshWorld::Impl::sensor_loop() {
   }
 }
 
-void MeshWorld::Impl::send_frame(std::size_t i, double stamp_s, cv::Mat image) {
-  outbox.put(image_ring[i].take(), {stamp_s, [this, i, stamp_s, image] {
-               wire::encode_image(image, stamp_s, w.name(i), images[i]);  // reuses the message's buffer
-               image_writers[i].write(images[i]);
+void MeshWorld::Impl::send_frame(std::size_t k, double stamp_s, cv::Mat image) {
+  const std::size_t i = k / w.rig().size();
+  outbox.put(image_ring[k].take(), {stamp_s, [this, i, k, stamp_s, image] {
+               wire::encode_image(image, stamp_s, w.name(i), images[k]);  // reuses the message's buffer
+               image_writers[k].write(images[k]);
              }});
-  if (frames_taken[i]++ % info_every == 0) {  // by frame index: on the 1 s grid
+  if (frames_taken[k]++ % info_every == 0) {  // by frame index: on the 1 s grid
     // The same stamp sorts it right after its image.
-    outbox.put(layout.camera_info_slot(i), {stamp_s, [this, i, stamp_s] {
-                 infos[i].header().stamp(mesh::from_seconds(stamp_s));
-                 info_writers[i].write(infos[i]);
+    outbox.put(layout.camera_info_slot(k), {stamp_s, [this, k, stamp_s] {
+                 infos[k].header().stamp(mesh::from_seconds(stamp_s));
+                 info_writers[k].write(infos[k]);
                }});
   }
 }
@@ -193,9 +202,12 @@ void MeshWorld::Impl::apply_commands() {
       // detection's), so age = image capture -> actuation, in world time, no observer involved.
       if (sc.drones[i].cooperative) report.command_age_s.add(w.time() - c->stamp_s);
       w.set_command(i, c->stamp_s, c->v);  // a refused one is counted by the world
+      // A zero yaw rate holds the yaw exactly as no command does (world::YawLoop).
+      if (sc.drones[i].cooperative) w.set_yaw_rate_command(i, c->stamp_s, c->yaw_rate_radps);
     }
     if (hover_now[i]->exchange(false)) {
       w.set_command(i, w.time(), world::Vec3::Zero());
+      w.set_yaw_rate_command(i, w.time(), 0.0);
       ++report.deadline_hovers;
     }
   }
@@ -225,11 +237,12 @@ void MeshWorld::Impl::send_samples(const world::StepReport& r) {
     // physics itself runs behind, before any rendering or DDS.
     report.frame_late_s.add(mesh::wall_now_s() - stamp);
     const auto tick0 = clock::now();
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      if (!w.camera_due(i)) continue;
+    const std::size_t cameras = w.rig().size();
+    for (std::size_t k = 0; k < w.size() * cameras; ++k) {
+      if (!w.camera_due(k / cameras, k % cameras)) continue;
       cv::Mat image;
-      w.render_camera(i, image);
-      send_frame(i, stamp, std::move(image));
+      w.render_camera(k / cameras, k % cameras, image);
+      send_frame(k, stamp, std::move(image));
     }
     report.camera_render_s.add(std::chrono::duration<double>(clock::now() - tick0).count());
   }

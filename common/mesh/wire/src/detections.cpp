@@ -44,6 +44,8 @@ orcamesh_msgs::msg::Detections encode_detections(const vision::DetectionFrame& f
   m.drone(source.observer);
   m.image_width_px(static_cast<std::uint32_t>(source.image_width_px));
   m.image_height_px(static_cast<std::uint32_t>(source.image_height_px));
+  require(frame.camera >= 0 && frame.camera <= kMaxRigCamera, "camera index outside [0, 7]");
+  m.camera(static_cast<std::uint32_t>(frame.camera));
   const std::vector<std::size_t> idx = kept(frame.detections);
   m.detections().reserve(idx.size());
   for (std::size_t i : idx) {
@@ -77,7 +79,9 @@ Decoded<DetectionsSample> decode_detections(const orcamesh_msgs::msg::Detections
     return D::refused(std::to_string(m.detections().size()) + " detections, more than " + std::to_string(kMaxDetections));
   }
   if (!image_size_ok(m.image_width_px(), m.image_height_px())) return D::refused("image size outside the camera image bound");
+  if (m.camera() > static_cast<std::uint32_t>(kMaxRigCamera)) return D::refused("camera index above 7");
   DetectionsSample out;
+  out.frame.camera = static_cast<int>(m.camera());
   out.source.observer = m.drone();
   out.source.image_width_px = static_cast<int>(m.image_width_px());
   out.source.image_height_px = static_cast<int>(m.image_height_px());

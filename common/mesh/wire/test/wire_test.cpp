@@ -386,6 +386,24 @@ TEST(WireTwist, PreferredAndCommandedVelocities_RoundTrip) {
   EXPECT_EQ(wire::decode_velocity(cm)->v_world_mps, c.v_world_mps);
 }
 
+TEST(WireTwist, TheYawRateRidesInAngularZ_WithZeroForAPlainVelocity) {
+  const auto plain = wire::encode_velocity({kStamp_s, Vec3(1, 0, 0)});
+  EXPECT_EQ(plain.twist().angular().z(), 0.0);
+  ASSERT_TRUE(wire::decode_yaw_rate(plain));
+  EXPECT_EQ(*wire::decode_yaw_rate(plain), 0.0);
+  auto m = wire::encode_velocity({kStamp_s, Vec3(1, 0, 0)}, -0.75);
+  EXPECT_EQ(mesh::check(m, kCtx), std::nullopt);
+  const auto r = wire::decode_yaw_rate(m);
+  ASSERT_TRUE(r) << r.reason();
+  EXPECT_EQ(*r, -0.75);
+  EXPECT_EQ(wire::decode_velocity(m)->v_world_mps, Vec3(1, 0, 0));  // the velocity reads as before
+  m.twist().angular().x(0.1);
+  EXPECT_FALSE(wire::decode_yaw_rate(m));
+  m.twist().angular().x(0.0);
+  m.twist().angular().z(kNaN);
+  EXPECT_FALSE(wire::decode_yaw_rate(m));
+}
+
 TEST(WireTwist, NonFiniteVelocity_RefusedByTheValidator_MalformedStampByTheDecoder) {
   auto m = wire::encode_velocity({kStamp_s, Vec3(1, 0, 0)});
   auto inf = m;
@@ -422,6 +440,7 @@ void expect_same(const vision::DetectionFrame& a, const vision::DetectionFrame& 
   EXPECT_EQ(a.pixels_searched, b.pixels_searched);
   EXPECT_EQ(a.dropped_low_margin, b.dropped_low_margin);
   EXPECT_EQ(a.dropped_unmapped, b.dropped_unmapped);
+  EXPECT_EQ(a.camera, b.camera);
   ASSERT_EQ(a.detections.size(), b.detections.size());
   for (std::size_t i = 0; i < a.detections.size(); ++i) {
     const auto& x = a.detections[i];
@@ -461,6 +480,22 @@ TEST(WireDetections, RoundTrip_EachDetectionCarriesItsDrone) {
   ASSERT_TRUE(e) << e.reason();
   expect_same(e->frame, empty);
   EXPECT_EQ(e->source.family, "");
+}
+
+TEST(WireDetections, TheRigCameraThatTookTheFrame_RoundTripsAndABadOneIsRefused) {
+  vision::DetectionFrame f;
+  f.stamp_s = kStamp_s;
+  f.camera = 2;
+  f.detections = {tag(2, "drone2", 300.5, 60.0)};
+  auto m = wire::encode_detections(f, kSource);
+  EXPECT_EQ(m.camera(), 2u);
+  const auto d = wire::decode_detections(m);
+  ASSERT_TRUE(d) << d.reason();
+  expect_same(d->frame, f);
+  m.camera(8);
+  EXPECT_FALSE(wire::decode_detections(m));
+  f.camera = -1;
+  EXPECT_THROW(wire::encode_detections(f, kSource), std::invalid_argument);
 }
 
 TEST(WireDetections, TagOfTheObserversOwnDrone_IsSentWithoutIdentity) {

@@ -2,6 +2,7 @@
 // Topic names. DDS topics follow ROS 2's convention: "rt/<namespace>/<topic>", so a ROS 2 tool
 // sees them as /<namespace>/<topic>.
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -18,6 +19,13 @@ inline constexpr std::string_view cmd_velocity = "cmd_velocity";              //
 inline constexpr std::string_view avoidance_status = "avoidance/status";      // orcamesh_msgs AvoidanceStatus, QosKind::status
 inline constexpr std::string_view mesh_stats = "mesh/stats";                  // orcamesh_msgs MeshStats, QosKind::status
 inline constexpr std::string_view mocap = "mocap";                            // orcamesh_msgs MocapFrame under "world", QosKind::control
+
+/// The image and camera-info topics of camera `c` (named `name`) of a drone's rig
+/// (world/rig.hpp): camera 0 keeps camera/image and camera/camera_info, the single camera's
+/// topics that ROS 2 clients and tools read; camera c >= 1 is camera/<name>/image and
+/// camera/<name>/camera_info.
+std::string rig_camera_image(std::size_t c, std::string_view name);
+std::string rig_camera_info(std::size_t c, std::string_view name);
 
 /// The namespace of world-level topics (motion capture): rt/world/mocap.
 inline constexpr std::string_view world = "world";

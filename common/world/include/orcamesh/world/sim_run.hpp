@@ -23,29 +23,33 @@
 
 namespace orcamesh::world {
 
-/// The outbox of the simulator's sensor thread for n drones. Each sensor has its own slots,
-/// used in turn (SlotRing), so its newest `depth` samples wait and an older one is dropped:
-///   images   [0, images_end)            kImageDepth per drone (100 ms at 30 Hz)
+/// The outbox of the simulator's sensor thread for n drones with c rig cameras each. Each
+/// sensor has its own slots, used in turn (SlotRing), so its newest `depth` samples wait and an
+/// older one is dropped. Cameras are streams k = drone * c + camera:
+///   images   [0, images_end)            kImageDepth per camera stream (100 ms at 30 Hz)
 ///   odometry [images_end, odometry_end) kOdometryDepth per drone (100 ms at 60 Hz)
 ///   mocap    [odometry_end, mocap_end)  kMocapDepth (320 ms at 100 Hz: the logger's truth)
-///   camera_info [mocap_end, size)       one per drone, so a dropped frame keeps its info
+///   camera_info [mocap_end, size)       one per camera stream, so a dropped frame keeps its info
 struct OutboxLayout {
   static constexpr std::size_t kImageDepth = 3, kOdometryDepth = 6, kMocapDepth = 32;
-  explicit OutboxLayout(std::size_t drones);
+  /// Throws std::invalid_argument for cameras_per_drone 0.
+  explicit OutboxLayout(std::size_t drones, std::size_t cameras_per_drone = 1);
 
   std::size_t drones() const { return n_; }
-  std::size_t images_end() const { return n_ * kImageDepth; }
+  std::size_t camera_streams() const { return n_ * cameras_; }
+  std::size_t images_end() const { return camera_streams() * kImageDepth; }
   std::size_t odometry_end() const { return images_end() + n_ * kOdometryDepth; }
   std::size_t mocap_end() const { return odometry_end() + kMocapDepth; }
-  std::size_t size() const { return mocap_end() + n_; }
-  /// Drone i's slots (i < drones()).
-  SlotRing image_ring(std::size_t i) const { return {i * kImageDepth, kImageDepth}; }
+  std::size_t size() const { return mocap_end() + camera_streams(); }
+  /// Camera stream k's image slots (k < camera_streams()); drone i's odometry slots (i < drones()).
+  SlotRing image_ring(std::size_t k) const { return {k * kImageDepth, kImageDepth}; }
   SlotRing odometry_ring(std::size_t i) const { return {images_end() + i * kOdometryDepth, kOdometryDepth}; }
   SlotRing mocap_ring() const { return {odometry_end(), kMocapDepth}; }
-  std::size_t camera_info_slot(std::size_t i) const { return mocap_end() + i; }
+  std::size_t camera_info_slot(std::size_t k) const { return mocap_end() + k; }
 
  private:
   std::size_t n_;
+  std::size_t cameras_;
 };
 
 /// Samples of one quantity for percentiles, at most `cap` of them (the first ones are kept).

@@ -5,9 +5,12 @@
 // step, world::OutboxLayout and world::SimReport (sim_run.hpp) hold the outbox and the result.
 //
 // Per drone <d>: writes rt/<d>/camera/image (sensor), rt/<d>/camera/camera_info (status,
-// latched: with the first frame and then once a second), rt/<d>/odometry (sensor); reads
-// rt/<d>/cmd_velocity (control, deadline => hover), or rt/<d>/preferred_velocity for a drone
-// with `cooperative: false`. Writes rt/world/mocap (control).
+// latched: with the first frame and then once a second) for camera 0 of the rig (the forward
+// camera by default) and rt/<d>/camera/<name>/image and .../camera_info for each further rig
+// camera (world/rig.hpp; mesh::topics::rig_camera_image), rt/<d>/odometry (sensor); reads
+// rt/<d>/cmd_velocity (control, deadline => hover; twist.angular.z is the yaw-rate command,
+// World::set_yaw_rate_command), or rt/<d>/preferred_velocity for a drone with
+// `cooperative: false`. Writes rt/world/mocap (control).
 //
 // Time: every published stamp is epoch + world time, where epoch is the wall clock when the
 // world starts to run (after every endpoint exists, so set-up time is not in the stamps); with

@@ -5,7 +5,8 @@
 //
 // On the wire per detection: tag_id, other_drone (vision::TagDetection::drone), family, centre
 // and corners (OpenCV pixels), decision margin, hamming, distance_m; per frame: the stamp
-// (DetectionFrame::stamp_s), the observer and the image size. Not on the wire, so default
+// (DetectionFrame::stamp_s), the observer, the image size and the rig camera that took it
+// (DetectionFrame::camera, [0, kMaxRigCamera]). Not on the wire, so default
 // after decode: TagDetection::tag_size_m and edge_px, DetectionFrame::search,
 // windows_searched, pixels_searched and the dropped_* counts; status is always kOk (only
 // processed frames are published).
@@ -17,6 +18,9 @@
 #include "orcamesh_msgs/msg/Detections.h"
 
 namespace orcamesh::wire {
+
+/// The largest rig camera index a Detections sample may name (a rig has at most 8 cameras).
+inline constexpr int kMaxRigCamera = 7;
 
 /// Who detected a frame, and in which image.
 struct DetectionSource {
