@@ -1,0 +1,17 @@
+# converge_3_rig.scenario.yaml: converge_3.yaml's 108 seeded trials (the same seeds, operator variation and
+# plain ORCA) with every drone carrying a forward camera and two side cameras (rig: front, left,
+# right). Compare converge_3.yaml (the paper's forward camera) and converge_3_active_yaw.yaml.
+# Run: orcamesh_experiments deploy/scenarios/experiments/converge_3_rig.yaml --out results
+experiment:
+  name: converge_3_rig
+  kind: head_on
+  scenario: converge_3_rig.scenario.yaml
+  trials: 108
+  first_seed: 1
+  start_offset_sigma_m: [0.1, 0.1, 0.05]
+  speed_sigma_mps: 0.05
+  stop_after_pass_s: 1.5
+scoring:
+  outcome: {min_measured_estimates: 3, u_active_mps: 0.05, min_cosine: 0.0,
+            min_dance_duration_s: 0.2, max_hold_s: 0.15, test: full_dot}
+  error_bins: {min_distance_m: 0.0, bin_width_m: 0.5, bin_count: 16}
