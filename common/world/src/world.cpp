@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <stdexcept>
+
+#include "delayed_commands.hpp"
 
 namespace orcamesh::world {
 
@@ -41,14 +42,11 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 struct World::Vehicle {
-  struct Command {
-    double stamp_s;
-    Vec3 v;
-  };
   Vec3 v_cmd{0.0, 0.0, 0.0};  // in effect
   double cmd_stamp_s = 0.0;
   bool has_cmd = false;
-  std::deque<Command> queued;  // taken, not yet in effect; in stamp order
+  detail::DelayedCommands<Vec3> velocity_cmds;   // taken, not yet in effect
+  detail::DelayedCommands<double> yaw_rate_cmds;  // taken, not yet handed to the yaw-rate loop
   double roll_set = 0.0;
   double pitch_set = 0.0;
   // On-board estimate errors.
@@ -158,17 +156,29 @@ World& World::operator=(World&&) noexcept = default;
 const CameraIntrinsics& World::camera_intrinsics(std::size_t c) const { return renderers_.at(c)->intrinsics(); }
 const Renderer& World::renderer(std::size_t c) const { return *renderers_.at(c); }
 
-CommandOutcome World::set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps) {
-  CommandOutcome o = CommandOutcome::accepted;
-  if (i >= yaw_loops_.size()) {
-    o = CommandOutcome::rejected_bad_index;
-  } else if (stamp_s - time() > scenario_.dynamics.command_timeout_s) {
-    o = CommandOutcome::rejected_future_stamp;
-  } else if (!yaw_loops_[i].command(stamp_s, yaw_rate_radps)) {
-    o = CommandOutcome::rejected_non_finite;
+template <class Taken>
+CommandOutcome World::counted(const Taken& taken) {
+  if (taken.outcome != CommandOutcome::accepted) ++rejected_commands_;
+  if (taken.late) ++late_commands_;
+  return taken.outcome;
+}
+
+CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps) {
+  if (i >= vehicles_.size()) {
+    ++rejected_commands_;
+    return CommandOutcome::rejected_bad_index;
   }
-  if (o != CommandOutcome::accepted) ++rejected_commands_;
-  return o;
+  return counted(vehicles_[i].velocity_cmds.take(stamp_s, v_cmd_world_mps, v_cmd_world_mps.allFinite(), time(),
+                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz));
+}
+
+CommandOutcome World::set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps) {
+  if (i >= vehicles_.size()) {
+    ++rejected_commands_;
+    return CommandOutcome::rejected_bad_index;
+  }
+  return counted(vehicles_[i].yaw_rate_cmds.take(stamp_s, yaw_rate_radps, std::isfinite(yaw_rate_radps), time(),
+                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz));
 }
 
 void World::yaw_step(double h) {
@@ -181,44 +191,18 @@ void World::yaw_step(double h) {
   }
 }
 
-CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_cmd_world_mps) {
-  if (i >= vehicles_.size()) {
-    ++rejected_commands_;
-    return CommandOutcome::rejected_bad_index;
-  }
-  if (!std::isfinite(stamp_s) || !v_cmd_world_mps.allFinite()) {
-    ++rejected_commands_;
-    return CommandOutcome::rejected_non_finite;
-  }
-  // A command from the future beyond the watchdog's tolerance comes from another clock: it
-  // would otherwise never go stale.
-  if (stamp_s - time() > scenario_.dynamics.command_timeout_s) {
-    ++rejected_commands_;
-    return CommandOutcome::rejected_future_stamp;
-  }
-  Vehicle& v = vehicles_[i];
-  const double newest_s = !v.queued.empty() ? v.queued.back().stamp_s : v.cmd_stamp_s;
-  if ((v.has_cmd || !v.queued.empty()) && stamp_s < newest_s) {
-    ++rejected_commands_;
-    return CommandOutcome::rejected_out_of_order;
-  }
-  const double h = 1.0 / scenario_.physics_rate_hz;
-  if (stamp_s + scenario_.dynamics.actuation_delay_s < time() - 0.5 * h) ++late_commands_;
-  v.queued.push_back({stamp_s, v_cmd_world_mps});
-  return CommandOutcome::accepted;
-}
-
 void World::take_due_commands(double h) {
-  // Nearest step: stamps carry a wall-clock conversion's rounding in the mesh (about 1e-7 s),
-  // which must not move a command by a whole step.
-  const double t = time() + 0.5 * h;
-  for (Vehicle& v : vehicles_) {
-    while (!v.queued.empty() && v.queued.front().stamp_s + scenario_.dynamics.actuation_delay_s <= t) {
-      v.v_cmd = v.queued.front().v;
-      v.cmd_stamp_s = v.queued.front().stamp_s;
+  const double delay_s = scenario_.dynamics.actuation_delay_s;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    v.velocity_cmds.release_due(time(), delay_s, h, [&v](double stamp_s, const Vec3& cmd) {
+      v.v_cmd = cmd;
+      v.cmd_stamp_s = stamp_s;
       v.has_cmd = true;
-      v.queued.pop_front();
-    }
+    });
+    v.yaw_rate_cmds.release_due(time(), delay_s, h, [this, i](double stamp_s, double rate_radps) {
+      yaw_loops_[i].command(stamp_s, rate_radps);
+    });
   }
 }
 

@@ -1,7 +1,7 @@
-// The vehicle's fixed actuation delay: a command takes effect at the step nearest its stamp +
-// dynamics.actuation_delay_s whenever it arrives within that budget, so how long the delivery
-// took changes nothing; later ones take effect at once and are counted; older stamps are
-// refused.
+// The vehicle's fixed actuation delay: a command (velocity or yaw rate) takes effect at the
+// step nearest its stamp + dynamics.actuation_delay_s whenever it arrives within that budget,
+// so how long the delivery took changes nothing; later ones take effect at once and are
+// counted; older stamps are refused.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -20,50 +20,55 @@ Scenario one_quiet_drone(double actuation_delay_s) {
   return s;
 }
 
-// Flies 1 s: every 20 steps a command stamped now, handed to the world `arrival_steps` steps
-// later (the delivery's time); returns the final true position.
-Vec3 fly(double actuation_delay_s, const std::function<int(int)>& arrival_steps, World* out = nullptr) {
+// Flies 1 s: every 20 steps a velocity and a yaw-rate command stamped now, handed to the world
+// `arrival_steps` steps later (the delivery's time); returns the final true position and yaw.
+Eigen::Vector4d fly(double actuation_delay_s, const std::function<int(int)>& arrival_steps, World* out = nullptr) {
   World w(one_quiet_drone(actuation_delay_s));
   struct Pending {
     int due_step;
     double stamp_s;
     Vec3 v;
+    double yaw_rate_radps;
   };
   std::vector<Pending> in_flight;
   for (int k = 0; k < 600; ++k) {
     if (k % 20 == 0) {
       const double speed = 0.2 * static_cast<double>(k / 20 % 5);
-      in_flight.push_back({k + arrival_steps(k), w.time(), Vec3(speed, -0.5 * speed, 0.1)});
+      in_flight.push_back({k + arrival_steps(k), w.time(), Vec3(speed, -0.5 * speed, 0.1), 0.4 * static_cast<double>(k / 20 % 3 - 1)});
     }
     for (const Pending& p : in_flight) {
       if (p.due_step == k) {
         EXPECT_EQ(w.set_command(0, p.stamp_s, p.v), CommandOutcome::accepted);
+        EXPECT_EQ(w.set_yaw_rate_command(0, p.stamp_s, p.yaw_rate_radps), CommandOutcome::accepted);
       }
     }
     w.step(kH);
   }
-  const Vec3 p = w.truth()[0].p_world_m;
+  const DroneTruth s = w.truth()[0];
   if (out) *out = std::move(w);
-  return p;
+  return {s.p_world_m.x(), s.p_world_m.y(), s.p_world_m.z(), s.yaw_rad};
 }
 
 TEST(Actuation, DeliveryTimeWithinTheBudgetChangesNothing) {
   // 10 ms = 6 steps of budget; deliveries of 0 to 5 steps, varying command to command, fly
   // exactly the flight of instant delivery.
-  const Vec3 instant = fly(0.01, [](int) { return 0; });
-  const Vec3 jittered = fly(0.01, [](int k) { return (k * 7 / 20) % 6; });
+  // The same holds for the yaw rate.
+  const Eigen::Vector4d instant = fly(0.01, [](int) { return 0; });
+  const Eigen::Vector4d jittered = fly(0.01, [](int k) { return (k * 7 / 20) % 6; });
   EXPECT_EQ(instant, jittered);
   World w(one_quiet_drone(0.01));
   fly(0.01, [](int k) { return (k * 7 / 20) % 6; }, &w);
   EXPECT_EQ(w.late_commands(), 0u);
-  EXPECT_GT(instant.norm(), 0.05);  // it moved: the commands did something
+  EXPECT_GT(instant.head<3>().norm(), 0.05);  // it moved and turned: the commands did something
+  EXPECT_GT(std::abs(instant[3]), 0.01);
 }
 
 TEST(Actuation, WithoutABudgetTheDeliveryTimeShowsInTheFlight) {
   // The same deliveries with no actuation delay: each command acts when it arrives.
-  const Vec3 instant = fly(0.0, [](int) { return 0; });
-  const Vec3 jittered = fly(0.0, [](int k) { return (k * 7 / 20) % 6; });
-  EXPECT_NE(instant, jittered);
+  const Eigen::Vector4d instant = fly(0.0, [](int) { return 0; });
+  const Eigen::Vector4d jittered = fly(0.0, [](int k) { return (k * 7 / 20) % 6; });
+  EXPECT_NE(instant.head<3>(), jittered.head<3>());
+  EXPECT_NE(instant[3], jittered[3]);
 }
 
 TEST(Actuation, ACommandActsAtItsStampPlusTheDelayAndNotBefore) {
@@ -121,6 +126,36 @@ TEST(Actuation, AnOlderStampThanOneTakenIsRefusedAndTheSameStampTakesTheLastOne)
   // Also once it is in effect: an older stamp is refused.
   EXPECT_EQ(w.set_command(0, t - 0.05, Vec3(-1.0, 0.0, 0.0)), CommandOutcome::rejected_out_of_order);
   EXPECT_EQ(w.rejected_commands(), 2u);
+}
+
+TEST(Actuation, AYawRateCommandActsAtItsStampPlusTheDelayAndNotBeforeAsAVelocityCommandDoes) {
+  World w(one_quiet_drone(0.01));
+  w.step(0.1);
+  const double stamp = w.time();
+  ASSERT_EQ(w.set_yaw_rate_command(0, stamp, 0.5), CommandOutcome::accepted);
+  while (w.time() + 0.5 * kH < stamp + 0.01) {
+    w.step(kH);
+    EXPECT_EQ(w.truth()[0].yaw_rad, 0.0) << w.time() - stamp;
+    EXPECT_EQ(w.truth()[0].omega_body_radps.z(), 0.0) << w.time() - stamp;
+  }
+  w.step(kH);  // the step from stamp + 10 ms turns
+  EXPECT_GT(w.truth()[0].omega_body_radps.z(), 0.0);
+  EXPECT_EQ(w.late_commands(), 0u);
+}
+
+TEST(Actuation, AYawRateCommandLateOrOutOfOrderIsCountedLikeAVelocityCommand) {
+  World w(one_quiet_drone(0.01));
+  w.step(0.1);
+  const double stamp = w.time();
+  w.step(0.02);  // delivered 20 ms after its stamp: 10 ms late
+  ASSERT_EQ(w.set_yaw_rate_command(0, stamp, 0.5), CommandOutcome::accepted);
+  EXPECT_EQ(w.late_commands(), 1u);
+  EXPECT_EQ(w.set_yaw_rate_command(0, stamp - kH, -0.5), CommandOutcome::rejected_out_of_order);
+  EXPECT_EQ(w.rejected_commands(), 1u);
+  // The channels are judged apart: a velocity command of the older stamp is still the first.
+  EXPECT_EQ(w.set_command(0, stamp - kH, Vec3(0.1, 0.0, 0.0)), CommandOutcome::accepted);
+  w.step(kH);
+  EXPECT_GT(w.truth()[0].omega_body_radps.z(), 0.0);
 }
 
 }  // namespace

@@ -147,8 +147,10 @@ TEST(Yaw, TheYawFollowsARateCommandWithAFirstOrderLagAndStopsWhenItIsStale) {
     ASSERT_EQ(w.set_yaw_rate_command(0, w.time(), r), CommandOutcome::accepted);
     w.step(1.0 / 600.0);
   }
-  // Integral of r (1 - e^{-t/tau}) over 1 s; the discrete loop within a step's worth.
-  const double expected = r * (1.0 - tau * (1.0 - std::exp(-1.0 / tau)));
+  // Integral of r (1 - e^{-t/tau}) over the 1 s less the actuation delay (the first command
+  // acts at its stamp + actuation_delay_s); the discrete loop within a step's worth.
+  const double t = 1.0 - w.scenario().dynamics.actuation_delay_s;
+  const double expected = r * (t - tau * (1.0 - std::exp(-t / tau)));
   EXPECT_NEAR(w.truth()[0].yaw_rad, expected, r / 600.0 * 2.0);
   EXPECT_NEAR(w.truth()[0].omega_body_radps.z(), r, 1e-3);
   w.step(2.0);  // the last command goes stale after command_timeout_s: the turn stops

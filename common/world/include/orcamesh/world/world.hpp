@@ -16,7 +16,7 @@
 //   Yaw is held at its start value unless the drone is given yaw-rate commands
 //   (set_yaw_rate_command, the yaw-rate loop of yaw.hpp). The ground (z = 0) stops descent. Commands whose stamp is
 //   more than command_timeout_s from the world time, either way (or none yet), mean hover: v* = 0.
-//   Actuation: a command stamped t takes effect at the physics step nearest t +
+//   Actuation: a command (velocity or yaw rate) stamped t takes effect at the physics step nearest t +
 //   actuation_delay_s (a fixed link and latch latency), or at the next step when it arrives
 //   later (counted late). So the vehicle's response does not depend on how long the delivery
 //   took within that budget: the in-process runner and the mesh fly the same flight.
@@ -152,10 +152,13 @@ class World {
   /// Accepted commands that arrived after their actuation time (stamp + actuation_delay_s).
   std::uint64_t late_commands() const { return late_commands_; }
 
-  /// Yaw-rate command for drone i (rad/s, about world z), measured at stamp_s; the yaw-rate
-  /// loop (yaw.hpp) ages it against command_timeout_s like a velocity command. Non-finite
-  /// commands and commands stamped more than command_timeout_s in the future are counted
-  /// (rejected_commands) and dropped. Until the first one, drone i's yaw is held.
+  /// Yaw-rate command for drone i (rad/s, about world z), measured at stamp_s. Taken exactly
+  /// as a velocity command (set_command): it reaches the yaw-rate loop (yaw.hpp) at the step
+  /// nearest stamp_s + actuation_delay_s (late ones at the next step, counted in
+  /// late_commands), the loop ages it against command_timeout_s, and non-finite, future
+  /// (beyond command_timeout_s) and out-of-order commands are counted (rejected_commands) and
+  /// dropped. The two channels are judged apart: a yaw rate never refuses a velocity or back.
+  /// Until the first one takes effect, drone i's yaw is held.
   CommandOutcome set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps);
 
   /// The rig every drone carries (rig_of(scenario()); camera 0 first).
@@ -191,6 +194,8 @@ class World {
   struct Vehicle;
   void physics_step(double h);
   void take_due_commands(double h);
+  template <class Taken>
+  CommandOutcome counted(const Taken& taken);  // counts a refusal or a late arrival (world.cpp)
   void yaw_step(double h);
   void init_cameras();
   void init_renderers(const std::vector<int>& tag_ids);
