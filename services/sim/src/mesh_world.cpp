@@ -83,7 +83,7 @@ struct MeshWorld::Impl {
   world::SlotRing mocap_ring;
   mesh::LatestPerSlot<Outgoing> outbox;
   std::vector<std::uint64_t> frames_taken;  // physics thread: frame index per camera stream
-  std::uint64_t info_every = 1;             // camera_info once per this many frames (1 s)
+  std::vector<std::uint64_t> info_every;    // per rig camera: camera_info once per this many frames (1 s)
   std::thread sensor_thread;
   world::SimReport report;
 
@@ -149,7 +149,9 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
   m.mocap_writer = participant.make_writer<MocapT>(mesh::topics::mocap, mesh::QosKind::control, {}, {}, mesh::topics::world);
   m.mocap_ring = m.layout.mocap_ring();
   m.frames_taken.assign(n * rig.size(), 0);
-  m.info_every = static_cast<std::uint64_t>(std::max(1.0, std::round(sc.camera.rate_hz)));
+  for (const world::RigCamera& c : rig) {
+    m.info_every.push_back(static_cast<std::uint64_t>(std::max(1.0, std::round(c.rate_hz))));
+  }
 }
 
 MeshWorld::~MeshWorld() {
@@ -184,7 +186,7 @@ void MeshWorld::Impl::send_frame(std::size_t k, double stamp_s, cv::Mat image) {
                wire::encode_image(image, stamp_s, w.name(i), images[k]);  // reuses the message's buffer
                image_writers[k].write(images[k]);
              }});
-  if (frames_taken[k]++ % info_every == 0) {  // by frame index: on the 1 s grid
+  if (frames_taken[k]++ % info_every[k % w.rig().size()] == 0) {  // by frame index: on the 1 s grid
     // The same stamp sorts it right after its image.
     outbox.put(layout.camera_info_slot(k), {stamp_s, [this, k, stamp_s] {
                  infos[k].header().stamp(mesh::from_seconds(stamp_s));
