@@ -6,7 +6,8 @@
 # taken during the flight, the simulator's ground truth and the logger's database.
 #
 #   deploy/run-mesh.sh [BUILD_DIR] [SCENARIO]      default: build, head_on
-#   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...).
+#   SCENARIO is a file name in deploy/scenarios/ (head_on, crossing_4, ...), or the path of a
+#   scenario file elsewhere (it has a '/'; every process reads it where it is).
 # Logs: BUILD_DIR/run/<utc>/{world,droneN}/<service>.log (or $ORCAMESH_MESH_RUN/...); the
 # DDS domain is $ORCAMESH_DOMAIN (default 0). The flight is live in a browser at
 # http://127.0.0.1:8090/ (orcamesh_liveview; $ORCAMESH_LIVEVIEW_LISTEN sets HOST:PORT).
@@ -17,8 +18,15 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 scenario=${2:-head_on}
-scenario_file="$root/deploy/scenarios/${scenario%.yaml}.yaml"
-[ -f "$scenario_file" ] || { echo "run-mesh: no scenario $scenario_file" >&2; exit 2; }
+if [[ $scenario == */* ]]; then
+  [ -f "$scenario" ] || { echo "run-mesh: no scenario $scenario" >&2; exit 2; }
+  scenario_file=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+  scenario_env=$scenario_file  # local processes: no --map applies to it
+else
+  scenario_file="$root/deploy/scenarios/${scenario%.yaml}.yaml"
+  [ -f "$scenario_file" ] || { echo "run-mesh: no scenario $scenario_file" >&2; exit 2; }
+  scenario_env=/etc/orcamesh/scenarios/$(basename "$scenario_file")
+fi
 launch="$build/common/launcher/orcamesh_launch"
 run=${ORCAMESH_MESH_RUN:-$build/run/$(date -u +%Y%m%dT%H%M%SZ)}
 mkdir -p "$run/db"
@@ -29,7 +37,7 @@ source "$root/tests/lib/security.sh"
 orcamesh_security_for_run "${ORCAMESH_SECURITY_DIR:-$run/security}" $drones
 # shellcheck disable=SC2206
 common=($ORCAMESH_SECURITY_LAUNCH_ARGS --bin-dir "$build/services" --map "/etc/orcamesh=$root/deploy" --map "/var/lib/orcamesh=$run/db"
-        -e ORCAMESH_DISCOVERY=localhost -e "ORCAMESH_SCENARIO=/etc/orcamesh/scenarios/$(basename "$scenario_file")"
+        -e ORCAMESH_DISCOVERY=localhost -e "ORCAMESH_SCENARIO=$scenario_env"
         --duration 600)
 # The live view (world.yaml's liveview service) on loopback: $ORCAMESH_LIVEVIEW_LISTEN, default
 # 127.0.0.1:8090.

@@ -21,3 +21,11 @@ add_test(NAME pipeline.experiment_batch_through_mesh_scores_every_trial_no_colli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_mesh_test.sh ${CMAKE_BINARY_DIR} 2)
 set_tests_properties(pipeline.experiment_batch_through_mesh_scores_every_trial_no_collision_table_sums_beside_in_process
                      PROPERTIES LABELS "mesh;experiments" TIMEOUT 240 RUN_SERIAL TRUE)
+
+# A camera rig through the mesh: drone2 flies 2 m to drone1's left, where drone1's forward camera
+# never sees it; its left camera does, and drone1's estimator and avoidance get drone2's estimate
+# (side_camera_test.sh; 8 s of flight, counts and estimates only).
+add_test(NAME pipeline.side_camera_sees_the_drone_the_forward_camera_cannot_and_the_avoidance_gets_its_estimate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/side_camera_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline.side_camera_sees_the_drone_the_forward_camera_cannot_and_the_avoidance_gets_its_estimate
+                     PROPERTIES LABELS "mesh" TIMEOUT 90 RUN_SERIAL TRUE)
