@@ -30,7 +30,7 @@ void GazeParams::validate() const {
   require(in(scan_period_s, 1e-6, 60.0), "scan_period_s", "must be in (0, 60]");
   require(in(attend_range_m, 0.0, 100.0), "attend_range_m", "must be in [0, 100]");
   require(in(gain_per_s, 1e-6, 20.0), "gain_per_s", "must be in (0, 20]");
-  require(in(max_rate_radps, 1e-6, 6.0), "max_rate_radps", "must be in (0, 6]");
+  require(in(max_rate_radps, 1e-6, kMaxYawRateCommand_radps), "max_rate_radps", "must be in (0, kMaxYawRateCommand_radps]");
   require(in(min_course_speed_mps, 1e-6, 5.0), "min_course_speed_mps", "must be in (0, 5]");
   require(!attend_camera_yaw_rad.empty(), "attend_camera_yaw_rad", "must name at least one camera");
   for (double y : attend_camera_yaw_rad) require(in(y, -M_PI, M_PI), "attend_camera_yaw_rad", "each in [-pi, pi]");
@@ -54,6 +54,7 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
     course_rad_ = std::atan2(v_preferred_world_mps.y(), v_preferred_world_mps.x());
   }
   if (!course_rad_) course_rad_ = yaw_rad;
+  if (!first_s_) first_s_ = now_s;
 
   const RelativeTrack* attend = nullptr;
   double best = std::numeric_limits<double>::infinity();
@@ -86,7 +87,7 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
   } else {
     d.mode = GazeMode::kScan;
     d.target_yaw_rad =
-        wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle(now_s / params_.scan_period_s));
+        wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle((now_s - *first_s_) / params_.scan_period_s));
   }
   d.yaw_rate_radps = std::clamp(params_.gain_per_s * wrap_angle(d.target_yaw_rad - yaw_rad), -params_.max_rate_radps,
                                 params_.max_rate_radps);

@@ -46,6 +46,18 @@ TEST(Gaze, WithNoTrackItSweepsTheCourseByTheAmplitudeEachWay) {
   EXPECT_NEAR(hi, M_PI / 2.0 + p.scan_amplitude_rad, 1e-9);
 }
 
+TEST(Gaze, TheSweepStartsAtItsFirstDecisionSoAnyClockGivesTheSameSweep) {
+  // The mesh decides on wall time (~1.7e9 s), the in-process runner on world time (from 0).
+  Gaze wall(on()), world(on());
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 0.01;
+    const GazeDecision a = wall.decide(1.7e9 + t, 0.0, Vec3(0.7, 0.0, 0.0), {});
+    const GazeDecision b = world.decide(t, 0.0, Vec3(0.7, 0.0, 0.0), {});
+    EXPECT_NEAR(a.target_yaw_rad, b.target_yaw_rad, 1e-5) << t;
+  }
+  EXPECT_EQ(Gaze(on()).decide(1.7e9, 0.0, Vec3(0.7, 0.0, 0.0), {}).target_yaw_rad, 0.0);  // phase 0: the course
+}
+
 TEST(Gaze, ItAttendsTheNearestCoastingTrackBeforeANearerTrackedOne) {
   Gaze g(on());
   RelativeStates s;

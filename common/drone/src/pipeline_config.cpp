@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/config/config.hpp"
 
 namespace orcamesh::drone {
@@ -43,7 +44,8 @@ void PipelineConfig::validate() const {
   check(in(active_yaw_scan_amplitude_rad, 0.0, M_PI), "active_yaw_scan_amplitude_rad", "must be in [0, pi]");
   check(in(active_yaw_scan_period_s, 1e-6, 60.0), "active_yaw_scan_period_s", "must be in (0, 60]");
   check(in(active_yaw_attend_range_m, 0.0, 100.0), "active_yaw_attend_range_m", "must be in [0, 100]");
-  check(in(active_yaw_max_rate_radps, 1e-6, 6.0), "active_yaw_max_rate_radps", "must be in (0, 6]");
+  check(in(active_yaw_max_rate_radps, 1e-6, avoidance::kMaxYawRateCommand_radps), "active_yaw_max_rate_radps",
+        "must be in (0, 6] (avoidance::kMaxYawRateCommand_radps)");
 }
 
 PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
@@ -82,7 +84,8 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
       n.number_in("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad, 0.0, M_PI);
   c.active_yaw_scan_period_s = n.number_in("active_yaw_scan_period_s", c.active_yaw_scan_period_s, 1e-3, 60.0);
   c.active_yaw_attend_range_m = n.number_in("active_yaw_attend_range_m", c.active_yaw_attend_range_m, 0.0, 100.0);
-  c.active_yaw_max_rate_radps = n.number_in("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps, 1e-3, 6.0);
+  c.active_yaw_max_rate_radps = n.number_in("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps, 1e-3,
+                                               avoidance::kMaxYawRateCommand_radps);
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -15,6 +16,7 @@
 #include <spdlog/spdlog.h>
 
 #include "orcamesh/wire/image.hpp"
+#include "orcamesh/wire/twist.hpp"
 #include "orcamesh/wire/world.hpp"
 #include "orcamesh/world/pacing.hpp"
 
@@ -124,10 +126,14 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
     std::atomic<bool>* hover = m.hover_now.back().get();
     std::atomic<double>* epoch_s = &m.epoch_s;
     h.on_sample = [slot, epoch_s](const geometry_msgs::msg::TwistStamped& t, const mesh::SampleMeta&) {
+      // validate (below) refused what either decode refuses: both hold a value here.
+      const auto v = wire::decode_velocity(t);
+      const auto yaw_rate = wire::decode_yaw_rate(t);
+      if (!v || !yaw_rate) return;
       Command c;
-      c.stamp_s = mesh::to_seconds(t.header().stamp()) - epoch_s->load();
-      c.v = world::Vec3(t.twist().linear().x(), t.twist().linear().y(), t.twist().linear().z());
-      c.yaw_rate_radps = t.twist().angular().z();
+      c.stamp_s = v->stamp_s - epoch_s->load();
+      c.v = v->v_world_mps;
+      c.yaw_rate_radps = *yaw_rate;
       slot->put(c);
     };
     h.events.on_deadline_missed = [hover](const mesh::DeadlineMissed&) { hover->store(true); };
@@ -135,9 +141,17 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
     // another clock) at reception, on the world's stamp clock: a command stamped ahead never
     // displaces a genuine one from the latest-only slot. Counted by the reader.
     std::atomic<double>* world_time_s = &m.world_time_s;
-    h.validate = mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(
+    // A command that is not a velocity and a yaw rate (angular.x/y set, a non-finite value) is
+    // refused and counted by the reader as well, never applied in part.
+    auto stamp_ok = mesh::stamp_guard<geometry_msgs::msg::TwistStamped>(
         sc.dynamics.command_timeout_s, std::numeric_limits<double>::infinity(),
         [epoch_s, world_time_s] { return epoch_s->load() + world_time_s->load(); });
+    h.validate = [stamp_ok](const geometry_msgs::msg::TwistStamped& t) -> std::optional<std::string> {
+      if (auto why = stamp_ok(t)) return why;
+      if (const auto v = wire::decode_velocity(t); !v) return v.reason();
+      if (const auto r = wire::decode_yaw_rate(t); !r) return r.reason();
+      return std::nullopt;
+    };
     mesh::EndpointOptions opt;
     opt.deadline_s = options.cmd_deadline_s;
     const std::string_view cmd_topic =
@@ -302,6 +316,8 @@ world::SimReport MeshWorld::run(const mesh::ShutdownSignal& stop) {
   r.slips = pacer.slips();
   r.rejected_commands = w.rejected_commands();
   r.late_commands = w.late_commands();
+  r.rejected_yaw_rate_commands = w.rejected_yaw_rate_commands();
+  r.late_yaw_rate_commands = w.late_yaw_rate_commands();
   std::vector<mesh::EndpointStats> readers;
   for (const auto& c : m.cmd_readers) readers.push_back(c.stats());
   r.rejected_samples = mesh::rejected_samples(readers);

@@ -66,6 +66,10 @@ class SimOverDds : public ::testing::Test {
   void send_hostile() {
     auto nan = peer::velocity(world_stamp_s_, std::nan(""), 0.0, 0.0);
     cmd_.write(nan);
+    // A twist that is not a velocity and a yaw rate: the whole sample is refused, its velocity too.
+    auto roll = peer::velocity(world_stamp_s_, 0.0, 1.5, 0.0);
+    roll.twist().angular().x(1.0);
+    cmd_.write(roll);
     for (const auto& stamp : peer::hostile_stamps(mesh::wall_now_s(), kBurst)) {
       auto c = peer::velocity(0.0, 0.0, 1.5, 0.0);
       c.header().stamp(stamp);
@@ -111,11 +115,11 @@ TEST_F(SimOverDds, GivenHostileCommandsThenItStaysUpCountsEachAndTheNextGenuineC
   EXPECT_GT(after.back().second.x - v0.x, 0.2) << "drone1 did not follow the genuine command";
   const auto stopped = bed_->service().stop();
   EXPECT_TRUE(stopped.clean) << "the simulator must exit cleanly on SIGTERM";
-  // Each refused at reception: the NaN command and the 1 + kBurst stamped ahead; none reached
-  // the world, which refuses nothing genuine.
+  // Each refused at reception: the NaN command, the one with angular.x set and the 1 + kBurst
+  // stamped ahead; none reached the world, which refuses nothing genuine.
   const auto rejected = peer::field_of(stopped.out, "sim_time_s=", "rejected_samples");
   ASSERT_TRUE(rejected.has_value()) << stopped.out;
-  EXPECT_GE(*rejected, 1 + 1 + kBurst) << stopped.out;
+  EXPECT_GE(*rejected, 1 + 1 + 1 + kBurst) << stopped.out;
   EXPECT_EQ(peer::field_of(stopped.out, "sim_time_s=", "rejected_commands"), 0.0) << stopped.out;
 }
 

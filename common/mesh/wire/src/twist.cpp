@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/wire/bounds.hpp"
 #include "orcamesh/wire/time.hpp"
 
@@ -31,6 +32,9 @@ Decoded<double> decode_yaw_rate(const geometry_msgs::msg::TwistStamped& m) {
   const auto& a = m.twist().angular();
   if (a.x() != 0.0 || a.y() != 0.0) return Decoded<double>::refused("angular.x/y must be 0 (a yaw rate only)");
   if (!std::isfinite(a.z())) return Decoded<double>::refused("angular.z not finite");
+  if (std::abs(a.z()) > avoidance::kMaxYawRateCommand_radps) {
+    return Decoded<double>::refused("angular.z beyond the largest yaw-rate command (avoidance::kMaxYawRateCommand_radps)");
+  }
   return Decoded<double>::ok(a.z());
 }
 

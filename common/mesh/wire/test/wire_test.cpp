@@ -14,6 +14,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/mesh/validate.hpp"
 #include "orcamesh/wire/wire.hpp"
 #include "sample_messages.hpp"
@@ -401,6 +402,13 @@ TEST(WireTwist, TheYawRateRidesInAngularZ_WithZeroForAPlainVelocity) {
   EXPECT_FALSE(wire::decode_yaw_rate(m));
   m.twist().angular().x(0.0);
   m.twist().angular().z(kNaN);
+  EXPECT_FALSE(wire::decode_yaw_rate(m));
+  // Bounded by the largest yaw-rate command: at the bound taken, beyond it refused.
+  m.twist().angular().z(-avoidance::kMaxYawRateCommand_radps);
+  EXPECT_TRUE(wire::decode_yaw_rate(m));
+  m.twist().angular().z(std::nextafter(avoidance::kMaxYawRateCommand_radps, 1e300));
+  EXPECT_FALSE(wire::decode_yaw_rate(m));
+  m.twist().angular().z(1e300);
   EXPECT_FALSE(wire::decode_yaw_rate(m));
 }
 

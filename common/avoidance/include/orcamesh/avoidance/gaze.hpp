@@ -13,7 +13,9 @@
 //      centre. Keeping an approaching drone in view keeps its track measured instead of
 //      coasting.
 //   2. Scan: with no track to attend, sweep around the course: target = course + A tri(t / T),
-//      tri a triangle wave in [-1, 1] (t = now_s), A = scan_amplitude_rad, T = scan_period_s.
+//      tri a triangle wave in [-1, 1] with tri(0) = 0, t = now_s minus the first decision's (so a
+//      drone sweeps alike on any clock: wall time in the mesh, world time in process),
+//      A = scan_amplitude_rad, T = scan_period_s.
 //      The course is the heading of the preferred velocity when its horizontal speed is at
 //      least min_course_speed_mps, else the last such course (the start heading at first).
 // Yaw-rate command = clamp(gain_per_s * wrap(target - yaw), +-max_rate_radps).
@@ -29,6 +31,10 @@
 #include "orcamesh/avoidance/avoidance.hpp"
 
 namespace orcamesh::avoidance {
+
+/// The largest yaw-rate command a drone may be given, rad/s: the bound of
+/// GazeParams::max_rate_radps, and of cmd_velocity's angular.z on the wire (wire/twist.hpp).
+inline constexpr double kMaxYawRateCommand_radps = 6.0;
 
 struct GazeParams {
   bool enabled = false;               ///< false: yaw rate 0, never commanded
@@ -65,6 +71,7 @@ class Gaze {
  private:
   GazeParams params_;
   std::optional<double> course_rad_;
+  std::optional<double> first_s_;  // the first decision's now_s: the sweep's phase 0
 };
 
 /// a - b wrapped to (-pi, pi].
