@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
     const orcamesh::drone::DroneSetup setup = setup_options.load(cfg.drone);
     const auto params = orcamesh::drone::make_node_params(setup.params, setup.pipeline.states_on,
-                                                          setup.scenario.camera.rate_hz);
+                                                          orcamesh::world::first_camera_rate_hz(setup.scenario));
     node::AvoidanceNode avoid(params.avoidance);
     mesh::apply_rt_priority(rt_priority, "avoidance " + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "avoidance");

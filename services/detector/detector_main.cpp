@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     if (const auto& file = mesh_options.config_file()) file->reject_unknown_keys();  // mesh: only
     const orcamesh::drone::DroneSetup setup = setup_options.load(cfg.drone);
     const auto params = orcamesh::drone::make_node_params(setup.params, setup.pipeline.states_on,
-                                                          setup.scenario.camera.rate_hz);
+                                                          orcamesh::world::first_camera_rate_hz(setup.scenario));
     std::vector<node::DetectorNode> dets;  // one per camera of the drone's rig
     for (const node::DetectorNodeParams& p : params.detectors()) dets.emplace_back(p);
     const std::vector<orcamesh::world::RigCamera> rig = orcamesh::world::rig_of(setup.scenario);

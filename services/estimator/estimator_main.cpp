@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     const orcamesh::drone::DroneSetup setup = setup_options.load(cfg.drone);
     const node::StatesOn on = states_on.empty() ? setup.pipeline.states_on
                               : states_on == "frames" ? node::StatesOn::kFrames : node::StatesOn::kInputs;
-    const auto params = orcamesh::drone::make_node_params(setup.params, on, setup.scenario.camera.rate_hz);
+    const auto params = orcamesh::drone::make_node_params(setup.params, on, orcamesh::world::first_camera_rate_hz(setup.scenario));
     node::EstimatorNode est(params.estimator);
     mesh::apply_rt_priority(rt_priority, "estimator " + cfg.drone);  // before any DDS thread exists
     mesh::Participant participant(cfg, "estimator");

@@ -4,22 +4,21 @@
 #include <stdexcept>
 #include <vector>
 
+#include "orcamesh/vision/tag_detector.hpp"
 #include "orcamesh/world/camera_geometry.hpp"
+#include "orcamesh/world/rig.hpp"
 
 namespace orcamesh::drone {
 
+static_assert(world::kMaxRigCameras == static_cast<std::size_t>(vision::kMaxRigCameras),
+              "every camera the world's rig may have must be one the on-board detectors may name");
+
 namespace {
 
+// The on-board model of a rig camera: the pinhole of its size and horizontal field of view,
+// the same formula the world renders with (world::CameraIntrinsics::from_hfov).
 vision::CameraModel camera_model(const world::RigCamera& c) {
-  const world::CameraIntrinsics k = world::CameraIntrinsics::from_hfov(c.width_px, c.height_px, c.hfov_deg * M_PI / 180.0);
-  vision::CameraModel cam;
-  cam.fx_px = k.fx_px;
-  cam.fy_px = k.fy_px;
-  cam.cx_px = k.cx_px;
-  cam.cy_px = k.cy_px;
-  cam.width_px = k.width_px;
-  cam.height_px = k.height_px;
-  return cam;
+  return vision::CameraModel::from_horizontal_fov(c.width_px, c.height_px, c.hfov_deg * M_PI / 180.0);
 }
 
 }  // namespace
@@ -102,7 +101,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   a.other_shape = config.orca_shape;
   a.max_speed_mps = config.max_speed_mps;
   a.time_horizon_s = config.time_horizon_s;
-  a.time_step_s = 1.0 / scenario.camera.rate_hz;
+  a.time_step_s = 1.0 / world::first_camera_rate_hz(scenario);
   a.actuation_delay_s = scenario.dynamics.actuation_delay_s;
   a.responsibility = config.responsibility;
   a.passing_rule = config.passing_rule;

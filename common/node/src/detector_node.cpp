@@ -15,7 +15,9 @@ void DetectorNodeParams::validate() const {
   if (!std::isfinite(gap_reset_s) || gap_reset_s <= 0.0) {
     throw std::invalid_argument("DetectorNodeParams.gap_reset_s: must be finite and > 0");
   }
-  if (camera < 0 || camera > 7) throw std::invalid_argument("DetectorNodeParams.camera: must be in [0, 7]");
+  if (camera < 0 || camera >= vision::kMaxRigCameras) {
+    throw std::invalid_argument("DetectorNodeParams.camera: must be in [0, vision::kMaxRigCameras)");
+  }
 }
 
 DetectorNodeCounters& DetectorNodeCounters::operator+=(const DetectorNodeCounters& o) {

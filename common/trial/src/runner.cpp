@@ -83,7 +83,8 @@ TrialResult run_trial(const world::Scenario& scenario, const TrialOptions& optio
                         names, pilot_params);
     if (scenario.drones[i].cooperative) {
       const PipelineParams params = make_pipeline_params(scenario, i, options.pipeline);
-      const drone::NodeParams nodes = drone::make_node_params(params, options.pipeline.states_on, scenario.camera.rate_hz);
+      const drone::NodeParams nodes = drone::make_node_params(params, options.pipeline.states_on,
+                                                                   world::first_camera_rate_hz(scenario));
       // Each drone's delivery jitter is its own seeded stream (the scenario's seed, the drone).
       const std::uint64_t seed = scenario.seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull * (i + 1);
       paths[i] = std::make_unique<DroneControlPath>(params, nodes, options.delivery, seed);

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
@@ -79,8 +80,10 @@ std::vector<RigCamera> rig_of(const Scenario& s) {
   return s.rig;
 }
 
+double first_camera_rate_hz(const Scenario& s) { return rig_of(s).front().rate_hz; }
+
 void validate_rig(const std::vector<RigCamera>& rig) {
-  check(rig.size() <= 8, "rig", "at most 8 cameras");
+  check(rig.size() <= kMaxRigCameras, "rig", "at most " + std::to_string(kMaxRigCameras) + " cameras");
   std::set<std::string> names;
   for (std::size_t k = 0; k < rig.size(); ++k) {
     const std::string field = "rig[" + std::to_string(k) + "]";

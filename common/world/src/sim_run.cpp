@@ -26,7 +26,8 @@ std::string format_sim_line(const SimReport& r) {
                 "commands_applied=%zu cmd_age_median_ms=%.1f cmd_age_p99_ms=%.1f frame_late_median_ms=%.1f "
                 "frame_late_p99_ms=%.1f camera_render_median_ms=%.1f camera_render_p99_ms=%.1f "
                 "camera_write_late_median_ms=%.1f camera_write_late_p99_ms=%.1f camera_frames_dropped=%zu "
-                "odometry_dropped=%zu mocap_dropped=%zu rejected_samples=%llu late_commands=%llu",
+                "odometry_dropped=%zu mocap_dropped=%zu rejected_samples=%llu late_commands=%llu "
+                "rejected_yaw_rate_commands=%llu late_yaw_rate_commands=%llu",
                 r.sim_time_s, r.collisions, static_cast<unsigned long long>(r.slips),
                 static_cast<unsigned long long>(r.rejected_commands), static_cast<unsigned long long>(r.deadline_hovers),
                 r.command_age_s.size(), r.command_age_s.percentile_ms(0.5), r.command_age_s.percentile_ms(0.99),
@@ -34,7 +35,9 @@ std::string format_sim_line(const SimReport& r) {
                 r.camera_render_s.percentile_ms(0.5), r.camera_render_s.percentile_ms(0.99),
                 r.camera_write_late_s.percentile_ms(0.5), r.camera_write_late_s.percentile_ms(0.99),
                 r.camera_frames_dropped, r.odometry_dropped, r.mocap_dropped,
-                static_cast<unsigned long long>(r.rejected_samples), static_cast<unsigned long long>(r.late_commands));
+                static_cast<unsigned long long>(r.rejected_samples), static_cast<unsigned long long>(r.late_commands),
+                static_cast<unsigned long long>(r.rejected_yaw_rate_commands),
+                static_cast<unsigned long long>(r.late_yaw_rate_commands));
   return buf;
 }
 

@@ -157,9 +157,9 @@ const CameraIntrinsics& World::camera_intrinsics(std::size_t c) const { return r
 const Renderer& World::renderer(std::size_t c) const { return *renderers_.at(c); }
 
 template <class Taken>
-CommandOutcome World::counted(const Taken& taken) {
-  if (taken.outcome != CommandOutcome::accepted) ++rejected_commands_;
-  if (taken.late) ++late_commands_;
+CommandOutcome World::counted(const Taken& taken, std::uint64_t& rejected, std::uint64_t& late) {
+  if (taken.outcome != CommandOutcome::accepted) ++rejected;
+  if (taken.late) ++late;
   return taken.outcome;
 }
 
@@ -169,16 +169,18 @@ CommandOutcome World::set_command(std::size_t i, double stamp_s, const Vec3& v_c
     return CommandOutcome::rejected_bad_index;
   }
   return counted(vehicles_[i].velocity_cmds.take(stamp_s, v_cmd_world_mps, v_cmd_world_mps.allFinite(), time(),
-                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz));
+                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz),
+                 rejected_commands_, late_commands_);
 }
 
 CommandOutcome World::set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps) {
   if (i >= vehicles_.size()) {
-    ++rejected_commands_;
+    ++rejected_yaw_rate_commands_;
     return CommandOutcome::rejected_bad_index;
   }
   return counted(vehicles_[i].yaw_rate_cmds.take(stamp_s, yaw_rate_radps, std::isfinite(yaw_rate_radps), time(),
-                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz));
+                                                 scenario_.dynamics, 1.0 / scenario_.physics_rate_hz),
+                 rejected_yaw_rate_commands_, late_yaw_rate_commands_);
 }
 
 void World::yaw_step(double h) {

@@ -140,7 +140,7 @@ TEST(Actuation, AYawRateCommandActsAtItsStampPlusTheDelayAndNotBeforeAsAVelocity
   }
   w.step(kH);  // the step from stamp + 10 ms turns
   EXPECT_GT(w.truth()[0].omega_body_radps.z(), 0.0);
-  EXPECT_EQ(w.late_commands(), 0u);
+  EXPECT_EQ(w.late_yaw_rate_commands(), 0u);
 }
 
 TEST(Actuation, AYawRateCommandLateOrOutOfOrderIsCountedLikeAVelocityCommand) {
@@ -149,9 +149,12 @@ TEST(Actuation, AYawRateCommandLateOrOutOfOrderIsCountedLikeAVelocityCommand) {
   const double stamp = w.time();
   w.step(0.02);  // delivered 20 ms after its stamp: 10 ms late
   ASSERT_EQ(w.set_yaw_rate_command(0, stamp, 0.5), CommandOutcome::accepted);
-  EXPECT_EQ(w.late_commands(), 1u);
+  EXPECT_EQ(w.late_yaw_rate_commands(), 1u);
   EXPECT_EQ(w.set_yaw_rate_command(0, stamp - kH, -0.5), CommandOutcome::rejected_out_of_order);
-  EXPECT_EQ(w.rejected_commands(), 1u);
+  EXPECT_EQ(w.rejected_yaw_rate_commands(), 1u);
+  // Counted in the yaw-rate channel only: the velocity channel's counters are untouched.
+  EXPECT_EQ(w.late_commands(), 0u);
+  EXPECT_EQ(w.rejected_commands(), 0u);
   // The channels are judged apart: a velocity command of the older stamp is still the first.
   EXPECT_EQ(w.set_command(0, stamp - kH, Vec3(0.1, 0.0, 0.0)), CommandOutcome::accepted);
   w.step(kH);

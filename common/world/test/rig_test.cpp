@@ -172,7 +172,8 @@ TEST(Yaw, RatesBeyondTheLimitAreClampedAndBadCommandsAreCountedAndDropped) {
   EXPECT_EQ(w.set_yaw_rate_command(0, w.time(), std::nan("")), CommandOutcome::rejected_non_finite);
   EXPECT_EQ(w.set_yaw_rate_command(0, w.time() + 10.0, 0.1), CommandOutcome::rejected_future_stamp);
   EXPECT_EQ(w.set_yaw_rate_command(5, w.time(), 0.1), CommandOutcome::rejected_bad_index);
-  EXPECT_EQ(w.rejected_commands(), 3u);
+  EXPECT_EQ(w.rejected_yaw_rate_commands(), 3u);
+  EXPECT_EQ(w.rejected_commands(), 0u);
 }
 
 TEST(Yaw, TheDroneKeepsItsWorldFrameCourseWhileItTurns) {

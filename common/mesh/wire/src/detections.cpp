@@ -44,7 +44,7 @@ orcamesh_msgs::msg::Detections encode_detections(const vision::DetectionFrame& f
   m.drone(source.observer);
   m.image_width_px(static_cast<std::uint32_t>(source.image_width_px));
   m.image_height_px(static_cast<std::uint32_t>(source.image_height_px));
-  require(frame.camera >= 0 && frame.camera <= kMaxRigCamera, "camera index outside [0, 7]");
+  require(frame.camera >= 0 && frame.camera <= kMaxRigCamera, "camera index outside [0, kMaxRigCamera]");
   m.camera(static_cast<std::uint32_t>(frame.camera));
   const std::vector<std::size_t> idx = kept(frame.detections);
   m.detections().reserve(idx.size());
@@ -79,7 +79,7 @@ Decoded<DetectionsSample> decode_detections(const orcamesh_msgs::msg::Detections
     return D::refused(std::to_string(m.detections().size()) + " detections, more than " + std::to_string(kMaxDetections));
   }
   if (!image_size_ok(m.image_width_px(), m.image_height_px())) return D::refused("image size outside the camera image bound");
-  if (m.camera() > static_cast<std::uint32_t>(kMaxRigCamera)) return D::refused("camera index above 7");
+  if (m.camera() > static_cast<std::uint32_t>(kMaxRigCamera)) return D::refused("camera index above kMaxRigCamera");
   DetectionsSample out;
   out.frame.camera = static_cast<int>(m.camera());
   out.source.observer = m.drone();

@@ -145,6 +145,9 @@ enum class SearchMode {
   kWindows,    ///< only windows around the previous frame's tags (region-of-interest tracking)
 };
 
+/// Cameras a drone's rig may have: DetectionFrame::camera is in [0, kMaxRigCameras).
+inline constexpr int kMaxRigCameras = 8;
+
 struct DetectionFrame {
   double stamp_s = 0.0;  ///< the image's measurement time, copied from the input
   /// Which camera of the drone's rig took the image (index into the rig, 0 = the first, the

@@ -18,6 +18,7 @@
 //     - {name: left, yaw_deg: 90, hfov_deg: 92, width_px: 640, height_px: 360, rate_hz: 30,
 //        pitch_deg: 0, position_body_m: [0, 0.16, 0]}
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ namespace orcamesh::world {
 using geometry::Vec3;
 struct CameraParams;  // scenario.hpp, which includes this header
 struct Scenario;
+
+/// Cameras a rig may have (vision::kMaxRigCameras on board: common/drone checks they agree).
+inline constexpr std::size_t kMaxRigCameras = 8;
 
 /// One camera of the rig.
 struct RigCamera {
@@ -63,6 +67,9 @@ RigCamera forward_camera(const CameraParams& camera);
 
 /// The rig every drone of `s` carries: s.rig, or {forward_camera(s.camera)} when it is empty.
 std::vector<RigCamera> rig_of(const Scenario& s);
+/// The frame rate of camera 0 of the rig (the camera: section's without a rig:), Hz: the rate
+/// the on-board timing (frames missing, decide alone, ORCA's time step) is derived from.
+double first_camera_rate_hz(const Scenario& s);
 
 /// Checks a rig (each camera, unique names); throws std::invalid_argument naming "rig[k]...".
 void validate_rig(const std::vector<RigCamera>& rig);

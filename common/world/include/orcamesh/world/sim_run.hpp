@@ -9,7 +9,7 @@
 //     cmd_age_median_ms=X cmd_age_p99_ms=X frame_late_median_ms=X frame_late_p99_ms=X
 //     camera_render_median_ms=X camera_render_p99_ms=X camera_write_late_median_ms=X
 //     camera_write_late_p99_ms=X camera_frames_dropped=N odometry_dropped=N mocap_dropped=N
-//     rejected_samples=N late_commands=N
+//     rejected_samples=N late_commands=N rejected_yaw_rate_commands=N late_yaw_rate_commands=N
 //     rejected_samples=N
 // (the second is one line). Times: %.3f s; percentiles: %.1f ms, -1.0 for no samples.
 
@@ -91,6 +91,9 @@ struct SimReport {
   /// Commands that reached the world after their actuation time (World::late_commands): the
   /// control path took longer than dynamics.actuation_delay_s.
   std::uint64_t late_commands = 0;
+  /// The same two counts of the yaw-rate channel (active yaw; World::rejected_yaw_rate_commands,
+  /// World::late_yaw_rate_commands): 0 while no drone turns on command.
+  std::uint64_t rejected_yaw_rate_commands = 0, late_yaw_rate_commands = 0;
 };
 
 /// The `sim_time_s=...` line (no newline).

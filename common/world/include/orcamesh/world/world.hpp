@@ -155,11 +155,15 @@ class World {
   /// Yaw-rate command for drone i (rad/s, about world z), measured at stamp_s. Taken exactly
   /// as a velocity command (set_command): it reaches the yaw-rate loop (yaw.hpp) at the step
   /// nearest stamp_s + actuation_delay_s (late ones at the next step, counted in
-  /// late_commands), the loop ages it against command_timeout_s, and non-finite, future
-  /// (beyond command_timeout_s) and out-of-order commands are counted (rejected_commands) and
-  /// dropped. The two channels are judged apart: a yaw rate never refuses a velocity or back.
-  /// Until the first one takes effect, drone i's yaw is held.
+  /// late_yaw_rate_commands), the loop ages it against command_timeout_s, and non-finite, future
+  /// (beyond command_timeout_s) and out-of-order commands are counted (rejected_yaw_rate_commands)
+  /// and dropped. The two channels are judged and counted apart: a yaw rate never refuses a
+  /// velocity or back, and a twist carrying both counts once in each channel's counters, so
+  /// late_commands means the same with active yaw or without. Until the first one takes effect,
+  /// drone i's yaw is held.
   CommandOutcome set_yaw_rate_command(std::size_t i, double stamp_s, double yaw_rate_radps);
+  std::uint64_t rejected_yaw_rate_commands() const { return rejected_yaw_rate_commands_; }
+  std::uint64_t late_yaw_rate_commands() const { return late_yaw_rate_commands_; }
 
   /// The rig every drone carries (rig_of(scenario()); camera 0 first).
   const std::vector<RigCamera>& rig() const { return rig_; }
@@ -195,7 +199,8 @@ class World {
   void physics_step(double h);
   void take_due_commands(double h);
   template <class Taken>
-  CommandOutcome counted(const Taken& taken);  // counts a refusal or a late arrival (world.cpp)
+  // Counts a refusal or a late arrival in the channel's counters (world.cpp).
+  static CommandOutcome counted(const Taken& taken, std::uint64_t& rejected, std::uint64_t& late);
   void yaw_step(double h);
   void init_cameras();
   void init_renderers(const std::vector<int>& tag_ids);
@@ -229,6 +234,8 @@ class World {
   std::vector<YawLoop> yaw_loops_;           // per drone
   std::uint64_t rejected_commands_ = 0;
   std::uint64_t late_commands_ = 0;
+  std::uint64_t rejected_yaw_rate_commands_ = 0;
+  std::uint64_t late_yaw_rate_commands_ = 0;
 };
 
 /// A seed for stream `stream` of a scenario seed (splitmix64 of both).

@@ -19,8 +19,8 @@
 
 namespace orcamesh::wire {
 
-/// The largest rig camera index a Detections sample may name (a rig has at most 8 cameras).
-inline constexpr int kMaxRigCamera = 7;
+/// The largest rig camera index a Detections sample may name.
+inline constexpr int kMaxRigCamera = vision::kMaxRigCameras - 1;
 
 /// Who detected a frame, and in which image.
 struct DetectionSource {
