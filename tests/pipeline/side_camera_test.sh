@@ -28,7 +28,7 @@ done
 [ -x "$build/common/launcher/orcamesh_launch" ] || { echo "FAIL: orcamesh_launch is not built"; exit 1; }
 
 source "$root/tests/lib/dds_domain.sh"
-dds_domain_take 230 239
+dds_domain_take 90 99
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/pipeline_side_camera.XXXXXX")
 export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((21000 + domain))

@@ -380,7 +380,7 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
     return out;
   }
   if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= params_.camera_count()) {
-    ++counters_.rejected_non_finite;
+    ++counters_.rejected_camera;
     out.frame = Outcome::kRejectedCamera;
     out.detections.assign(frame.detections.size(), Outcome::kRejectedCamera);
     return out;

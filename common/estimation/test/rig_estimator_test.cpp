@@ -92,10 +92,12 @@ TEST(RigEstimator, AFrameFromACameraTheRigDoesNotHaveIsCountedAndDropped) {
   const FrameOutcome o = est.add_detections(f);
   EXPECT_EQ(o.frame, Outcome::kRejectedCamera);
   EXPECT_EQ(o.detections[0], Outcome::kRejectedCamera);
-  EXPECT_EQ(est.counters().rejected_non_finite, 1u);
+  EXPECT_EQ(est.counters().rejected_camera, 1u);
+  EXPECT_EQ(est.counters().rejected_non_finite, 0u);
   EXPECT_TRUE(est.snapshot().tracks.empty());
   f.camera = -1;
   EXPECT_EQ(est.add_detections(f).frame, Outcome::kRejectedCamera);
+  EXPECT_EQ(est.counters().rejected_camera, 2u);
 }
 
 TEST(RigEstimator, AMountThatIsNoRotationFailsValidationNamingTheField) {

@@ -114,6 +114,8 @@ void AvoidanceNode::track_lost(double now_s) {
     if (lost != lost_[k]) {
       lost_[k] = lost;
       if (lost) ++counters_.lost_episodes;
+      // Stale states must not steer the gaze: with none for a deadline it scans again.
+      if (lost && input == AvoidanceInput::kRelativeStates) states_.tracks.clear();
       changes_.push_back({input, lost});
     }
   }

@@ -114,6 +114,7 @@ void add_fields(CountersLine& line, const EstimatorNodeCounters& c) {
   ORCAMESH_FIELD(c.core, rejected_stale);
   ORCAMESH_FIELD(c.core, rejected_time_jump);
   ORCAMESH_FIELD(c.core, rejected_gate_detection);
+  ORCAMESH_FIELD(c.core, rejected_camera);
   ORCAMESH_FIELD(c.core, no_attitude);
   ORCAMESH_FIELD(c.core, tracks_born);
   ORCAMESH_FIELD(c.core, tracks_dropped);

@@ -3,6 +3,7 @@
 #include "orcamesh/node/avoidance_node.hpp"
 
 #include <climits>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -170,6 +171,30 @@ TEST(AvoidanceNode, GivenAClockThatStepsBackWhenPolledThenTheNodeKeepsItsNewestT
   EXPECT_EQ(f.decisions.back().cause, DecisionCause::kRelativeStates);
   ASSERT_TRUE(f.node.next_decision_due_s());
   EXPECT_NEAR(*f.node.next_decision_due_s(), kT0 + 0.301 + timing::kDecideAloneAfter_s, 1e-9);
+}
+
+TEST(AvoidanceNode, GivenActiveYawWhenTheStatesStopThenTheGazeLeavesTheStaleTrackAndScans) {
+  AvoidanceNodeParams p;
+  p.gaze.enabled = true;
+  AvoidanceNode node(p);
+  Flight f;  // for its states: drone2 4 m ahead, just left of the course
+  node.on_odometry({kT0, Vec3(1.0, 0.0, 0.0)}, kT0, 0.5);  // heading 0.5 rad left of the track
+  node.on_preferred({kT0, Vec3(1.0, 0.0, 0.0)}, kT0);
+  const auto attending = node.on_relative_states(f.states(kT0), kT0);
+  ASSERT_TRUE(attending.has_value());
+  EXPECT_EQ(attending->gaze, avoidance::GazeMode::kAttend);
+  EXPECT_LT(attending->yaw_rate_radps, 0.0);  // turns right, towards drone2
+  // Odometry and the pilot go on, the states stop: once they are lost the gaze scans.
+  std::optional<AvoidanceOutput> last;
+  for (int ms = 1; ms <= 1000; ++ms) {
+    const double t = kT0 + ms * 1e-3;
+    if (ms % 17 == 0) node.on_odometry({t, Vec3(1.0, 0.0, 0.0)}, t, 0.5);
+    if (ms % 50 == 0) node.on_preferred({t, Vec3(1.0, 0.0, 0.0)}, t);
+    if (auto out = node.poll(t)) last = out;
+  }
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->decision.mode, avoidance::Mode::kHoverStaleRelative);
+  EXPECT_EQ(last->gaze, avoidance::GazeMode::kScan);
 }
 
 }  // namespace

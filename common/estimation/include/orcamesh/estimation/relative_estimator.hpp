@@ -177,7 +177,7 @@ enum class Outcome {
   kRejectedGate,      ///< failed the Mahalanobis gate
   kNoAttitude,        ///< detection with no attitude at its stamp yet
   kIgnored,           ///< own drone, unmapped tag (empty drone name), behind the camera
-  kRejectedCamera,    ///< a frame from a camera index the rig does not have (counted as non-finite)
+  kRejectedCamera,    ///< a frame from a camera index the rig does not have (Counters::rejected_camera)
   kRefusedTrackLimit, ///< would be a new track beyond max_tracks
 };
 
@@ -211,6 +211,7 @@ struct Counters {
   std::uint64_t odometry_applied = 0, commands_applied = 0, frames_applied = 0, detections_applied = 0;
   std::uint64_t rejected_non_finite = 0, rejected_stale = 0, rejected_time_jump = 0, rejected_gate_detection = 0,
                 rejected_gate_odometry = 0, no_attitude = 0, ignored = 0, refused_track_limit = 0;
+  std::uint64_t rejected_camera = 0;  ///< frames from a camera index the rig does not have
   std::uint64_t tracks_born = 0, tracks_dropped = 0, tracks_reinitialised = 0;
   /// Sums of the normalised innovation squared (y^T S^-1 y) of accepted updates: divided by the
   /// matching *_applied count (minus births for detections) the mean is ~3 for a consistent filter.
