@@ -20,8 +20,6 @@ import counters  # noqa: E402
 # A second of the camera: frames that may fall between a writer's start and its reader's
 # match, or after the reader stopped first at shutdown.
 EDGE = 30
-# Odometry samples per camera frame in the flight scenarios (60 Hz odometry, 30 Hz camera).
-ODOM_PER_FRAME = 2
 
 
 def main(run, drones, states_on):
@@ -57,22 +55,30 @@ def main(run, drones, states_on):
         check("%s: the estimator applied the frames it received (%.0f of %.0f; >= 95 %%)"
               % (d, est["frames_applied"], est["frames_in"]),
               est["frames_applied"] >= 0.95 * est["frames_in"])
-        check("%s: one state per applied frame (%.0f states on frames, %.0f frames applied, %.0f withheld)"
-              % (d, est["published_on_frames"], est["frames_applied"], est["withheld"]),
-              est["published_on_frames"] >= 0.95 * est["frames_applied"])
+        # Every applied frame publishes a state, or withholds it while odometry is lost (the
+        # safety rule: the avoidance then hovers); a withheld state needs a lost episode.
+        check("%s: one state per applied frame, or withheld while odometry was lost (%.0f states on frames, "
+              "%.0f withheld in %.0f odometry losses, %.0f frames applied)"
+              % (d, est["published_on_frames"], est["withheld"], est["odometry_lost_episodes"], est["frames_applied"]),
+              est["published_on_frames"] + est["withheld"] >= 0.95 * est["frames_applied"]
+              and est["published_on_frames"] >= 0.5 * est["frames_applied"]
+              and (est["withheld"] == 0 or est["odometry_lost_episodes"] >= 1))
         if states_on == "inputs":
             check("%s: one state per applied odometry sample (%.0f states on odometry, %.0f applied)"
                   % (d, est["published_on_odometry"], est["odometry_applied"]),
                   est["published_on_odometry"] >= 0.95 * est["odometry_applied"])
         else:
-            # Odometry publishes only while no frame was applied for 0.1 s: at most the odometry
-            # samples not covered by a frame's two odometry periods (odometry at ODOM_PER_FRAME
-            # times the camera rate), e.g. before the camera stream starts.
-            bound = est["odometry_applied"] - ODOM_PER_FRAME * est["frames_applied"] + 0.03 * est["odometry_applied"]
-            check("%s: states on odometry only while frames were missing (%.0f on odometry, %.0f odometry applied, "
-                  "%.0f frames; <= %.0f)" % (d, est["published_on_odometry"], est["odometry_applied"],
-                                         est["frames_applied"], bound),
-                  est["published_on_odometry"] <= bound)
+            # Odometry publishes only while no frame was applied for 0.1 s (before the camera
+            # stream starts, or while a loaded machine stalls the camera or the detector): the
+            # estimator counts the odometry samples it applied in such gaps, and only those may
+            # publish; states stay mostly on frames.
+            check("%s: states on odometry only while frames were missing (%.0f on odometry, %.0f odometry applied "
+                  "while frames were missing, %.0f states on frames)"
+                  % (d, est["published_on_odometry"], est["odometry_applied_frames_missing"],
+                     est["published_on_frames"]),
+                  est["published_on_odometry"] <= est["odometry_applied_frames_missing"]
+                  and est["odometry_applied_frames_missing"] <= est["odometry_applied"]
+                  and est["published_on_odometry"] < est["published_on_frames"])
         states = est["published_on_frames"] + est["published_on_odometry"]
         check("%s: every state written reached the avoidance (%.0f written, %.0f received)"
               % (d, est["written"], avo["states_in"]),

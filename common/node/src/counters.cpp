@@ -102,6 +102,7 @@ void add_fields(CountersLine& line, const EstimatorNodeCounters& c) {
   ORCAMESH_FIELD(c, published_on_frames);
   ORCAMESH_FIELD(c, published_on_odometry);
   ORCAMESH_FIELD(c, withheld);
+  ORCAMESH_FIELD(c, odometry_applied_frames_missing);
   ORCAMESH_FIELD(c, dropped_stamp_ahead);
   ORCAMESH_FIELD(c, dropped_stamp_old);
   ORCAMESH_FIELD(c, odometry_lost_episodes);

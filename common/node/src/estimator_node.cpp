@@ -54,6 +54,7 @@ std::optional<EstimatorOutput> EstimatorNode::on_odometry(const estimation::Odom
     // odometry stream is alive; non-finite or stale ones do not.
     if (o != estimation::Outcome::kRejectedNonFinite && o != estimation::Outcome::kRejectedStale) odometry_at_s_ = now;
     const bool frames_missing = !frame_at_s_ || now - *frame_at_s_ > params_.timing.frames_missing_after_s;
+    if (o == estimation::Outcome::kApplied && frames_missing) ++counters_.odometry_applied_frames_missing;
     if (o == estimation::Outcome::kApplied && (params_.states_on == StatesOn::kInputs || frames_missing)) {
       out = publish(PublishCause::kOdometry, now);
     }

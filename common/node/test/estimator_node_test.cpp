@@ -80,6 +80,28 @@ TEST(EstimatorNode, GivenStatesOnFramesWhenTheDetectorStopsThenOdometryPublishes
   EXPECT_EQ(d.on_odometry, after_return);
 }
 
+// What the multihost tests judge from the counters line: with states on frames, the states on
+// odometry are exactly the odometry samples applied while frames were missing, in both modes
+// counted the same way, however long the gap (a stalled detector or camera).
+TEST(EstimatorNode, OdometryAppliedWhileFramesWereMissingIsCountedAndIsWhatPublishesOnFrames) {
+  for (StatesOn on : {StatesOn::kFrames, StatesOn::kInputs}) {
+    Drone d(on);
+    d.fly(kT0, kT0 + 1.0);
+    const auto c0 = d.node.counters();
+    EXPECT_LE(c0.odometry_applied_frames_missing, 2u);  // at most before the first frame
+    d.fly(kT0 + 1.0, kT0 + 1.5, /*frames=*/false);
+    d.fly(kT0 + 1.5, kT0 + 2.5);
+    const auto c = d.node.counters();
+    const double gap = static_cast<double>(c.odometry_applied_frames_missing - c0.odometry_applied_frames_missing);
+    EXPECT_NEAR(gap, 0.4 * 60.0, 3.0);  // the 0.5 s gap less the 0.1 s before frames count as missing
+    if (on == StatesOn::kFrames) {
+      EXPECT_EQ(c.published_on_odometry, c.odometry_applied_frames_missing);
+    } else {
+      EXPECT_EQ(c.published_on_odometry, c.core.odometry_applied);
+    }
+  }
+}
+
 TEST(EstimatorNode, GivenOdometryLostThenStatesAreWithheldAndReturnWithIt) {
   Drone d(StatesOn::kInputs);
   d.fly(kT0, kT0 + 1.0);

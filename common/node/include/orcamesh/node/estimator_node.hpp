@@ -60,6 +60,9 @@ struct EstimatorNodeCounters {
   std::uint64_t published_on_frames = 0;    ///< states returned after an applied frame
   std::uint64_t published_on_odometry = 0;  ///< states returned after an applied odometry sample
   std::uint64_t withheld = 0;               ///< would have been published, odometry lost
+  /// Odometry samples applied while frames were missing (no frame applied for
+  /// frames_missing_after_s): with states on frames, the only odometry samples that publish.
+  std::uint64_t odometry_applied_frames_missing = 0;
   std::uint64_t dropped_stamp_ahead = 0;
   std::uint64_t dropped_stamp_old = 0;
   std::uint64_t odometry_lost_episodes = 0;    ///< odometry became lost (states withheld)
