@@ -7,9 +7,16 @@
 
 #include <spdlog/spdlog.h>
 
+#include "orcamesh/node/timing.hpp"
 #include "orcamesh/wire/wire.hpp"
 
 namespace orcamesh::detector_service {
+
+namespace {
+// A video frame played this late is restamped to now: half the age at which the node drops an
+// image as too old (node::timing::kMaxImageAge_s), so a stall never costs a frame of the file.
+constexpr double kFileLateRestamp_s = 0.5 * node::timing::kMaxImageAge_s;
+}  // namespace
 
 Source open_source(const std::string& source, const vision::CameraModel& camera) {
   Source s;
@@ -30,6 +37,7 @@ void LoopCounters::add_to(node::CountersLine& line) const {
   line.add("refused_decode", static_cast<double>(refused_decode)).add("written", static_cast<double>(written));
   line.add("write_failures", static_cast<double>(write_failures));
   line.add("rejected_samples", static_cast<double>(rejected_samples));
+  line.add("file_late_restamps", static_cast<double>(file_late_restamps));
   std::vector<double> sorted = detect_ms;
   std::sort(sorted.begin(), sorted.end());
   line.add("median_detect_ms", sorted.empty() ? -1.0 : sorted[sorted.size() / 2]);
@@ -88,6 +96,14 @@ LoopCounters run_detector(node::DetectorNode& det, Source& source, mesh::Partici
         frame.stamp_s += *file_offset_s;
         const double wait_s = frame.stamp_s - mesh::wall_now_s();
         if (wait_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(std::min(wait_s, 1.0)));
+        // Played late (the machine stalled the player): a video has no capture time to keep, so
+        // play on from now rather than hand the node a frame it must drop as too old.
+        // (Judged after the sleep: the stall may have been in it.)
+        if (const double late_s = mesh::wall_now_s() - frame.stamp_s; late_s > kFileLateRestamp_s) {
+          *file_offset_s += late_s;
+          frame.stamp_s += late_s;
+          ++c.file_late_restamps;
+        }
       }
       detect(frame.image, frame.stamp_s);
       continue;

@@ -42,6 +42,7 @@ struct LoopCounters {
   std::uint64_t written = 0;             ///< detections written
   std::uint64_t write_failures = 0;
   std::uint64_t rejected_samples = 0;    ///< samples the readers' validators refused
+  std::uint64_t file_late_restamps = 0;  ///< video frames played late, restamped to now (file: only)
   std::vector<double> detect_ms;         ///< the node's time per image (at most 100000)
   /// The fields in the counters line's order, median_detect_ms last (-1 without images).
   void add_to(node::CountersLine& line) const;

@@ -17,6 +17,20 @@ rc=0
 "$detector" --scenario "$scenario" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" \
   >"$out/det.out" 2>"$out/det.err" || rc=$?
 cat "$out/det.out" "$out/det.err"
+# A player the machine stalls (SIGSTOP for 0.4 s, 0.5 s into a 3 s video): the frames it plays
+# late are restamped to now and counted, not dropped as too old.
+"$make_video" "$out/long.avi" 90
+stall_rc=0
+"$detector" --scenario "$scenario" --drone drone1 --source "file:$out/long.avi" --domain "$domain" \
+  >"$out/stall.out" 2>"$out/stall.err" &
+det_pid=$!
+for _ in $(seq 200); do grep -q "up (" "$out/stall.err" 2>/dev/null && break; sleep 0.05; done
+sleep 0.5
+kill -STOP "$det_pid"
+sleep 0.4
+kill -CONT "$det_pid"
+wait "$det_pid" || stall_rc=$?
+cat "$out/stall.out"
 # Refusals (they exit before any DDS participant is made).
 printf 'mesh:\n  drone: drone1\ndetector:\n  decimate: 2.0\n' >"$out/old.yaml"
 old_rc=0
@@ -33,6 +47,11 @@ check "exit code" 0 0 "$rc"
 check "frames read" 30 30 "$(field images_in)"
 check "frames published (also the empty ones)" 30 30 "$(field written)"
 check "detections (one per even frame)" 15 15 "$(field detections)"
+stalled() { python3 "$(dirname "$0")/../../../tests/lib/counters.py" --get "$1" "$out/stall.out"; }
+check "stalled player: exit code" 0 0 "$stall_rc"
+check "stalled player: frames published" 90 90 "$(stalled written)"
+check "stalled player: frames dropped as too old" 0 0 "$(stalled skipped_too_old)"
+check "stalled player: late frames restamped" 1 90 "$(stalled file_late_restamps)"
 check "exit code with a detector: section in --config" 1 1 "$old_rc"
 grep -q "detector" "$out/old.err" && echo "ok   ... and the message names the key" \
   || { echo "FAIL the refusal does not name the detector key"; fail=1; }
