@@ -74,3 +74,6 @@ add_library(orcamesh::msgs ALIAS orcamesh_msgs)
 # SYSTEM: the generated headers are not held to the project's warning set.
 target_include_directories(orcamesh_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(orcamesh_msgs PUBLIC fastrtps fastcdr)
+
+# ROS 2 message definitions and type hashes of the same files (bags, ROS 2 tools).
+add_subdirectory(describe)
