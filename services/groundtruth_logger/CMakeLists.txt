@@ -3,7 +3,8 @@
 # Its ROS 2 bag (bag_topics.hpp) and the database back from the bag (bag_replay.hpp) too.
 orcamesh_library(logger_recording
   SOURCES src/recording.cpp src/rows.cpp src/recorder.cpp src/bag_topics.cpp src/bag_replay.cpp
-  DEPS orcamesh::scoring_db orcamesh::mesh orcamesh::bag PRIVATE_DEPS orcamesh::world_scenario orcamesh::node)
+  DEPS orcamesh::scoring_db orcamesh::mesh orcamesh::bag
+  PRIVATE_DEPS orcamesh::world_scenario orcamesh::node orcamesh::msg_definitions)
 orcamesh_test(logger_recording_test SOURCES test/recording_test.cpp DEPS orcamesh::logger_recording orcamesh::node
               LABELS scoring)
 # Its ROS 2 bag without DDS: samples into a bag and back give the database the live logger writes.

@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
       if (bag_dir.empty()) bag_dir = (db_path.size() > 3 && db_path.ends_with(".db") ? db_path.substr(0, db_path.size() - 3) : db_path) + "_bag";
       std::vector<orcamesh::bag::TopicInfo> infos;
       for (const auto& t : topics) infos.push_back(t.info);
-      bag = std::make_unique<orcamesh::bag::BagWriter>(bag_dir, std::move(infos), gtl::bag_custom_data(recording));
+      bag = std::make_unique<orcamesh::bag::BagWriter>(bag_dir, std::move(infos), gtl::bag_custom_data(recording),
+                                                       gtl::bag_definitions(topics));
       bag_sink = std::make_unique<gtl::BagSink>(*bag, topics);
     }
     mesh::Participant participant(cfg, "groundtruth_logger");

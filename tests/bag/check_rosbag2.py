@@ -3,7 +3,7 @@
 (rosbag2_storage_sqlite3 SqliteStorage: schema version 4; rosbag2_storage BagMetadata and its
 YAML: metadata version 9, ROS 2 Jazzy and later), independently of the C++ that wrote it:
 
-  check_rosbag2.py BAG [--expect-topic NAME=TYPE ...] [--min-messages N]
+  check_rosbag2.py BAG [--expect-topic NAME=TYPE ...] [--min-messages N] [--idlc IDLC]
 
 - metadata.yaml: rosbag2_bagfile_information with exactly rosbag2's keys (version 9,
   storage_identifier sqlite3, duration.nanoseconds, starting_time.nanoseconds_since_epoch,
@@ -14,14 +14,22 @@ YAML: metadata version 9, ROS 2 Jazzy and later), independently of the C++ that 
 - each .db3: tables schema, metadata, topics, message_definitions, messages with rosbag2's
   columns, the timestamp index, schema_version 4, the metadata row equal to metadata.yaml;
   topics as metadata.yaml lists them; every message of a known topic, its data CDR with an
-  encapsulation header (00 00 / 00 01: plain CDR big / little endian, options 00 00).
+  encapsulation header (00 00 / 00 01: plain CDR big / little endian, options 00 00);
+- message_definitions (rosbag2's docs/message_definition_encoding.md): exactly one row per
+  topic type, encoding ros2idl, the complete definition (every file after a line of 80 '=' and
+  "IDL: pkg/msg/Type", the type's own first, every #include present once), the REP 2011 hash
+  (RIHS01_ and 64 hex digits) equal to its topics' type_description_hash in the .db3 and in
+  metadata.yaml; with --idlc, each definition's files, in dependency order, compile with Eclipse
+  Cyclone DDS's IDL compiler (an IDL parser independent of the one that wrote them).
 Prints one line per topic, then PASS, or a FAIL line per problem (exit 1).
 """
 import argparse
 import os
 import re
 import sqlite3
+import subprocess
 import sys
+import tempfile
 
 import yaml
 
@@ -71,11 +79,87 @@ def check_qos(where, profiles):
             fail(f"{where}: QoS depth {q['depth']}")
 
 
+IDL_DELIMITER = re.compile(r"^={80}\nIDL: ([a-z0-9_]+/msg/[A-Za-z0-9_]+)\n", re.M)
+INCLUDE = re.compile(r'^#include\s+[<"]([a-zA-Z0-9_/]+)\.idl[>"]', re.M)
+RIHS01 = re.compile(r"RIHS01_[0-9a-f]{64}")
+
+
+def ros2idl_files(where, text):
+    """The files of a ros2idl definition as [(type, text)], or None after a FAIL."""
+    parts = IDL_DELIMITER.split(text)
+    if parts[0] != "":
+        fail(f"{where}: the definition does not start with a delimiter line of 80 '=' and 'IDL: <type>'")
+        return None
+    return list(zip(parts[1::2], parts[2::2]))
+
+
+def check_definition(where, topic_type, text, idlc):
+    files = ros2idl_files(where, text)
+    if files is None:
+        return
+    names = [n for n, _ in files]
+    if names[0] != topic_type:
+        fail(f"{where}: its first file is {names[0]}, not the type's own")
+    if len(set(names)) != len(names):
+        fail(f"{where}: a file twice in {names}")
+    deps = {n: set(INCLUDE.findall(t)) for n, t in files}
+    for n, d in deps.items():
+        for missing in sorted(d - set(names)):
+            fail(f"{where}: {n} includes {missing}, which the definition lacks")
+        if re.search(r"^\s*#(?!include)", files[names.index(n)][1], re.M):
+            fail(f"{where}: {n} holds a preprocessor line other than #include")
+    if idlc and not any(f.startswith(where) for f in fails):
+        # One file, dependencies first, #include lines dropped: every type it uses must be in it.
+        order, done = [], set()
+
+        def visit(n):
+            if n in done or n not in deps:
+                return
+            done.add(n)
+            for d in sorted(deps[n]):
+                visit(d)
+            order.append(n)
+        visit(topic_type)
+        for n in names:
+            visit(n)
+        body = "".join(INCLUDE.sub("", dict(files)[n]) for n in order)
+        with tempfile.TemporaryDirectory() as tmp:
+            idl = os.path.join(tmp, topic_type.replace("/", "_") + ".idl")
+            with open(idl, "w") as f:
+                f.write(body)
+            # Case-sensitive, as ROS 2 names are (a member "detections" of type Detections).
+            r = subprocess.run([idlc, "-f", "case-sensitive", "-o", tmp, idl], capture_output=True, text=True)
+            if r.returncode != 0:
+                fail(f"{where}: idlc refuses the definition: {(r.stderr or r.stdout).strip()[:300]}")
+
+
+def check_definitions(f, db, topics_meta, idlc):
+    rows = list(db.execute(
+        "SELECT topic_type, encoding, encoded_message_definition, type_description_hash FROM message_definitions ORDER BY id"))
+    types = {tm["type"] for tm, _ in topics_meta.values()}
+    seen = [r[0] for r in rows]
+    if sorted(seen) != sorted(types):
+        fail(f"{f}: message_definitions rows for {sorted(seen)}, the topics' types are {sorted(types)} (one row each)")
+    topic_hash = {typ: h for typ, h in db.execute("SELECT type, type_description_hash FROM topics")}
+    for typ, enc, text, h in rows:
+        where = f"{f}: message_definitions {typ}"
+        if enc != "ros2idl":
+            fail(f"{where}: encoding '{enc}', expected ros2idl")
+            continue
+        if not RIHS01.fullmatch(h):
+            fail(f"{where}: type_description_hash '{h}' is not RIHS01_ and 64 hex digits")
+        if typ in topic_hash and topic_hash[typ] != h:
+            fail(f"{where}: hash {h} but its topics say '{topic_hash[typ]}'")
+        check_definition(where, typ, text, idlc)
+    return len(rows)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("bag")
     ap.add_argument("--expect-topic", action="append", default=[], help="NAME=TYPE that must be in the bag")
     ap.add_argument("--min-messages", type=int, default=1, help="messages each expected topic must have")
+    ap.add_argument("--idlc", help="Cyclone DDS's idlc: compile every message definition with it")
     a = ap.parse_args()
 
     meta_path = os.path.join(a.bag, "metadata.yaml")
@@ -111,6 +195,7 @@ def main():
     if [f.get("path") for f in m.get("files", [])] != files:
         fail(f"files {m.get('files')} do not list relative_file_paths {files}")
     total = 0
+    definitions = 0
     t_min, t_max = None, None
     counts = {}
     for f in files:
@@ -147,6 +232,7 @@ def main():
                 fail(f"{f}: topic {name}: {typ} {fmt} '{h}' differs from metadata.yaml")
             if yaml.safe_load(qos) != tm["offered_qos_profiles"]:
                 fail(f"{f}: topic {name}: offered_qos_profiles differ from metadata.yaml")
+        definitions = check_definitions(f, db, topics_meta, a.idlc)
         for tid, ts, data in db.execute("SELECT topic_id, timestamp, data FROM messages ORDER BY id"):
             if tid not in ids:
                 fail(f"{f}: a message of unknown topic id {tid}")
@@ -178,7 +264,8 @@ def main():
             fail(f"{name}: type {topics_meta[name][0]['type']}, expected {typ}")
         elif counts.get(name, 0) < a.min_messages:
             fail(f"{name}: {counts.get(name, 0)} messages, expected >= {a.min_messages}")
-    print(f"bag {a.bag}: {total} messages, {len(topics_meta)} topics")
+    print(f"bag {a.bag}: {total} messages, {len(topics_meta)} topics, {definitions} message definitions"
+          f"{' (each compiled by idlc)' if a.idlc else ''}")
     for f in fails:
         print("FAIL", f)
     print("PASS" if not fails else "FAIL")

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The ROS 2 bag of a flight of deploy/run-mesh.sh (the ground-truth logger's, beside its database
-# in RUN/db/): rosbag2's sqlite3 format (check_rosbag2.py), every message decoded back and
+# in RUN/db/): rosbag2's sqlite3 format (check_rosbag2.py: tables and columns, metadata.yaml's
+# keys, one message definition per topic type with its RIHS01 hash, each compiled by Cyclone
+# DDS's idlc from the bag's text alone), every message decoded back and
 # encoded again to the same bytes (orcamesh_bag_to_log), and the flight scored from the bag
 # equal to the flight scored from the logger's own database (orcamesh_score_log on both; the
 # logger's drop table is not in a bag and is left out). Also, since the flight ran secured: no
@@ -31,8 +33,10 @@ for d in "$@"; do
            --expect-topic "/$d/odometry=nav_msgs/msg/Odometry"
            --expect-topic "/$d/camera/camera_info=sensor_msgs/msg/CameraInfo")
 done
-/usr/bin/python3 "$here/check_rosbag2.py" "$bag" "${expect[@]}" --min-messages 5 >"$run/bag_format.out" 2>&1 ||
+idlc=$(command -v idlc) || { echo "FAIL: no idlc (cyclonedds-tools) to compile the bag's message definitions"; exit 1; }
+/usr/bin/python3 "$here/check_rosbag2.py" "$bag" "${expect[@]}" --min-messages 5 --idlc "$idlc" >"$run/bag_format.out" 2>&1 ||
   fail "the bag is not in rosbag2's format: $(grep FAIL "$run/bag_format.out" | head -5 | tr '\n' ' ')"
+grep "^bag .*message definitions" "$run/bag_format.out"
 tail -1 "$run/bag_format.out" | sed 's/^/bag format: /'
 
 replayed=$run/from_bag.db

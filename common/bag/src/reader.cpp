@@ -46,6 +46,18 @@ std::vector<TopicInfo> BagReader::topics() const {
   return out;
 }
 
+std::vector<MessageDefinition> BagReader::message_definitions() const {
+  std::vector<MessageDefinition> out;
+  for (const std::string& f : metadata_.relative_file_paths) {
+    detail::Sqlite db((fs::path(dir_) / f).string(), SQLITE_OPEN_READONLY);
+    detail::Statement q(db,
+                        "SELECT topic_type, encoding, encoded_message_definition, type_description_hash FROM "
+                        "message_definitions ORDER BY id");
+    while (q.step()) out.push_back({q.text(0), q.text(1), q.text(2), q.text(3)});
+  }
+  return out;
+}
+
 void BagReader::for_each_message(const std::function<void(const BagMessage&)>& fn) const {
   for (const std::string& f : metadata_.relative_file_paths) {
     detail::Sqlite db((fs::path(dir_) / f).string(), SQLITE_OPEN_READONLY);

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -31,6 +33,7 @@ struct BagWriter::Impl {
   std::string dir, file_name, db3;
   std::vector<TopicInfo> topics;
   std::vector<std::int64_t> topic_ids;  // topics.id per topic index
+  std::map<std::string, MessageDefinition> definitions;  // by topic type
   std::map<std::string, std::string> custom_data;
   BagWriterParams params;
   std::unique_ptr<detail::Sqlite> db;
@@ -63,12 +66,27 @@ struct BagWriter::Impl {
     detail::Statement insert(*db,
                              "INSERT INTO topics (name, type, serialization_format, offered_qos_profiles, "
                              "type_description_hash) VALUES (?, ?, ?, ?, ?)");
+    detail::Statement define(*db,
+                             "INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, "
+                             "type_description_hash) VALUES (?, ?, ?, ?)");
+    std::set<std::string> defined;
     for (const TopicInfo& t : topics) {
+      const MessageDefinition d = definition_of(t.type);
       insert.bind(1, t.name).bind(2, t.type).bind(3, std::string(kSerializationFormat)).bind(4, qos_profiles_yaml(t.qos))
-          .bind(5, std::string());
+          .bind(5, d.type_description_hash);
       insert.run();
       topic_ids.push_back(sqlite3_last_insert_rowid(db->get()));
+      if (defined.insert(t.type).second) {
+        define.bind(1, d.topic_type).bind(2, d.encoding).bind(3, d.encoded_message_definition).bind(4, d.type_description_hash);
+        define.run();
+      }
     }
+  }
+
+  // The caller's definition of `type`, or rosbag2's empty one.
+  MessageDefinition definition_of(const std::string& type) const {
+    const auto it = definitions.find(type);
+    return it != definitions.end() ? it->second : MessageDefinition{type, "", "", ""};
   }
 
   // One transaction of everything queued; on failure its messages count as dropped.
@@ -121,6 +139,7 @@ struct BagWriter::Impl {
     for (std::size_t i = 0; i < topics.size(); ++i) {
       TopicCount c;
       c.topic = topics[i];
+      c.type_description_hash = definition_of(topics[i].type).type_description_hash;
       c.message_count = counters.written[i];
       m.message_count += c.message_count;
       m.topics.push_back(std::move(c));
@@ -151,7 +170,7 @@ struct BagWriter::Impl {
 };
 
 BagWriter::BagWriter(const std::string& dir, std::vector<TopicInfo> topics, std::map<std::string, std::string> custom_data,
-                     BagWriterParams params)
+                     const std::vector<MessageDefinition>& definitions, BagWriterParams params)
     : impl_(std::make_unique<Impl>()) {
   if (params.max_queued_bytes < 1) throw std::invalid_argument("BagWriterParams.max_queued_bytes must be >= 1");
   if (!(params.max_batch_delay_s > 0.0) || !std::isfinite(params.max_batch_delay_s)) {
@@ -162,6 +181,11 @@ BagWriter::BagWriter(const std::string& dir, std::vector<TopicInfo> topics, std:
   m.topics = std::move(topics);
   m.custom_data = std::move(custom_data);
   m.params = params;
+  for (const MessageDefinition& d : definitions) {
+    if (!m.definitions.emplace(d.topic_type, d).second) {
+      throw std::invalid_argument("bag: two message definitions of " + d.topic_type);
+    }
+  }
   m.counters.written.assign(m.topics.size(), 0);
   m.counters.dropped.assign(m.topics.size(), 0);
   const fs::path d(dir);

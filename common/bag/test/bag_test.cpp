@@ -39,6 +39,12 @@ std::vector<TopicInfo> two_topics() {
           {"/drone1/avoidance/status", "orcamesh_msgs/msg/AvoidanceStatus", latched}};
 }
 
+// A definition of the first topic's type only: the second gets rosbag2's empty row.
+std::vector<MessageDefinition> one_definition() {
+  return {{"geometry_msgs/msg/TwistStamped", "ros2idl", std::string(80, '=') + "\nIDL: geometry_msgs/msg/TwistStamped\nmodule x {};\n",
+           "RIHS01_" + std::string(64, 'a')}};
+}
+
 std::vector<std::uint8_t> payload(int i) { return {0x00, 0x01, 0x00, 0x00, static_cast<std::uint8_t>(i), 0xab}; }
 
 // Columns of a table as (name, declared type, not null, primary key).
@@ -71,7 +77,7 @@ struct WrittenBag {
 };
 WrittenBag write_bag(const std::string& name) {
   WrittenBag b{fresh_dir(name), {}};
-  BagWriter w(b.dir.string(), two_topics(), {{"orcamesh.seed", "7"}});
+  BagWriter w(b.dir.string(), two_topics(), {{"orcamesh.seed", "7"}}, one_definition());
   for (int i = 0; i < 5; ++i) EXPECT_TRUE(w.write(0, 1'000'000'000'000 + i * 10'000'000, payload(i)));
   EXPECT_TRUE(w.write(1, 1'000'000'000'005, payload(100)));
   b.counters = w.close();
@@ -101,6 +107,9 @@ TEST(BagWriter, GivenMessagesOfTwoTopics_WhenClosed_ThenTheDb3HasRosbag2sSchemaV
             (std::vector<std::string>{"id INTEGER PK", "name TEXT NOT NULL", "type TEXT NOT NULL",
                                       "serialization_format TEXT NOT NULL", "offered_qos_profiles TEXT NOT NULL",
                                       "type_description_hash TEXT NOT NULL"}));
+  EXPECT_EQ(columns(db, "message_definitions"),
+            (std::vector<std::string>{"id INTEGER PK", "topic_type TEXT NOT NULL", "encoding TEXT NOT NULL",
+                                      "encoded_message_definition TEXT NOT NULL", "type_description_hash TEXT NOT NULL"}));
   EXPECT_EQ(columns(db, "messages"), (std::vector<std::string>{"id INTEGER PK", "topic_id INTEGER NOT NULL",
                                                                "timestamp INTEGER NOT NULL", "data BLOB NOT NULL"}));
   EXPECT_EQ(scalar(db, "SELECT name FROM sqlite_master WHERE type='index' AND tbl_name='messages'"), "timestamp_idx");
@@ -161,7 +170,8 @@ TEST(BagWriter, GivenMessagesOfTwoTopics_WhenClosed_ThenMetadataYamlHasEveryRosb
   EXPECT_EQ(t0["topic_metadata"]["type"].as<std::string>(), "geometry_msgs/msg/TwistStamped");
   EXPECT_EQ(t0["topic_metadata"]["serialization_format"].as<std::string>(), "cdr");
   EXPECT_TRUE(t0["topic_metadata"]["offered_qos_profiles"].IsSequence());
-  EXPECT_EQ(t0["topic_metadata"]["type_description_hash"].as<std::string>(), "");
+  EXPECT_EQ(t0["topic_metadata"]["type_description_hash"].as<std::string>(), "RIHS01_" + std::string(64, 'a'));
+  EXPECT_EQ(n["topics_with_message_count"][1]["topic_metadata"]["type_description_hash"].as<std::string>(), "");
   EXPECT_EQ(n["topics_with_message_count"][1]["topic_metadata"]["offered_qos_profiles"][0]["durability"].as<std::string>(),
             "transient_local");
 }
@@ -188,12 +198,40 @@ TEST(BagReader, GivenAWrittenBag_WhenRead_ThenEveryMessageComesBackInOrderWithIt
                       "/drone1/cmd_velocity@1000040000000#4", "/drone1/avoidance/status@1000000000005#100"}));
 }
 
+TEST(BagWriter, GivenADefinitionOfOneOfTwoTopicTypes_WhenWritten_ThenEachTypeHasOneRowAndItsTopicsItsHash) {
+  const fs::path d = fresh_dir("defs");
+  auto topics = two_topics();
+  topics.push_back({"/drone2/cmd_velocity", "geometry_msgs/msg/TwistStamped", {}});  // a type twice: one row
+  {
+    BagWriter w(d.string(), topics, {}, one_definition());
+    w.close();
+  }
+  const BagReader r(d.string());
+  const auto defs = r.message_definitions();
+  ASSERT_EQ(defs.size(), 2u);
+  EXPECT_EQ(defs[0].topic_type, "geometry_msgs/msg/TwistStamped");
+  EXPECT_EQ(defs[0].encoding, "ros2idl");
+  EXPECT_EQ(defs[0].encoded_message_definition, one_definition()[0].encoded_message_definition);
+  EXPECT_EQ(defs[0].type_description_hash, one_definition()[0].type_description_hash);
+  // rosbag2's row for a type it has no definition of.
+  EXPECT_EQ(defs[1].topic_type, "orcamesh_msgs/msg/AvoidanceStatus");
+  EXPECT_EQ(defs[1].encoding + defs[1].encoded_message_definition + defs[1].type_description_hash, "");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((d / "defs_0.db3").c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  EXPECT_EQ(scalar(db, "SELECT group_concat(name || '=' || type_description_hash, ';') FROM topics"),
+            "/drone1/cmd_velocity=RIHS01_" + std::string(64, 'a') + ";/drone1/avoidance/status=;/drone2/cmd_velocity=RIHS01_" +
+                std::string(64, 'a'));
+  sqlite3_close(db);
+  const auto twice = {one_definition()[0], one_definition()[0]};
+  EXPECT_THROW(BagWriter(fresh_dir("twice").string(), topics, {}, twice), std::invalid_argument);
+}
+
 TEST(BagWriter, GivenAFullQueue_WhenWritten_ThenTheMessageIsDroppedAndCountedNotWritten) {
   const fs::path d = fresh_dir("full");
   BagWriterParams p;
   p.max_queued_bytes = 10;
   p.max_batch_delay_s = 60;  // nothing committed before close()
-  BagWriter w(d.string(), two_topics(), {}, p);
+  BagWriter w(d.string(), two_topics(), {}, {}, p);
   EXPECT_TRUE(w.write(0, 1, payload(1)));
   EXPECT_FALSE(w.write(0, 2, payload(2)));  // 6 + 6 > 10
   const BagCounters c = w.close();
@@ -208,7 +246,7 @@ TEST(BagWriter, GivenAnExistingFolder_WhenABagIsCreatedThere_ThenItThrowsNamingT
   const fs::path d = fresh_dir("exists");
   fs::create_directories(d);
   try {
-    BagWriter w(d.string(), two_topics(), {});
+    BagWriter w(d.string(), two_topics(), {}, {});
     FAIL() << "no throw";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(d.string()), std::string::npos) << e.what();

@@ -10,6 +10,7 @@
 #include "orcamesh/mesh/messages.hpp"
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"
+#include "orcamesh/msg_definitions/msg_definitions.hpp"
 
 namespace orcamesh::groundtruth_logger {
 
@@ -162,6 +163,18 @@ Recording recording_of(const std::map<std::string, std::string>& c) {
   }
   if (r.drones.empty()) throw std::invalid_argument("bag custom_data: orcamesh.drones names no drone");
   return r;
+}
+
+std::vector<bag::MessageDefinition> bag_definitions(const std::vector<BagTopic>& topics) {
+  std::vector<bag::MessageDefinition> out;
+  std::set<std::string> done;
+  for (const BagTopic& t : topics) {
+    if (!done.insert(t.info.type).second) continue;
+    const msg_definitions::Definition* d = msg_definitions::find(t.info.type);
+    if (d == nullptr) throw std::logic_error("bag topic " + t.info.name + ": idl/ defines no type " + t.info.type);
+    out.push_back({d->type, d->encoding, d->text, d->type_hash});
+  }
+  return out;
 }
 
 BagSink::BagSink(bag::BagWriter& writer, const std::vector<BagTopic>& topics) : writer_(writer) {

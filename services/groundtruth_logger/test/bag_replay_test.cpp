@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -158,6 +160,34 @@ TEST(BagTopics, TheDefaultSelectionIsEveryTopicButImagesWithRos2NamesTypesAndThe
   }
 }
 
+TEST(BagTopics, GivenEveryTopicTheLoggerCanBag_WhenBagged_ThenEachTypeHasOneRos2idlDefinitionWithItsHash) {
+  const auto all = select_bag_topics({"all"}, {"drone1", "drone2"});
+  const fs::path dir = scratch();
+  {
+    std::vector<bag::TopicInfo> infos;
+    for (const auto& t : all) infos.push_back(t.info);
+    bag::BagWriter bw((dir / "defs_bag").string(), infos, {}, bag_definitions(all));
+    bw.close();
+  }
+  const bag::BagReader reader((dir / "defs_bag").string());
+  std::set<std::string> types, defined;
+  std::map<std::string, std::string> hash;
+  for (const auto& t : all) types.insert(t.info.type);
+  for (const bag::MessageDefinition& d : reader.message_definitions()) {
+    EXPECT_TRUE(defined.insert(d.topic_type).second) << d.topic_type << " twice";
+    hash[d.topic_type] = d.type_description_hash;
+    EXPECT_EQ(d.encoding, "ros2idl") << d.topic_type;
+    EXPECT_EQ(d.encoded_message_definition.rfind(std::string(80, '=') + "\nIDL: " + d.topic_type + "\n", 0), 0u)
+        << d.topic_type;
+    EXPECT_EQ(d.type_description_hash.rfind("RIHS01_", 0), 0u) << d.topic_type;
+  }
+  EXPECT_EQ(defined, types);
+  EXPECT_EQ(types.size(), 8u);  // MocapFrame, Detections, RelativeStates, TwistStamped, AvoidanceStatus, Odometry, CameraInfo, Image
+  for (const auto& t : reader.metadata().topics) {
+    EXPECT_EQ(t.type_description_hash, hash[t.topic.type]) << t.topic.name;  // metadata.yaml's, per topic
+  }
+}
+
 TEST(BagTopics, TheRunsMetadataGoesIntoCustomDataAndComesBackExactly) {
   Recording r = two_drones();
   r.meta.drones[0].second = geometry::Ellipsoid{0.123456789012345, 0.2};
@@ -184,7 +214,7 @@ TEST(BagReplay, GivenAFlightsSamplesInABag_WhenReplayed_ThenTheDatabaseHasTheSam
   // Live: rows straight into a database, and each sample into the bag, as the readers do.
   {
     logdb::LogWriter live((dir / "live.db").string(), rec.meta);
-    bag::BagWriter bw((dir / "run_bag").string(), infos, bag_custom_data(rec));
+    bag::BagWriter bw((dir / "run_bag").string(), infos, bag_custom_data(rec), bag_definitions(selected));
     BagSink sink(bw, selected);
     mesh::SampleMeta meta;
     for (std::size_t k = 0; k < f.mocap.size(); ++k) {
@@ -240,7 +270,7 @@ TEST(BagReplay, GivenAMessageThatIsNotItsTopicsType_WhenReplayed_ThenItIsCounted
   const Recording rec = two_drones();
   const auto selected = select_bag_topics({"cmd_velocity"}, {"drone1"});
   {
-    bag::BagWriter bw((dir / "bad_bag").string(), {selected[0].info}, bag_custom_data(rec));
+    bag::BagWriter bw((dir / "bad_bag").string(), {selected[0].info}, bag_custom_data(rec), bag_definitions(selected));
     bw.write(0, 1, {0x00, 0x01, 0x00, 0x00, 0x01});  // a header and one byte: no TwistStamped
     bw.close();
   }

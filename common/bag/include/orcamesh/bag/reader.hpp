@@ -27,6 +27,8 @@ class BagReader {
   const BagMetadata& metadata() const { return metadata_; }
   /// The topics of the .db3 files' topics tables (name, type, offered QoS).
   std::vector<TopicInfo> topics() const;
+  /// The rows of the .db3 files' message_definitions tables, in id order.
+  std::vector<MessageDefinition> message_definitions() const;
   /// Calls `fn` for every message of every file, in id order. Throws std::runtime_error when a
   /// file cannot be read or a message names an unknown topic id.
   void for_each_message(const std::function<void(const BagMessage&)>& fn) const;

@@ -23,7 +23,11 @@
 //              type_description_hash TEXT NOT NULL)        offered_qos_profiles: a YAML sequence
 //       message_definitions(id INTEGER PRIMARY KEY, topic_type TEXT NOT NULL, encoding TEXT NOT
 //              NULL, encoded_message_definition TEXT NOT NULL, type_description_hash TEXT NOT NULL)
-//                         left empty (rosbag2 reads a bag without definitions)
+//                         one row per topic type (rosbag2's create_topic): encoding ros2msg or
+//                         ros2idl, the complete definition (the type's, then each dependency's
+//                         after a line of 80 '=' and "MSG: <type>" / "IDL: <type>"; rosbag2's
+//                         docs/message_definition_encoding.md), the type's hash; a type without
+//                         a definition gets a row with encoding, definition and hash ""
 //       messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, timestamp INTEGER NOT NULL,
 //                data BLOB NOT NULL)     timestamp: reception, ns since the epoch; data: the
 //                         sample's CDR with its 4-byte encapsulation header (00 01 00 00: plain
@@ -33,8 +37,8 @@
 // QoS in version 9: history / reliability / durability / liveliness as rmw's names
 // (keep_last, reliable, best_effort, volatile, transient_local, automatic, manual_by_topic);
 // durations {sec, nsec}, infinite = {9223372036, 854775807} (RMW_DURATION_INFINITE).
-// type_description_hash is "" (orcamesh does not compute ROS 2's RIHS01 type hashes; rosbag2
-// plays a bag without them).
+// type_description_hash (topics, metadata.yaml, message_definitions): the REP 2011 hash
+// "RIHS01_<64 hex>" of the topic's type, as its MessageDefinition gives it ("" without one).
 
 #include <cstdint>
 #include <map>
@@ -65,6 +69,14 @@ struct TopicInfo {
   std::string name;  ///< ROS 2 topic name, "/drone1/cmd_velocity"
   std::string type;  ///< ROS 2 type name, "geometry_msgs/msg/TwistStamped"
   OfferedQos qos;
+};
+
+/// One row of message_definitions: what a reader decodes a topic type's messages with.
+struct MessageDefinition {
+  std::string topic_type;                  ///< "geometry_msgs/msg/TwistStamped"
+  std::string encoding;                    ///< "ros2msg" or "ros2idl" ("" when unknown)
+  std::string encoded_message_definition;  ///< the complete definition, dependencies included
+  std::string type_description_hash;       ///< REP 2011 "RIHS01_..." ("" when unknown)
 };
 
 /// What metadata.yaml says of one topic, and of the bag.

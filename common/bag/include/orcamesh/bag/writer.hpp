@@ -31,9 +31,12 @@ struct BagCounters {
 class BagWriter {
  public:
   /// Creates folder `dir` (its parent must exist; `dir` must not: one bag per run), the .db3
-  /// with rosbag2's schema and every topic's row. Throws std::runtime_error naming the path.
+  /// with rosbag2's schema, every topic's row and one message_definitions row per topic type:
+  /// its entry of `definitions` (the topic's type_description_hash is that entry's), or an
+  /// empty row as rosbag2 writes for a type it has no definition of. Throws
+  /// std::runtime_error naming the path, std::invalid_argument for two definitions of a type.
   BagWriter(const std::string& dir, std::vector<TopicInfo> topics, std::map<std::string, std::string> custom_data,
-            BagWriterParams params = {});
+            const std::vector<MessageDefinition>& definitions, BagWriterParams params = {});
   /// close()s.
   ~BagWriter();
   BagWriter(const BagWriter&) = delete;

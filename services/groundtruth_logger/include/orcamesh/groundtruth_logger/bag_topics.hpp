@@ -41,6 +41,12 @@ struct BagTopic {
 /// first. Throws std::invalid_argument naming --bag-topics and the unknown name.
 std::vector<BagTopic> select_bag_topics(const std::vector<std::string>& names, const std::vector<std::string>& drones);
 
+/// One message definition per type of `topics` (once each), for the bag's message_definitions:
+/// the type's ros2idl definition and RIHS01 hash from idl/ (orcamesh::msg_definitions), so
+/// that a reader decodes the bag without knowing orcamesh_msgs. Throws std::logic_error naming
+/// a type idl/ does not define.
+std::vector<bag::MessageDefinition> bag_definitions(const std::vector<BagTopic>& topics);
+
 /// The run's metadata as the bag's custom_data (orcamesh.scenario, orcamesh.seed, orcamesh.notes,
 /// orcamesh.drones "name radius_xy_m half_height_m ...", orcamesh.tags "id drone ..."), and back.
 /// recording_of throws std::invalid_argument naming the key that is missing or malformed.
