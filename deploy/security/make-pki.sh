@@ -75,6 +75,11 @@ for n in "${extra_names[@]}"; do
 done
 command -v openssl >/dev/null || { echo "make-pki.sh: openssl is missing (apt-get install openssl)" >&2; exit 1; }
 
+# Secured domains 0..230: Fast DDS takes 0..232, but Cyclone DDS 0.10 (a ROS 2 user's
+# rmw_cyclonedds_cpp; tests/ros2) refuses to parse a governance or permissions document whose
+# domain range ends above 230 ("Can not parse governance file", code 137).
+max_secure_domain=230
+
 umask 077
 mkdir -p "$dir/ca" "$dir/identities"
 chmod 700 "$dir"
@@ -201,7 +206,7 @@ EOF
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>0</min><max>232</max></id_range>
+        <id_range><min>0</min><max>$max_secure_domain</max></id_range>
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
@@ -268,7 +273,7 @@ EOF
     # Every identity may join the domains (join access control); topics only as listed.
     if true; then
       echo "      <allow_rule>"
-      echo "        <domains><id_range><min>0</min><max>232</max></id_range></domains>"
+      echo "        <domains><id_range><min>0</min><max>$max_secure_domain</max></id_range></domains>"
       if [ -n "${pub[$name]}" ]; then
         echo "        <publish>"; echo "          <topics>"; topics_xml "${pub[$name]}"; echo "          </topics>"; echo "        </publish>"
       fi

@@ -72,6 +72,13 @@ add_executable(orcamesh_ros2_client
   ros_graph_check.cpp
 )
 target_link_libraries(orcamesh_ros2_client PRIVATE ros2_cyclone_msgs CLI11::CLI11)
+# Cyclone's DDS Security plugins: Debian's libddsc0debian ships them outside the linker's path.
+find_path(cyclone_security_plugins libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+if(NOT cyclone_security_plugins)
+  message(FATAL_ERROR "orcamesh: Cyclone DDS's security plugins (libdds_security_auth.so, in libddsc0debian) not found")
+endif()
+target_compile_definitions(orcamesh_ros2_client PRIVATE ORCAMESH_CYCLONE_SECURITY_PLUGINS="${cyclone_security_plugins}")
 orcamesh_warnings(orcamesh_ros2_client)
 
 # A real flight (deploy/compose/*.yaml through orcamesh_launch), serial like the other whole
@@ -86,3 +93,10 @@ add_test(NAME ros2.cyclone_client_cannot_join_discovery_server_mode_while_the_me
 set_tests_properties(ros2.cyclone_client_localhost_reads_every_topic_with_ros2_types_and_qos_and_flies_drone1
                      ros2.cyclone_client_cannot_join_discovery_server_mode_while_the_mesh_flies_through_it
                      PROPERTIES LABELS "ros2;mesh" TIMEOUT 90 RUN_SERIAL TRUE)
+
+# DDS Security: a Cyclone participant with a make-pki.sh identity and a ROS 2 tool's permissions
+# is created (its documents parse in Cyclone 0.10.2); about 3 s, no mesh.
+add_test(NAME ros2.cyclone_client_takes_the_mesh_pki_identity_governance_and_permissions
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_pki_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ros2.cyclone_client_takes_the_mesh_pki_identity_governance_and_permissions
+                     PROPERTIES LABELS "ros2" TIMEOUT 60)

@@ -517,10 +517,19 @@ int main(int argc, char** argv) {
   app.add_option("--min-samples", o.min_samples, "samples each topic must deliver")->capture_default_str();
   app.add_option("--expect-alone", o.expect_alone_s,
                  "only listen, until SIGINT/SIGTERM or this long, s, and pass when nothing of the mesh was discovered");
+  std::string security_dir, identity;
+  app.add_option("--security-dir", security_dir,
+                 "DDS Security: deploy/security/make-pki.sh's folder (its CA, governance, identities); default none");
+  app.add_option("--identity", identity, "DDS Security: the identity under --security-dir/identities/ to use");
   CLI11_PARSE(app, argc, argv);
+  if (security_dir.empty() != identity.empty()) {
+    std::fprintf(stderr, "orcamesh_ros2_client: --security-dir and --identity go together\n");
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (!security_dir.empty()) o.cyclone.security = security_from_pki(ORCAMESH_CYCLONE_SECURITY_PLUGINS, security_dir, identity);
     Client client(o);
     const auto fails = o.expect_alone_s > 0 ? client.run_alone() : client.run();
     for (const auto& f : fails) std::printf("FAIL %s\n", f.c_str());
