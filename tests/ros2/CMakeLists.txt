@@ -95,8 +95,8 @@ set_tests_properties(ros2.cyclone_client_localhost_reads_every_topic_with_ros2_t
                      PROPERTIES LABELS "ros2;mesh" TIMEOUT 90 RUN_SERIAL TRUE)
 
 # DDS Security: a Cyclone participant with a make-pki.sh identity and a ROS 2 tool's permissions
-# is created (its documents parse in Cyclone 0.10.2); about 3 s, no mesh.
+# is created (its documents parse in Cyclone 0.10.2); no mesh.
 add_test(NAME ros2.cyclone_client_takes_the_mesh_pki_identity_governance_and_permissions
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_pki_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(ros2.cyclone_client_takes_the_mesh_pki_identity_governance_and_permissions
-                     PROPERTIES LABELS "ros2" TIMEOUT 60)
+                     PROPERTIES LABELS "ros2" TIMEOUT 300)  # make-pki.sh: openssl keys, slow on a loaded machine

@@ -33,7 +33,7 @@ if [ "$rc" -ne 0 ]; then
   echo "FAIL: the secured Cyclone client exited with $rc: $(grep -o 'Can not parse [a-z]* file\|Error occurred[^(]*' "$run/cyclone.trace" | head -1)"
   fails=$((fails + 1))
 fi
-# The trace shows the plugins took the documents: access control on, the writer allowed.
+# The trace shows the documents Cyclone was given.
 grep -q "Domain/Security/AccessControl/Governance/#text: file:$run/pki/governance.p7s" "$run/cyclone.trace" ||
   { echo "FAIL: Cyclone's trace does not show the governance it was given"; fails=$((fails + 1)); }
 [ "$fails" = 0 ] && rm -rf "$run" && echo "PASS" && exit 0
