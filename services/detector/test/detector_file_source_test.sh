@@ -17,7 +17,8 @@ rc=0
 "$detector" --scenario "$scenario" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" \
   >"$out/det.out" 2>"$out/det.err" || rc=$?
 cat "$out/det.out" "$out/det.err"
-# A player the machine stalls (SIGSTOP for 0.4 s, 0.5 s into a 3 s video): the frames it plays
+# A player the machine stalls (SIGSTOP for 0.4 s, about 1 s into a 3 s video, so a slow start-up
+# still stalls it while it plays): the frames it plays
 # late are restamped to now and counted, not dropped as too old.
 "$make_video" "$out/long.avi" 90
 stall_rc=0
@@ -25,7 +26,7 @@ stall_rc=0
   >"$out/stall.out" 2>"$out/stall.err" &
 det_pid=$!
 for _ in $(seq 200); do grep -q "up (" "$out/stall.err" 2>/dev/null && break; sleep 0.05; done
-sleep 0.5
+sleep 1.0
 kill -STOP "$det_pid"
 sleep 0.4
 kill -CONT "$det_pid"
