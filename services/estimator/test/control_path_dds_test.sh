@@ -8,8 +8,10 @@
 #    per frame and sees drone2's tags;
 #  - the estimator tracks drone2 at the true relative position (+4 m along world x) and
 #    publishes relative states at about the odometry + frame rate;
-#  - after the simulator stops, the estimator reports its odometry deadline miss, and both
-#    shells exit cleanly on SIGINT / SIGTERM with exit code 0.
+#  - after the simulator stops, the estimator reports its odometry deadline miss (a loaded
+#    machine may stall the simulator for a deadline while it flies too: each such episode must
+#    end with the odometry back, and the last one, after the stop, must not), and both shells
+#    exit cleanly on SIGINT / SIGTERM with exit code 0.
 set -euo pipefail
 sim=$1
 detector=$2
@@ -26,6 +28,7 @@ det_pid=$!
 "$estimator" --scenario "$scenario" --drone drone1 --domain "$domain" >"$out/est.out" 2>"$out/est.err" &
 est_pid=$!
 sleep 6
+sim_stopped_at=$(date '+%Y-%m-%d %H:%M:%S.%3N')   # spdlog's clock and format
 kill -INT "$sim_pid"
 sim_rc=0
 wait "$sim_pid" || sim_rc=$?
@@ -54,7 +57,21 @@ check "detections (drone2's front tag in about every frame)" 80 400 "$(field det
 check "estimator tracks born" 1 1 "$(field est.out tracks_born)"
 check "estimator states published" 200 2000 "$(field est.out written)"
 check "estimator detections applied" 80 400 "$(field est.out detections_applied)"
-check "estimator: odometry lost once, after the sim stopped (episodes)" 1 1 "$(field est.out odometry_lost_episodes)"
+# The odometry deadline: every loss episode before the stop ended with the odometry back (a stall
+# of the loaded machine), the last one came after the simulator stopped and never ended.
+episodes=$(field est.out odometry_lost_episodes)
+backs=$(grep -c "odometry back" "$out/est.err" || true)
+check "estimator: odometry loss episodes (at least the one after the sim stopped)" 1 100 "$episodes"
+check "estimator: loss episodes that ended with the odometry back (all but the last)" \
+  $((episodes - 1)) $((episodes - 1)) "$backs"
+last_odometry_line=$(grep -E "odometry (lost|back)" "$out/est.err" | tail -1)
+last_loss_at=$(sed -n 's/^\[\([^]]*\)\].*odometry lost.*/\1/p' <<<"$last_odometry_line")
+if [ -n "$last_loss_at" ] && [[ "$last_loss_at" > "$sim_stopped_at" ]]; then
+  echo "ok   the last odometry loss ($last_loss_at) came after the sim was stopped ($sim_stopped_at)"
+else
+  echo "FAIL the last odometry line is not a loss after the sim was stopped ($sim_stopped_at): '$last_odometry_line'"
+  fail=1
+fi
 track=$(grep "^track drone2 " "$out/est.out" || true)
 p=$(sed -n 's/.*p_rel=\([^ ]*\).*/\1/p' <<<"$track")
 check "p_rel x of drone2 (m, truth 4.0)" 3.8 4.2 "$(cut -d, -f1 <<<"$p")"
