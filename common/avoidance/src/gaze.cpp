@@ -23,6 +23,12 @@ double triangle(double phase) {
   return 4.0 * f - 4.0;
 }
 
+// Its slope, per unit of phase: +4 rising, -4 falling.
+double triangle_slope(double phase) {
+  const double f = phase - std::floor(phase);
+  return f < 0.25 || f >= 0.75 ? 4.0 : -4.0;
+}
+
 }  // namespace
 
 void GazeParams::validate() const {
@@ -69,6 +75,7 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
       attend = &t;
     }
   }
+  double feed_forward_radps = 0.0;
   if (attend != nullptr) {
     const double bearing = std::atan2(attend->p_rel_world_m.y(), attend->p_rel_world_m.x());
     // The camera whose optical axis needs the least turn to centre the track.
@@ -86,11 +93,14 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
     d.target_yaw_rad = wrap_angle(target);
   } else {
     d.mode = GazeMode::kScan;
-    d.target_yaw_rad =
-        wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle((now_s - *first_s_) / params_.scan_period_s));
+    const double phase = (now_s - *first_s_) / params_.scan_period_s;
+    d.target_yaw_rad = wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle(phase));
+    // The sweep's own rate, fed forward: a proportional loop alone trails a ramp by rate / gain
+    // (0.5 rad of a 1 rad sweep at the defaults), and the sweep would never reach its amplitude.
+    feed_forward_radps = params_.scan_amplitude_rad * triangle_slope(phase) / params_.scan_period_s;
   }
-  d.yaw_rate_radps = std::clamp(params_.gain_per_s * wrap_angle(d.target_yaw_rad - yaw_rad), -params_.max_rate_radps,
-                                params_.max_rate_radps);
+  d.yaw_rate_radps = std::clamp(feed_forward_radps + params_.gain_per_s * wrap_angle(d.target_yaw_rad - yaw_rad),
+                                -params_.max_rate_radps, params_.max_rate_radps);
   return d;
 }
 

@@ -46,6 +46,23 @@ TEST(Gaze, WithNoTrackItSweepsTheCourseByTheAmplitudeEachWay) {
   EXPECT_NEAR(hi, M_PI / 2.0 + p.scan_amplitude_rad, 1e-9);
 }
 
+TEST(Gaze, TheHeadingItCommandsReachesTheSweepsAmplitudeEachWay) {
+  // A drone that turns exactly at the commanded rate, deciding at 30 Hz for two sweeps: the
+  // sweep's rate is fed forward, so the heading does not trail the target by rate / gain.
+  Gaze g(on());
+  const GazeParams& p = g.params();
+  double yaw = 0.0, lo = 0.0, hi = 0.0;
+  const double dt = 1.0 / 30.0;
+  for (int k = 0; k * dt < 2.0 * p.scan_period_s; ++k) {
+    yaw += g.decide(k * dt, yaw, Vec3(0.7, 0.0, 0.0), {}).yaw_rate_radps * dt;
+    lo = std::min(lo, yaw);
+    hi = std::max(hi, yaw);
+  }
+  EXPECT_GT(hi, 0.9 * p.scan_amplitude_rad);
+  EXPECT_LT(lo, -0.9 * p.scan_amplitude_rad);
+  EXPECT_LT(hi, 1.1 * p.scan_amplitude_rad);
+}
+
 TEST(Gaze, TheSweepStartsAtItsFirstDecisionSoAnyClockGivesTheSameSweep) {
   // The mesh decides on wall time (~1.7e9 s), the in-process runner on world time (from 0).
   Gaze wall(on()), world(on());

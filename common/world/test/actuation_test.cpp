@@ -34,7 +34,7 @@ Eigen::Vector4d fly(double actuation_delay_s, const std::function<int(int)>& arr
   for (int k = 0; k < 600; ++k) {
     if (k % 20 == 0) {
       const double speed = 0.2 * static_cast<double>(k / 20 % 5);
-      in_flight.push_back({k + arrival_steps(k), w.time(), Vec3(speed, -0.5 * speed, 0.1), 0.4 * static_cast<double>(k / 20 % 3 - 1)});
+      in_flight.push_back({k + arrival_steps(k), w.time(), Vec3(speed, -0.5 * speed, 0.1), 0.4 * static_cast<double>(k / 20 % 3)});
     }
     for (const Pending& p : in_flight) {
       if (p.due_step == k) {
@@ -60,7 +60,7 @@ TEST(Actuation, DeliveryTimeWithinTheBudgetChangesNothing) {
   fly(0.01, [](int k) { return (k * 7 / 20) % 6; }, &w);
   EXPECT_EQ(w.late_commands(), 0u);
   EXPECT_GT(instant.head<3>().norm(), 0.05);  // it moved and turned: the commands did something
-  EXPECT_GT(std::abs(instant[3]), 0.01);
+  EXPECT_GT(instant[3], 0.1);  // rates of 0, 0.4 and 0.8 rad/s for 1 s turn it left
 }
 
 TEST(Actuation, WithoutABudgetTheDeliveryTimeShowsInTheFlight) {

@@ -70,13 +70,15 @@ TEST(SimLines, TheFinalLineHasEveryFieldTheScriptsReadInOrder) {
   r.mocap_dropped = 4;
   r.rejected_samples = 5;
   r.late_commands = 6;
+  r.rejected_yaw_rate_commands = 8;
+  r.late_yaw_rate_commands = 9;
   const std::string line = format_sim_line(r);
   EXPECT_EQ(line,
             "sim_time_s=12.500 collisions=1 slips=2 rejected_commands=0 deadline_hovers=7 commands_applied=1 "
             "cmd_age_median_ms=3.3 cmd_age_p99_ms=3.3 frame_late_median_ms=-1.0 frame_late_p99_ms=-1.0 "
             "camera_render_median_ms=-1.0 camera_render_p99_ms=-1.0 camera_write_late_median_ms=-1.0 "
             "camera_write_late_p99_ms=-1.0 camera_frames_dropped=0 odometry_dropped=0 mocap_dropped=4 "
-            "rejected_samples=5 late_commands=6");
+            "rejected_samples=5 late_commands=6 rejected_yaw_rate_commands=8 late_yaw_rate_commands=9");
   // deploy/flight_report.py and bench_scale.sh
   EXPECT_TRUE(std::regex_search(line, std::regex(R"(sim_time_s=(\S+) collisions=(\d+) slips=(\d+))")));
   EXPECT_TRUE(std::regex_search(line, std::regex(R"(cmd_age_median_ms=(\S+) cmd_age_p99_ms=(\S+))")));

@@ -18,7 +18,9 @@
 //      A = scan_amplitude_rad, T = scan_period_s.
 //      The course is the heading of the preferred velocity when its horizontal speed is at
 //      least min_course_speed_mps, else the last such course (the start heading at first).
-// Yaw-rate command = clamp(gain_per_s * wrap(target - yaw), +-max_rate_radps).
+// Yaw-rate command = clamp(r + gain_per_s * wrap(target - yaw), +-max_rate_radps), r the sweep's
+// own rate (+-4 A / T) while scanning, 0 while attending: fed forward, so the heading follows
+// the sweep to its amplitude instead of trailing it by r / gain.
 // The velocity command is not touched: ORCA and the pilot act in world-aligned axes, so the
 // course is kept while the drone turns (world::YawLoop).
 //
