@@ -3,8 +3,11 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include "orcamesh/observe/writer_liveness.hpp"
 
 namespace orcamesh::monitor {
 
@@ -62,13 +65,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-/// Everything counted for one topic. Written from DDS threads (meter, atomics), read by observed().
+/// Everything counted for one topic. Written from DDS threads (meter, liveness), read by observed().
 struct Monitor::TopicState {
   explicit TopicState(std::string t) : type(std::move(t)) {}
   std::string type;
   observe::TopicMeter meter;
-  std::atomic<int> writers_alive{0};
-  std::atomic<std::uint64_t> writers_lost{0};
+  /// Writers alive and lost, from their samples (writer_liveness.hpp says why not from DDS's
+  /// liveliness events); only for topics whose writers offer a lease (kLeasedTopics).
+  std::optional<observe::WriterLiveness> liveness;
   std::shared_ptr<void> reader;  // the typed mesh::Reader, kept alive here
   std::string subscribe_error;
 };
@@ -147,7 +151,9 @@ observe::ReportInputs Monitor::observed() {
   std::lock_guard<std::mutex> lock(topics_mutex_);
   for (auto& [name, s] : topics_) {
     if (!is_stats_topic(name) && s->reader) in.snapshots.emplace_back(name, s->meter.snapshot(now));
-    in.readers[name] = {s->writers_alive.load(), s->writers_lost.load(), s->subscribe_error};
+    const double steady_now_s = seconds_since(steady_epoch_);
+    const observe::WriterLiveness::Counts live = s->liveness ? s->liveness->counts(steady_now_s) : observe::WriterLiveness::Counts{};
+    in.readers[name] = {live.alive, live.lost, s->subscribe_error};
   }
   return in;
 }
@@ -160,18 +166,19 @@ void Monitor::register_type() {
     using Msg = typename PubSub::type;
     mesh::ReaderHandlers<Msg> h;
     TopicState* s = &state;
-    h.on_sample = [s](const Msg& m, const mesh::SampleMeta& meta) {
+    // Liveliness is only judged for writers that offer a lease (sensor and control topics,
+    // 0.5 s), over twice their lease; asking a lease of status writers (none) would lose the match.
+    mesh::EndpointOptions options;
+    if (kLeasedTopics.count(rest)) {
+      options.liveliness_lease_s = 1.0;
+      state.liveness.emplace(*options.liveliness_lease_s);
+    }
+    const std::chrono::steady_clock::time_point epoch = steady_epoch_;
+    h.on_sample = [s, epoch](const Msg& m, const mesh::SampleMeta& meta) {
       s->meter.add(meta.reception_time_s, meta.source_time_s, mesh::to_seconds(m.header().stamp()));
+      if (s->liveness) s->liveness->on_sample(meta.writer_guid, seconds_since(epoch));
     };
     h.skip_builtin_check = true;  // count everything on the wire, malformed samples too
-    h.events.on_liveliness_changed = [s](const mesh::LivelinessChanged& c) {
-      s->writers_alive.store(c.alive_count);
-      if (c.alive_change < 0) s->writers_lost.fetch_add(static_cast<std::uint64_t>(-c.alive_change));
-    };
-    // Liveliness is only tracked for writers that offer a lease (sensor and control topics,
-    // 0.5 s); asking it of status writers (no lease) would lose the match.
-    mesh::EndpointOptions options;
-    if (kLeasedTopics.count(rest)) options.liveliness_lease_s = 1.0;
     state.reader = std::make_shared<mesh::Reader<PubSub>>(
         participant_.make_reader<PubSub>(rest, mesh::QosKind::sensor, std::move(h), options, ns));
   };

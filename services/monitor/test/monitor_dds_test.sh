@@ -48,7 +48,8 @@ assert t["rt/drone2/cmd_velocity"]["writers"] == ["drone2/avoidance"], t["rt/dro
 for name in ("rt/drone1/cmd_velocity", "rt/drone2/cmd_velocity"):
     assert abs(t[name]["rate_hz"] - 50) <= 5, (name, t[name]["rate_hz"])
     assert t[name]["latency_ms"]["median"] is not None and t[name]["latency_ms"]["median"] < 1000
-    assert t[name]["writers_alive"] == 1, t[name]
+    assert t[name]["writers_alive"] == 1, t[name]  # a 50 Hz writer: a sample within the 1 s lease
+    assert t[name]["writers_lost"] == 0, t[name]    # 20 ms apart: no gap near the lease
 hosts = {p["name"]: p["host"] for p in j["participants"]}
 assert hosts["drone1/pilot"], hosts
 PY

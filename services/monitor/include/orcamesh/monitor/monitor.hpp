@@ -11,6 +11,7 @@
 // rt/<ns>/mesh/stats: deadline misses and liveliness losses per endpoint. From its own
 // readers: the number of live writers per topic and how often one was lost.
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -57,6 +58,8 @@ class Monitor {
   std::mutex stats_mutex_;
   std::map<std::string, orcamesh_msgs::msg::MeshStats> stats_by_participant_;
   double t_reset_ = mesh::wall_now_s();
+  // The writers' liveliness is judged on this monotonic clock (writer_liveness.hpp).
+  std::chrono::steady_clock::time_point steady_epoch_ = std::chrono::steady_clock::now();
 };
 
 struct RunOptions {
