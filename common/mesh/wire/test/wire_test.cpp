@@ -404,9 +404,9 @@ TEST(WireTwist, TheYawRateRidesInAngularZ_WithZeroForAPlainVelocity) {
   m.twist().angular().z(kNaN);
   EXPECT_FALSE(wire::decode_yaw_rate(m));
   // Bounded by the largest yaw-rate command: at the bound taken, beyond it refused.
-  m.twist().angular().z(-avoidance::kMaxYawRateCommand_radps);
+  m.twist().angular().z(-orcamesh::avoidance::kMaxYawRateCommand_radps);
   EXPECT_TRUE(wire::decode_yaw_rate(m));
-  m.twist().angular().z(std::nextafter(avoidance::kMaxYawRateCommand_radps, 1e300));
+  m.twist().angular().z(std::nextafter(orcamesh::avoidance::kMaxYawRateCommand_radps, 1e300));
   EXPECT_FALSE(wire::decode_yaw_rate(m));
   m.twist().angular().z(1e300);
   EXPECT_FALSE(wire::decode_yaw_rate(m));
