@@ -145,8 +145,15 @@ enum class SearchMode {
   kWindows,    ///< only windows around the previous frame's tags (region-of-interest tracking)
 };
 
+/// Cameras a drone's rig may have: DetectionFrame::camera is in [0, kMaxRigCameras).
+inline constexpr int kMaxRigCameras = 8;
+
 struct DetectionFrame {
   double stamp_s = 0.0;  ///< the image's measurement time, copied from the input
+  /// Which camera of the drone's rig took the image (index into the rig, 0 = the first, the
+  /// forward camera by default): the estimator places the detections with that camera's
+  /// intrinsics and extrinsics. Set by the detector node (node::DetectorNodeParams::camera).
+  int camera = 0;
   FrameStatus status = FrameStatus::kOk;
   SearchMode search = SearchMode::kFullFrame;
   int windows_searched = 0;          ///< merged windows searched (0 for a full-frame search)
