@@ -147,8 +147,7 @@ MeshWorld::MeshWorld(world::World& w, mesh::Participant& participant, MeshWorldO
         sc.dynamics.command_timeout_s, std::numeric_limits<double>::infinity(),
         [epoch_s, world_time_s] { return epoch_s->load() + world_time_s->load(); });
     h.validate = [stamp_ok](const geometry_msgs::msg::TwistStamped& t) -> std::optional<std::string> {
-      if (auto why = stamp_ok(t)) return why;
-      if (const auto v = wire::decode_velocity(t); !v) return v.reason();
+      if (auto why = stamp_ok(t)) return why;  // a malformed stamp too: decode_velocity's one refusal
       if (const auto r = wire::decode_yaw_rate(t); !r) return r.reason();
       return std::nullopt;
     };
