@@ -5,6 +5,8 @@
 # libFuzzer runtime, for the mutation runs of tests/fuzz (CI replays the corpus with GCC).
 # slurmctld, slurmd and munge serve deploy/slurm/ (experiment batches as a Slurm array) and its
 # test, which starts daemons of its own (tests/slurm/); none is configured or started here.
+# civetweb (the server binary) is there because libcivetweb-dev's CMake package checks that
+# /usr/bin/civetweb exists: without it find_package(civetweb) fails at configure time.
 set -euo pipefail
 
 packages=(
@@ -15,7 +17,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   libsdl2-dev
-  libcivetweb-dev chromium
+  libcivetweb-dev civetweb chromium
   iproute2 iputils-ping procps psmisc nftables
   docker-compose
   python3 python3-matplotlib python3-numpy python3-yaml
