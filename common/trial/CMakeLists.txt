@@ -10,6 +10,7 @@ orcamesh_library(trial
 
 orcamesh_test(trial_test
   SOURCES test/trial_test.cpp test/trial_scenario_file_test.cpp test/shard_test.cpp test/rig_trial_test.cpp
+          test/suite_grid_test.cpp
   DEPS orcamesh::trial
   LABELS core
   TIMEOUT 600)

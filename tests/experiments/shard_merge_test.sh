@@ -48,7 +48,7 @@ table=$src/common/trial/tools/suite_table.py
 for d in whole split; do
   /usr/bin/python3 "$table" "$tmp/$d/ci_head_on_small" >"$tmp/table_$d.md" || bad "suite_table.py failed on $d"
 done
-if cmp -s "$tmp/table_whole.md" "$tmp/table_split.md" && grep -q '^| ci_head_on_small | plain | 4 | ' "$tmp/table_whole.md" &&
+if cmp -s "$tmp/table_whole.md" "$tmp/table_split.md" && grep -q '^| ci_head_on_small | paper | plain | 4 | ' "$tmp/table_whole.md" &&
    ! grep -q '| – |' "$tmp/table_whole.md"; then
   ok "suite table: the same row from the merge as from the batch run whole ($(tail -n 1 "$tmp/table_whole.md"))"
 else
@@ -62,6 +62,32 @@ assert s.wilson_upper(30, 30) == 1.0'; then
   ok "Wilson upper bounds: 0 of 3000, 1 of 30, 30 of 30"
 else
   bad "Wilson upper bounds wrong"
+fi
+
+# The suite's grid: --sensing and --passing-rule fly the same file with another sensing option
+# and passing rule, into their own folder, sharded and merged alike, labelled in the table.
+S=$src/deploy/scenarios/sensing
+grid=(--sensing "$S/active_yaw.yaml" --passing-rule keep_right)
+gname=ci_head_on_small-active_yaw-keep_right
+if run "$E/ci_head_on_small.yaml" --limit 2 "${grid[@]}" --out "$tmp/gwhole" &&
+   run "$E/ci_head_on_small.yaml" --limit 2 "${grid[@]}" --shard 1/2 --out "$tmp/gsplit" &&
+   run "$E/ci_head_on_small.yaml" --limit 2 "${grid[@]}" --shard 2/2 --out "$tmp/gsplit" &&
+   run "$E/ci_head_on_small.yaml" "${grid[@]}" --merge --out "$tmp/gsplit"; then
+  if [ -f "$tmp/gwhole/$gname/outcomes.csv" ] && /usr/bin/python3 "$same" "$tmp/gwhole" "$tmp/gsplit"; then
+    ok "grid: $gname sharded and merged gives the report of the batch run whole"
+  else
+    bad "grid: no $gname folder, or the merged report differs"
+  fi
+  /usr/bin/python3 "$table" "$tmp/gwhole" >"$tmp/gtable.md" || bad "suite_table.py failed on the grid batch"
+  if grep -q '^| ci_head_on_small | active_yaw | keep right | 2 | ' "$tmp/gtable.md"; then
+    ok "grid: the table labels the row by the batch's experiment.csv ($(tail -n 1 "$tmp/gtable.md"))"
+  else
+    bad "grid: the table's row is not labelled active_yaw / keep right:"; cat "$tmp/gtable.md"
+  fi
+  grep -q '^ci_head_on_small-active_yaw-keep_right,ci_head_on_small,active_yaw,1,1,keep right,2,0,' \
+    "$tmp/gwhole/$gname/experiment.csv" || { bad "grid: experiment.csv does not say what was flown:"; cat "$tmp/gwhole/$gname/experiment.csv"; }
+else
+  bad "grid: a --sensing --passing-rule batch, shard or merge failed"
 fi
 
 # What a merge must refuse (no trial is run: copies of the head-on shards).
@@ -89,6 +115,9 @@ sed -i 's/^  trials: 4/  trials: 5/' "$tmp/other/ci_head_on_small.yaml"
 expect_refusal "shards of other experiment files" "fingerprint" "$tmp/other/ci_head_on_small.yaml" --merge \
   --out "$tmp/split/ci_head_on_small"
 expect_refusal "a shard K > N" "is not K/N" "$E/ci_head_on_small.yaml" --shard 4/3 --out "$tmp/x"
+printf 'name: x\nrigg: []\n' >"$tmp/sensing.yaml"
+expect_refusal "a sensing file with an unknown key" "rigg" "$E/ci_head_on_small.yaml" --limit 1 \
+  --sensing "$tmp/sensing.yaml" --out "$tmp/y"
 [ -f "$shards/1-of-3/partial.tsv" ] && [ ! -e "$shards/1-of-3/partial.tsv.tmp" ] ||
   bad "a shard folder holds no partial.tsv or a leftover temporary file"
 

@@ -9,6 +9,9 @@
 // time it runs: run it alone (nice, with nothing else busy) for a clean number.
 //
 //   orcamesh_sensing_cpu deploy/scenarios/experiments/crossing_90{,_rig,_active_yaw}.yaml --trials 3
+//   orcamesh_sensing_cpu deploy/scenarios/experiments/swap_8.yaml --sensing deploy/scenarios/sensing/*.yaml
+// With --sensing, each experiment runs once per sensing option (trial::apply_sensing) instead
+// of with its own sensing.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,12 +30,23 @@ int main(int argc, char** argv) {
   std::size_t trials = 3;
   app.add_option("experiments", files, "experiment files")->required();
   app.add_option("--trials", trials, "trials of each experiment (its first ones)")->check(CLI::Range(1, 1000));
+  std::vector<std::string> sensing_files;
+  app.add_option("--sensing", sensing_files, "sensing option files: run each experiment with each of them");
   CLI11_PARSE(app, argc, argv);
   try {
-    std::printf("%-26s %7s %10s %7s %12s %18s %16s\n", "experiment", "cameras", "active_yaw", "drones",
+    std::printf("%-40s %7s %10s %7s %12s %18s %16s\n", "experiment", "cameras", "active_yaw", "drones",
                 "frames/s/dr", "onboard_cpu_ms/s/dr", "render_ms/s/dr");
+    std::vector<trial::ExperimentSpec> specs;
     for (const std::string& f : files) {
-      const trial::ExperimentSpec spec = trial::load_experiment_file(f);
+      const trial::ExperimentSpec base = trial::load_experiment_file(f);
+      if (sensing_files.empty()) specs.push_back(base);
+      for (const std::string& sf : sensing_files) {
+        trial::ExperimentSpec spec = base;
+        trial::apply_sensing(spec, trial::load_sensing_file(sf, spec.scenario.camera));
+        specs.push_back(spec);
+      }
+    }
+    for (const trial::ExperimentSpec& spec : specs) {
       trial::TrialOptions opt;
       opt.pipeline = spec.pipeline;
       opt.delivery = spec.delivery;
@@ -49,7 +63,7 @@ int main(int argc, char** argv) {
         render_s += r.stats.render_cpu_s;
         frames += static_cast<double>(r.stats.frames);
       }
-      std::printf("%-26s %7zu %10s %7zu %12.1f %18.2f %16.2f\n", spec.name.c_str(),
+      std::printf("%-40s %7zu %10s %7zu %12.1f %18.2f %16.2f\n", spec.name.c_str(),
                   orcamesh::world::rig_of(spec.scenario).size(), spec.pipeline.active_yaw ? "on" : "off", drones,
                   frames / drone_s, 1e3 * onboard_s / drone_s, 1e3 * render_s / drone_s);
     }

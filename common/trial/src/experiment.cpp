@@ -11,6 +11,7 @@
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/drone/drone_setup.hpp"
 #include "orcamesh/world/world.hpp"
+#include "orcamesh/avoidance/keep_right.hpp"
 
 namespace orcamesh::trial {
 
@@ -21,6 +22,38 @@ const char* to_string(ExperimentKind k) {
     case ExperimentKind::ErrorVsDistance: return "error_vs_distance";
   }
   return "unknown";
+}
+
+void TrafficSpec::validate(std::size_t drones) const {
+  if (!enabled) return;
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(box_min_m[a]) || !std::isfinite(box_max_m[a]) || box_max_m[a] < box_min_m[a]) {
+      throw std::invalid_argument("traffic.box_max_m: must be finite and >= box_min_m on every axis");
+    }
+  }
+  if (box_min_m.z() < 0.3) throw std::invalid_argument("traffic.box_min_m: z must be >= 0.3 m (above the floor)");
+  if (!std::isfinite(min_start_separation_m) || min_start_separation_m <= 0.0 || min_start_separation_m > 20.0) {
+    throw std::invalid_argument("traffic.min_start_separation_m: must be in (0, 20]");
+  }
+  const double dx = box_max_m.x() - box_min_m.x(), dy = box_max_m.y() - box_min_m.y();
+  if (!std::isfinite(min_path_m) || min_path_m < 0.0 || min_path_m > 100.0 ||
+      min_path_m > 0.9 * std::hypot(dx, dy)) {
+    throw std::invalid_argument("traffic.min_path_m: must be in [0, 100] and at most 0.9 x the box's horizontal diagonal");
+  }
+  if (!std::isfinite(speed_min_mps) || speed_min_mps < 0.1 || speed_min_mps > 5.0) {
+    throw std::invalid_argument("traffic.speed_mps: the lower speed must be in [0.1, 5]");
+  }
+  if (!std::isfinite(speed_max_mps) || speed_max_mps < speed_min_mps || speed_max_mps > 5.0) {
+    throw std::invalid_argument("traffic.speed_mps: the upper speed must be in [lower, 5]");
+  }
+  // Starts must fit: a disc of radius separation/2 per drone in the box's horizontal area
+  // (with room to spare, so that rejection sampling ends quickly).
+  const double r = 0.5 * min_start_separation_m;
+  const double area = (dx + 2.0 * r) * (dy + 2.0 * r);
+  if (static_cast<double>(drones) * 3.14159265358979 * r * r > 0.4 * area) {
+    throw std::invalid_argument("traffic.min_start_separation_m: " + std::to_string(drones) +
+                                " drones do not fit in the box at this separation (a bigger box or a smaller separation)");
+  }
 }
 
 void ExperimentSpec::validate() const {
@@ -35,16 +68,92 @@ void ExperimentSpec::validate() const {
     throw std::invalid_argument("ExperimentSpec.speed_sigma_mps: must be in [0, 2]");
   }
   scenario.validate();
+  traffic.validate(scenario.drones.size());
   pipeline.validate();
   outcome.validate();
   error_bins.validate();
+}
+
+namespace {
+
+world::Vec3 vec3_of(const config::Node& n, std::string_view key) {
+  const std::vector<double> v = n.get<std::vector<double>>(key);
+  if (v.size() != 3) n.fail(key, "must be a list of 3 numbers (x, y, z)");
+  for (double x : v) {
+    if (!std::isfinite(x) || std::abs(x) > 1e4) n.fail(key, "each must be finite, |x| <= 1e4");
+  }
+  return world::Vec3(v[0], v[1], v[2]);
+}
+
+TrafficSpec traffic_from_yaml(const config::Node& n) {
+  TrafficSpec t;
+  t.enabled = true;
+  if (n.has("box_min_m")) t.box_min_m = vec3_of(n, "box_min_m");
+  if (n.has("box_max_m")) t.box_max_m = vec3_of(n, "box_max_m");
+  t.min_start_separation_m = n.number_in("min_start_separation_m", t.min_start_separation_m, 1e-3, 20.0);
+  t.min_path_m = n.number_in("min_path_m", t.min_path_m, 0.0, 100.0);
+  if (n.has("speed_mps")) {
+    const std::vector<double> v = n.get<std::vector<double>>("speed_mps");
+    if (v.size() != 2) n.fail("speed_mps", "must be [lower, upper] (m/s)");
+    t.speed_min_mps = v[0];
+    t.speed_max_mps = v[1];
+  }
+  n.reject_unknown_keys();
+  return t;
+}
+
+bool valid_option_name(const std::string& name) {
+  if (name.empty() || name.size() > 32) return false;
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+}
+
+}  // namespace
+
+SensingOption load_sensing_file(const std::string& path, const world::CameraParams& camera) {
+  const config::Node root = config::Node::load_file(path);
+  SensingOption o;
+  o.path = path;
+  o.name = root.get<std::string>("name");
+  if (!valid_option_name(o.name)) root.fail("name", "must be 1-32 characters of [a-z0-9_], got '" + o.name + "'");
+  if (const auto r = root.optional_child("rig")) o.rig = world::rig_from_yaml(*r, camera);
+  o.active_yaw = root.get_or<bool>("active_yaw", false);
+  root.reject_unknown_keys();
+  return o;
+}
+
+void apply_sensing(ExperimentSpec& spec, const SensingOption& option) {
+  world::validate_rig(option.rig);
+  spec.scenario.rig = option.rig;
+  spec.pipeline.active_yaw = option.active_yaw;
+  spec.sensing = option.name;
+  spec.sensing_path = option.path;
+  spec.name += "-" + option.name;
+  spec.validate();
+}
+
+void apply_passing_rule(ExperimentSpec& spec, avoidance::PassingRule rule) {
+  spec.pipeline.passing_rule = rule;
+  spec.name += std::string("-") + avoidance::to_string(rule);
+}
+
+std::string sensing_label(const ExperimentSpec& spec) {
+  if (!spec.sensing.empty()) return spec.sensing;
+  std::string label;
+  for (const world::RigCamera& c : spec.scenario.rig) label += (label.empty() ? "" : "+") + c.name;
+  if (spec.pipeline.active_yaw) return label.empty() ? "active_yaw" : label + "+active_yaw";
+  return label.empty() ? "paper" : label;
+}
+
+std::string avoidance_label(const ExperimentSpec& spec) {
+  return spec.pipeline.passing_rule == avoidance::PassingRule::kKeepRight ? "keep right" : "plain";
 }
 
 ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string& base_dir) {
   ExperimentSpec s;
   const config::Node e = root.child("experiment");
   s.name = e.get<std::string>("name");
-  if (s.name.empty() || s.name.find('/') != std::string::npos) e.fail("name", "must be a non-empty file name");
+  if (s.name.empty() || s.name.find_first_of("/,") != std::string::npos) e.fail("name", "must be a non-empty file name without ','");
   const std::string kind = e.get_or<std::string>("kind", "head_on");
   if (kind == "head_on") {
     s.kind = ExperimentKind::HeadOn;
@@ -78,8 +187,30 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
     e.fail("scenario", std::string("cannot load '") + s.scenario_path + "': " + ex.what());
   }
   if (e.has("duration_s")) s.scenario.duration_s = e.number_in("duration_s", 1e-3, 1e4);
+  s.geometry = e.get_or<std::string>("geometry", s.name);
+  if (s.geometry.empty() || s.geometry.find_first_of("/|,") != std::string::npos) {
+    e.fail("geometry", "must be a non-empty name without '/', '|' or ','");
+  }
+  if (const auto t = root.optional_child("traffic")) s.traffic = traffic_from_yaml(*t);
 
   if (const auto p = root.optional_child("pipeline")) s.pipeline = drone::pipeline_config_from_yaml(*p);
+  if (root.has("sensing")) {
+    std::filesystem::path fp = root.get<std::string>("sensing");
+    if (fp.is_relative()) fp = std::filesystem::path(base_dir) / fp;
+    SensingOption option;
+    try {
+      option = load_sensing_file(fp.lexically_normal().string(), s.scenario.camera);
+    } catch (const config::ConfigError&) {
+      throw;
+    } catch (const std::exception& ex) {
+      root.fail("sensing", std::string("cannot load '") + fp.string() + "': " + ex.what());
+    }
+    // The file names the sensing it flies: no "-<option>" suffix here (apply_sensing adds one).
+    s.scenario.rig = option.rig;
+    s.pipeline.active_yaw = option.active_yaw;
+    s.sensing = option.name;
+    s.sensing_path = option.path;
+  }
   if (const auto d = root.optional_child("delivery")) s.delivery = delivery_params_from_yaml(*d);
   if (const auto sc = root.optional_child("scoring")) {
     if (const auto o = sc->optional_child("outcome")) {
@@ -120,6 +251,50 @@ ExperimentSpec load_experiment_file(const std::string& path) {
   return experiment_from_yaml(root, dir.empty() ? std::string(".") : dir.string());
 }
 
+namespace {
+
+// Rejection sampling, bounded: the box was checked to hold the drones (TrafficSpec::validate),
+// so a draw that cannot place them in 10000 tries each means a degenerate box.
+void draw_traffic(const TrafficSpec& t, world::Scenario& s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto in_box = [&]() {
+    return world::Vec3(uniform(t.box_min_m.x(), std::nextafter(t.box_max_m.x(), 1e9)),
+                       uniform(t.box_min_m.y(), std::nextafter(t.box_max_m.y(), 1e9)),
+                       uniform(t.box_min_m.z(), std::nextafter(t.box_max_m.z(), 1e9)));
+  };
+  constexpr int kTries = 10000;
+  std::vector<world::Vec3> starts;
+  for (world::DroneSpec& d : s.drones) {
+    world::Vec3 start = in_box();
+    int tries = 0;
+    auto too_close = [&](const world::Vec3& p) {
+      return std::any_of(starts.begin(), starts.end(),
+                         [&](const world::Vec3& q) { return (p - q).norm() < t.min_start_separation_m; });
+    };
+    while (too_close(start)) {
+      if (++tries > kTries) throw std::runtime_error("traffic: cannot place " + d.name + " apart from the others");
+      start = in_box();
+    }
+    starts.push_back(start);
+    world::Vec3 goal = in_box();
+    tries = 0;
+    while (std::hypot(goal.x() - start.x(), goal.y() - start.y()) < std::max(t.min_path_m, 1e-3)) {
+      if (++tries > kTries) throw std::runtime_error("traffic: cannot draw a goal for " + d.name);
+      goal = in_box();
+    }
+    const world::Vec3 course(goal.x() - start.x(), goal.y() - start.y(), 0.0);
+    d.start_position_m = start;
+    d.start_yaw_rad = std::atan2(course.y(), course.x());
+    d.pilot.type = world::PilotSpec::Type::straight;
+    d.pilot.direction = course.normalized();
+    d.pilot.speed_mps = uniform(t.speed_min_mps, std::nextafter(t.speed_max_mps, 1e9));
+    d.pilot.altitude_m = -1.0;  // holds its start altitude
+  }
+}
+
+}  // namespace
+
 world::Scenario trial_scenario(const ExperimentSpec& spec, std::size_t k) {
   if (k >= spec.trials) {
     throw std::out_of_range("trial_scenario: trial " + std::to_string(k) + " of " + std::to_string(spec.trials));
@@ -129,6 +304,10 @@ world::Scenario trial_scenario(const ExperimentSpec& spec, std::size_t k) {
   // The variation has its own stream of the trial seed, apart from the world's streams.
   std::mt19937_64 rng(world::derive_seed(s.seed, 0x7269616cULL));
   std::normal_distribution<double> unit(0.0, 1.0);
+  if (spec.traffic.enabled) {
+    draw_traffic(spec.traffic, s, world::derive_seed(s.seed, 0x74726166ULL));
+    return s;
+  }
   for (world::DroneSpec& d : s.drones) {
     for (int a = 0; a < 3; ++a) d.start_position_m[a] += spec.start_offset_sigma_m[a] * unit(rng);
     d.start_position_m.z() = std::max(0.3, d.start_position_m.z());

@@ -180,6 +180,16 @@ std::vector<std::string> write_report(const BatchResult& b, const std::string& d
     out << summary_markdown(b);
   }
   {
+    // What was flown, for the suite's table (common/trial/tools/suite_table.py).
+    const ExperimentSpec& s = b.spec;
+    std::ofstream out = open_out(dir / "experiment.csv", written);
+    out << "name,geometry,sensing,cameras,active_yaw,avoidance,drones,traffic,first_seed,trials,mode\n"
+        << s.name << ',' << s.geometry << ',' << sensing_label(s) << ',' << world::rig_of(s.scenario).size() << ','
+        << (s.pipeline.active_yaw ? 1 : 0) << ',' << avoidance_label(s) << ',' << s.scenario.drones.size() << ','
+        << (s.traffic.enabled ? 1 : 0) << ',' << s.first_seed << ',' << b.trials.size() << ',' << to_string(b.mode)
+        << '\n';
+  }
+  {
     std::ofstream out = open_out(dir / "outcomes.csv", written);
     out << "trial,seed,a,b,outcome,collision,first_contact_s,max_depth_m,min_center_distance_m,"
            "min_normalized_distance,a_measured,b_measured,avoided,both_avoiding_s,same_side_s,longest_same_side_s,"

@@ -10,7 +10,9 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
+#include "orcamesh/avoidance/keep_right.hpp"
 #include "orcamesh/trial/report.hpp"
 
 namespace fs = std::filesystem;
@@ -339,16 +341,25 @@ std::string shard_dir(const std::string& out, const std::string& name, const Sha
 
 std::string experiment_fingerprint(const std::string& experiment_file, const ExperimentSpec& spec) {
   std::uint64_t h = 1469598103934665603ULL;
-  for (const std::string& path : {experiment_file, spec.scenario_path}) {
+  auto mix = [&h](const std::string& bytes) {
+    for (const char c : bytes + '\0') {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ULL;
+    }
+  };
+  std::vector<std::string> paths{experiment_file, spec.scenario_path};
+  if (!spec.sensing_path.empty()) paths.push_back(spec.sensing_path);
+  for (const std::string& path : paths) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("experiment_fingerprint: cannot read " + path);
     std::ostringstream bytes;
     bytes << in.rdbuf();
-    for (const char c : bytes.str() + '\0') {
-      h ^= static_cast<unsigned char>(c);
-      h *= 1099511628211ULL;
-    }
+    mix(bytes.str());
   }
+  // Options given on the command line (apply_sensing, apply_passing_rule) show in the name, and
+  // the passing rule may differ from the file's: both are part of what was run.
+  mix(spec.name);
+  mix(avoidance::to_string(spec.pipeline.passing_rule));
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
   return buf;

@@ -7,6 +7,13 @@
 //   orcamesh_experiments EXPERIMENT.yaml --write-trial K --out FILE.yaml
 //   orcamesh_experiments EXPERIMENT.yaml ... --shard K/N [--limit N] --out DIR   (one shard)
 //   orcamesh_experiments EXPERIMENT.yaml ... --merge --out DIR                   (then the merge)
+//   orcamesh_experiments EXPERIMENT.yaml ... --sensing SENSING.yaml --passing-rule keep_right
+//
+// The suite's grid (geometry x sensing x avoidance): --sensing flies the experiments with a
+// sensing option of deploy/scenarios/sensing/ (a camera rig, active yaw) and --passing-rule with
+// plain ORCA or keep right, whatever their files say; the name (and so the output folder) gains
+// "-<option>" and "-<rule>", and every batch writes experiment.csv (geometry, sensing,
+// avoidance) for common/trial/tools/suite_table.py.
 //
 // Shards (trial/shard.hpp): --shard K/N runs only the K-th contiguous block of the batch's trials
 // into DIR/<name>.shards/K-of-N/ (its own report and partial.tsv); --merge reads every shard of
@@ -298,7 +305,26 @@ int main(int argc, char** argv) {
   app.add_flag("--merge", merge,
                "run nothing: merge the shards in OUT/<name>.shards/ into OUT/<name>/ (and results.md, figures, "
                "--readme) with the same figures as the batch run whole");
+  std::string sensing_file, passing_rule_text;
+  app.add_option("--sensing", sensing_file,
+                 "fly every experiment with this sensing option (deploy/scenarios/sensing/*.yaml: a camera rig and/or "
+                 "active yaw) instead of its own; the output is OUT/<name>-<option>/");
+  app.add_option("--passing-rule", passing_rule_text,
+                 "fly every experiment with this passing rule instead of its own; the output is OUT/<name>-<rule>/")
+      ->check(CLI::IsMember({"plain", "keep_right"}));
   CLI11_PARSE(app, argc, argv);
+  // Every experiment file is read through this: the file, then --trials, --sensing and
+  // --passing-rule, in every mode (a batch, its shards and their merge, --write-trial, --from-logs).
+  auto load = [&](const std::string& f) {
+    trial::ExperimentSpec spec = trial::load_experiment_file(f);
+    if (trials_override > 0) spec.trials = trials_override;
+    if (!sensing_file.empty()) trial::apply_sensing(spec, trial::load_sensing_file(sensing_file, spec.scenario.camera));
+    if (!passing_rule_text.empty()) {
+      trial::apply_passing_rule(spec, passing_rule_text == "keep_right" ? avoidance::PassingRule::kKeepRight
+                                                                        : avoidance::PassingRule::kPlain);
+    }
+    return spec;
+  };
   std::optional<trial::Shard> shard;
   if (!shard_text.empty()) {
     try {
@@ -324,7 +350,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     try {
-      const trial::ExperimentSpec spec = trial::load_experiment_file(files.front());
+      const trial::ExperimentSpec spec = load(files.front());
       trial::write_trial_scenario(spec, static_cast<std::size_t>(write_trial), out_dir);
       if (!quiet) {
         std::cout << "wrote trial " << write_trial << " of " << spec.name << " (seed " << spec.first_seed + write_trial
@@ -351,7 +377,7 @@ int main(int argc, char** argv) {
     }
     trial::ExperimentSpec spec;
     try {
-      spec = trial::load_experiment_file(files.front());
+      spec = load(files.front());
     } catch (const std::exception& e) {
       std::cerr << "orcamesh_experiments: " << e.what() << "\n";
       return 2;
@@ -460,8 +486,7 @@ int main(int argc, char** argv) {
   for (const std::string& f : files) {
     trial::ExperimentSpec spec;
     try {
-      spec = trial::load_experiment_file(f);
-      if (trials_override > 0) spec.trials = trials_override;
+      spec = load(f);
     } catch (const std::exception& e) {
       std::cerr << "orcamesh_experiments: " << e.what() << "\n";
       return 2;

@@ -4,8 +4,11 @@
     suite_table.py OUT_DIR [--readme README.md]
 
 For every experiment folder under OUT_DIR (one with outcomes.csv; shard folders are skipped) one
-row, geometry x avoidance: the geometry is the experiment's name without "_keep_right", the
-avoidance "keep right" for such a twin and "plain" otherwise. Columns:
+row, geometry x sensing x avoidance, read from the folder's experiment.csv (what the batch flew:
+the experiment's `geometry:`, its sensing option or rig and active yaw, its passing rule). A
+folder written before experiment.csv existed is labelled from its name: the geometry is the name
+without "_keep_right", the sensing "paper", the avoidance "keep right" for such a twin and
+"plain" otherwise. Columns:
   trials          trials scored (failed ones are counted apart)
   collisions      trials with contact of the true ellipsoids (any pair)
   95 % upper      Wilson score upper bound (z = 1.96) on the per-trial collision rate; for 0 of n
@@ -56,9 +59,19 @@ def row_of(folder, name):
     cost_path = os.path.join(folder, "pilot_cost.csv")
     if os.path.exists(cost_path):
         costs = read_csv(cost_path)
-    geometry, avoidance = (name[: -len("_keep_right")], "keep right") if name.endswith("_keep_right") else (name, "plain")
+    labels_path = os.path.join(folder, "experiment.csv")
+    if os.path.exists(labels_path):
+        labels = read_csv(labels_path)
+        if len(labels) != 1:
+            sys.exit(f"suite_table.py: {labels_path} must hold one row, has {len(labels)}")
+        geometry, sensing, avoidance = labels[0]["geometry"], labels[0]["sensing"], labels[0]["avoidance"]
+    else:
+        sensing = "paper"
+        geometry, avoidance = (name[: -len("_keep_right")], "keep right") if name.endswith("_keep_right") else (name, "plain")
     return {
+        "name": name,
         "geometry": geometry,
+        "sensing": sensing,
         "avoidance": avoidance,
         "trials": len(trials),
         "failed": failed,
@@ -80,14 +93,15 @@ def spread(values, fmt):
 
 
 def table(rows):
-    out = ["| geometry | avoidance | trials | trials with a collision | 95 % upper bound on the collision rate | "
+    out = ["| geometry | sensing | avoidance | trials | trials with a collision | 95 % upper bound on the collision rate | "
            "dances (of pairs) | one non-cooperative | smallest normalised distance | detour, median / max (m) | "
            "time lost, median / max (s) |",
-           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for r in sorted(rows, key=lambda r: (r["geometry"], r["avoidance"] != "plain")):
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in sorted(rows, key=lambda r: (r["geometry"], r["sensing"] != "paper", r["sensing"], r["avoidance"] != "plain",
+                                         r["name"])):
         pct = 100.0 * r["dances"] / r["pairs"] if r["pairs"] else float("nan")
         trials = f'{r["trials"]}' + (f' ({r["failed"]} failed)' if r["failed"] else "")
-        out.append(f'| {r["geometry"]} | {r["avoidance"]} | {trials} | {r["collisions"]} | '
+        out.append(f'| {r["geometry"]} | {r["sensing"]} | {r["avoidance"]} | {trials} | {r["collisions"]} | '
                    f'{100.0 * r["upper"]:.2f} % | {r["dances"]} of {r["pairs"]} ({pct:.1f} %) | {r["one_noncoop"]} | '
                    f'{r["min_n"]:.3f} | {spread(r["detour"], "%.2f")} | {spread(r["time_lost"], "%.2f")} |')
     return "\n".join(out) + "\n"

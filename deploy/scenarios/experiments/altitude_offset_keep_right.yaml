@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: altitude_offset_keep_right
+  geometry: altitude_offset
   kind: head_on
   scenario: altitude_offset.scenario.yaml
   trials: 108

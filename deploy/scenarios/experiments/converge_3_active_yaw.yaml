@@ -5,6 +5,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/converge_3_active_yaw.yaml --out results
 experiment:
   name: converge_3_active_yaw
+  geometry: converge_3
   kind: head_on
   scenario: converge_3.scenario.yaml
   trials: 108

@@ -3,6 +3,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/converge_3_keep_right.yaml --out results
 experiment:
   name: converge_3_keep_right
+  geometry: converge_3
   kind: head_on
   scenario: converge_3.scenario.yaml
   trials: 108

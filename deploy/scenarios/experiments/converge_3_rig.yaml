@@ -4,6 +4,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/converge_3_rig.yaml --out results
 experiment:
   name: converge_3_rig
+  geometry: converge_3
   kind: head_on
   scenario: converge_3_rig.scenario.yaml
   trials: 108

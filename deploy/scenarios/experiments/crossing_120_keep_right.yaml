@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: crossing_120_keep_right
+  geometry: crossing_120
   kind: head_on
   scenario: crossing_120.scenario.yaml
   trials: 108

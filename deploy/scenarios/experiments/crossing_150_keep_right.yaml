@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: crossing_150_keep_right
+  geometry: crossing_150
   kind: head_on
   scenario: crossing_150.scenario.yaml
   trials: 108

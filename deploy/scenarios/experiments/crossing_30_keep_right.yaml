@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: crossing_30_keep_right
+  geometry: crossing_30
   kind: head_on
   scenario: crossing_30.scenario.yaml
   trials: 108

@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: crossing_60_keep_right
+  geometry: crossing_60
   kind: head_on
   scenario: crossing_60.scenario.yaml
   trials: 108

@@ -5,6 +5,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/crossing_90_active_yaw.yaml --out results
 experiment:
   name: crossing_90_active_yaw
+  geometry: crossing_90
   kind: head_on
   scenario: crossing_90.scenario.yaml
   trials: 108

@@ -3,6 +3,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/crossing_90_keep_right.yaml --out results
 experiment:
   name: crossing_90_keep_right
+  geometry: crossing_90
   kind: head_on
   scenario: crossing_90.scenario.yaml
   trials: 108

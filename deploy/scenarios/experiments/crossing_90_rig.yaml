@@ -4,6 +4,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/crossing_90_rig.yaml --out results
 experiment:
   name: crossing_90_rig
+  geometry: crossing_90
   kind: head_on
   scenario: crossing_90_rig.scenario.yaml
   trials: 108

@@ -4,6 +4,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/fast_head_on_keep_right.yaml --out results
 experiment:
   name: fast_head_on_keep_right
+  geometry: fast_head_on
   kind: head_on
   scenario: fast_head_on.scenario.yaml
   trials: 108

@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: overtaking_keep_right
+  geometry: overtaking
   kind: head_on
   scenario: overtaking.scenario.yaml
   trials: 108

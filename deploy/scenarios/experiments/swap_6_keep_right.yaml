@@ -3,6 +3,7 @@
 # Part of the scenario suite (issue 15); Monte Carlo at scale: --trials N --shard K/N, deploy/slurm/.
 experiment:
   name: swap_6_keep_right
+  geometry: swap_6
   kind: head_on
   scenario: swap_6.scenario.yaml
   trials: 108

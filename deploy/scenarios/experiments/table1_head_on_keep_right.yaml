@@ -5,6 +5,7 @@
 # Run: orcamesh_experiments deploy/scenarios/experiments/table1_head_on_keep_right.yaml --out results
 experiment:
   name: table1_head_on_keep_right
+  geometry: table1_head_on
   kind: head_on
   scenario: head_on.scenario.yaml
   trials: 108

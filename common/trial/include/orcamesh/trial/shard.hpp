@@ -52,7 +52,8 @@ std::vector<std::size_t> shard_trials(std::size_t batch_trials, const Shard& sha
 /// The folder of shard K of N of experiment `name` under `out`: OUT/<name>.shards/K-of-N.
 std::string shard_dir(const std::string& out, const std::string& name, const Shard& shard);
 
-/// A hex FNV-1a 64 digest of the experiment file's and its scenario file's bytes: shards run
+/// A hex FNV-1a 64 digest of the experiment file's, its scenario file's and its sensing file's bytes,
+/// the name and the passing rule (command-line options change both): shards run
 /// from different files refuse to merge. Throws std::runtime_error when a file cannot be read.
 std::string experiment_fingerprint(const std::string& experiment_file, const ExperimentSpec& spec);
 

@@ -1,0 +1,218 @@
+// The scenario suite's grid (geometry x sensing x avoidance): sensing options and passing rules
+// applied to an experiment, the labels the suite's table reads, and random traffic in a box.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "orcamesh/config/config.hpp"
+#include "orcamesh/trial/experiment.hpp"
+#include "orcamesh/trial/shard.hpp"
+#include "orcamesh/world/rig.hpp"
+#include "orcamesh/world/scenario.hpp"
+
+namespace orcamesh::trial {
+namespace {
+
+const std::string kScenarios = ORCAMESH_SCENARIO_DIR;
+const std::string kExperiments = kScenarios + "/experiments";
+const std::string kSensing = kScenarios + "/sensing";
+
+SensingOption sensing(const std::string& file, const ExperimentSpec& spec) {
+  return load_sensing_file(kSensing + "/" + file, spec.scenario.camera);
+}
+
+TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/table1_head_on.yaml");
+  EXPECT_TRUE(sensing("paper.yaml", spec).rig.empty());
+  EXPECT_FALSE(sensing("paper.yaml", spec).active_yaw);
+  EXPECT_TRUE(sensing("active_yaw.yaml", spec).rig.empty());
+  EXPECT_TRUE(sensing("active_yaw.yaml", spec).active_yaw);
+  const SensingOption sides = sensing("front_sides.yaml", spec);
+  ASSERT_EQ(sides.rig.size(), 3u);
+  EXPECT_EQ(sides.rig[1].yaw_deg, 90.0);
+  EXPECT_EQ(sides.rig[2].yaw_deg, -90.0);
+  EXPECT_FALSE(sides.active_yaw);
+  const SensingOption ring = sensing("ring4.yaml", spec);
+  ASSERT_EQ(ring.rig.size(), 4u);
+  // The ring sees all around: every bearing is within some camera's half field of view.
+  for (int bearing = -180; bearing < 180; ++bearing) {
+    const bool seen = std::any_of(ring.rig.begin(), ring.rig.end(), [&](const world::RigCamera& c) {
+      const double off = std::remainder(bearing - c.yaw_deg, 360.0);
+      return std::abs(off) <= 0.5 * c.hfov_deg;
+    });
+    EXPECT_TRUE(seen) << "bearing " << bearing << " deg";
+  }
+  const SensingOption both = sensing("front_sides_active_yaw.yaml", spec);
+  EXPECT_EQ(both.rig.size(), 3u);
+  EXPECT_TRUE(both.active_yaw);
+}
+
+TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {
+  const ExperimentSpec plain = load_experiment_file(kExperiments + "/crossing_90.yaml");
+  ExperimentSpec s = plain;
+  apply_sensing(s, sensing("front_sides_active_yaw.yaml", s));
+  EXPECT_EQ(s.name, "crossing_90-front_sides_active_yaw");
+  EXPECT_EQ(s.geometry, "crossing_90");
+  EXPECT_EQ(sensing_label(s), "front_sides_active_yaw");
+  EXPECT_EQ(world::rig_of(s.scenario).size(), 3u);
+  EXPECT_TRUE(s.pipeline.active_yaw);
+  world::Scenario back = s.scenario;
+  back.rig = plain.scenario.rig;
+  EXPECT_EQ(world::scenario_to_yaml(back), world::scenario_to_yaml(plain.scenario));
+  drone::PipelineConfig p = s.pipeline;
+  p.active_yaw = plain.pipeline.active_yaw;
+  EXPECT_EQ(drone::pipeline_config_to_yaml(p), drone::pipeline_config_to_yaml(plain.pipeline));
+  // Each trial is the plain file's trial with the rig: the same seeds, starts and pilots.
+  const world::Scenario a = trial_scenario(plain, 7), b = trial_scenario(s, 7);
+  EXPECT_EQ(a.seed, b.seed);
+  ASSERT_EQ(a.drones.size(), b.drones.size());
+  for (std::size_t i = 0; i < a.drones.size(); ++i) {
+    EXPECT_EQ(a.drones[i].start_position_m, b.drones[i].start_position_m);
+    EXPECT_EQ(a.drones[i].pilot.speed_mps, b.drones[i].pilot.speed_mps);
+  }
+  // The paper's option undoes a rig and a gaze the file had.
+  ExperimentSpec rigged = load_experiment_file(kExperiments + "/crossing_90_rig.yaml");
+  ASSERT_FALSE(rigged.scenario.rig.empty());
+  EXPECT_EQ(sensing_label(rigged), "front+left+right");
+  apply_sensing(rigged, sensing("paper.yaml", rigged));
+  EXPECT_TRUE(rigged.scenario.rig.empty());
+  EXPECT_EQ(sensing_label(rigged), "paper");
+}
+
+TEST(SuiteGrid, PassingRuleOverrideAndLabels) {
+  ExperimentSpec s = load_experiment_file(kExperiments + "/crossing_90.yaml");
+  EXPECT_EQ(avoidance_label(s), "plain");
+  EXPECT_EQ(sensing_label(s), "paper");
+  apply_passing_rule(s, avoidance::PassingRule::kKeepRight);
+  EXPECT_EQ(s.name, "crossing_90-keep_right");
+  EXPECT_EQ(s.pipeline.passing_rule, avoidance::PassingRule::kKeepRight);
+  EXPECT_EQ(avoidance_label(s), "keep right");
+  const ExperimentSpec twin = load_experiment_file(kExperiments + "/crossing_90_keep_right.yaml");
+  EXPECT_EQ(twin.geometry, "crossing_90") << "a twin's row sits with its plain geometry";
+  EXPECT_EQ(avoidance_label(twin), "keep right");
+  EXPECT_EQ(sensing_label(load_experiment_file(kExperiments + "/crossing_90_active_yaw.yaml")), "active_yaw");
+}
+
+TEST(SuiteGrid, TheFingerprintTellsSensingAndPassingRuleApart) {
+  const std::string file = kExperiments + "/ci_head_on_small.yaml";
+  const ExperimentSpec base = load_experiment_file(file);
+  ExperimentSpec yaw = base, kr = base;
+  apply_sensing(yaw, sensing("active_yaw.yaml", yaw));
+  apply_passing_rule(kr, avoidance::PassingRule::kKeepRight);
+  const std::string f0 = experiment_fingerprint(file, base);
+  EXPECT_EQ(f0, experiment_fingerprint(file, load_experiment_file(file)));
+  EXPECT_NE(f0, experiment_fingerprint(file, yaw));
+  EXPECT_NE(f0, experiment_fingerprint(file, kr));
+  EXPECT_NE(experiment_fingerprint(file, yaw), experiment_fingerprint(file, kr));
+}
+
+TEST(SuiteGrid, ASensingFileInTheExperimentFileIsFlownUnderTheFilesOwnName) {
+  const std::string text = "experiment:\n  name: x\n  scenario: head_on.scenario.yaml\n  trials: 2\n"
+                           "sensing: ../sensing/ring4.yaml\n";
+  const ExperimentSpec s = experiment_from_yaml(config::Node::parse(text), kExperiments);
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.scenario.rig.size(), 4u);
+  EXPECT_EQ(sensing_label(s), "ring4");
+  EXPECT_FALSE(s.sensing_path.empty());
+}
+
+TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/ci_head_on_small.yaml");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "orcamesh_suite_grid_test";
+  std::filesystem::create_directories(dir);
+  auto expect_key = [&](const std::string& body, const std::string& key) {
+    const std::string path = (dir / "s.yaml").string();
+    std::ofstream(path) << body;
+    try {
+      load_sensing_file(path, spec.scenario.camera);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_key("name: Sides\n", "name");
+  expect_key("name: x\nactive_yaw: maybe\n", "active_yaw");
+  expect_key("name: x\nrig: [{name: a}, {name: a}]\n", "rig");
+  expect_key("name: x\nrigs: []\n", "rigs");
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(experiment_from_yaml(config::Node::parse("experiment:\n  name: x\n  scenario: head_on.scenario.yaml\n"
+                                                        "  trials: 2\nsensing: nowhere.yaml\n"),
+                                    kExperiments),
+               config::ConfigError);
+}
+
+TEST(Traffic, EveryTrialPlacesTheDronesApartInTheBoxOnStraightCoursesAcrossIt) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/traffic_6.yaml");
+  ASSERT_TRUE(spec.traffic.enabled);
+  const TrafficSpec& t = spec.traffic;
+  ASSERT_EQ(spec.scenario.drones.size(), 6u);
+  double heading_spread = 0.0;
+  for (std::size_t k = 0; k < 60; ++k) {
+    SCOPED_TRACE(k);
+    const world::Scenario s = trial_scenario(spec, k);
+    ASSERT_EQ(s.drones.size(), 6u);
+    for (std::size_t i = 0; i < s.drones.size(); ++i) {
+      const world::DroneSpec& d = s.drones[i];
+      EXPECT_EQ(d.name, spec.scenario.drones[i].name);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(d.start_position_m[a], t.box_min_m[a]);
+        EXPECT_LE(d.start_position_m[a], t.box_max_m[a]);
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        EXPECT_GE((d.start_position_m - s.drones[j].start_position_m).norm(), t.min_start_separation_m);
+      }
+      EXPECT_EQ(d.pilot.type, world::PilotSpec::Type::straight);
+      EXPECT_NEAR(d.pilot.direction.norm(), 1.0, 1e-12);
+      EXPECT_EQ(d.pilot.direction.z(), 0.0);
+      EXPECT_LT(d.pilot.altitude_m, 0.0);  // holds its start altitude
+      EXPECT_NEAR(d.start_yaw_rad, std::atan2(d.pilot.direction.y(), d.pilot.direction.x()), 1e-12);
+      EXPECT_GE(d.pilot.speed_mps, t.speed_min_mps);
+      EXPECT_LE(d.pilot.speed_mps, t.speed_max_mps);
+      // The goal is in the box and min_path_m away, and the box is convex: the first min_path_m
+      // of the course stay inside it.
+      const world::Vec3 along = d.start_position_m + t.min_path_m * d.pilot.direction;
+      EXPECT_GE(along.x(), t.box_min_m.x() - 1e-9);
+      EXPECT_LE(along.x(), t.box_max_m.x() + 1e-9);
+      EXPECT_GE(along.y(), t.box_min_m.y() - 1e-9);
+      EXPECT_LE(along.y(), t.box_max_m.y() + 1e-9);
+      heading_spread += std::abs(d.start_yaw_rad);
+    }
+  }
+  EXPECT_GT(heading_spread / 360.0, 1.0) << "headings spread over the circle (mean |yaw| ~ pi/2)";
+}
+
+TEST(Traffic, TheDrawIsTheTrialSeedsAlone) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/traffic_6.yaml");
+  const world::Scenario a = trial_scenario(spec, 3), b = trial_scenario(spec, 3), c = trial_scenario(spec, 4);
+  EXPECT_EQ(world::scenario_to_yaml(a), world::scenario_to_yaml(b));
+  EXPECT_NE(a.drones[0].start_position_m, c.drones[0].start_position_m);
+  ExperimentSpec later = spec;
+  later.first_seed += 3;
+  EXPECT_EQ(world::scenario_to_yaml(trial_scenario(later, 0)), world::scenario_to_yaml(a));
+}
+
+TEST(Traffic, BadTrafficSectionsFailNamingTheKey) {
+  const std::string base = "experiment:\n  name: x\n  scenario: traffic_6.scenario.yaml\n  trials: 2\n";
+  auto expect_key = [&](const std::string& traffic, const std::string& key) {
+    try {
+      experiment_from_yaml(config::Node::parse(base + "traffic:\n" + traffic), kExperiments);
+      ADD_FAILURE() << "accepted: " << traffic;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_key("  box_min: [0, 0, 1]\n", "traffic.box_min");
+  expect_key("  speed_mps: [1.0]\n", "traffic.speed_mps");
+  expect_key("  speed_mps: [1.0, 0.5]\n", "traffic.speed_mps");
+  expect_key("  box_min_m: [0, 0, 1.6]\n  box_max_m: [1, 1, 2]\n  min_path_m: 0.5\n", "min_start_separation_m");
+  expect_key("  min_path_m: 20\n", "traffic.min_path_m");
+  expect_key("  box_min_m: [-4, -4, 0.1]\n", "traffic.box_min_m");
+  expect_key("  box_max_m: [4, -5, 2]\n", "traffic.box_max_m");
+}
+
+}  // namespace
+}  // namespace orcamesh::trial
