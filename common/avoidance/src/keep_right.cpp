@@ -37,6 +37,7 @@ void KeepRightParams::validate() const {
       {"engage_miss", engage_miss, 1.0, 10.0, false},       {"bias_ramp", bias_ramp, 0.0, 5.0, true},
       {"min_closing_mps", min_closing_mps, 0.0, 10.0, true}, {"clear_side_m", clear_side_m, 0.0, 5.0, false},
       {"clear_side_sigmas", clear_side_sigmas, 0.0, 10.0, false}, {"release_hold_s", release_hold_s, 0.0, 10.0, true},
+      {"closing_ref_mps", closing_ref_mps, 0.0, 10.0, false},   {"max_bias_scale", max_bias_scale, 1.0, 5.0, false},
   };
   for (const Range& r : ranges) {
     const bool ok = r.lo_open ? detail::in_range(r.value, r.lo, r.hi) : detail::in_closed(r.value, r.lo, r.hi);
@@ -99,6 +100,14 @@ bool KeepRightRule::engages(const EncounterEstimate& e) const {
   return miss.dot(right) <= params_.clear_side_m + params_.clear_side_sigmas * sigma;
 }
 
+double KeepRightRule::bias_scale(const EncounterEstimate& e) const {
+  if (params_.closing_ref_mps <= 0.0) return 1.0;
+  const double range = e.p_rel_m.norm();
+  if (!(range > 0.0)) return 1.0;
+  const double closing = -e.v_rel_mps.dot(e.p_rel_m) / range;
+  return std::clamp(closing / params_.closing_ref_mps, 1.0, params_.max_bias_scale);
+}
+
 KeepRightRule::Encounter& KeepRightRule::encounter(const std::string& drone) {
   for (Encounter& e : encounters_) {
     if (e.drone == drone) return e;
@@ -112,6 +121,7 @@ KeepRightOutput KeepRightRule::update(double now_s, std::span<const EncounterEst
   out.engaged.reserve(estimates.size());
   for (Encounter& e : encounters_) e.seen = false;
   Vec3 sum = Vec3::Zero();
+  double largest_scale = 1.0;
   for (const EncounterEstimate& est : estimates) {
     Encounter& enc = encounter(*est.drone);
     enc.seen = true;
@@ -131,11 +141,15 @@ KeepRightOutput KeepRightRule::update(double now_s, std::span<const EncounterEst
       enc.separating_since_s.reset();  // closing again: the encounter goes on
     }
     out.engaged.push_back(enc.engaged);
-    if (enc.engaged) sum += weight(est) * right_of(est.p_rel_m);
+    if (enc.engaged) {
+      const double scale = bias_scale(est);
+      largest_scale = std::max(largest_scale, scale);
+      sum += weight(est) * scale * right_of(est.p_rel_m);
+    }
   }
   // Tracks the estimator no longer reports: their encounters are over.
   std::erase_if(encounters_, [](const Encounter& e) { return !e.seen; });
-  out.bias_mps = params_.bias_speed_mps * sum / std::max(1.0, sum.norm());
+  out.bias_mps = params_.bias_speed_mps * sum / std::max(1.0, sum.norm() / largest_scale);
   return out;
 }
 

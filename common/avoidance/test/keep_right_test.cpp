@@ -331,6 +331,36 @@ void expect_throws_naming(Make make, const std::string& field) {
   }
 }
 
+TEST(KeepRight, GivenAClosingReferenceThenTheBiasGrowsWithTheClosingSpeedUpToItsCapAndNeverBelowTheBase) {
+  KeepRightParams scaled;
+  scaled.closing_ref_mps = 1.4;
+  scaled.max_bias_scale = 2.0;
+  const Mat6 cov = Mat6::Identity() * 0.0025;
+  // A head-on approach 4 m out at speed c along x: the bias of a fresh rule of each kind. The
+  // closing speed is c along the line of sight, c · cos(0.05 / 4) (0.99992 c).
+  const Vec3 p(4, -0.05, 0);
+  const double along = p.x() / p.norm();
+  auto bias_at = [&](const KeepRightParams& params, double c) {
+    KeepRightRule rule(params, kShape, kShape);
+    const Vec3 v(-c, 0, 0);
+    const EncounterEstimate e{&kOther, p, v, &cov};
+    const KeepRightOutput out = rule.update(0.0, std::span<const EncounterEstimate>(&e, 1));
+    EXPECT_TRUE(out.engaged.at(0)) << "closing at " << c;
+    return out.bias_mps;
+  };
+  const KeepRightParams base;
+  const double b = base.bias_speed_mps;
+  for (double c : {0.7, 1.0, 1.4}) {  // at or below the reference: exactly the unscaled bias
+    EXPECT_EQ(bias_at(scaled, c), bias_at(base, c)) << c;
+  }
+  EXPECT_NEAR(bias_at(base, 2.4).norm(), b, 1e-12) << "without a reference the bias does not grow";
+  EXPECT_NEAR(bias_at(scaled, 2.1).norm(), b * 2.1 * along / 1.4, 1e-9);
+  EXPECT_NEAR(bias_at(scaled, 4.0).norm(), b * 2.0, 1e-9) << "capped at max_bias_scale";
+  // The side is the convention's whatever the size: the right of the line of sight.
+  const Vec3 side = bias_at(scaled, 2.4).normalized();
+  EXPECT_NEAR(side.dot(KeepRightRule::right_of(p)), 1.0, 1e-12);
+}
+
 TEST(KeepRight, GivenInvalidParamsThenConstructionThrowsNamingTheField) {
   KeepRightParams p;
   p.bias_speed_mps = 0.0;
@@ -341,6 +371,12 @@ TEST(KeepRight, GivenInvalidParamsThenConstructionThrowsNamingTheField) {
   a = keep_right_params();
   a.keep_right.engage_miss = 0.5;
   expect_throws_naming([&] { AvoidanceCore core(a); }, "engage_miss");
+  a = keep_right_params();
+  a.keep_right.closing_ref_mps = -1.0;
+  expect_throws_naming([&] { AvoidanceCore core(a); }, "closing_ref_mps");
+  a = keep_right_params();
+  a.keep_right.max_bias_scale = 0.5;
+  expect_throws_naming([&] { AvoidanceCore core(a); }, "max_bias_scale");
   Params bad_rule;
   bad_rule.passing_rule = static_cast<PassingRule>(9);
   expect_throws_naming([&] { AvoidanceCore core(bad_rule); }, "passing_rule");

@@ -70,15 +70,20 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
   EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, PipelineConfig{}).avoidance.passing_rule,
             avoidance::PassingRule::kPlain);
   const PipelineConfig kr =
-      pipeline_config_from_yaml(config::Node::parse("passing_rule: keep_right\nkeep_right_speed_mps: 0.4\n"));
+      pipeline_config_from_yaml(config::Node::parse("passing_rule: keep_right\nkeep_right_speed_mps: 0.4\n"
+                                                    "keep_right_closing_ref_mps: 1.4\nkeep_right_max_bias_scale: 1.8\n"));
   EXPECT_EQ(kr.passing_rule, avoidance::PassingRule::kKeepRight);
   const avoidance::Params a = make_pipeline_params(world::head_on_scenario(1), 1, kr).avoidance;
   EXPECT_EQ(a.passing_rule, avoidance::PassingRule::kKeepRight);
   EXPECT_EQ(a.keep_right.bias_speed_mps, 0.4);
+  EXPECT_EQ(a.keep_right.closing_ref_mps, 1.4);
+  EXPECT_EQ(a.keep_right.max_bias_scale, 1.8);
+  EXPECT_EQ(PipelineConfig{}.keep_right_closing_ref_mps, 0.0) << "off by default";
   EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("passing_rule: plain\n")).passing_rule,
             avoidance::PassingRule::kPlain);
   for (const char* bad : {"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",
-                          "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n"}) {
+                          "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n",
+                          "keep_right_closing_ref_mps: -0.1\n", "keep_right_max_bias_scale: 0.9\n"}) {
     try {
       pipeline_config_from_yaml(config::Node::parse(bad));
       ADD_FAILURE() << "no throw for " << bad;
@@ -116,6 +121,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.states_on = node::StatesOn::kFrames;
   c.passing_rule = avoidance::PassingRule::kKeepRight;
   c.keep_right_speed_mps = 0.35;
+  c.keep_right_closing_ref_mps = 1.25;
+  c.keep_right_max_bias_scale = 1.5;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
@@ -137,6 +144,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   EXPECT_EQ(back.states_on, c.states_on);
   EXPECT_EQ(back.passing_rule, c.passing_rule);
   EXPECT_EQ(back.keep_right_speed_mps, c.keep_right_speed_mps);
+  EXPECT_EQ(back.keep_right_closing_ref_mps, c.keep_right_closing_ref_mps);
+  EXPECT_EQ(back.keep_right_max_bias_scale, c.keep_right_max_bias_scale);
   c.responsibility = 0.0;
   EXPECT_THROW((void)pipeline_config_to_yaml(c), std::invalid_argument);
 }

@@ -20,8 +20,10 @@
 // centimetres to decimetres), whatever their velocity errors. No sign within the noise decides.
 //
 // How it acts: it only biases the preferred velocity that ORCA receives,
-//     v_pref_orca = v_pref + bias_speed_mps · s / max(1, |s|),   s = Σ w_j r_j over engaged tracks,
-// horizontal, at most bias_speed_mps. Started early (the camera sees a drone 5-8 m away, some
+//     v_pref_orca = v_pref + bias_speed_mps · s / max(1, |s| / g),   s = Σ w_j g_j r_j over engaged tracks,
+// horizontal, at most bias_speed_mps · g, where g_j >= 1 grows with track j's closing speed when
+// closing_ref_mps is set (g_j = min(c_j / closing_ref_mps, max_bias_scale), at least 1; g the
+// largest g_j), and g_j = 1 otherwise. Started early (the camera sees a drone 5-8 m away, some
 // seconds before ORCA's horizon tau makes it a conflict), the two opposite biases give the
 // relative velocity a lateral part of up to 2 · bias_speed_mps, which puts both drones'
 // estimates of v_ij on the same, compatible side of the centre line before ORCA has to choose.
@@ -140,6 +142,14 @@ struct KeepRightParams {
   double clear_side_sigmas = 2.0;
   /// Separating for this long ends an encounter, s, (0, 10].
   double release_hold_s = 0.5;
+  /// Closing speed at which the bias starts to grow, m/s, 0 (off) or (0, 10]: a track closing
+  /// at c > closing_ref_mps gets bias_speed_mps · min(c / closing_ref_mps, max_bias_scale), so
+  /// the lateral offset the bias builds before the pass (bias × time to closest approach, and
+  /// that time shrinks as 1 / c) is kept at faster closing speeds. 0: the bias is bias_speed_mps
+  /// at every closing speed (the rule as first measured).
+  double closing_ref_mps = 0.0;
+  /// The largest growth of the bias with closing speed, [1, 5].
+  double max_bias_scale = 2.0;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -193,6 +203,7 @@ class KeepRightRule {
   };
   bool engages(const EncounterEstimate& e) const;
   double weight(const EncounterEstimate& e) const;
+  double bias_scale(const EncounterEstimate& e) const;  // g_j (above)
   Encounter& encounter(const std::string& drone);
 
   KeepRightParams params_;

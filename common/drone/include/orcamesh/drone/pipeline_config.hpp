@@ -50,6 +50,11 @@ struct PipelineConfig {
   /// keep_right: the sideways speed it adds to the preferred velocity while engaged, (0, 2] m/s
   /// (avoidance::KeepRightParams::bias_speed_mps). YAML `keep_right_speed_mps`.
   double keep_right_speed_mps = avoidance::KeepRightParams{}.bias_speed_mps;
+  /// keep_right: the bias grows with the closing speed beyond this (m/s; 0: off) up to
+  /// keep_right_max_bias_scale times (avoidance::KeepRightParams::closing_ref_mps,
+  /// max_bias_scale). YAML `keep_right_closing_ref_mps` [0, 10], `keep_right_max_bias_scale` [1, 5].
+  double keep_right_closing_ref_mps = avoidance::KeepRightParams{}.closing_ref_mps;
+  double keep_right_max_bias_scale = avoidance::KeepRightParams{}.max_bias_scale;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
   // and to keep the nearest track (coasting first) in a camera's centre. YAML `active_yaw:
