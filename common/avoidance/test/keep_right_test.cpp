@@ -1,6 +1,7 @@
 // The keep-right passing rule (keep_right.hpp): compatible sides from mirrored estimates, its
 // hysteresis and release, the cases where it stays out (plain ORCA), and that the command is
 // always in ORCA's feasible set when that set is non-empty.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -189,7 +190,12 @@ TEST(KeepRight, GivenAnEngagedEncounterWhenEstimatesAreNoisyAcrossTheBandThenItN
     const KeepRightOutput out = engaged.at(t, p, v);
     ASSERT_TRUE(out.engaged.at(0)) << "step " << k;
     EXPECT_EQ(out.new_engagements, 0u);
-    EXPECT_LE(out.bias_mps.norm(), engaged.rule.params().bias_speed_mps + 1e-12);
+    // At most the bias for this closing speed (closing_ref_mps: slightly above 1.4 m/s when the
+    // lateral noise tilts the line of sight).
+    const KeepRightParams& kp = engaged.rule.params();
+    const double closing = -v.dot(p) / p.norm();
+    EXPECT_LE(out.bias_mps.norm(),
+              kp.bias_speed_mps * std::clamp(closing / kp.closing_ref_mps, 1.0, kp.max_bias_scale) + 1e-12);
     EXPECT_NEAR(out.bias_mps.dot(KeepRightRule::right_of(p)), out.bias_mps.norm(), 1e-12)
         << "never to the left of the line of sight";
     if (out.bias_mps.norm() > 0.0) ++biased;
@@ -348,7 +354,8 @@ TEST(KeepRight, GivenAClosingReferenceThenTheBiasGrowsWithTheClosingSpeedUpToIts
     EXPECT_TRUE(out.engaged.at(0)) << "closing at " << c;
     return out.bias_mps;
   };
-  const KeepRightParams base;
+  KeepRightParams base;
+  base.closing_ref_mps = 0.0;  // off
   const double b = base.bias_speed_mps;
   for (double c : {0.7, 1.0, 1.4}) {  // at or below the reference: exactly the unscaled bias
     EXPECT_EQ(bias_at(scaled, c), bias_at(base, c)) << c;

@@ -78,7 +78,9 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
   EXPECT_EQ(a.keep_right.bias_speed_mps, 0.4);
   EXPECT_EQ(a.keep_right.closing_ref_mps, 1.4);
   EXPECT_EQ(a.keep_right.max_bias_scale, 1.8);
-  EXPECT_EQ(PipelineConfig{}.keep_right_closing_ref_mps, 0.0) << "off by default";
+  EXPECT_EQ(PipelineConfig{}.keep_right_closing_ref_mps, avoidance::KeepRightParams{}.closing_ref_mps);
+  EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("keep_right_closing_ref_mps: 0\n")).keep_right_closing_ref_mps,
+            0.0) << "0 turns the growth off";
   EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("passing_rule: plain\n")).passing_rule,
             avoidance::PassingRule::kPlain);
   for (const char* bad : {"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",

@@ -145,9 +145,11 @@ struct KeepRightParams {
   /// Closing speed at which the bias starts to grow, m/s, 0 (off) or (0, 10]: a track closing
   /// at c > closing_ref_mps gets bias_speed_mps · min(c / closing_ref_mps, max_bias_scale), so
   /// the lateral offset the bias builds before the pass (bias × time to closest approach, and
-  /// that time shrinks as 1 / c) is kept at faster closing speeds. 0: the bias is bias_speed_mps
-  /// at every closing speed (the rule as first measured).
-  double closing_ref_mps = 0.0;
+  /// that time shrinks as 1 / c) is kept at faster closing speeds. 1.4: Table I's closing speed
+  /// (two drones at 0.7 m/s), so the Table I encounter keeps the 0.3 m/s it was tuned with while
+  /// the fast head-on (2.4 m/s) gets 0.51 (measured: README, "Passing without a dance"). 0: the
+  /// bias is bias_speed_mps at every closing speed (the rule as first measured).
+  double closing_ref_mps = 1.4;
   /// The largest growth of the bias with closing speed, [1, 5].
   double max_bias_scale = 2.0;
 
