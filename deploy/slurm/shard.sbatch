@@ -1,6 +1,6 @@
 #!/bin/bash
 # One shard of an experiment batch, as a task of a Slurm array (submit.sh submits it):
-#   sbatch --array=1-N shard.sbatch BIN OUT N CPU_NICE EXPERIMENT.yaml... [--limit L] [--trials T]
+#   sbatch --array=1-N shard.sbatch BIN OUT N CPU_NICE EXPERIMENT.yaml... [--limit L] [--trials T] [--sensing F] [--passing-rule R]
 # Task K runs orcamesh_experiments --shard K/N with the rest of the arguments, SLURM_CPUS_PER_TASK
 # worker threads, at nice CPU_NICE (0: as submitted), into OUT/<name>.shards/K-of-N/ (the
 # shard's own report and partial.tsv, which the merge reads).

@@ -2,6 +2,7 @@
 # Submits an experiment batch to Slurm as an array of shards and a merge that runs after them.
 #
 #   deploy/slurm/submit.sh --shards N --out DIR [--bin PATH] [--limit N] [--trials N] [--cpus-per-task C]
+#                          [--sensing FILE] [--passing-rule RULE]
 #                          [--cpu-nice L] [--partition P] [--wait] EXPERIMENT.yaml... [-- MERGE_OPTIONS...]
 #
 #   --shards N         array tasks 1..N; task K runs shard K/N of each experiment (trial/shard.hpp)
@@ -9,6 +10,8 @@
 #   --bin PATH         orcamesh_experiments (default: build/common/trial/orcamesh_experiments)
 #   --limit N          the first N trials of each batch only (default 0: all)
 #   --trials N         batches of N trials instead of the files' counts (seeds first_seed onwards)
+#   --sensing FILE     fly the batches with this sensing option (shards and merge alike)
+#   --passing-rule R   fly the batches with this passing rule, plain or keep_right (shards and merge)
 #   --cpus-per-task C  threads per shard (default 1)
 #   --cpu-nice L       run each shard at nice L (default 0)
 #   --partition P      Slurm partition (default: the cluster's default)
@@ -29,7 +32,9 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --bin) bin=$2; shift 2 ;;
     --limit) shard_opts+=(--limit "$2"); shift 2 ;;
-    --trials) shard_opts+=(--trials "$2"); merge_batch=(--trials "$2"); shift 2 ;;
+    --trials) shard_opts+=(--trials "$2"); merge_batch+=(--trials "$2"); shift 2 ;;
+    --sensing) f=$(realpath "$2"); shard_opts+=(--sensing "$f"); merge_batch+=(--sensing "$f"); shift 2 ;;
+    --passing-rule) shard_opts+=(--passing-rule "$2"); merge_batch+=(--passing-rule "$2"); shift 2 ;;
     --cpus-per-task) cpus=$2; shift 2 ;;
     --cpu-nice) cpu_nice=$2; shift 2 ;;
     --partition) partition=(--partition "$2"); shift 2 ;;

@@ -141,15 +141,18 @@ else
 fi
 
 # The batch run whole (outside Slurm), then the same batch through the array and the merge.
-bounded 120 "$bin" "$exp" --limit 3 --out "$tmp/whole" --no-plots --quiet --threads 2 >"$tmp/whole.log" 2>&1 ||
+# With --passing-rule, which submit.sh must hand to the shards and to the merge alike.
+bounded 120 "$bin" "$exp" --limit 3 --passing-rule keep_right --out "$tmp/whole" --no-plots --quiet --threads 2 \
+  >"$tmp/whole.log" 2>&1 ||
   { bad "the batch run whole failed"; cat "$tmp/whole.log"; }
 if bounded 150 nsenter --net="/run/netns/$ns" env SLURM_CONF="$tmp/slurm.conf" bash "$src/deploy/slurm/submit.sh" \
-     --shards 3 --limit 3 --out "$tmp/out" --bin "$bin" --wait "$exp" -- --no-plots >"$tmp/submit.log" 2>&1; then
+     --shards 3 --limit 3 --passing-rule keep_right --out "$tmp/out" --bin "$bin" --wait "$exp" -- --no-plots \
+     >"$tmp/submit.log" 2>&1; then
   ok "array of 3 shards and the merge ran: $(tail -n 1 "$tmp/submit.log")"
 else
   bad "the array or the merge failed:"; cat "$tmp/submit.log" "$tmp"/out/slurm-logs/*.out 2>/dev/null
 fi
-n=$(ls -d "$tmp"/out/ci_head_on_small.shards/*-of-3 2>/dev/null | wc -l)
+n=$(ls -d "$tmp"/out/ci_head_on_small-keep_right.shards/*-of-3 2>/dev/null | wc -l)
 [ "$n" -eq 3 ] && ok "3 shard folders written by the array's tasks" || bad "$n shard folders, not 3"
 if /usr/bin/python3 "$src/tests/experiments/same_report.py" "$tmp/whole" "$tmp/out"; then
   ok "the merged report of the Slurm array equals the batch run whole"

@@ -45,6 +45,9 @@ void KeepRightParams::validate() const {
     rule << "in " << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
     detail::require(ok, "avoidance::KeepRightParams", r.field, rule.str(), r.value);
   }
+  // The largest bias, bias_speed_mps grown by max_bias_scale, stays within the bias's own range.
+  detail::require(bias_speed_mps * max_bias_scale <= 2.0, "avoidance::KeepRightParams", "max_bias_scale",
+                  "such that bias_speed_mps * max_bias_scale <= 2 m/s", max_bias_scale);
 }
 
 KeepRightRule::KeepRightRule(KeepRightParams params, geometry::Ellipsoid own_shape, geometry::Ellipsoid other_shape)
@@ -142,9 +145,9 @@ KeepRightOutput KeepRightRule::update(double now_s, std::span<const EncounterEst
     }
     out.engaged.push_back(enc.engaged);
     if (enc.engaged) {
-      const double scale = bias_scale(est);
-      largest_scale = std::max(largest_scale, scale);
-      sum += weight(est) * scale * right_of(est.p_rel_m);
+      const double wg = weight(est) * bias_scale(est);
+      largest_scale = std::max(largest_scale, wg);
+      sum += wg * right_of(est.p_rel_m);
     }
   }
   // Tracks the estimator no longer reports: their encounters are over.

@@ -384,6 +384,9 @@ TEST(KeepRight, GivenInvalidParamsThenConstructionThrowsNamingTheField) {
   a = keep_right_params();
   a.keep_right.max_bias_scale = 0.5;
   expect_throws_naming([&] { AvoidanceCore core(a); }, "max_bias_scale");
+  a = keep_right_params();
+  a.keep_right.bias_speed_mps = 1.5;  // fine alone, but grown 2x it would exceed 2 m/s
+  expect_throws_naming([&] { AvoidanceCore core(a); }, "max_bias_scale");
   Params bad_rule;
   bad_rule.passing_rule = static_cast<PassingRule>(9);
   expect_throws_naming([&] { AvoidanceCore core(bad_rule); }, "passing_rule");

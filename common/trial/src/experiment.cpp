@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "orcamesh/config/config.hpp"
 #include "orcamesh/drone/drone_setup.hpp"
@@ -37,8 +39,8 @@ void TrafficSpec::validate(std::size_t drones) const {
   }
   const double dx = box_max_m.x() - box_min_m.x(), dy = box_max_m.y() - box_min_m.y();
   if (!std::isfinite(min_path_m) || min_path_m < 0.0 || min_path_m > 100.0 ||
-      min_path_m > 0.9 * std::hypot(dx, dy)) {
-    throw std::invalid_argument("traffic.min_path_m: must be in [0, 100] and at most 0.9 x the box's horizontal diagonal");
+      min_path_m > 0.5 * std::hypot(dx, dy)) {
+    throw std::invalid_argument("traffic.min_path_m: must be in [0, 100] and at most half the box's horizontal diagonal");
   }
   if (!std::isfinite(speed_min_mps) || speed_min_mps < 0.1 || speed_min_mps > 5.0) {
     throw std::invalid_argument("traffic.speed_mps: the lower speed must be in [0.1, 5]");
@@ -69,6 +71,10 @@ void ExperimentSpec::validate() const {
   }
   scenario.validate();
   traffic.validate(scenario.drones.size());
+  if (traffic.enabled && (!start_offset_sigma_m.isZero() || speed_sigma_mps != 0.0)) {
+    throw std::invalid_argument("traffic: replaces start_offset_sigma_m and speed_sigma_mps (the draw sets every start "
+                                "and speed): leave them out");
+  }
   pipeline.validate();
   outcome.validate();
   error_bins.validate();
@@ -104,8 +110,19 @@ TrafficSpec traffic_from_yaml(const config::Node& n) {
 
 bool valid_option_name(const std::string& name) {
   if (name.empty() || name.size() > 32) return false;
+  // A sensing option named like a passing rule would write the same folder as --passing-rule.
+  if (avoidance::passing_rule_from_string(name)) return false;
   return std::all_of(name.begin(), name.end(),
                      [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+}
+
+// Experiment names and geometries become folder names and CSV fields: [A-Za-z0-9_.-] only.
+bool valid_label(const std::string& s) {
+  if (s.empty() || s.size() > 128 || s == "." || s == "..") return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '-';
+  });
 }
 
 }  // namespace
@@ -115,7 +132,9 @@ SensingOption load_sensing_file(const std::string& path, const world::CameraPara
   SensingOption o;
   o.path = path;
   o.name = root.get<std::string>("name");
-  if (!valid_option_name(o.name)) root.fail("name", "must be 1-32 characters of [a-z0-9_], got '" + o.name + "'");
+  if (!valid_option_name(o.name)) {
+    root.fail("name", "must be 1-32 characters of [a-z0-9_] and not a passing rule's name, got '" + o.name + "'");
+  }
   if (const auto r = root.optional_child("rig")) o.rig = world::rig_from_yaml(*r, camera);
   o.active_yaw = root.get_or<bool>("active_yaw", false);
   root.reject_unknown_keys();
@@ -153,7 +172,7 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
   ExperimentSpec s;
   const config::Node e = root.child("experiment");
   s.name = e.get<std::string>("name");
-  if (s.name.empty() || s.name.find_first_of("/,") != std::string::npos) e.fail("name", "must be a non-empty file name without ','");
+  if (!valid_label(s.name)) e.fail("name", "must be 1-128 characters of [A-Za-z0-9_.-], got '" + s.name + "'");
   const std::string kind = e.get_or<std::string>("kind", "head_on");
   if (kind == "head_on") {
     s.kind = ExperimentKind::HeadOn;
@@ -188,8 +207,8 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
   }
   if (e.has("duration_s")) s.scenario.duration_s = e.number_in("duration_s", 1e-3, 1e4);
   s.geometry = e.get_or<std::string>("geometry", s.name);
-  if (s.geometry.empty() || s.geometry.find_first_of("/|,") != std::string::npos) {
-    e.fail("geometry", "must be a non-empty name without '/', '|' or ','");
+  if (!valid_label(s.geometry)) {
+    e.fail("geometry", "must be 1-128 characters of [A-Za-z0-9_.-], got '" + s.geometry + "'");
   }
   if (const auto t = root.optional_child("traffic")) s.traffic = traffic_from_yaml(*t);
 
@@ -263,26 +282,34 @@ void draw_traffic(const TrafficSpec& t, world::Scenario& s, std::uint64_t seed) 
                        uniform(t.box_min_m.y(), std::nextafter(t.box_max_m.y(), 1e9)),
                        uniform(t.box_min_m.z(), std::nextafter(t.box_max_m.z(), 1e9)));
   };
-  constexpr int kTries = 10000;
+  // A start is drawn apart from the others; then goals until one is far enough. A start too
+  // near the box's centre may have no goal that far (min_path_m is at most half the diagonal,
+  // so the corners always have one): after kGoalTries goals the start is drawn again.
+  constexpr int kStartTries = 10000, kGoalTries = 200;
   std::vector<world::Vec3> starts;
   for (world::DroneSpec& d : s.drones) {
-    world::Vec3 start = in_box();
-    int tries = 0;
     auto too_close = [&](const world::Vec3& p) {
       return std::any_of(starts.begin(), starts.end(),
                          [&](const world::Vec3& q) { return (p - q).norm() < t.min_start_separation_m; });
     };
-    while (too_close(start)) {
-      if (++tries > kTries) throw std::runtime_error("traffic: cannot place " + d.name + " apart from the others");
-      start = in_box();
+    auto far_enough = [&](const world::Vec3& a, const world::Vec3& b) {
+      return std::hypot(b.x() - a.x(), b.y() - a.y()) >= std::max(t.min_path_m, 1e-3);
+    };
+    std::optional<std::pair<world::Vec3, world::Vec3>> drawn;
+    for (int tries = 0; !drawn && tries < kStartTries; ++tries) {
+      const world::Vec3 start = in_box();
+      if (too_close(start)) continue;
+      for (int g = 0; g < kGoalTries; ++g) {
+        const world::Vec3 goal = in_box();
+        if (far_enough(start, goal)) {
+          drawn.emplace(start, goal);
+          break;
+        }
+      }
     }
+    if (!drawn) throw std::runtime_error("traffic: cannot place " + d.name + " apart from the others with a goal");
+    const auto& [start, goal] = *drawn;
     starts.push_back(start);
-    world::Vec3 goal = in_box();
-    tries = 0;
-    while (std::hypot(goal.x() - start.x(), goal.y() - start.y()) < std::max(t.min_path_m, 1e-3)) {
-      if (++tries > kTries) throw std::runtime_error("traffic: cannot draw a goal for " + d.name);
-      goal = in_box();
-    }
     const world::Vec3 course(goal.x() - start.x(), goal.y() - start.y(), 0.0);
     d.start_position_m = start;
     d.start_yaw_rad = std::atan2(course.y(), course.x());

@@ -285,8 +285,8 @@ void check_partial(const Partial& p, const Partial& first, const ExperimentSpec&
   auto bad = [&](const std::string& why) { throw std::runtime_error("merge: " + p.dir + ": " + why); };
   if (p.name != spec.name) bad("a shard of experiment '" + p.name + "', not '" + spec.name + "'");
   if (p.fingerprint != fingerprint) {
-    bad("run from other experiment or scenario files (fingerprint " + p.fingerprint + ", these files " + fingerprint +
-        ")");
+    bad("run from other experiment, scenario or sensing files or another --passing-rule (fingerprint " +
+        p.fingerprint + ", these files " + fingerprint + ")");
   }
   if (p.shard.count != first.shard.count || p.batch_trials != first.batch_trials) {
     bad("shard " + std::to_string(p.shard.index) + "/" + std::to_string(p.shard.count) + " of " +

@@ -76,8 +76,15 @@ TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {
   }
   // The paper's option undoes a rig and a gaze the file had.
   ExperimentSpec rigged = load_experiment_file(kExperiments + "/crossing_90_rig.yaml");
-  ASSERT_FALSE(rigged.scenario.rig.empty());
-  EXPECT_EQ(sensing_label(rigged), "front+left+right");
+  ASSERT_EQ(rigged.scenario.rig.size(), 3u);
+  EXPECT_EQ(sensing_label(rigged), "front_sides") << "the shipped rig twin names its sensing file";
+  EXPECT_EQ(rigged.name, "crossing_90_rig");
+  // A rig from the scenario itself, no sensing file: labelled by its cameras.
+  ExperimentSpec own = plain;
+  own.scenario.rig = rigged.scenario.rig;
+  EXPECT_EQ(sensing_label(own), "front+left+right");
+  own.pipeline.active_yaw = true;
+  EXPECT_EQ(sensing_label(own), "front+left+right+active_yaw");
   apply_sensing(rigged, sensing("paper.yaml", rigged));
   EXPECT_TRUE(rigged.scenario.rig.empty());
   EXPECT_EQ(sensing_label(rigged), "paper");
@@ -135,6 +142,7 @@ TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {
     }
   };
   expect_key("name: Sides\n", "name");
+  expect_key("name: keep_right\n", "name");  // would share the folder of --passing-rule keep_right
   expect_key("name: x\nactive_yaw: maybe\n", "active_yaw");
   expect_key("name: x\nrig: [{name: a}, {name: a}]\n", "rig");
   expect_key("name: x\nrigs: []\n", "rigs");
@@ -212,6 +220,32 @@ TEST(Traffic, BadTrafficSectionsFailNamingTheKey) {
   expect_key("  min_path_m: 20\n", "traffic.min_path_m");
   expect_key("  box_min_m: [-4, -4, 0.1]\n", "traffic.box_min_m");
   expect_key("  box_max_m: [4, -5, 2]\n", "traffic.box_max_m");
+  expect_key("  min_path_m: 5.7\n", "traffic.min_path_m");  // half the 8 x 8 box's diagonal is 5.66
+  try {
+    experiment_from_yaml(config::Node::parse(base + "  speed_sigma_mps: 0.05\ntraffic: {}\n"), kExperiments);
+    ADD_FAILURE() << "traffic with speed_sigma_mps accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("speed_sigma_mps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Traffic, TheLongestAllowedPathIsDrawnForEveryTrial) {
+  // min_path_m at its bound, half the box's diagonal: a start near the centre has no goal that
+  // far, so the draw must move the start rather than fail.
+  const std::string text = "experiment:\n  name: x\n  scenario: traffic_6.scenario.yaml\n  trials: 108\n"
+                           "traffic: {box_min_m: [-4, -4, 1.6], box_max_m: [4, 4, 2.4], min_path_m: 5.65,\n"
+                           "          min_start_separation_m: 1.0}\n";
+  const ExperimentSpec spec = experiment_from_yaml(config::Node::parse(text), kExperiments);
+  for (std::size_t k = 0; k < spec.trials; ++k) {
+    world::Scenario s;
+    ASSERT_NO_THROW(s = trial_scenario(spec, k)) << "trial " << k;
+    for (const world::DroneSpec& d : s.drones) {
+      // The goal lies 5.65 m or more along the course, inside the box.
+      const world::Vec3 along = d.start_position_m + 5.65 * d.pilot.direction;
+      EXPECT_LE(std::abs(along.x()), 4.0 + 1e-9);
+      EXPECT_LE(std::abs(along.y()), 4.0 + 1e-9);
+    }
+  }
 }
 
 }  // namespace

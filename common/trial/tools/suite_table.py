@@ -6,9 +6,9 @@
 For every experiment folder under OUT_DIR (one with outcomes.csv; shard folders are skipped) one
 row, geometry x sensing x avoidance, read from the folder's experiment.csv (what the batch flew:
 the experiment's `geometry:`, its sensing option or rig and active yaw, its passing rule). A
-folder written before experiment.csv existed is labelled from its name: the geometry is the name
-without "_keep_right", the sensing "paper", the avoidance "keep right" for such a twin and
-"plain" otherwise. Columns:
+folder written before experiment.csv existed is labelled from its name: a "_keep_right" suffix is
+the keep-right twin, "_active_yaw" and "_rig" the active-yaw and front_sides twins (the geometry
+is the name without them); otherwise the paper's sensing and plain ORCA. Columns:
   trials          trials scored (failed ones are counted apart)
   collisions      trials with contact of the true ellipsoids (any pair)
   95 % upper      Wilson score upper bound (z = 1.96) on the per-trial collision rate; for 0 of n
@@ -65,9 +65,13 @@ def row_of(folder, name):
         if len(labels) != 1:
             sys.exit(f"suite_table.py: {labels_path} must hold one row, has {len(labels)}")
         geometry, sensing, avoidance = labels[0]["geometry"], labels[0]["sensing"], labels[0]["avoidance"]
-    else:
-        sensing = "paper"
-        geometry, avoidance = (name[: -len("_keep_right")], "keep right") if name.endswith("_keep_right") else (name, "plain")
+    else:  # written before experiment.csv: the shipped twins' suffixes say what they flew
+        geometry, sensing, avoidance = name, "paper", "plain"
+        if geometry.endswith("_keep_right"):
+            geometry, avoidance = geometry[: -len("_keep_right")], "keep right"
+        for suffix, label in (("_active_yaw", "active_yaw"), ("_rig", "front_sides")):
+            if geometry.endswith(suffix):
+                geometry, sensing = geometry[: -len(suffix)], label
     return {
         "name": name,
         "geometry": geometry,

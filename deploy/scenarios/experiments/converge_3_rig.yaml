@@ -1,12 +1,13 @@
-# converge_3_rig.scenario.yaml: converge_3.yaml's 108 seeded trials (the same seeds, operator variation and
+# converge_3.scenario.yaml with the sensing option front_sides (../sensing/front_sides.yaml): converge_3.yaml's 108 seeded trials (the same seeds, operator variation and
 # plain ORCA) with every drone carrying a forward camera and two side cameras (rig: front, left,
 # right). Compare converge_3.yaml (the paper's forward camera) and converge_3_active_yaw.yaml.
 # Run: orcamesh_experiments deploy/scenarios/experiments/converge_3_rig.yaml --out results
+sensing: ../sensing/front_sides.yaml
 experiment:
   name: converge_3_rig
   geometry: converge_3
   kind: head_on
-  scenario: converge_3_rig.scenario.yaml
+  scenario: converge_3.scenario.yaml
   trials: 108
   first_seed: 1
   start_offset_sigma_m: [0.1, 0.1, 0.05]

@@ -1,5 +1,5 @@
 # Random traffic in a box (issue 15's suite): six drones, each trial drawing every drone's start
-# anywhere in an 8 x 8 x 0.8 m box (at least 1.5 m from every other start), a straight course
+# anywhere in an 8 x 8 x 0.8 m box (at least 2.5 m from every other start), a straight course
 # towards a goal in the box at least 5 m away, and a cruise speed in [0.5, 1.0] m/s, holding its
 # start altitude; the camera looks along the course. Encounters come at every angle, height
 # offset and closing speed, several at once. Plain ORCA and the paper's forward camera here;
@@ -15,7 +15,7 @@ experiment:
 traffic:
   box_min_m: [-4, -4, 1.6]
   box_max_m: [4, 4, 2.4]
-  min_start_separation_m: 1.5
+  min_start_separation_m: 2.5
   min_path_m: 5.0
   speed_mps: [0.5, 1.0]
 scoring:

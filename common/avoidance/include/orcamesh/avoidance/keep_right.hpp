@@ -20,12 +20,13 @@
 // centimetres to decimetres), whatever their velocity errors. No sign within the noise decides.
 //
 // How it acts: it only biases the preferred velocity that ORCA receives,
-//     v_pref_orca = v_pref + bias_speed_mps · s / max(1, |s| / g),   s = Σ w_j g_j r_j over engaged tracks,
-// horizontal, at most bias_speed_mps · g, where g_j >= 1 grows with track j's closing speed when
-// closing_ref_mps is set (g_j = min(c_j / closing_ref_mps, max_bias_scale), at least 1; g the
-// largest g_j), and g_j = 1 otherwise. Started early (the camera sees a drone 5-8 m away, some
+//     v_pref_orca = v_pref + bias_speed_mps · s / max(1, |s| / G),   s = Σ w_j g_j r_j over engaged tracks,
+// horizontal, at most bias_speed_mps · G, where g_j >= 1 grows with track j's closing speed c_j
+// (g_j = clamp(c_j / closing_ref_mps, 1, max_bias_scale); 1 when closing_ref_mps is 0) and
+// G = max(1, max_j w_j g_j): a track whose weight has fallen to 0 no longer raises the cap.
+// Started early (the camera sees a drone 5-8 m away, some
 // seconds before ORCA's horizon tau makes it a conflict), the two opposite biases give the
-// relative velocity a lateral part of up to 2 · bias_speed_mps, which puts both drones'
+// relative velocity a lateral part of up to 2 · G · bias_speed_mps, which puts both drones'
 // estimates of v_ij on the same, compatible side of the centre line before ORCA has to choose.
 // The weight w_j in [0, 1] stops the drift once the pass is clear on the convention side: with
 // m the predicted offset at closest approach (below) and n its normalised distance,
@@ -85,7 +86,8 @@
 // contact. Measured in the 90 deg crossing, where one drone often never sees the other: fewer
 // trials with contact than plain ORCA, but two trials in contact that plain ORCA passed.
 //
-// Cost to the pilot: while engaged the drone drifts sideways at up to bias_speed_mps until the
+// Cost to the pilot: while engaged the drone drifts sideways at up to bias_speed_mps · G (0.3 m/s
+// up to Table I's closing speed, at most 0.6 m/s with the defaults) until the
 // predicted pass is clear (about half of engage_miss times the ORCA width each, for two drones
 // flying the rule); its pilot's velocity is commanded again after that, so the drone keeps the
 // lateral offset it gained (a scripted straight pilot does not return to its line).
@@ -118,10 +120,12 @@ std::optional<PassingRule> passing_rule_from_string(const std::string& name);
 
 /// Parameters of the keep-right rule, validated at construction of the rule.
 struct KeepRightParams {
-  /// Sideways speed added to the preferred velocity while engaged, m/s, (0, 2]. 0.3: with two
-  /// drones the relative velocity gets up to 0.6 m/s sideways, and a 0.7 m/s pilot is bent by at
-  /// most 23 deg. Measured against 0.5 (README, "Passing without a dance"): 0.5 settles the fast
-  /// head-on better but makes the Table I pass score as a dance more often.
+  /// Sideways speed added to the preferred velocity while engaged, m/s, (0, 2], before the growth
+  /// with the closing speed (closing_ref_mps). 0.3: with two drones at Table I's closing speed the
+  /// relative velocity gets up to 0.6 m/s sideways, and a 0.7 m/s pilot is bent by at most 23 deg
+  /// (at twice that closing speed and beyond: 1.2 m/s, 41 deg). A constant 0.5 (README, "Passing
+  /// without a dance") settles the fast head-on better but makes the Table I pass score as a dance
+  /// more often: hence the growth with the closing speed instead.
   double bias_speed_mps = 0.3;
   /// Engage only for a closest approach at most this far ahead, s, (0, 60]. 6 s: the camera's
   /// range (about 8 m) at the Table I closing speed of 1.4 m/s; twice the ORCA horizon.
@@ -146,7 +150,8 @@ struct KeepRightParams {
   /// at c > closing_ref_mps gets bias_speed_mps · min(c / closing_ref_mps, max_bias_scale), so
   /// the lateral offset the bias builds before the pass (bias × time to closest approach, and
   /// that time shrinks as 1 / c) is kept at faster closing speeds. 1.4: Table I's closing speed
-  /// (two drones at 0.7 m/s), so the Table I encounter keeps the 0.3 m/s it was tuned with while
+  /// (two drones at 0.7 m/s), so the Table I encounter keeps about the 0.3 m/s it was tuned with
+  /// (its noisy estimates close a little faster or slower) while
   /// the fast head-on (2.4 m/s) gets 0.51 (measured: README, "Passing without a dance"). 0: the
   /// bias is bias_speed_mps at every closing speed (the rule as first measured).
   double closing_ref_mps = 1.4;

@@ -47,8 +47,9 @@ struct PipelineConfig {
   /// The passing rule on top of ORCA (avoidance/keep_right.hpp). YAML `passing_rule: plain |
   /// keep_right`; plain (the paper's ORCA) by default, so Table I is flown as the paper did.
   avoidance::PassingRule passing_rule = avoidance::PassingRule::kPlain;
-  /// keep_right: the sideways speed it adds to the preferred velocity while engaged, (0, 2] m/s
-  /// (avoidance::KeepRightParams::bias_speed_mps). YAML `keep_right_speed_mps`.
+  /// keep_right: the sideways speed it adds to the preferred velocity while engaged, (0, 2] m/s,
+  /// before the growth with the closing speed below (avoidance::KeepRightParams::bias_speed_mps).
+  /// YAML `keep_right_speed_mps`.
   double keep_right_speed_mps = avoidance::KeepRightParams{}.bias_speed_mps;
   /// keep_right: the bias grows with the closing speed beyond this (m/s; 0: off) up to
   /// keep_right_max_bias_scale times (avoidance::KeepRightParams::closing_ref_mps,
