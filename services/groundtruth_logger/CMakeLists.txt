@@ -12,7 +12,8 @@ orcamesh_test(logger_bag_replay_test SOURCES test/bag_replay_test.cpp DEPS orcam
               LABELS scoring)
 if(TARGET logger_recording_test)
   target_compile_definitions(logger_recording_test PRIVATE
-    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml")
+    ORCAMESH_SCENARIO="${PROJECT_SOURCE_DIR}/deploy/scenarios/head_on.yaml"
+    ORCAMESH_RIG_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/test/rig.yaml")
 endif()
 
 # orcamesh_groundtruth_logger: records a mesh run into one SQLite database (a shell over
@@ -41,3 +42,8 @@ endif()
 # The logger against a peer that plays the world and drone1's services, hostile samples included.
 orcamesh_service_dds_test(logger_hostile_dds_test SOURCE test/logger_hostile_dds_test.cpp SERVICE groundtruth_logger
   SCENARIO ${PROJECT_SOURCE_DIR}/services/estimator/test/hover_pair.yaml DEPS SQLite::SQLite3)
+
+# The logger with a camera rig (test/rig.yaml) against a peer that plays drone1's three cameras:
+# every camera's topics in the bag under their own names, camera 0's type and QoS; replayed.
+orcamesh_service_dds_test(logger_rig_dds_test SOURCE test/logger_rig_dds_test.cpp SERVICE groundtruth_logger
+  SCENARIO ${CMAKE_CURRENT_SOURCE_DIR}/test/rig.yaml DEPS orcamesh::logger_recording)

@@ -18,7 +18,8 @@
 //
 // Beside it (unless --no-bag) a ROS 2 bag of the run in rosbag2's sqlite3 format: folder
 // <DB without .db>_bag (or --bag-dir) with <folder name>_0.db3 and metadata.yaml, holding the
-// --bag-topics (bag_topics.hpp) of every recorded drone; `ros2 bag info`/`play` open it, and
+// --bag-topics (bag_topics.hpp) of every recorded drone, the camera topics of every camera of the
+// scenario's rig (`rig:`) among them; `ros2 bag info`/`play` open it, and
 // `orcamesh_bag_to_log BAG --db OUT.db` gives back the database it was written beside.
 // stdout then also says `groundtruth_logger: ROS 2 bag BAG` and, at the stop,
 // `groundtruth_logger: bag BAG messages=N dropped=N metadata=1`.
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--bag-dir", bag_dir, "the ROS 2 bag's folder (must not exist; default <database without .db>_bag)");
   app.add_flag("--no-bag", no_bag, "write no ROS 2 bag");
   app.add_option("--bag-topics", bag_topics,
-                 std::string("topics of each drone in the bag, or all (adds camera/image); default ") +
+                 std::string("topics of each drone in the bag, or all (adds camera/image); camera/camera_info and "
+                             "camera/image cover every camera of the scenario's rig; default ") +
                      gtl::kDefaultBagTopics)
       ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
@@ -86,7 +88,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<gtl::BagSink> bag_sink;
     if (!no_bag) {
       if (bag_topics.empty()) bag_topics = gtl::default_bag_topics();
-      const auto topics = gtl::select_bag_topics(bag_topics, recording.drones);
+      const auto topics = gtl::select_bag_topics(bag_topics, recording.drones, recording.rig_cameras);
       if (bag_dir.empty()) bag_dir = (db_path.size() > 3 && db_path.ends_with(".db") ? db_path.substr(0, db_path.size() - 3) : db_path) + "_bag";
       std::vector<orcamesh::bag::TopicInfo> infos;
       for (const auto& t : topics) infos.push_back(t.info);

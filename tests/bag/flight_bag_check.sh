@@ -47,7 +47,7 @@ echo "$line"
 field() { sed -n "s/.* $1=\([0-9]*\).*/\1/p" <<<"$line"; }
 [ -n "$(field messages)" ] && [ "$(field messages)" = "$(field decoded)" ] ||
   fail "not every message of the bag decoded: $line"
-for k in undecodable unknown_topic reencoded_differently; do
+for k in undecodable unknown_topic reencoded_differently refused; do
   [ "$(field "$k")" = 0 ] || fail "$k=$(field "$k") (expected 0)"
 done
 

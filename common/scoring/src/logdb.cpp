@@ -35,7 +35,7 @@ CREATE TABLE detection(stamp_s REAL, drone TEXT, tag_id INTEGER, target TEXT, u_
                        distance_m REAL, decision_margin REAL);
 CREATE TABLE relative_state(stamp_s REAL, drone TEXT, target TEXT, px REAL, py REAL, pz REAL,
                             vx REAL, vy REAL, vz REAL, measured INTEGER, age_s REAL);
-CREATE TABLE velocity(stamp_s REAL, drone TEXT, kind TEXT, vx REAL, vy REAL, vz REAL);
+CREATE TABLE velocity(stamp_s REAL, drone TEXT, kind TEXT, vx REAL, vy REAL, vz REAL, yaw_rate_radps REAL);
 CREATE TABLE avoidance(stamp_s REAL, drone TEXT, mode INTEGER, mode_reason TEXT, pref_x REAL, pref_y REAL,
                        pref_z REAL, cmd_x REAL, cmd_y REAL, cmd_z REAL, feasible INTEGER,
                        largest_violation_mps REAL);
@@ -51,7 +51,7 @@ constexpr const char* kInsert[kTables] = {
     "INSERT INTO mocap VALUES(?,?,?,?,?,?,?,?,?,?,?,?)",
     "INSERT INTO detection VALUES(?,?,?,?,?,?,?,?)",
     "INSERT INTO relative_state VALUES(?,?,?,?,?,?,?,?,?,?,?)",
-    "INSERT INTO velocity VALUES(?,?,?,?,?,?)",
+    "INSERT INTO velocity VALUES(?,?,?,?,?,?,?)",
     "INSERT INTO avoidance VALUES(?,?,?,?,?,?,?,?,?,?,?,?)",
     "INSERT INTO correction VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
     "INSERT INTO event VALUES(?,?,?,?,?)",
@@ -141,7 +141,8 @@ void bind(Stmt& st, const RelativeStateRow& r) {
       r.age_s);
 }
 void bind(Stmt& st, const VelocityRow& r) {
-  st.num(r.stamp_s).text(r.drone).text(r.kind == VelocityRow::Kind::Preferred ? "preferred" : "command").vec(r.v_mps);
+  st.num(r.stamp_s).text(r.drone).text(r.kind == VelocityRow::Kind::Preferred ? "preferred" : "command").vec(r.v_mps).num(
+      r.yaw_rate_radps);
 }
 void bind(Stmt& st, const AvoidanceRow& r) {
   st.num(r.stamp_s).text(r.drone).integer(r.mode).text(r.mode_reason).vec(r.v_preferred_mps).vec(r.v_command_mps);

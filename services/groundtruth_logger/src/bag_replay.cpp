@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <set>
 
 #include "orcamesh/groundtruth_logger/rows.hpp"
 #include "orcamesh/mesh/cdr.hpp"
@@ -37,6 +38,12 @@ ReplayCounts replay_bag(const bag::BagReader& bag, const Recording& recording, l
   const auto recorded = [&](const std::string& ns) {
     return std::find(recording.drones.begin(), recording.drones.end(), ns) != recording.drones.end();
   };
+  // The rig's cameras k >= 1 (camera 0 is camera/image and camera/camera_info).
+  std::set<std::string> rig_images, rig_infos;
+  for (std::size_t k = 1; k < recording.rig_cameras.size(); ++k) {
+    rig_images.insert(topics::rig_camera_image(k, recording.rig_cameras[k]));
+    rig_infos.insert(topics::rig_camera_info(k, recording.rig_cameras[k]));
+  }
   bag.for_each_message([&](const bag::BagMessage& m) {
     ++c.messages;
     std::string ns, topic;
@@ -56,14 +63,16 @@ ReplayCounts replay_bag(const bag::BagReader& bag, const Recording& recording, l
       decode<orcamesh_msgs::msg::RelativeStatesPubSubType>(m, c, [&](const auto& s) { push_rows(log, ns, s); });
     } else if (topic == topics::preferred_velocity || topic == topics::cmd_velocity) {
       const auto kind = topic == topics::preferred_velocity ? VelocityRow::Kind::Preferred : VelocityRow::Kind::Command;
-      decode<geometry_msgs::msg::TwistStampedPubSubType>(m, c, [&](const auto& v) { push_rows(log, ns, kind, v); });
+      decode<geometry_msgs::msg::TwistStampedPubSubType>(m, c, [&](const auto& v) {
+        if (!push_rows(log, ns, kind, v)) ++c.refused;
+      });
     } else if (topic == topics::avoidance_status) {
       decode<orcamesh_msgs::msg::AvoidanceStatusPubSubType>(m, c, [&](const auto& s) { push_rows(log, ns, s); });
     } else if (topic == topics::odometry) {
       decode<nav_msgs::msg::OdometryPubSubType>(m, c, {});
-    } else if (topic == topics::camera_info) {
+    } else if (topic == topics::camera_info || rig_infos.count(topic)) {
       decode<sensor_msgs::msg::CameraInfoPubSubType>(m, c, {});
-    } else if (topic == topics::camera_image) {
+    } else if (topic == topics::camera_image || rig_images.count(topic)) {
       decode<sensor_msgs::msg::ImagePubSubType>(m, c, {});
     } else {
       ++c.unknown_topic;

@@ -11,6 +11,7 @@
 #include "orcamesh/mesh/time.hpp"
 #include "orcamesh/mesh/topics.hpp"
 #include "orcamesh/msg_definitions/msg_definitions.hpp"
+#include "orcamesh/world/rig.hpp"
 
 namespace orcamesh::groundtruth_logger {
 
@@ -59,11 +60,12 @@ const std::vector<Known>& known() {
   return k;
 }
 
-BagTopic make(const Known& k, const std::string& ns) {
+// `relative` is k.relative, or the same topic of another camera of the rig.
+BagTopic make(const Known& k, const std::string& ns, const std::string& relative) {
   BagTopic t;
-  t.relative = std::string(k.relative);
+  t.relative = relative;
   t.ns = ns;
-  t.dds_topic = topics::name(ns, k.relative);
+  t.dds_topic = topics::name(ns, relative);
   t.info.name = "/" + ns + "/" + t.relative;
   t.info.type = bag::ros2_type_name(k.dds_type);
   t.info.qos = offered(k.kind);
@@ -88,7 +90,8 @@ std::vector<std::string> default_bag_topics() {
   return out;
 }
 
-std::vector<BagTopic> select_bag_topics(const std::vector<std::string>& names, const std::vector<std::string>& drones) {
+std::vector<BagTopic> select_bag_topics(const std::vector<std::string>& names, const std::vector<std::string>& drones,
+                                        const std::vector<std::string>& rig_cameras) {
   std::set<std::string> wanted;
   for (const std::string& n : names) {
     if (n == "all") {
@@ -108,12 +111,18 @@ std::vector<BagTopic> select_bag_topics(const std::vector<std::string>& names, c
   for (const Known& k : known()) {
     if (!wanted.count(std::string(k.relative))) continue;
     if (k.world) {
-      out.push_back(make(k, std::string(topics::world)));
+      out.push_back(make(k, std::string(topics::world), std::string(k.relative)));
     }
   }
   for (const std::string& d : drones) {
     for (const Known& k : known()) {
-      if (!k.world && wanted.count(std::string(k.relative))) out.push_back(make(k, d));
+      if (k.world || !wanted.count(std::string(k.relative))) continue;
+      out.push_back(make(k, d, std::string(k.relative)));
+      // Camera 0 is the topic itself; every other camera of the rig has its own.
+      for (std::size_t c = 1; c < rig_cameras.size(); ++c) {
+        if (k.relative == topics::camera_info) out.push_back(make(k, d, topics::rig_camera_info(c, rig_cameras[c])));
+        if (k.relative == topics::camera_image) out.push_back(make(k, d, topics::rig_camera_image(c, rig_cameras[c])));
+      }
     }
   }
   return out;
@@ -131,6 +140,11 @@ std::map<std::string, std::string> bag_custom_data(const Recording& r) {
   for (const auto& [id, drone] : r.tag_to_drone) tags += (tags.empty() ? "" : " ") + std::to_string(id) + " " + drone;
   c["orcamesh.drones"] = drones;
   c["orcamesh.tags"] = tags;
+  if (!r.rig_cameras.empty()) {
+    std::string rig;
+    for (const std::string& name : r.rig_cameras) rig += (rig.empty() ? "" : " ") + name;
+    c["orcamesh.rig"] = rig;
+  }
   return c;
 }
 
@@ -158,8 +172,24 @@ Recording recording_of(const std::map<std::string, std::string>& c) {
     int id = 0;
     while (tags >> id >> name) r.tag_to_drone[id] = name;
     if (!tags.eof()) throw std::invalid_argument("orcamesh.tags '" + get("orcamesh.tags") + "'");
+    if (c.count("orcamesh.rig")) {
+      const std::string text = get("orcamesh.rig");
+      std::istringstream rig(text);
+      std::vector<world::RigCamera> cameras;
+      while (rig >> name) {
+        r.rig_cameras.push_back(name);
+        cameras.emplace_back().name = name;
+      }
+      try {
+        if (cameras.empty()) throw std::invalid_argument("names no camera");
+        world::validate_rig(cameras);  // names a topic can carry, each once, at most kMaxRigCameras
+      } catch (const std::invalid_argument& bad) {
+        throw std::invalid_argument("orcamesh.rig '" + text + "': " + bad.what());
+      }
+    }
   } catch (const std::logic_error& e) {
-    throw std::invalid_argument(std::string("bag custom_data: malformed orcamesh.seed, .drones or .tags: ") + e.what());
+    throw std::invalid_argument(std::string("bag custom_data: malformed orcamesh.seed, .drones, .tags or .rig: ") +
+                                e.what());
   }
   if (r.drones.empty()) throw std::invalid_argument("bag custom_data: orcamesh.drones names no drone");
   return r;

@@ -1,5 +1,6 @@
 #include "orcamesh/groundtruth_logger/recorder.hpp"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,14 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
                                                         [&log, d, kind](const auto& m) { push_rows(log, d, kind, m); });
       h.events = events_for(log, d, std::string(topic));
       h.validate = stamp_guard<geometry_msgs::msg::TwistStamped>();
+      if (!pref) {
+        // A command whose yaw rate the simulator would refuse is refused (counted) here too,
+        // never written in part (rows.hpp's command_refusal; push_rows skips it as well).
+        h.validate = [guard = std::move(h.validate)](const geometry_msgs::msg::TwistStamped& m) {
+          if (auto why = guard(m)) return why;
+          return command_refusal(m);
+        };
+      }
       // The preferred velocity is user input (QosKind::input): no deadline, so that a ROS 2
       // writer with default QoS is recorded too.
       r.velocities.push_back(participant.make_reader<TwistStampedPubSubType>(
@@ -144,14 +153,20 @@ Recorder::Recorder(mesh::Participant& participant, logdb::LogWriter& log, const 
       r.odometry.push_back(
           bag_only_reader<nav_msgs::msg::OdometryPubSubType>(participant, *bag, d, topics::odometry, mesh::QosKind::sensor));
     }
-    if (bag->has(topics::name(d, topics::camera_info))) {
-      r.camera_info.push_back(bag_only_reader<sensor_msgs::msg::CameraInfoPubSubType>(participant, *bag, d,
-                                                                                      topics::camera_info,
-                                                                                      mesh::QosKind::status));
-    }
-    if (bag->has(topics::name(d, topics::camera_image))) {
-      r.images.push_back(bag_only_reader<sensor_msgs::msg::ImagePubSubType>(participant, *bag, d, topics::camera_image,
-                                                                            mesh::QosKind::sensor));
+    // Every camera of the rig (camera 0 alone without one), on the simulator's topics.
+    const std::size_t cameras = std::max<std::size_t>(1, recording.rig_cameras.size());
+    for (std::size_t c = 0; c < cameras; ++c) {
+      const std::string camera = c < recording.rig_cameras.size() ? recording.rig_cameras[c] : std::string();
+      const std::string info_topic = topics::rig_camera_info(c, camera);
+      const std::string image_topic = topics::rig_camera_image(c, camera);
+      if (bag->has(topics::name(d, info_topic))) {
+        r.camera_info.push_back(bag_only_reader<sensor_msgs::msg::CameraInfoPubSubType>(participant, *bag, d, info_topic,
+                                                                                        mesh::QosKind::status));
+      }
+      if (bag->has(topics::name(d, image_topic))) {
+        r.images.push_back(bag_only_reader<sensor_msgs::msg::ImagePubSubType>(participant, *bag, d, image_topic,
+                                                                              mesh::QosKind::sensor));
+      }
     }
   }
 }

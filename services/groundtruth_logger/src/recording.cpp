@@ -29,6 +29,7 @@ Recording make_recording(const RecordingOptions& o) {
     if (r.drones.empty()) {
       for (const auto& [name, shape] : r.meta.drones) r.drones.push_back(name);
     }
+    for (const world::RigCamera& c : sc.rig) r.rig_cameras.push_back(c.name);
   } else {
     for (const std::string& d : o.drones) r.meta.drones.emplace_back(d, world::BodyParams{}.contact);
   }

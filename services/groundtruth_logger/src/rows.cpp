@@ -2,6 +2,7 @@
 
 #include "orcamesh/groundtruth_logger/recording.hpp"
 #include "orcamesh/mesh/time.hpp"
+#include "orcamesh/wire/twist.hpp"
 
 namespace orcamesh::groundtruth_logger {
 
@@ -41,9 +42,22 @@ void push_rows(logdb::LogWriter& log, const std::string& d, const orcamesh_msgs:
   }
 }
 
-void push_rows(logdb::LogWriter& log, const std::string& d, logdb::VelocityRow::Kind kind,
+wire::Rejection command_refusal(const geometry_msgs::msg::TwistStamped& m) {
+  const auto yaw_rate = wire::decode_yaw_rate(m);
+  if (!yaw_rate) return yaw_rate.reason();
+  return std::nullopt;
+}
+
+bool push_rows(logdb::LogWriter& log, const std::string& d, logdb::VelocityRow::Kind kind,
                const geometry_msgs::msg::TwistStamped& m) {
-  log.push(logdb::VelocityRow{mesh::to_seconds(m.header().stamp()), d, kind, vec(m.twist().linear())});
+  double yaw_rate_radps = 0.0;
+  if (kind == logdb::VelocityRow::Kind::Command) {
+    const auto yaw_rate = wire::decode_yaw_rate(m);
+    if (!yaw_rate) return false;
+    yaw_rate_radps = *yaw_rate;
+  }
+  log.push(logdb::VelocityRow{mesh::to_seconds(m.header().stamp()), d, kind, vec(m.twist().linear()), yaw_rate_radps});
+  return true;
 }
 
 void push_rows(logdb::LogWriter& log, const std::string& d, const orcamesh_msgs::msg::AvoidanceStatus& s) {

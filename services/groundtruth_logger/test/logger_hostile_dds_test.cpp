@@ -1,7 +1,8 @@
 // orcamesh_groundtruth_logger over real DDS (localhost mode, a domain of this test): a peer plays
 // the simulator's motion capture (100 Hz) and drone1's detector and avoidance (detections and
-// commands at 30 Hz). Samples with hostile stamps or NaN are counted and never become rows; the
-// rows of the genuine samples around them are written, judged from the rows' own stamps.
+// commands at 30 Hz, each with a yaw rate). Samples with hostile stamps or NaN, and commands
+// with a yaw rate the simulator refuses, are counted and never become rows; the rows of the
+// genuine samples around them are written, judged from the rows' own stamps, with their yaw rate.
 #include <sqlite3.h>
 
 #include <atomic>
@@ -30,6 +31,14 @@ using DetT = orcamesh_msgs::msg::DetectionsPubSubType;
 using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
 
 constexpr int kBurst = 20;
+constexpr double kYawRate_radps = 0.25;  // every genuine command's (active yaw)
+
+/// A command of vx along x with the yaw rate `yaw_rate_radps` (twist.angular.z).
+geometry_msgs::msg::TwistStamped command(double stamp_s, double vx, double yaw_rate_radps) {
+  auto c = peer::velocity(stamp_s, vx, 0.0, 0.0);
+  c.twist().angular().z(yaw_rate_radps);
+  return c;
+}
 
 /// One number from a query of the database (NaN when it gives none).
 double query(const std::string& db_path, const std::string& sql) {
@@ -64,7 +73,7 @@ class LoggerOverDds : public ::testing::Test {
       mocap_.write(peer::mocap_frame(now));
       if (tick_++ % 3 == 0) {
         det_.write(peer::tag_detections("drone1", now));
-        cmd_.write(peer::velocity(now, 0.3, 0.0, 0.0));
+        cmd_.write(command(now, 0.3, kYawRate_radps));
       }
     });
   }
@@ -75,11 +84,14 @@ class LoggerOverDds : public ::testing::Test {
     std::filesystem::remove(db_);
   }
 
-  /// On the peer's thread, before its next genuine samples: a NaN command, then each topic at
+  /// On the peer's thread, before its next genuine samples: a NaN command, commands with a NaN
+  /// yaw rate and one beyond avoidance::kMaxYawRateCommand_radps (6 rad/s), then each topic at
   /// every hostile stamp.
   void send_hostile() {
     const double now = mesh::wall_now_s();
     cmd_.write(peer::velocity(now, std::nan(""), 0.0, 0.0));
+    cmd_.write(command(now, 0.3, std::nan("")));
+    cmd_.write(command(now, 0.3, 6.5));
     for (const auto& stamp : peer::hostile_stamps(now, kBurst)) {
       auto f = peer::mocap_frame(now);
       f.header().stamp(stamp);
@@ -87,7 +99,7 @@ class LoggerOverDds : public ::testing::Test {
       auto d = peer::tag_detections("drone1", now);
       d.header().stamp(stamp);
       det_.write(d);
-      auto c = peer::velocity(now, 0.3, 0.0, 0.0);
+      auto c = command(now, 0.3, kYawRate_radps);
       c.header().stamp(stamp);
       cmd_.write(c);
     }
@@ -121,8 +133,9 @@ TEST_F(LoggerOverDds, GivenHostileSamplesThenItStaysUpCountsEachAndWritesTheRows
   EXPECT_TRUE(stopped.clean) << "the logger must exit cleanly on SIGTERM";
   const auto c = peer::counters_of(stopped.out, "groundtruth_logger");
   ASSERT_TRUE(c.has_value()) << stopped.out;
-  // Each refused by its reader: the NaN command and 3 topics x (1 + kBurst) stamped ahead.
-  EXPECT_GE(c->get("rejected_samples").value_or(-1), 1 + 3 * (1 + kBurst)) << stopped.out;
+  // Each refused by its reader: the NaN command, the two bad yaw rates and 3 topics x (1 + kBurst)
+  // stamped ahead.
+  EXPECT_GE(c->get("rejected_samples").value_or(-1), 3 + 3 * (1 + kBurst)) << stopped.out;
   EXPECT_EQ(c->get("closing_row_written").value_or(-1), 1) << stopped.out;
   // No row carries a hostile stamp or NaN; the genuine rows before and after the hostile round
   // are there, the first after it within 0.2 s of the peer's resuming (rows carry the samples'
@@ -137,6 +150,14 @@ TEST_F(LoggerOverDds, GivenHostileSamplesThenItStaysUpCountsEachAndWritesTheRows
     EXPECT_LE(first_after - resumed, 0.2) << t;
   }
   EXPECT_EQ(query(db_, "SELECT COUNT(*) FROM velocity WHERE vx IS NULL OR vx <> 0.3"), 0.0) << "a NaN or hostile velocity row";
+  // Every command row keeps the command's yaw rate; none has a refused one.
+  EXPECT_EQ(query(db_, "SELECT COUNT(*) FROM velocity WHERE yaw_rate_radps IS NULL OR yaw_rate_radps <> " +
+                           std::to_string(kYawRate_radps)),
+            0.0)
+      << "a command row without its yaw rate, or with a refused one";
+  EXPECT_GE(query(db_, "SELECT COUNT(*) FROM velocity WHERE kind = 'command' AND yaw_rate_radps = " +
+                           std::to_string(kYawRate_radps)),
+            20.0);
   EXPECT_EQ(c->get("mocap_written"), c->get("mocap_accepted")) << stopped.out;
   EXPECT_EQ(c->get("velocity_dropped").value_or(-1), 0) << stopped.out;
 }

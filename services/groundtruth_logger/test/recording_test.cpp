@@ -1,5 +1,5 @@
-// What the logger records, from its options and a scenario: drones, seed, tag owners; its
-// counters line reads back with the project's parser.
+// What the logger records, from its options and a scenario: drones, seed, tag owners, the rig's
+// cameras; its counters line reads back with the project's parser.
 #include "orcamesh/groundtruth_logger/recording.hpp"
 
 #include <stdexcept>
@@ -12,6 +12,7 @@ namespace orcamesh::groundtruth_logger {
 namespace {
 
 const std::string kScenario = ORCAMESH_SCENARIO;
+const std::string kRigScenario = ORCAMESH_RIG_SCENARIO;
 
 TEST(Recording, GivenAScenarioThenItsDronesSeedAndEveryTagOwnerAreRecorded) {
   RecordingOptions o;
@@ -27,6 +28,16 @@ TEST(Recording, GivenAScenarioThenItsDronesSeedAndEveryTagOwnerAreRecorded) {
   EXPECT_EQ(r.tag_to_drone.size(), 8u);  // default tags: 4 per drone, ids 4 i + face
   EXPECT_EQ(r.tag_to_drone.at(0), "drone1");
   EXPECT_EQ(r.tag_to_drone.at(7), "drone2");
+  EXPECT_TRUE(r.rig_cameras.empty()) << "no rig: camera 0 alone";
+}
+
+TEST(Recording, GivenAScenarioWithARigThenItsCameraNamesInRigOrder) {
+  RecordingOptions o;
+  o.scenario_path = kRigScenario;
+  const Recording r = make_recording(o);
+  EXPECT_EQ(r.drones, (std::vector<std::string>{"drone1", "drone2"}));
+  EXPECT_EQ(r.rig_cameras, (std::vector<std::string>{"front", "left", "right"}));
+  EXPECT_EQ(r.meta.seed, 5u);
 }
 
 TEST(Recording, GivenDronesAndASeedThenOnlyThoseDronesAndThatSeed) {

@@ -5,7 +5,8 @@
 //
 //   orcamesh_bag_to_log BAG [--db OUT.db]     default OUT: <BAG>.db beside the folder
 // stdout: `bag_to_log: BAG -> OUT: messages=N decoded=N undecodable=N unknown_topic=N
-// reencoded_differently=N rows=N`, then one line per topic `bag_to_log: topic NAME decoded=N`.
+// reencoded_differently=N refused=N rows=N` (refused: decoded samples the logger writes no row
+// for, ReplayCounts::refused), then one line per topic `bag_to_log: topic NAME decoded=N`.
 // Exit 0; 1 when the bag cannot be read, a message does not decode, or a row could not be written.
 
 #include <cstdio>
@@ -43,11 +44,11 @@ int main(int argc, char** argv) {
       lost += t.dropped;
     }
     std::printf("bag_to_log: %s -> %s: messages=%llu decoded=%llu undecodable=%llu unknown_topic=%llu "
-                "reencoded_differently=%llu rows=%llu\n",
+                "reencoded_differently=%llu refused=%llu rows=%llu\n",
                 bag_dir.c_str(), db.c_str(), static_cast<unsigned long long>(c.messages),
                 static_cast<unsigned long long>(c.decoded), static_cast<unsigned long long>(c.undecodable),
                 static_cast<unsigned long long>(c.unknown_topic), static_cast<unsigned long long>(c.reencoded_differently),
-                static_cast<unsigned long long>(rows));
+                static_cast<unsigned long long>(c.refused), static_cast<unsigned long long>(rows));
     for (const auto& [topic, n] : c.per_topic) {
       std::printf("bag_to_log: topic %s decoded=%llu\n", topic.c_str(), static_cast<unsigned long long>(n));
     }

@@ -31,7 +31,11 @@
 //   relative_state(stamp_s, drone, target, px, py, pz, vx, vy, vz, measured, age_s)
 //       drone = the observer i, target = j; p = p_j - p_i, v = v_j - v_i, i's world-aligned
 //       axes; measured = the message's `tracked` (updated by a measurement at its stamp)
-//   velocity(stamp_s, drone, kind, vx, vy, vz)     kind: 'preferred' | 'command'
+//   velocity(stamp_s, drone, kind, vx, vy, vz, yaw_rate_radps)     kind: 'preferred' | 'command'
+//       yaw_rate_radps: a command's yaw rate about world z (twist.angular.z, rad/s; 0 without
+//       active yaw); 0 on preferred rows. A column added after the others: a file written
+//       before it has none (a reader checks pragma_table_info, as load_drops does for
+//       write_failed, and reads 0)
 //   avoidance(stamp_s, drone, mode, mode_reason, pref_x, pref_y, pref_z, cmd_x, cmd_y, cmd_z,
 //             feasible, largest_violation_mps)
 //   correction(stamp_s, drone, target, ux, uy, uz, push_x, push_y, push_z, in_vo, active,
@@ -94,6 +98,7 @@ struct VelocityRow {
   std::string drone;
   Kind kind = Kind::Command;
   Vec3 v_mps = Vec3::Zero();
+  double yaw_rate_radps = 0.0;  ///< a command's yaw rate about world z, rad/s; 0: none (and preferred rows)
 };
 struct AvoidanceRow {
   double stamp_s = 0.0;

@@ -14,6 +14,9 @@
 //          rt/D/odometry                  nav_msgs/Odometry              sensor
 //          rt/D/camera/camera_info        sensor_msgs/CameraInfo         status
 //          rt/D/camera/image              sensor_msgs/Image              sensor
+//          and with a rig (Recording::rig_cameras), for every camera C but the first:
+//          rt/D/camera/C/camera_info      sensor_msgs/CameraInfo         status
+//          rt/D/camera/C/image            sensor_msgs/Image              sensor
 //   writes nothing (an observer: no drone reads anything of it).
 // Each sample of a topic in the bag goes into it as it is turned into rows, so the bag holds
 // exactly the samples the database was written from (bag_replay.hpp reads them back).
@@ -23,7 +26,9 @@
 // offer, so a miss means a service stalled), liveliness changes and matches of every reader
 // become `event` rows stamped with the wall clock, so a crashed service shows in the log.
 // A sample stamped more than 0.5 s ahead of the wall clock (node::timing::kMaxStampAhead_s) is
-// refused and counted, not recorded (rejected_samples()).
+// refused and counted, not recorded (rejected_samples()); so is a command whose yaw rate
+// (twist.angular.z) the simulator would refuse (rows.hpp's command_refusal: not finite, beyond
+// avoidance::kMaxYawRateCommand_radps, or angular.x/y set). A command's row keeps its yaw rate.
 
 #include <cstdint>
 #include <memory>

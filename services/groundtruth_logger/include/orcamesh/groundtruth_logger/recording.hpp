@@ -23,11 +23,16 @@ struct Recording {
   scoring::logdb::RunMetadata meta;   ///< drones with their contact ellipsoids (the scenario's, or the default body's)
   std::vector<std::string> drones;    ///< the drones whose topics are read, in the options' (or scenario's) order
   std::map<int, std::string> tag_to_drone;  ///< every tag of the scenario and its drone (empty without one)
+  /// The names of the cameras of the scenario's rig (`rig:`, world/rig.hpp), in rig order;
+  /// empty without a `rig:` (every drone carries only the forward camera, camera 0). Camera 0
+  /// is on camera/image and camera/camera_info, camera k >= 1 on camera/<name>/image and
+  /// camera/<name>/camera_info (mesh::topics::rig_camera_image, rig_camera_info).
+  std::vector<std::string> rig_cameras;
 };
 
 /// The recording of `o`: with a scenario, its drones named in o.drones (all when empty), its
-/// seed unless o.seed is set, and every drone's tags (default_tags(i) when it lists none);
-/// without one, o.drones with the default body's contact ellipsoid. Throws
+/// seed unless o.seed is set, every drone's tags (default_tags(i) when it lists none) and its
+/// rig's camera names; without one, o.drones with the default body's contact ellipsoid. Throws
 /// std::invalid_argument when no drone is named, and what load_scenario_file throws.
 Recording make_recording(const RecordingOptions& o);
 
