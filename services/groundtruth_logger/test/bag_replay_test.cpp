@@ -161,18 +161,28 @@ Flight flight() {
   return f;
 }
 
+// "name type" of each topic, in order.
+std::vector<std::string> names_and_types(const std::vector<BagTopic>& selected) {
+  std::vector<std::string> out;
+  for (const auto& x : selected) out.push_back(x.info.name + " " + x.info.type);
+  return out;
+}
+
+// The default selection for drone1 alone, as names_and_types() gives it.
+std::vector<std::string> drone1_default_topics() {
+  return {"/world/mocap orcamesh_msgs/msg/MocapFrame",
+          "/drone1/detections orcamesh_msgs/msg/Detections",
+          "/drone1/relative_states orcamesh_msgs/msg/RelativeStates",
+          "/drone1/preferred_velocity geometry_msgs/msg/TwistStamped",
+          "/drone1/cmd_velocity geometry_msgs/msg/TwistStamped",
+          "/drone1/avoidance/status orcamesh_msgs/msg/AvoidanceStatus",
+          "/drone1/odometry nav_msgs/msg/Odometry",
+          "/drone1/camera/camera_info sensor_msgs/msg/CameraInfo"};
+}
+
 TEST(BagTopics, TheDefaultSelectionIsEveryTopicButImagesWithRos2NamesTypesAndTheWritersQos) {
   const auto t = select_bag_topics(default_bag_topics(), {"drone1"});
-  std::vector<std::string> names;
-  for (const auto& x : t) names.push_back(x.info.name + " " + x.info.type);
-  EXPECT_EQ(names, (std::vector<std::string>{"/world/mocap orcamesh_msgs/msg/MocapFrame",
-                                             "/drone1/detections orcamesh_msgs/msg/Detections",
-                                             "/drone1/relative_states orcamesh_msgs/msg/RelativeStates",
-                                             "/drone1/preferred_velocity geometry_msgs/msg/TwistStamped",
-                                             "/drone1/cmd_velocity geometry_msgs/msg/TwistStamped",
-                                             "/drone1/avoidance/status orcamesh_msgs/msg/AvoidanceStatus",
-                                             "/drone1/odometry nav_msgs/msg/Odometry",
-                                             "/drone1/camera/camera_info sensor_msgs/msg/CameraInfo"}));
+  EXPECT_EQ(names_and_types(t), drone1_default_topics());
   EXPECT_EQ(t[0].dds_topic, "rt/world/mocap");
   EXPECT_FALSE(t[6].info.qos.reliable);  // odometry: best effort, as its writer
   EXPECT_TRUE(t[7].info.qos.transient_local);  // camera_info: latched
@@ -200,18 +210,10 @@ void expect_same_qos(const bag::OfferedQos& a, const bag::OfferedQos& b, const s
 TEST(BagTopics, GivenARig_ThenEveryCameraButTheFirstAddsItsOwnCameraTopicsWithCamera0sTypeAndQos) {
   const std::vector<std::string> rig = {"front", "left", "right"};
   const auto t = select_bag_topics(default_bag_topics(), {"drone1"}, rig);
-  std::vector<std::string> names;
-  for (const auto& x : t) names.push_back(x.info.name + " " + x.info.type);
-  EXPECT_EQ(names, (std::vector<std::string>{"/world/mocap orcamesh_msgs/msg/MocapFrame",
-                                             "/drone1/detections orcamesh_msgs/msg/Detections",
-                                             "/drone1/relative_states orcamesh_msgs/msg/RelativeStates",
-                                             "/drone1/preferred_velocity geometry_msgs/msg/TwistStamped",
-                                             "/drone1/cmd_velocity geometry_msgs/msg/TwistStamped",
-                                             "/drone1/avoidance/status orcamesh_msgs/msg/AvoidanceStatus",
-                                             "/drone1/odometry nav_msgs/msg/Odometry",
-                                             "/drone1/camera/camera_info sensor_msgs/msg/CameraInfo",
-                                             "/drone1/camera/left/camera_info sensor_msgs/msg/CameraInfo",
-                                             "/drone1/camera/right/camera_info sensor_msgs/msg/CameraInfo"}));
+  std::vector<std::string> expected = drone1_default_topics();
+  expected.push_back("/drone1/camera/left/camera_info sensor_msgs/msg/CameraInfo");
+  expected.push_back("/drone1/camera/right/camera_info sensor_msgs/msg/CameraInfo");
+  EXPECT_EQ(names_and_types(t), expected);
   ASSERT_EQ(t.size(), 10u);
   // The simulator's and the detector's DDS names (mesh::topics::rig_camera_info).
   EXPECT_EQ(t[8].dds_topic, "rt/drone1/camera/left/camera_info");
