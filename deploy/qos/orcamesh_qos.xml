@@ -49,7 +49,15 @@
          replaces the oldest sample, so the writer does not block), writers offer a 100 ms
          deadline, readers request 200 ms (two writer periods; a miss means the stream stopped);
          liveliness asserted by each sample (MANUAL_BY_TOPIC, see sensor) with a 500 ms lease. The code may override
-         deadline and lease per endpoint (EndpointOptions), within the matching rule above. -->
+         deadline and lease per endpoint (EndpointOptions), within the matching rule above.
+         HEARTBEATS (control, input and status writers): no heartbeat piggybacked on each sample,
+         a heartbeat every 100 ms instead. A keep-last-1 history is full after every write, so
+         Fast DDS piggybacks a heartbeat on every sample and every reader answers it with an
+         ACKNACK: at 90 Hz, two more messages and about two more thread wake-ups per sample and
+         reader, which cost more CPU than the samples themselves (8 drones on one host: 1.54
+         cores in flight with piggybacks, 1.33 without; tests/multihost/README.md). A sample
+         lost on a lossy link is superseded by the next one; the newest is repaired within
+         100 ms when none follows. -->
     <data_writer profile_name="control_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -59,8 +67,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="control_reader">
@@ -89,8 +99,10 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="input_reader">
@@ -112,8 +124,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="status_reader">

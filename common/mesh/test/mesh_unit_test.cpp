@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -535,6 +537,25 @@ TEST(Participant, StatsListEveryLiveEndpointAndDiscoveryKnowsItself) {
   ASSERT_FALSE(graph.participants.empty());
   EXPECT_TRUE(graph.participants[0].local);
   EXPECT_EQ(graph.participants[0].name, p.config().drone + "/stats");
+}
+
+// The shipped profiles as Fast DDS itself parses them (no participant is made): the reliable
+// writers heartbeat every 100 ms and piggyback none (deploy/qos/orcamesh_qos.xml, HEARTBEATS);
+// the best-effort sensor writer has no heartbeats to tune.
+TEST(ShippedQosProfiles, ReliableWritersHeartbeatEvery100msWithoutPiggyback) {
+  namespace xp = eprosima::fastrtps::xmlparser;
+  const std::string file = std::string(ORCAMESH_SOURCE_DIR) + "/deploy/qos/orcamesh_qos.xml";
+  ASSERT_EQ(xp::XMLProfileManager::loadXMLFile(file), xp::XMLP_ret::XML_OK) << file;
+  for (const char* profile : {"control_writer", "input_writer", "status_writer"}) {
+    eprosima::fastrtps::PublisherAttributes a;
+    ASSERT_EQ(xp::XMLProfileManager::fillPublisherAttributes(profile, a, false), xp::XMLP_ret::XML_OK) << profile;
+    EXPECT_EQ(a.qos.m_reliability.kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS) << profile;
+    EXPECT_TRUE(a.qos.disable_heartbeat_piggyback) << profile;
+    EXPECT_EQ(a.times.heartbeatPeriod, eprosima::fastrtps::Duration_t(0, 100000000u)) << profile;
+  }
+  eprosima::fastrtps::PublisherAttributes sensor;
+  ASSERT_EQ(xp::XMLProfileManager::fillPublisherAttributes("sensor_writer", sensor, false), xp::XMLP_ret::XML_OK);
+  EXPECT_EQ(sensor.qos.m_reliability.kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
 }
 
 TEST(DeployMeshExamples, EveryExampleFileIsAValidMeshSection) {
