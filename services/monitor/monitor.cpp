@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       "Writes: nothing but its own rt/world/mesh/stats. Participant: world/monitor."};
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
-  bool once = false, check_isolation = false, no_subscribe = false;
+  bool once = false, check_isolation = false, no_subscribe = false, no_images = false;
   monitor::RunOptions ro;
   observe::ReportChecks checks;
   std::vector<std::string> expectations_text;
@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
                  "tolerance band")
       ->check(CLI::ExistingFile);
   app.add_flag("--no-subscribe", no_subscribe, "discovery only: do not subscribe to data topics");
+  app.add_flag("--no-images", no_images,
+               "do not take camera image payloads (every frame copied to the monitor); their rates come from the "
+               "writers' and readers' own counters (the sent column, own_counters in --json)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -76,7 +79,7 @@ int main(int argc, char** argv) {
     // In the world's namespace; against a discovery server a SUPER_CLIENT (monitor::observer_config).
     const mesh::MeshConfig cfg = monitor::observer_config(mesh_options, app.count("--drone") > 0);
     mesh::Participant participant(cfg, "monitor");
-    monitor::Monitor m(participant, !no_subscribe);
+    monitor::Monitor m(participant, !no_subscribe, !no_images);
     if (once || check_isolation) return monitor::run_once(m, stop, ro, checks, once, check_isolation, std::cout);
     const std::string title = "orcamesh_monitor  domain " + std::to_string(cfg.domain_id) + "  discovery " +
                               std::string(mesh::to_string(cfg.discovery));

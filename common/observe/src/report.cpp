@@ -53,6 +53,21 @@ json topic_entry(const TopicLinks& l, const ReportInputs& in,
     t["liveliness_losses"] = h->second.liveliness_losses;
     t["rejected"] = h->second.rejected;
   }
+  if (const auto c = in.counter_rates.find(l.topic); c != in.counter_rates.end()) {
+    json own = json::array();
+    double sent = 0.0;
+    bool any_writer = false;
+    for (const EndpointRate& e : c->second) {
+      own.push_back({{"participant", e.participant}, {"writer", e.writer}, {"rate_hz", e.rate_hz},
+                     {"window_s", e.window_s}, {"samples_lost", e.samples_lost}});
+      if (e.writer) {
+        sent += e.rate_hz;
+        any_writer = true;
+      }
+    }
+    t["own_counters"] = own;
+    t["sent_hz"] = any_writer ? json(sent) : json(nullptr);
+  }
   return t;
 }
 
@@ -67,6 +82,23 @@ std::string fmt(const json& v, int precision = 1) {
 }
 
 }  // namespace
+
+void add_counter_rates(const std::string& participant, const CounterSample& first, const CounterSample& last,
+                       std::map<std::string, std::vector<EndpointRate>>& out) {
+  const double window_s = last.stamp_s - first.stamp_s;
+  if (!(window_s >= 0.5)) return;
+  for (const auto& [key, now] : last.counts) {
+    const auto then = first.counts.find(key);
+    if (then == first.counts.end() || now.first < then->second.first || now.second < then->second.second) continue;
+    EndpointRate r;
+    r.participant = participant;
+    r.writer = key.second;
+    r.window_s = window_s;
+    r.rate_hz = static_cast<double>(now.first - then->second.first) / window_s;
+    r.samples_lost = now.second - then->second.second;
+    out[key.first].push_back(r);
+  }
+}
 
 json make_report(const ReportInputs& in, const ReportChecks& checks) {
   json j;
@@ -131,7 +163,7 @@ void print_report(const json& j, std::ostream& os) {
   }
   os << "topics: " << j["topics"].size() << "\n";
   os << "  " << std::left << std::setw(32) << "topic" << std::setw(28) << "type" << std::right << std::setw(8)
-     << "rate" << std::setw(8) << "win" << std::setw(9) << "lat50" << std::setw(9) << "lat99" << std::setw(9) << "age50"
+     << "rate" << std::setw(8) << "win" << std::setw(8) << "sent" << std::setw(9) << "lat50" << std::setw(9) << "lat99" << std::setw(9) << "age50"
      << std::setw(9) << "gap" << std::setw(7) << "dlmiss" << std::setw(6) << "live" << "\n";
   for (const auto& t : j["topics"]) {
     const json none;
@@ -146,7 +178,7 @@ void print_report(const json& j, std::ostream& os) {
     }
     os << "  " << std::left << std::setw(32) << t["topic"].get<std::string>() << std::setw(28)
        << short_type(t["type"].get<std::string>()) << std::right << std::setw(8) << fmt(get("rate_hz"))
-       << std::setw(8) << fmt(get("window_rate_hz")) << std::setw(9) << fmt(sub("latency_ms", "median"), 2)
+       << std::setw(8) << fmt(get("window_rate_hz")) << std::setw(8) << fmt(get("sent_hz")) << std::setw(9) << fmt(sub("latency_ms", "median"), 2)
        << std::setw(9) << fmt(sub("latency_ms", "p99"), 2) << std::setw(9) << fmt(sub("age_ms", "median"), 1)
        << std::setw(9) << fmt(get("max_gap_ms"), 0) << std::setw(7) << fmt(get("reader_deadline_misses"))
        << std::setw(6) << live << "\n";
@@ -162,7 +194,7 @@ void print_report(const json& j, std::ostream& os) {
     }
     os << links << "\n";
   }
-  os << "(rate: mean Hz since start; win: last 2 s; lat: reception - source stamp, ms; age: reception - header"
+  os << "(rate: mean Hz since start; win: last 2 s; sent: Hz the writers' own counters wrote; lat: reception - source stamp, ms; age: reception - header"
         " stamp, ms; gap: longest interval, ms; dlmiss: readers' deadline misses; live: writers alive[!lost])\n";
 }
 

@@ -76,6 +76,51 @@ TEST(Report, GivenAnObservedMeshThenTheDocumentHasItsParticipantsTopicsAndIsolat
   EXPECT_TRUE(j["rates"]["ok"].get<bool>());
 }
 
+// The endpoints' own counters: rates between two mesh stats of a participant, a writer's summed
+// into sent_hz; nothing from stats too close together, nor from a counter that went back.
+TEST(Report, OwnCountersGiveEachEndpointsRateAndTheWritersSum) {
+  CounterSample first, last;
+  first.stamp_s = 100.0;
+  last.stamp_s = 110.0;
+  first.counts[{"rt/drone1/camera/image", true}] = {1000, 0};
+  last.counts[{"rt/drone1/camera/image", true}] = {1300, 0};
+  first.counts[{"rt/drone1/odometry", true}] = {500, 0};
+  last.counts[{"rt/drone1/odometry", true}] = {20, 0};  // restarted: no rate
+  CounterSample det_first, det_last;
+  det_first.stamp_s = 100.5;
+  det_last.stamp_s = 110.5;
+  det_first.counts[{"rt/drone1/camera/image", false}] = {990, 4};
+  det_last.counts[{"rt/drone1/camera/image", false}] = {1285, 9};
+  ReportInputs in = observed(false);
+  add_counter_rates("world/sim", first, last, in.counter_rates);
+  add_counter_rates("drone1/detector", det_first, det_last, in.counter_rates);
+  CounterSample too_close = first;
+  too_close.stamp_s = 100.2;
+  add_counter_rates("world/other", first, too_close, in.counter_rates);
+  EXPECT_EQ(in.counter_rates.count("rt/drone1/odometry"), 0u);
+  ASSERT_EQ(in.counter_rates["rt/drone1/camera/image"].size(), 2u);
+
+  const nlohmann::json j = make_report(in, {});
+  const auto& t = j["topics"][0];
+  ASSERT_TRUE(t.contains("own_counters"));
+  EXPECT_DOUBLE_EQ(t["sent_hz"].get<double>(), 30.0);
+  bool saw_reader = false;
+  for (const auto& e : t["own_counters"]) {
+    if (e["writer"].get<bool>()) continue;
+    saw_reader = true;
+    EXPECT_EQ(e["participant"], "drone1/detector");
+    EXPECT_DOUBLE_EQ(e["rate_hz"].get<double>(), 29.5);
+    EXPECT_EQ(e["samples_lost"], 5);
+  }
+  EXPECT_TRUE(saw_reader);
+  std::ostringstream text;
+  print_report(j, text);
+  EXPECT_NE(text.str().find("sent"), std::string::npos);
+  EXPECT_NE(text.str().find("30.0"), std::string::npos);
+  // Without counters, no sent rate.
+  EXPECT_FALSE(make_report(observed(false), {})["topics"][0].contains("sent_hz"));
+}
+
 TEST(Report, TheTextNamesEachTopicWithItsShortTypeAndLinksAndSaysIsolationOk) {
   const nlohmann::json j = make_report(observed(false), {});
   std::ostringstream os;

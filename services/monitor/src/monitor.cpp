@@ -77,7 +77,8 @@ struct Monitor::TopicState {
   std::string subscribe_error;
 };
 
-Monitor::Monitor(mesh::Participant& participant, bool subscribe) : participant_(participant), subscribe_(subscribe) {
+Monitor::Monitor(mesh::Participant& participant, bool subscribe, bool image_payloads)
+    : participant_(participant), subscribe_(subscribe), image_payloads_(image_payloads) {
   register_type<sensor_msgs::msg::ImagePubSubType>();
   register_type<sensor_msgs::msg::CameraInfoPubSubType>();
   register_type<nav_msgs::msg::OdometryPubSubType>();
@@ -110,7 +111,9 @@ void Monitor::update() {
       subscribe_stats(*state, ns, rest);
     } else if (subscribe_) {
       const auto it = factories_.find(e.type);
-      if (it != factories_.end()) {
+      if (!image_payloads_ && e.type == sensor_msgs::msg::ImagePubSubType().getName()) {
+        state->subscribe_error = "image payloads not taken (--no-images): sent_hz and own_counters give its rates";
+      } else if (it != factories_.end()) {
         try {
           it->second(*state, ns, rest);
         } catch (const std::exception& ex) {
@@ -128,7 +131,20 @@ void Monitor::reset_meters() {
   std::lock_guard<std::mutex> lock(topics_mutex_);
   for (auto& [name, s] : topics_) s->meter.reset();
   t_reset_ = mesh::wall_now_s();
+  std::lock_guard<std::mutex> stats_lock(stats_mutex_);
+  stats_at_reset_.clear();  // filled again from the next mesh stats of each participant
 }
+
+namespace {
+observe::CounterSample counter_sample(const orcamesh_msgs::msg::MeshStats& m) {
+  observe::CounterSample c;
+  c.stamp_s = mesh::to_seconds(m.header().stamp());
+  for (const auto& e : m.endpoints()) {
+    c.counts[{e.topic(), e.is_writer()}] = {e.is_writer() ? e.sent() : e.received(), e.samples_lost()};
+  }
+  return c;
+}
+}  // namespace
 
 observe::ReportInputs Monitor::observed() {
   const double now = mesh::wall_now_s();
@@ -145,6 +161,9 @@ observe::ReportInputs Monitor::observed() {
         (e.is_writer() ? h.writer_deadline_misses : h.reader_deadline_misses) += e.deadline_misses();
         h.liveliness_losses += e.liveliness_losses();
         h.rejected += e.rejected();
+      }
+      if (const auto first = stats_at_reset_.find(who); first != stats_at_reset_.end()) {
+        observe::add_counter_rates(who, counter_sample(first->second), counter_sample(st), in.counter_rates);
       }
     }
   }
@@ -191,6 +210,7 @@ void Monitor::subscribe_stats(TopicState& state, const std::string& ns, const st
   h.on_sample = [this](const Msg& m, const mesh::SampleMeta&) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     stats_by_participant_[m.participant()] = m;
+    stats_at_reset_.emplace(m.participant(), m);  // kept when there is one already
   };
   h.skip_builtin_check = true;
   try {

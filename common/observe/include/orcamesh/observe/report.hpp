@@ -10,7 +10,10 @@
 // and when measured samples, rate_hz, window_rate_hz, max_gap_ms, latency_ms {median, p99,
 // max}, age_ms {...}, bad_stamps; when subscribed writers_alive, writers_lost, not_measured;
 // from the mesh stats reader_deadline_misses, writer_deadline_misses, liveliness_losses,
-// rejected}], isolation: {ok, control_participants, control_readers, matches_checked,
+// rejected, and when two of a participant's mesh stats span the measured time own_counters:
+// [{participant, writer, rate_hz, window_s, samples_lost}] (each endpoint's own count of what
+// it wrote or took, per second: what the drones did, whatever the monitor itself received),
+// sent_hz (their writers' sum)}], isolation: {ok, control_participants, control_readers, matches_checked,
 // violations: [{reader, reader_host, topic, writer, writer_host, reason, text}], warnings},
 // rates: {tolerance, ok, machine_stalls, checks: [{pattern, topic, expected_hz, measured_hz,
 // stalled_s, outside_stalls_hz, ok, why}]}}. Times in ms, rates in Hz; null when not known.
@@ -42,6 +45,26 @@ struct TopicHealth {
   std::uint64_t reader_deadline_misses = 0, writer_deadline_misses = 0, liveliness_losses = 0, rejected = 0;
 };
 
+/// One endpoint's own counter over the measured time, from two of its participant's mesh stats:
+/// samples written (writer) or taken from DDS (reader) per second.
+struct EndpointRate {
+  std::string participant;
+  bool writer = false;
+  double rate_hz = 0.0;
+  double window_s = 0.0;              ///< between the two mesh stats, s
+  std::uint64_t samples_lost = 0;     ///< reader: lost in the window, as DDS reports them
+};
+
+/// The rates of every endpoint that is in both `first` and `last` (mesh stats of one
+/// participant, keyed by topic and role), per topic. Nothing when the two are less than 0.5 s
+/// apart, and no endpoint whose counter went back (the participant restarted).
+struct CounterSample {
+  double stamp_s = 0.0;
+  std::map<std::pair<std::string, bool>, std::pair<std::uint64_t, std::uint64_t>> counts;  ///< (topic, writer) -> (sent or received, lost)
+};
+void add_counter_rates(const std::string& participant, const CounterSample& first, const CounterSample& last,
+                       std::map<std::string, std::vector<EndpointRate>>& out);
+
 struct ReportInputs {
   double measured_s = 0.0;   ///< how long the meters counted, s
   std::string observer;      ///< the monitor's participant name
@@ -49,6 +72,7 @@ struct ReportInputs {
   std::vector<std::pair<std::string, MeterSnapshot>> snapshots;  ///< per measured topic
   std::map<std::string, TopicReaderState> readers;               ///< per topic the monitor subscribed to
   std::map<std::string, TopicHealth> health;                     ///< per topic named in mesh stats
+  std::map<std::string, std::vector<EndpointRate>> counter_rates;  ///< per topic: the endpoints' own rates
 };
 
 struct ReportChecks {

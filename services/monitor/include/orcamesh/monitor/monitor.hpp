@@ -8,7 +8,9 @@
 // writer down, and every sample that arrives is counted in the callback, so at 30 Hz on many
 // drones it does not fall behind) and measures rate, gaps, transport latency (reception - DDS
 // source stamp) and age (reception - header stamp). From every participant's
-// rt/<ns>/mesh/stats: deadline misses and liveliness losses per endpoint. From its own
+// rt/<ns>/mesh/stats: deadline misses and liveliness losses per endpoint, and each endpoint's
+// own rate over the measured time (what a drone's services wrote and took, even when the
+// monitor, time-shared below the control path, falls behind or leaves a topic's payloads out). From its own
 // readers: the number of live writers per topic and how often one was lost.
 
 #include <chrono>
@@ -29,8 +31,10 @@ namespace orcamesh::monitor {
 class Monitor {
  public:
   /// Observes through `participant` (which must outlive this); `subscribe` false: discovery
-  /// and mesh stats only, no data topics.
-  Monitor(mesh::Participant& participant, bool subscribe);
+  /// and mesh stats only, no data topics; `image_payloads` false: no camera image topic is
+  /// subscribed (each frame would be copied to the monitor; their rates come from the
+  /// writers' and readers' own counters, own_counters in the report).
+  Monitor(mesh::Participant& participant, bool subscribe, bool image_payloads = true);
   /// Readers first (no callback runs after their destructor), then the states they write.
   ~Monitor();
   Monitor(const Monitor&) = delete;
@@ -52,11 +56,15 @@ class Monitor {
 
   mesh::Participant& participant_;
   bool subscribe_;
+  bool image_payloads_;
   std::map<std::string, Factory> factories_;
   std::mutex topics_mutex_;
   std::map<std::string, std::unique_ptr<TopicState>> topics_;
   std::mutex stats_mutex_;
   std::map<std::string, orcamesh_msgs::msg::MeshStats> stats_by_participant_;
+  /// Per participant, the first mesh stats received after the last reset_meters (the start of
+  /// the endpoints' own rates in the report).
+  std::map<std::string, orcamesh_msgs::msg::MeshStats> stats_at_reset_;
   double t_reset_ = mesh::wall_now_s();
   // The writers' liveliness is judged on this monotonic clock (writer_liveness.hpp).
   std::chrono::steady_clock::time_point steady_epoch_ = std::chrono::steady_clock::now();
