@@ -61,8 +61,10 @@ int main(int argc, char** argv) {
                  "real-time priority (SCHED_FIFO, 1..98) of the physics thread and, one below it (at least 1), the "
                  "sensor thread (every DDS write of the world's sensors); 0 (default) leaves them time-shared. They sleep between ticks and use a few percent of "
                  "a core, so the world keeps its clock however busy the services under test are (ignored above rate "
-                 "factor 1, where the world is busy by design). Set after the DDS "
-                 "participant exists, so Fast DDS's own threads stay time-shared. Needs CAP_SYS_NICE or an RLIMIT_RTPRIO "
+                 "factor 1, where the world is busy by design). Fast DDS's own threads (the vehicles' command intake, "
+                 "every cmd_velocity sample) run at 10 below it (at least 1): ahead of every time-shared process, "
+                 "with the drones' control path (priority 10 in the compose files), so actuation never waits behind "
+                 "observers or pilots. Needs CAP_SYS_NICE or an RLIMIT_RTPRIO "
                  "at least this high (containers: ulimits rtprio); without it the simulator says so and runs "
                  "time-shared")
       ->check(CLI::Range(0, 98));
@@ -98,6 +100,11 @@ int main(int argc, char** argv) {
     if (opt.cmd_deadline_s < 0.0) opt.cmd_deadline_s = std::max(0.1, sc.dynamics.command_timeout_s);
     mesh::MeshConfig cfg = mesh_options.resolve();
     cfg.drone = std::string(mesh::topics::world);
+    // The command intake: Fast DDS's threads, created with the participant, inherit this
+    // thread's policy; the physics and sensor threads go higher in MeshWorld::run.
+    if (opt.rt_priority > 0) {
+      mesh::apply_rt_priority(std::max(1, opt.rt_priority - 10), "sim (DDS threads: command intake)");
+    }
     mesh::Participant participant(cfg, "sim");
     orcamesh::sim::MeshWorld sim(w, participant, opt);
     spdlog::info("orcamesh_sim: {} drones from {} (seed {}), rate factor {:.2f}, {}", w.size(), scenario_path, sc.seed,
