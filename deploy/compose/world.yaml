@@ -6,7 +6,8 @@
 #
 # Containers, on the world host (address 10.0.0.1, say):
 #   ORCAMESH_WORLD_ADDR=10.0.0.1 docker-compose -p world -f deploy/compose/world.yaml up -d
-#   ... --profile four  adds the pilots of drone3 and drone4, --profile eight those of drone3..8
+#   ... --profile four  adds the pilots of drone3 and drone4, --profile eight those of drone3..8,
+#   --profile twelve those of drone3..12
 # Local processes, the same file:
 #   build/common/launcher/orcamesh_launch -f deploy/compose/world.yaml \
 #     --bin-dir build/services --map /etc/orcamesh=deploy --map /var/lib/orcamesh=run \
@@ -170,8 +171,9 @@ services:
       - --start-gate
       - ${ORCAMESH_SIM_START_GATE:-drones,pilots,logger}
     # The world never waits for a CPU: the simulator runs ahead of the services under test on a
-    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20; they sleep between
-    # ticks and use a few percent of a core), the rest of it at nice -5; both allowed by its
+    # busy machine. Its physics and camera threads run SCHED_FIFO (priority 20 and 19; they sleep
+    # between ticks and use a few percent of a core), its DDS threads (the vehicles' command
+    # intake) at 10 with the drones' control path, the rest of it at nice -5; both allowed by its
     # limits below (no capability), and where refused (or the container runtime gives no
     # real-time budget) the simulator says so and runs time-shared. ORCAMESH_SIM_RT_PRIORITY=0 / ORCAMESH_SIM_NICE=0 turn them off.
     # The world's clock starts when every cooperative drone's services, every pilot and the
@@ -229,7 +231,7 @@ services:
 
   pilot_drone3:
     <<: *orcamesh-world-service
-    profiles: [four, eight]
+    profiles: [four, eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -252,7 +254,7 @@ services:
 
   pilot_drone4:
     <<: *orcamesh-world-service
-    profiles: [four, eight]
+    profiles: [four, eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -275,7 +277,7 @@ services:
 
   pilot_drone5:
     <<: *orcamesh-world-service
-    profiles: [eight]
+    profiles: [eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -298,7 +300,7 @@ services:
 
   pilot_drone6:
     <<: *orcamesh-world-service
-    profiles: [eight]
+    profiles: [eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -321,7 +323,7 @@ services:
 
   pilot_drone7:
     <<: *orcamesh-world-service
-    profiles: [eight]
+    profiles: [eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
@@ -344,13 +346,105 @@ services:
 
   pilot_drone8:
     <<: *orcamesh-world-service
-    profiles: [eight]
+    profiles: [eight, twelve]
     command:
       - /usr/local/bin/orcamesh_pilot
       - --scenario
       - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
       - --drone
       - drone8
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone9:
+    <<: *orcamesh-world-service
+    profiles: [twelve]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone9
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone10:
+    <<: *orcamesh-world-service
+    profiles: [twelve]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone10
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone11:
+    <<: *orcamesh-world-service
+    profiles: [twelve]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone11
+      - --domain
+      - ${ORCAMESH_DOMAIN:-0}
+      - --discovery
+      - ${ORCAMESH_DISCOVERY:-peers}
+      - --discovery-server
+      - ${ORCAMESH_WORLD_ADDR:-127.0.0.1}:${ORCAMESH_DISCOVERY_PORT:-11811}
+      - --peers
+      - ${ORCAMESH_PEERS:-127.0.0.1}
+      - --transport
+      - ${ORCAMESH_TRANSPORT:-shm_udp}
+      - --qos-file
+      - /etc/orcamesh/qos/orcamesh_qos.xml
+    depends_on: [discovery]
+
+  pilot_drone12:
+    <<: *orcamesh-world-service
+    profiles: [twelve]
+    command:
+      - /usr/local/bin/orcamesh_pilot
+      - --scenario
+      - ${ORCAMESH_SCENARIO:-/etc/orcamesh/scenarios/head_on.yaml}
+      - --drone
+      - drone12
       - --domain
       - ${ORCAMESH_DOMAIN:-0}
       - --discovery

@@ -22,6 +22,8 @@ check "world.yaml validates with the four-drone profile" \
   docker-compose -f "$compose_dir/world.yaml" --profile four config -q
 check "world.yaml validates with the eight-drone profile" \
   docker-compose -f "$compose_dir/world.yaml" --profile eight config -q
+check "world.yaml validates with the twelve-drone profile" \
+  docker-compose -f "$compose_dir/world.yaml" --profile twelve config -q
 for f in "$compose_dir"/*.yaml; do
   check "$(basename "$f") validates with DRONE set" env DRONE=drone1 docker-compose -f "$f" config -q
 done
@@ -34,7 +36,7 @@ check "... and the message names DRONE" grep -q "set DRONE" "$tmp/err"
 
 # The resolved files keep the settings the deployment relies on, for every service.
 DRONE=drone2 docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/drone.yaml"
-docker-compose -f "$compose_dir/world.yaml" --profile eight config >"$tmp/world.yaml"
+docker-compose -f "$compose_dir/world.yaml" --profile twelve config >"$tmp/world.yaml"
 props=$(cat <<'PY'
 import sys, yaml
 doc = yaml.safe_load(open(sys.argv[1]))
@@ -73,7 +75,7 @@ check "drone.yaml: detector, estimator, avoidance; restart, security, unicast di
   python3 -c "$props" "$tmp/drone.yaml" detector,estimator,avoidance
 check "world.yaml: discovery, sim, pilots, logger, monitor, live view; restart, security, unicast discovery" \
   python3 -c "$props" "$tmp/world.yaml" \
-  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger,monitor,liveview
+  discovery,sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,pilot_drone9,pilot_drone10,pilot_drone11,pilot_drone12,groundtruth_logger,monitor,liveview
 check "world.yaml: the live view serves on loopback unless told otherwise" \
   python3 -c 'import sys, yaml; c = yaml.safe_load(open(sys.argv[1]))["services"]["liveview"]["command"]; sys.exit(c[c.index("--listen") + 1] != "127.0.0.1:8090")' "$tmp/world.yaml"
 check "drone.yaml's commands carry the drone id" grep -q -- "- drone2" "$tmp/drone.yaml"
@@ -159,7 +161,7 @@ for f in drone drone8; do
   check "drone.yaml ($f): one namespace owner, non-root 10001, no capability, no-new-privileges, read-only, nothing of the host's" \
     python3 -c "$confined" "$tmp/$f.yaml"
 done
-check "world.yaml (profile eight: every service): the same" python3 -c "$confined" "$tmp/world.yaml"
+check "world.yaml (profile twelve: every service): the same" python3 -c "$confined" "$tmp/world.yaml"
 DRONE=drone3 ORCAMESH_ADDR=10.77.0.13 ORCAMESH_NETWORK=lan docker-compose -f "$compose_dir/drone.yaml" config >"$tmp/addr.yaml"
 check "drone.yaml: ORCAMESH_ADDR and ORCAMESH_NETWORK reach the detector's network" \
   python3 -c "
@@ -202,10 +204,10 @@ DRONE=drone2 ORCAMESH_SCENARIO=/var/lib/orcamesh/trial_007.yaml \
 check "drone.yaml: ORCAMESH_SCENARIO reaches all three drone services" \
   python3 -c "$same_params" "$tmp/drone_trial.yaml" detector,estimator,avoidance /var/lib/orcamesh/trial_007.yaml
 ORCAMESH_SCENARIO=/var/lib/orcamesh/trial_007.yaml \
-  docker-compose -f "$compose_dir/world.yaml" --profile eight config >"$tmp/world_trial.yaml"
+  docker-compose -f "$compose_dir/world.yaml" --profile twelve config >"$tmp/world_trial.yaml"
 check "world.yaml: the same ORCAMESH_SCENARIO reaches the sim, every pilot and the logger" \
   python3 -c "$same_params" "$tmp/world_trial.yaml" \
-  sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,groundtruth_logger \
+  sim,pilot_drone1,pilot_drone2,pilot_drone3,pilot_drone4,pilot_drone5,pilot_drone6,pilot_drone7,pilot_drone8,pilot_drone9,pilot_drone10,pilot_drone11,pilot_drone12,groundtruth_logger \
   /var/lib/orcamesh/trial_007.yaml
 
 # The launcher reads the same files to the same services and commands as docker-compose.
@@ -233,8 +235,8 @@ if launch != compose:
 PY
 }
 check "launcher and docker-compose agree on drone.yaml" cmp_services "$compose_dir/drone.yaml"
-check "launcher and docker-compose agree on world.yaml (profile eight: every service)" \
-  cmp_services "$compose_dir/world.yaml" --profile eight
+check "launcher and docker-compose agree on world.yaml (profile twelve: every service)" \
+  cmp_services "$compose_dir/world.yaml" --profile twelve
 
 # Profiles select the pilots (docker-compose config lists every service whatever the profile,
 # so this is checked on the launcher, which applies them as docker-compose up does).
@@ -242,6 +244,7 @@ pilots() { "$launcher" -f "$compose_dir/world.yaml" "$@" --dry-run | grep -c '^p
 check "world.yaml runs 2 pilots by default" [ "$(pilots)" = 2 ]
 check "world.yaml runs 4 pilots with --profile four" [ "$(pilots --profile four)" = 4 ]
 check "world.yaml runs 8 pilots with --profile eight" [ "$(pilots --profile eight)" = 8 ]
+check "world.yaml runs 12 pilots with --profile twelve" [ "$(pilots --profile twelve)" = 12 ]
 
 [ "$fails" -eq 0 ] && echo "compose config: all passed" || echo "compose config: $fails failed"
 [ "$fails" -eq 0 ]
