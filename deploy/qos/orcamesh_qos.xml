@@ -85,6 +85,23 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- watch_reader (EndpointOptions::profile): control's reader without a deadline or a
+         lease, for a reader that judges the stream's health itself and acts on no DDS event
+         (a pilot's motion capture: it counts its own blind views). Each sample restarts a
+         reader's deadline timer and, for a MANUAL_BY_TOPIC writer, its lease timer: about
+         2.4 more wake-ups of Fast DDS's event thread per sample, 240 per second for a pilot at
+         100 Hz of motion capture. It matches every control writer (no deadline and an
+         infinite lease ask less than any offer). -->
+    <data_reader profile_name="watch_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
     <!-- input: what a user feeds the mesh (preferred_velocity: a pilot, or a ROS 2 teleop node with
          rclcpp's default QoS: reliable, keep last 10, volatile, infinite deadline and lease).
          Writers as control. Readers ask no deadline and no lease (a ROS 2 default writer offers

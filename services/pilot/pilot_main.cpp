@@ -103,8 +103,13 @@ int main(int argc, char** argv) {
     // refused at reception. Ten such frames in a row would otherwise re-anchor the node on their
     // clock (restarting the operator's script), and samples near 2^31 s do not encode.
     h.validate = mesh::stamp_guard<orcamesh_msgs::msg::MocapFrame>(orcamesh::node::timing::kMaxStampAhead_s);
+    // No deadline or lease asked: the node judges the views itself (blind, no_clock) and the
+    // pilot acts on no DDS event; each would cost timer wake-ups per frame (watch_reader in
+    // deploy/qos/orcamesh_qos.xml).
+    mesh::EndpointOptions mocap_options;
+    mocap_options.profile = "watch_reader";
     auto mocap_reader = participant.make_reader<orcamesh_msgs::msg::MocapFramePubSubType>(
-        mesh::topics::mocap, mesh::QosKind::control, std::move(h), {}, mesh::topics::world);
+        mesh::topics::mocap, mesh::QosKind::control, std::move(h), mocap_options, mesh::topics::world);
     spdlog::info("orcamesh_pilot: {} pilot '{}' at {:.1f} Hz, on the clock of rt/world/mocap{}", cfg.drone,
                  world::pilot_type_name(spec.type), rate_hz, watches ? " (and watching it)" : "");
 

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <cmath>
 #include <csignal>
@@ -541,8 +542,8 @@ TEST(Participant, StatsListEveryLiveEndpointAndDiscoveryKnowsItself) {
 
 // The shipped profiles as Fast DDS itself parses them (no participant is made): the reliable
 // writers heartbeat every 100 ms and piggyback none (deploy/qos/orcamesh_qos.xml, HEARTBEATS);
-// the best-effort sensor writer has no heartbeats to tune.
-TEST(ShippedQosProfiles, ReliableWritersHeartbeatEvery100msWithoutPiggyback) {
+// the best-effort sensor writer has no heartbeats to tune; watch_reader asks no deadline or lease.
+TEST(ShippedQosProfiles, ReliableWritersHeartbeatEvery100msWithoutPiggybackWatchReaderHasNoTimers) {
   namespace xp = eprosima::fastrtps::xmlparser;
   const std::string file = std::string(ORCAMESH_SOURCE_DIR) + "/deploy/qos/orcamesh_qos.xml";
   ASSERT_EQ(xp::XMLProfileManager::loadXMLFile(file), xp::XMLP_ret::XML_OK) << file;
@@ -556,6 +557,15 @@ TEST(ShippedQosProfiles, ReliableWritersHeartbeatEvery100msWithoutPiggyback) {
   eprosima::fastrtps::PublisherAttributes sensor;
   ASSERT_EQ(xp::XMLProfileManager::fillPublisherAttributes("sensor_writer", sensor, false), xp::XMLP_ret::XML_OK);
   EXPECT_EQ(sensor.qos.m_reliability.kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
+  // watch_reader: reliable, and neither a deadline nor a lease (no timer restarted per sample).
+  eprosima::fastrtps::SubscriberAttributes watch;
+  ASSERT_EQ(xp::XMLProfileManager::fillSubscriberAttributes("watch_reader", watch, false), xp::XMLP_ret::XML_OK);
+  EXPECT_EQ(watch.qos.m_reliability.kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(watch.qos.m_deadline.period, eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_EQ(watch.qos.m_liveliness.lease_duration, eprosima::fastrtps::c_TimeInfinite);
+  eprosima::fastrtps::SubscriberAttributes control;
+  ASSERT_EQ(xp::XMLProfileManager::fillSubscriberAttributes("control_reader", control, false), xp::XMLP_ret::XML_OK);
+  EXPECT_NE(control.qos.m_deadline.period, eprosima::fastrtps::c_TimeInfinite) << "the control path keeps its deadline";
 }
 
 TEST(DeployMeshExamples, EveryExampleFileIsAValidMeshSection) {
