@@ -10,7 +10,10 @@
 # the monitor sees (reception minus stamp, which includes the monitor's own scheduling).
 # Real time is taken to hold when the simulator did not slip in flight (a slip in the first 2 s
 # of world time, while 30-odd processes start at once, is reported but not counted), every
-# drone's detections run within 10 % of 30 Hz, and the pipeline issue's latency targets hold
+# drone's detections run at >= 29 Hz by its detector's own counter (mesh/stats, over the
+# monitor's window; the monitor itself takes no image payloads), the command's age when the
+# vehicle applies it has a p99 under 50 ms, the mesh uses at most 1.4 cores in flight
+# (cpu_window.py, over the same window), and the pipeline issue's latency targets hold
 # for image stamp -> cmd_velocity: median within the detector's own time per frame plus 2 ms,
 # p99 under one camera period (33 ms). The drones' cameras are spread over the camera period
 # (drones[k].camera_phase = k/N): independent drones' cameras are not synchronised.
@@ -66,7 +69,9 @@ PY
     done
     world=(discovery sim groundtruth_logger)
     for ((k = 1; k <= n; k++)); do world+=("pilot_drone$k"); done
-    mh_start_world -e "ORCAMESH_SCENARIO=$scen" --profile eight "${world[@]}"
+    profile=eight
+    [ "$n" -gt 8 ] && profile=twelve  # the pilots of drone9..12 (world.yaml)
+    mh_start_world -e "ORCAMESH_SCENARIO=$scen" --profile "$profile" "${world[@]}"
     # The monitor runs outside the launchers: its CPU and peak memory come from this wrapper.
     MH_MONITOR_WRAP=(python3 -c 'import resource, subprocess, sys
 rc = subprocess.call(sys.argv[2:])
@@ -86,13 +91,23 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
       --stalls "$MH_RUN/stalls.txt" \
       >"$MH_RUN/latency.txt" 2>&1 &
     latency_pid=$!
-    mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json" >/dev/null 2>&1
+    # The mesh's own CPU over the same window (the flight only, from /proc; tests/multihost/cpu_window.py).
+    python3 "$here/cpu_window.py" --warmup 4 --duration 10 --out "$MH_RUN/cpu_window.txt" &
+    cpu_pid=$!
+    # The monitor takes no image payloads (BENCH_MONITOR_IMAGES=1: it does): the images' and
+    # detections' rates come from the services' own counters (own_counters in its report).
+    monitor_images=(--no-images)
+    [ "${BENCH_MONITOR_IMAGES:-0}" = 1 ] && monitor_images=()
+    mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation "${monitor_images[@]}" --json "$MH_RUN/report.json" >/dev/null 2>&1
     wait "$latency_pid"
+    wait "$cpu_pid"
     mh_stall_probe_wait >/dev/null
     mh_wait_world 60
     mh_stop_all
     echo "=== $n drones"
     python3 "$here/resources.py" "$MH_RUN"
+    echo "--- in flight (the monitor's 10 s window, /proc):"
+    cat "$MH_RUN/cpu_window.txt" 2>/dev/null
     read -r mon_cpu mon_rss <"$MH_RUN/monitor_rusage.txt" 2>/dev/null || { mon_cpu=?; mon_rss=?; }
     echo "monitor (14 s: 4 s warm-up, 10 s measured): cpu_s $mon_cpu, peak rss $mon_rss MiB"
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
@@ -121,7 +136,20 @@ m = re.search(r"(SCHED_FIFO|time-shared) .*stalls=(\d+) stalled_ms=(\S+) max_lat
 stall_text = (f"{m.group(2)} machine stalls >= 5 ms ({m.group(3)} ms in all, longest {m.group(4)} ms; "
               f"{m.group(1)} probe)") if m else "machine stalls not measured"
 t = {x["topic"]: x for x in j["topics"]}
+# What the monitor received (time-shared, it may fall behind) and what each drone's own counters
+# say over the same window (mesh/stats): the detector's detections written, its images taken.
 det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n + 1)]
+def own(topic, participant, writer):
+    for e in t.get(topic, {}).get("own_counters", []):
+        if e["participant"] == participant and e["writer"] == writer:
+            return e["rate_hz"]
+    return None
+own_det = [own(f"rt/drone{k}/detections", f"drone{k}/detector", True) for k in range(1, n + 1)]
+own_img = [own(f"rt/drone{k}/camera/image", f"drone{k}/detector", False) for k in range(1, n + 1)]
+flight_cores = float("nan")
+if os.path.exists(run + "/cpu_window.txt"):
+    m = re.search(r"^total cores=(\S+)", open(run + "/cpu_window.txt").read(), re.M)
+    flight_cores = float(m.group(1)) if m else float("nan")
 ages = [t.get(f"rt/drone{k}/cmd_velocity", {}).get("age_ms", {}) for k in range(1, n + 1)]
 med = max((a.get("median") or 0) for a in ages)
 p99 = max((a.get("p99") or 0) for a in ages)
@@ -140,7 +168,11 @@ for f in glob.glob(run + "/drone*/detector.log"):
     if p and "median_detect_ms" in p[2]:
         det_ms.append(p[2]["median_detect_ms"])
 det_ms = sorted(det_ms)[len(det_ms) // 2] if det_ms else float("nan")
-rates_ok = flight_slips == 0 and all(d and abs(d - 30) <= 3 for d in det)
+# Issue 17's bar: no slip in flight, every drone's own detections >= 29 Hz, the command's age when
+# the vehicle applies it p99 < 50 ms, the mesh at most 1.4 cores in flight; and the pipeline
+# latency targets.
+rates_ok = (flight_slips == 0 and all(d is not None and d >= 29.0 for d in own_det)
+            and act_p99 < 50.0 and flight_cores <= 1.4)
 realtime = rates_ok and cmd_p99 < 33 and cmd_med <= det_ms + 2.0
 # The same targets over the frames no machine stall touched: what the mesh does when the
 # machine runs it (a stalled core runs nothing, whatever its priority; no scheduling of ours can avoid it).
@@ -148,7 +180,9 @@ realtime_clear = rates_ok and clear_n > 0 and clear_p99 < 33 and clear_med <= de
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
       f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}, "
       f"states on {os.environ.get('BENCH_STATES_ON', 'inputs')}): "
-      f"sim slips {slips} ({startup_slips} at start-up), detections Hz {['%.1f' % d if d else '-' for d in det]}, "
+      f"sim slips {slips} ({startup_slips} at start-up), detections Hz by the drones' own counters "
+      f"{['%.1f' % d if d is not None else '-' for d in own_det]} (images taken {['%.1f' % d if d is not None else '-' for d in own_img]}; "
+      f"at the monitor {['%.1f' % d if d else '-' for d in det]}), mesh in flight {flight_cores:.2f} cores, "
       f"image stamp->cmd_velocity written median {cmd_med:.1f} ms (detector {det_ms:.1f} ms + 2 = target) "
       f"p99 {cmd_p99:.1f} ms ({cmd_n} frames; "
       f"from image published: {pub_med:.1f} / {pub_p99:.1f} ms), cmd age at actuation {act_med:.1f} / {act_p99:.1f} ms; "
