@@ -19,9 +19,12 @@
 // (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // stdout: the report; stderr: spdlog. Exit codes: 0 ok, 1 bad arguments or DDS error,
 // 3 isolation violated (or nothing to check), 4 a rate expectation failed.
+#include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -80,7 +83,21 @@ int main(int argc, char** argv) {
     const mesh::MeshConfig cfg = monitor::observer_config(mesh_options, app.count("--drone") > 0);
     mesh::Participant participant(cfg, "monitor");
     monitor::Monitor m(participant, !no_subscribe, !no_images);
-    if (once || check_isolation) return monitor::run_once(m, stop, ro, checks, once, check_isolation, std::cout);
+    if (once || check_isolation) {
+      const int rc = monitor::run_once(m, stop, ro, checks, once, check_isolation, std::cout);
+      std::cout.flush();
+      // The report is out. Fast DDS 2.9 can deadlock in a secured participant's teardown when
+      // remote participants leave at the same moment (SecurityManager::remove_participant, taken
+      // by the event thread and a receive thread; seen at the end of a 6-host secured bench): a
+      // stalled teardown ends the process with the run's own exit code after 10 s.
+      std::thread([rc] {
+        std::this_thread::sleep_for(std::chrono::seconds(10));
+        spdlog::error("orcamesh_monitor: teardown stalled for 10 s; exiting with the run's code {}", rc);
+        spdlog::default_logger()->flush();
+        std::_Exit(rc);
+      }).detach();
+      return rc;
+    }
     const std::string title = "orcamesh_monitor  domain " + std::to_string(cfg.domain_id) + "  discovery " +
                               std::string(mesh::to_string(cfg.discovery));
     return monitor::run_live(m, stop, ro, checks, title, std::cout);
