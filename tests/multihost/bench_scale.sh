@@ -27,6 +27,7 @@
 # Environment: MH_ONE_HOST=1 puts every drone on the world's host (one machine, images over
 # shared memory) instead of one host each; MH_DISCOVERY=peers (default) | server; NETNS_MTU
 # (default 9000) sets the links' MTU; BENCH_KEEP=1 keeps each run's folder (logs, status files);
+# BENCH_WARMUP_S (default 4) is the observers' warm-up (the flight lasts it + 16 s);
 # BENCH_STATES_ON=frames runs every estimator with --states-on frames (relative_states, and so the
 # avoidance's commands, at 30 Hz instead of 90: drone.yaml's ORCAMESH_STATES_ON).
 set -uo pipefail
@@ -41,9 +42,13 @@ summary=$(mktemp)
 for n in "${counts[@]}"; do
   (
     MH_BOUND_S=90
+    # The observers' warm-up, s (BENCH_WARMUP_S; default 4): with DDS Security every pair of
+    # participants authenticates first, which takes longer than 4 s at 6 drones or more.
+    warm=${BENCH_WARMUP_S:-4}
+    MH_BOUND_S=$((warm + 86))
     mh_init "$build" "$n"
     scen="$MH_RUN/circle_$n.yaml"
-    python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" <<'PY'
+    python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" $((warm + 16)) <<'PY'
 import math, sys, yaml
 base = yaml.safe_load(open(sys.argv[1]))
 n = int(sys.argv[2])
@@ -61,7 +66,7 @@ for k in range(n):
     d.pop("tags", None)
     drones.append(d)
 base["drones"] = drones
-base["duration_s"] = 20
+base["duration_s"] = int(sys.argv[4])
 yaml.safe_dump(base, open(sys.argv[3], "w"), sort_keys=False)
 PY
     for ((k = 1; k <= n; k++)); do
@@ -84,21 +89,21 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     for ((k = 1; k <= n; k++)); do observe+=(--observe "drone$k"); done
     # When the machine itself stops (a SCHED_FIFO 99 thread's late wake-ups), so the frames
     # those stalls hit can be told apart (tests/pipeline/machine_stall_probe.cpp).
-    mh_stall_probe $((4 + 10 + 5))  # the observers' warm-up + window, and their start-up
+    mh_stall_probe $((warm + 10 + 5))  # the observers' warm-up + window, and their start-up
     netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
-      --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup 4 --duration 10 \
+      --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup "$warm" --duration 10 \
       --stalls "$MH_RUN/stalls.txt" \
       >"$MH_RUN/latency.txt" 2>&1 &
     latency_pid=$!
     # The mesh's own CPU over the same window (the flight only, from /proc; tests/multihost/cpu_window.py).
-    python3 "$here/cpu_window.py" --warmup 4 --duration 10 --out "$MH_RUN/cpu_window.txt" &
+    python3 "$here/cpu_window.py" --warmup "$warm" --duration 10 --out "$MH_RUN/cpu_window.txt" &
     cpu_pid=$!
     # The monitor takes no image payloads (BENCH_MONITOR_IMAGES=1: it does): the images' and
     # detections' rates come from the services' own counters (own_counters in its report).
     monitor_images=(--no-images)
     [ "${BENCH_MONITOR_IMAGES:-0}" = 1 ] && monitor_images=()
-    mh_monitor 1 --once --warmup 4 --duration 10 --check-isolation "${monitor_images[@]}" --json "$MH_RUN/report.json" >/dev/null 2>&1
+    mh_monitor 1 --once --warmup "$warm" --duration 10 --check-isolation "${monitor_images[@]}" --json "$MH_RUN/report.json" >/dev/null 2>&1
     wait "$latency_pid"
     wait "$cpu_pid"
     mh_stall_probe_wait >/dev/null
@@ -109,7 +114,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     echo "--- in flight (the monitor's 10 s window, /proc):"
     cat "$MH_RUN/cpu_window.txt" 2>/dev/null
     read -r mon_cpu mon_rss <"$MH_RUN/monitor_rusage.txt" 2>/dev/null || { mon_cpu=?; mon_rss=?; }
-    echo "monitor (14 s: 4 s warm-up, 10 s measured): cpu_s $mon_cpu, peak rss $mon_rss MiB"
+    echo "monitor ($((warm + 10)) s: $warm s warm-up, 10 s measured): cpu_s $mon_cpu, peak rss $mon_rss MiB"
     # No final line: the sim did not finish the 20 s scenario within the bound (fell behind).
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     MH_REPO="$MH_REPO" python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
