@@ -55,7 +55,7 @@
          Fast DDS piggybacks a heartbeat on every sample and every reader answers it with an
          ACKNACK: at 90 Hz, two more messages and about two more thread wake-ups per sample and
          reader, which cost more CPU than the samples themselves (8 drones on one host: 1.54
-         cores in flight with piggybacks, 1.33 without; tests/multihost/README.md). A sample
+         cores in flight with piggybacks, 1.26-1.38 without; README.md, Scale on this machine). A sample
          lost on a lossy link is superseded by the next one; the newest is repaired within
          100 ms when none follows. -->
     <data_writer profile_name="control_writer">
