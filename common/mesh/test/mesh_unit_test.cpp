@@ -406,6 +406,31 @@ TEST(Latest, KeepsOnlyTheNewestAndCountsOverwrites) {
   EXPECT_EQ(slot.try_take(), std::nullopt);
 }
 
+// exchange: no copy of the value's storage on the way in, the caller gets back the replaced
+// unread value, the worker's given-back storage, or an empty value.
+TEST(Latest, ExchangeHandsOverStorageAndRecyclesWhatTheWorkerGivesBack) {
+  mesh::Latest<std::vector<int>> slot;
+  std::vector<int> frame(1000, 7);
+  const int* pixels = frame.data();
+  slot.exchange(frame);
+  EXPECT_TRUE(frame.empty()) << "nothing given back yet: an empty buffer";
+  std::optional<std::vector<int>> got = slot.try_take();
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->data(), pixels) << "the same storage, not a copy";
+  EXPECT_EQ(got->size(), 1000u);
+  slot.give_back(std::move(*got));
+  std::vector<int> next(1000, 8);
+  slot.exchange(next);
+  EXPECT_EQ(next.data(), pixels) << "the reader's next buffer is the one the worker gave back";
+  EXPECT_EQ(slot.try_take().value(), std::vector<int>(1000, 8));
+  std::vector<int> a(10, 1), b(10, 2);
+  slot.exchange(a);
+  slot.exchange(b);  // replaces the unread 1s: b gets them back
+  EXPECT_EQ(b, std::vector<int>(10, 1));
+  EXPECT_EQ(slot.overwritten(), 1u);
+  EXPECT_EQ(slot.try_take().value(), std::vector<int>(10, 2));
+}
+
 TEST(Latest, CloseWakesAWaiter) {
   mesh::Latest<int> slot;
   std::thread closer([&] {

@@ -64,8 +64,10 @@ struct CameraInput {
 void open_camera(CameraInput& in, std::size_t c, const world::RigCamera& camera, const node::DetectorNodeParams& params,
                  mesh::Participant& participant, mesh::Latest<std::size_t>& wake) {
   mesh::ReaderHandlers<sensor_msgs::msg::Image> hi;
-  hi.on_sample = [&in, &wake, c](const sensor_msgs::msg::Image& m, const mesh::SampleMeta&) {
-    in.image_slot.put(m);
+  // The frame's pixels change hands without a copy on the DDS thread (Latest::exchange; the
+  // worker gives each buffer back once detected).
+  hi.on_sample_swap = [&in, &wake, c](sensor_msgs::msg::Image& m, const mesh::SampleMeta&) {
+    in.image_slot.exchange(m);
     wake.put(c);
   };
   // The node's stamp bounds, at reception too: an image stamped ahead or too old never
@@ -160,11 +162,12 @@ LoopCounters run_detector(std::vector<node::DetectorNode>& dets, const std::vect
       if (!img) continue;
       const auto grey = wire::decode_grey(*img, storage);
       const auto stamp = wire::decode_stamp(img->header().stamp());
-      if (!grey || !stamp) {
+      if (grey && stamp) {
+        detect(dets[k], *grey, *stamp);
+      } else {
         ++c.refused_decode;
-        continue;
       }
-      detect(dets[k], *grey, *stamp);
+      inputs[k]->image_slot.give_back(std::move(*img));  // the next frame is read into it
     }
   }
   wake.close();

@@ -29,6 +29,31 @@ class Latest {
     }
     cv_.notify_all();
   }
+  /// put() without a copy, for large values (camera images) handed over on a DDS thread: the
+  /// slot takes `v`'s contents, and `v` gets in exchange storage the caller may overwrite (a
+  /// reader deserializes the next sample into it): the unread value this one replaces (counted
+  /// in overwritten()), else the storage the worker gave back (give_back), else an empty T. With
+  /// give_back after each taken value, images circulate between the reader, this slot and the
+  /// worker with no copy and no allocation.
+  void exchange(T& v) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (value_) {
+        ++overwritten_;
+        std::swap(*value_, v);
+      } else {
+        value_.emplace(std::move(v));
+        v = spare_ ? std::move(*spare_) : T{};
+        spare_.reset();
+      }
+    }
+    cv_.notify_all();
+  }
+  /// A taken value's storage, kept for the next exchange() (the newest given back is kept).
+  void give_back(T&& v) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    spare_.emplace(std::move(v));
+  }
   /// The value if one is unread (and marks it read), else std::nullopt.
   std::optional<T> try_take() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -63,6 +88,7 @@ class Latest {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<T> value_;
+  std::optional<T> spare_;  // storage given back (exchange)
   std::size_t overwritten_ = 0;
   bool closed_ = false;
 };

@@ -75,7 +75,7 @@ class WriterCore;
 class ReaderCore;
 using TypeFactory = std::function<eprosima::fastdds::dds::TopicDataType*()>;
 using RawValidator = std::function<std::optional<std::string>(const void* sample)>;
-using RawDelivery = std::function<void(const void* sample, const SampleMeta& meta)>;
+using RawDelivery = std::function<void(void* sample, const SampleMeta& meta)>;
 
 bool writer_write(WriterCore& core, void* sample);
 void writer_close(WriterCore& core);
@@ -142,6 +142,11 @@ struct ReaderHandlers {
   /// only hand over (copy or move into a mailbox/queue, see handover.hpp) and return. The
   /// reference is valid only during the call.
   std::function<void(const Msg& sample, const SampleMeta& meta)> on_sample;
+  /// Instead of on_sample, for large samples: the handler may take the sample's contents (swap
+  /// them out, e.g. Latest::exchange) instead of copying them; the reader deserializes the next
+  /// sample into whatever the handler leaves. Same rules as on_sample otherwise. When both are
+  /// set, only this one is called.
+  std::function<void(Msg& sample, const SampleMeta& meta)> on_sample_swap;
   /// The service's own validation, in addition to the built-in one: return a reason to reject
   /// the sample (counted in stats().rejected and never delivered), or std::nullopt to accept.
   /// The built-in orcamesh::mesh::check(sample, ctx) of the message types of idl/ (finite
@@ -246,8 +251,12 @@ class Participant {
       };
     }
     detail::RawDelivery raw_deliver;
-    if (handlers.on_sample) {
-      raw_deliver = [f = std::move(handlers.on_sample)](const void* s, const SampleMeta& m) {
+    if (handlers.on_sample_swap) {
+      raw_deliver = [f = std::move(handlers.on_sample_swap)](void* s, const SampleMeta& m) {
+        f(*static_cast<Msg*>(s), m);
+      };
+    } else if (handlers.on_sample) {
+      raw_deliver = [f = std::move(handlers.on_sample)](void* s, const SampleMeta& m) {
         f(*static_cast<const Msg*>(s), m);
       };
     }
