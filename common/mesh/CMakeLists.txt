@@ -32,6 +32,15 @@ if(ORCAMESH_BUILD_TESTS)
     SOURCES test/mesh_unit_test.cpp test/sample_messages.cpp
     DEPS orcamesh::mesh LABELS mesh)
   target_include_directories(mesh_unit_test PRIVATE test)
+  # The hand-over queues (header only, no DDS) under ThreadSanitizer: a race fails the test.
+  # Not in the ASan build (the two sanitizers do not mix).
+  if(NOT ORCAMESH_SANITIZE AND NOT ORCAMESH_FUZZ)
+    orcamesh_test(handover_tsan_test SOURCES test/handover_tsan_test.cpp LABELS "mesh;tsan")
+    target_include_directories(handover_tsan_test PRIVATE include)
+    target_compile_options(handover_tsan_test PRIVATE -fsanitize=thread -g)
+    target_link_options(handover_tsan_test PRIVATE -fsanitize=thread)
+    target_link_libraries(handover_tsan_test PRIVATE Threads::Threads)
+  endif()
   # The ROS 2 graph announcement's layout and the CDR helpers (no DDS traffic).
   orcamesh_test(ros_graph_test SOURCES test/ros_graph_test.cpp DEPS orcamesh::mesh LABELS mesh)
   target_compile_definitions(mesh_unit_test PRIVATE ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
