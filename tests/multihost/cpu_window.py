@@ -3,8 +3,10 @@
 
   cpu_window.py --warmup S --duration S --out FILE
 
-Waits S seconds, takes every process whose name is one of the mesh's services (orcamesh_* but
-the observers: monitor, launcher, live view; the discovery server), waits --duration seconds
+Waits S seconds, takes every process whose name is one of the mesh's services (detector,
+estimator, avoidance, simulator, ground-truth logger, pilot, the discovery server; not the
+observers, the launchers, nor anything else on the machine, e.g. an in-process Monte Carlo
+batch), waits --duration seconds
 and takes them again. Writes one line per service kind: processes, cores (CPU seconds per
 second, 1.0 = one core) and context switches per second; then `total cores=X`. A process that
 ends or starts inside the window is left out (it has no two samples). resources.py's figures
@@ -16,8 +18,9 @@ import collections
 import os
 import time
 
-OBSERVERS = ("orcamesh_monito", "orcamesh_launch", "orcamesh_livevi")
-SERVICES = ("orcamesh_", "fast-discovery")
+# Process names (comm, at most 15 characters) of the mesh's services.
+SERVICES = ("orcamesh_detect", "orcamesh_estima", "orcamesh_avoida", "orcamesh_sim", "orcamesh_ground",
+            "orcamesh_pilot", "fast-discovery")
 TICK = os.sysconf("SC_CLK_TCK")
 
 
@@ -28,7 +31,7 @@ def sample():
             continue
         try:
             comm = open(f"/proc/{pid}/comm").read().strip()
-            if not comm.startswith(SERVICES) or comm.startswith(OBSERVERS):
+            if not comm.startswith(SERVICES):
                 continue
             stat = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
             ticks = int(stat[11]) + int(stat[12])  # utime, stime of every thread
