@@ -28,6 +28,7 @@
 # shared memory) instead of one host each; MH_DISCOVERY=peers (default) | server; NETNS_MTU
 # (default 9000) sets the links' MTU; BENCH_KEEP=1 keeps each run's folder (logs, status files);
 # BENCH_WARMUP_S (default 4) is the observers' warm-up (the flight lasts it + 16 s);
+# BENCH_SENSING=deploy/scenarios/sensing/X.yaml gives every drone that option's camera rig;
 # BENCH_STATES_ON=frames runs every estimator with --states-on frames (relative_states, and so the
 # avoidance's commands, at 30 Hz instead of 90: drone.yaml's ORCAMESH_STATES_ON).
 set -uo pipefail
@@ -49,7 +50,7 @@ for n in "${counts[@]}"; do
     mh_init "$build" "$n"
     scen="$MH_RUN/circle_$n.yaml"
     python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" $((warm + 16)) <<'PY'
-import math, sys, yaml
+import math, os, sys, yaml
 base = yaml.safe_load(open(sys.argv[1]))
 n = int(sys.argv[2])
 template = base["drones"][0]
@@ -67,6 +68,11 @@ for k in range(n):
     drones.append(d)
 base["drones"] = drones
 base["duration_s"] = int(sys.argv[4])
+if os.environ.get("BENCH_SENSING"):  # a sensing option's camera rig (deploy/scenarios/sensing/)
+    sensing = yaml.safe_load(open(os.environ["BENCH_SENSING"]))
+    if "rig" not in sensing:
+        sys.exit(f"BENCH_SENSING={os.environ['BENCH_SENSING']}: no rig: section")
+    base["rig"] = sensing["rig"]
 yaml.safe_dump(base, open(sys.argv[3], "w"), sort_keys=False)
 PY
     for ((k = 1; k <= n; k++)); do
@@ -119,6 +125,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     slips=$(sed -n 's/.*slips=\([0-9]*\).*/\1/p' "$MH_RUN/world/sim.log")
     MH_REPO="$MH_REPO" python3 - "$MH_RUN/report.json" "$n" "${slips:-?}" "$MH_RUN" <<'PY' | tee -a "$summary"
 import glob, json, os, re, sys
+import yaml
 j = json.load(open(sys.argv[1]))
 n, slips, run = int(sys.argv[2]), sys.argv[3], sys.argv[4]
 sim = open(run + "/world/sim.log", errors="replace").read()
@@ -149,7 +156,10 @@ def own(topic, participant, writer):
         if e["participant"] == participant and e["writer"] == writer:
             return e["rate_hz"]
     return None
+# One detections sample per camera frame: per camera, with a rig (BENCH_SENSING) of several.
+cameras = len(yaml.safe_load(open(os.environ["BENCH_SENSING"]))["rig"]) if os.environ.get("BENCH_SENSING") else 1
 own_det = [own(f"rt/drone{k}/detections", f"drone{k}/detector", True) for k in range(1, n + 1)]
+own_det = [d / cameras if d is not None else None for d in own_det]
 own_img = [own(f"rt/drone{k}/camera/image", f"drone{k}/detector", False) for k in range(1, n + 1)]
 flight_cores = float("nan")
 if os.path.exists(run + "/cpu_window.txt"):
@@ -185,7 +195,7 @@ realtime_clear = rates_ok and clear_n > 0 and clear_p99 < 33 and clear_med <= de
 print(f"N={n} ({'one host' if os.environ.get('MH_ONE_HOST') == '1' else 'a host per drone'}, "
       f"{os.environ.get('MH_DISCOVERY', 'peers')} discovery, MTU {os.environ.get('NETNS_MTU', '9000')}, "
       f"states on {os.environ.get('BENCH_STATES_ON', 'inputs')}): "
-      f"sim slips {slips} ({startup_slips} at start-up), detections Hz by the drones' own counters "
+      f"sim slips {slips} ({startup_slips} at start-up), detections Hz per camera ({cameras} a drone) by the drones' own counters "
       f"{['%.1f' % d if d is not None else '-' for d in own_det]} (images taken {['%.1f' % d if d is not None else '-' for d in own_img]}; "
       f"at the monitor {['%.1f' % d if d else '-' for d in det]}), mesh in flight {flight_cores:.2f} cores, "
       f"image stamp->cmd_velocity written median {cmd_med:.1f} ms (detector {det_ms:.1f} ms + 2 = target) "
