@@ -33,8 +33,21 @@ if(ORCAMESH_BUILD_TESTS)
     DEPS orcamesh::mesh LABELS mesh)
   target_include_directories(mesh_unit_test PRIVATE test)
   # The hand-over queues (header only, no DDS) under ThreadSanitizer: a race fails the test.
-  # Not in the ASan build (the two sanitizers do not mix).
-  if(NOT ORCAMESH_SANITIZE AND NOT ORCAMESH_FUZZ)
+  # Not in the ASan build (the two sanitizers do not mix), and only where a ThreadSanitizer
+  # program runs at all (it refuses some kernels' address-space layouts): said at configure time.
+  if(NOT ORCAMESH_SANITIZE AND NOT ORCAMESH_FUZZ AND NOT DEFINED ORCAMESH_TSAN_RUNS)
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS -fsanitize=thread)
+    set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=thread)
+    check_cxx_source_runs("#include <thread>\nint main() { int x = 0; std::thread t([&] { x = 1; }); t.join(); return x - 1; }"
+                          ORCAMESH_TSAN_RUNS)
+    unset(CMAKE_REQUIRED_FLAGS)
+    unset(CMAKE_REQUIRED_LINK_OPTIONS)
+    if(NOT ORCAMESH_TSAN_RUNS)
+      message(WARNING "ThreadSanitizer programs do not run on this machine: handover_tsan_test is not built")
+    endif()
+  endif()
+  if(NOT ORCAMESH_SANITIZE AND NOT ORCAMESH_FUZZ AND ORCAMESH_TSAN_RUNS)
     orcamesh_test(handover_tsan_test SOURCES test/handover_tsan_test.cpp LABELS "mesh;tsan")
     target_include_directories(handover_tsan_test PRIVATE include)
     target_compile_options(handover_tsan_test PRIVATE -fsanitize=thread -g)
