@@ -23,6 +23,10 @@ include(OrcameshHelpers)
 if(ORCAMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # The sanitizers' default options and LSan's suppressions, linked into every program built
+  # after this line (common/cmake/sanitizer_defaults.cpp).
+  add_library(orcamesh_sanitizer_defaults OBJECT common/cmake/sanitizer_defaults.cpp)
+  link_libraries(orcamesh_sanitizer_defaults)
 endif()
 if(ORCAMESH_FUZZ)
   include(tests/fuzz/fuzz_flags.cmake)  # coverage and sanitizers on every library
@@ -54,10 +58,17 @@ endif()
 
 add_subdirectory(common)
 if(NOT ORCAMESH_CORES_ONLY)
+  # With ORCAMESH_SANITIZE the DDS layer (common/mesh, idl) and the services build at -O0
+  # (also common/mesh, common/CMakeLists.txt): a third less compile time, and their hot paths run in
+  # Fast DDS, OpenCV and the cores, which stay optimised.
+  if(ORCAMESH_SANITIZE)
+    add_compile_options(-O0)
+  endif()
   add_subdirectory(idl)
   add_subdirectory(services)
-  add_subdirectory(tests)
+  add_subdirectory(tests)  # with ORCAMESH_SANITIZE: the sanitized flight only (tests/CMakeLists.txt)
 endif()
-if(ORCAMESH_FUZZ OR (ORCAMESH_BUILD_TESTS AND NOT ORCAMESH_CORES_ONLY))
+# The sanitized build leaves the corpus replays to the Release build and the clang fuzz build.
+if(ORCAMESH_FUZZ OR (ORCAMESH_BUILD_TESTS AND NOT ORCAMESH_CORES_ONLY AND NOT ORCAMESH_SANITIZE))
   add_subdirectory(tests/fuzz)  # libFuzzer harnesses; in the normal build, corpus replays
 endif()

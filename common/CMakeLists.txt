@@ -6,5 +6,8 @@ foreach(core IN LISTS orcamesh_cores)
   endif()
 endforeach()
 if(NOT ORCAMESH_CORES_ONLY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesh/CMakeLists.txt)
+  if(ORCAMESH_SANITIZE)
+    add_compile_options(-O0)  # as idl/ and services/ (CMakeLists.txt); the cores above stay -O1
+  endif()
   add_subdirectory(mesh)
 endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds everything, and runs every test: the whole suite on the
-# Release build, then the DDS-free cores again under AddressSanitizer + UBSan.
+# Release build, then the DDS-free cores again under AddressSanitizer + UBSan, then the mesh
+# layer and the services under them too, with one whole flight.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
@@ -22,6 +23,15 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_
       -DORCAMESH_SANITIZE=ON -DORCAMESH_CORES_ONLY=ON -DORCAMESH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 cmake --build build-asan -j"$jobs"
 ctest --test-dir build-asan -L core --output-on-failure -j"$jobs"
+
+# Then the mesh layer and the services under the same sanitizers, in the same folder (the cores
+# above are not rebuilt; the DDS layer and the services build at -O0, see CMakeLists.txt): their
+# own tests (label mesh: DDS between processes, every service's hostile-input test) and one
+# whole head-on flight through every service (label sanitized). Each program carries the
+# sanitizers' options (common/cmake/sanitizer_defaults.cpp): a finding ends it non-zero.
+cmake -S . -B build-asan -DORCAMESH_CORES_ONLY=OFF >/dev/null
+cmake --build build-asan -j"$jobs"
+ctest --test-dir build-asan -L mesh --output-on-failure -j"$jobs"
 
 # Fuzzing: the main suite above replays every libFuzzer harness's committed corpus (seeds and
 # the reproducers of the bugs fuzzing found; label fuzz). Mutation runs need the clang build

@@ -36,3 +36,22 @@ finish_run() {
   echo "$label: $fails failed; logs kept in $run"
   return 1
 }
+
+# services_ended_cleanly RUN_DIR
+#     every process the launchers of RUN_DIR started (RUN_DIR/*/launcher.log) ended with exit
+#     code 0 or by the stop's signal, none by a crash signal (SIGSEGV, SIGABRT, SIGBUS, SIGILL,
+#     SIGFPE), and no log of the run holds a sanitizer's report (AddressSanitizer,
+#     LeakSanitizer, UndefinedBehaviorSanitizer: a build with ORCAMESH_SANITIZE ends the process
+#     non-zero on its first finding, common/cmake/sanitizer_defaults.cpp). Prints "ok: ..." and
+#     returns 0, or prints "FAIL: ..." with the offending lines and returns 1.
+services_ended_cleanly() {
+  local run=$1 bad reports
+  bad=$(grep -h -E ": (exit code [1-9][0-9]*|signal (4|6|7|8|11) )" "$run"/*/launcher.log 2>/dev/null || true)
+  reports=$(grep -l -r -E "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error: |SUMMARY: UndefinedBehaviorSanitizer" "$run" 2>/dev/null || true)
+  if [ -n "$bad" ] || [ -n "$reports" ]; then
+    [ -n "$bad" ] && { echo "FAIL: processes of the run ended badly:"; echo "$bad"; }
+    [ -n "$reports" ] && { echo "FAIL: sanitizer reports in:"; echo "$reports"; }
+    return 1
+  fi
+  echo "ok: every process of the run ended cleanly, no sanitizer report"
+}

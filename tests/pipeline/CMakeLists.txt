@@ -1,3 +1,18 @@
+if(ORCAMESH_SANITIZE)
+  # The sanitized build's whole flight: the head-on through every service, each built with
+  # ASan/UBSan, checked as the Release flight is, and that no process ended badly or reported
+  # (head_on_test.sh, tests/lib/leftovers.sh). Without DDS Security: under the sanitizers'
+  # slowdown the secured world participants often never get each other's key material
+  # (Fast DDS 2.9, "Cannot find remote reader ... encode_writer_submessage"; the logger then
+  # records nothing), the open problem of deploy/security/README.md.
+  add_test(NAME pipeline.sanitized_two_drones_head_on_every_service_under_asan_ubsan_no_report_no_collision
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/head_on_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(pipeline.sanitized_two_drones_head_on_every_service_under_asan_ubsan_no_report_no_collision
+                       PROPERTIES LABELS "mesh;sanitized" TIMEOUT 150 RUN_SERIAL TRUE
+                       ENVIRONMENT ORCAMESH_INSECURE=1)
+  return()
+endif()
+
 # One drone pair's whole control path on this host: every service a separate process, started
 # from deploy/compose/{world,drone}.yaml through orcamesh_launch by deploy/run-mesh.sh.
 # Serial: the flight loads both cores and runs in real time.

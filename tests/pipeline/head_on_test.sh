@@ -12,8 +12,10 @@
 #   - the logger's ROS 2 bag is in rosbag2's format, every message in it decodes, and the flight
 #     scored from the bag equals the flight scored from the logger's database; every participant
 #     of the (secured) flight is in the ROS 2 graph (tests/bag/flight_bag_check.sh)
-# and that no process of the run is left. The run folder is made under BUILD_DIR/Testing and
-# removed when the test passes (kept, with its logs, when it fails).
+# and that no process of the run is left, every one ended cleanly (exit code 0 or the stop's
+# signal) and no log holds a sanitizer's report (the ASan/UBSan build runs this flight too).
+# The run folder is made under BUILD_DIR/Testing and removed when the test passes (kept, with
+# its logs, when it fails).
 #
 #   head_on_test.sh BUILD_DIR
 set -uo pipefail
@@ -58,5 +60,6 @@ bash "$root/tests/bag/flight_bag_check.sh" "$run" "$build" drone1 drone2 || fail
 # or the run folder.
 source "$(dirname "$0")/../lib/leftovers.sh"
 no_process_left "$run" "$build" "$domain" || fails=$((fails + 1))
+services_ended_cleanly "$run" || fails=$((fails + 1))
 
 finish_run "$run" "pipeline head-on" "$fails"

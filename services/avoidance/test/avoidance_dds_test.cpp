@@ -143,6 +143,14 @@ class AvoidanceOverDds : public ::testing::Test {
   std::vector<Cmd> wait_commands(double t0, std::size_t n, double max_wait_s = 10.0) const {
     return values(cmds_.wait_since(t0, n, max_wait_s));
   }
+  /// The stamp of the service's first command that is not a hover: from then on it has its
+  /// inputs (its start-up, which a loaded or sanitized build makes longer, is over). Fails the
+  /// test if none comes within 10 s.
+  double flying_since() const {
+    const std::optional<double> t = cmds_.wait_first([](const Cmd& c) { return c.x != 0.0 || c.y != 0.0 || c.z != 0.0; });
+    EXPECT_TRUE(t.has_value()) << "the service never commanded anything but hover";
+    return t.value_or(mesh::wall_now_s());
+  }
   static std::vector<Cmd> values(const std::vector<std::pair<double, Cmd>>& stamped) {
     std::vector<Cmd> out;
     for (const auto& [stamp, c] : stamped) out.push_back(c);
@@ -168,7 +176,7 @@ class AvoidanceOverDds : public ::testing::Test {
 bool is_hover(const Cmd& c) { return c.x == 0.0 && c.y == 0.0 && c.z == 0.0; }
 
 TEST_F(AvoidanceOverDds, GivenNobodyNearWhenPilotPushesThenCommandIsThePilotsVelocity) {
-  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  const auto cmds = wait_commands(flying_since(), 10);
   ASSERT_GE(cmds.size(), 10u) << "no commands from the service";
   for (const Cmd& c : cmds) {
     EXPECT_NEAR(c.x, 0.7, 1e-9);
@@ -179,11 +187,12 @@ TEST_F(AvoidanceOverDds, GivenNobodyNearWhenPilotPushesThenCommandIsThePilotsVel
 
 TEST_F(AvoidanceOverDds, GivenHeadOnNeighbourThenCommandTurnsAsideAndStatusReportsU) {
   script_.neighbour = true;
-  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  const auto cmds = wait_commands(flying_since(), 10);
   ASSERT_GE(cmds.size(), 10u);
   for (const Cmd& c : cmds) {
     EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z));
     EXPECT_GT(std::hypot(c.x - 0.7, c.y, c.z), 0.05) << "ORCA must change a colliding velocity";
+    EXPECT_FALSE(is_hover(c)) << "a neighbour ahead is avoided, not hovered for";
   }
   std::lock_guard<std::mutex> lock(mutex_);
   ASSERT_TRUE(last_status_.has_value());
@@ -196,13 +205,16 @@ TEST_F(AvoidanceOverDds, GivenHeadOnNeighbourThenCommandTurnsAsideAndStatusRepor
 TEST_F(AvoidanceOverDds, GivenCoastingNeighbourThenItStillConstrains) {
   script_.neighbour = true;
   script_.coasting = true;
-  const auto cmds = wait_commands(mesh::wall_now_s() + 1.0, 10);
+  const auto cmds = wait_commands(flying_since(), 10);
   ASSERT_GE(cmds.size(), 10u);
-  for (const Cmd& c : cmds) EXPECT_GT(std::hypot(c.x - 0.7, c.y, c.z), 0.05);
+  for (const Cmd& c : cmds) {
+    EXPECT_GT(std::hypot(c.x - 0.7, c.y, c.z), 0.05);
+    EXPECT_FALSE(is_hover(c)) << "a coasting track still constrains: avoided, not hovered for";
+  }
 }
 
 TEST_F(AvoidanceOverDds, GivenPilotStopsThenHoverWithinTwoDeadlinePeriodsOfTheLastSample) {
-  (void)wait_commands(mesh::wall_now_s() + 1.0, 5);
+  (void)wait_commands(flying_since(), 5);
   script_.pilot = false;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const double last_pref = last_pref_stamp_;
@@ -223,7 +235,7 @@ TEST_F(AvoidanceOverDds, GivenPilotStopsThenHoverWithinTwoDeadlinePeriodsOfTheLa
 
 TEST_F(AvoidanceOverDds, GivenEstimatorStopsThenHoverNotBlindFlight) {
   script_.neighbour = true;
-  (void)wait_commands(mesh::wall_now_s() + 1.0, 5);
+  (void)wait_commands(flying_since(), 5);
   script_.estimator = false;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const double last_rel = last_rel_stamp_;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -34,6 +35,21 @@ class Received {
     for (;;) {
       auto got = since(t0_s);
       if (got.size() >= n || std::chrono::steady_clock::now() >= until) return got;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  /// The stamp of the first value that satisfies `pred`, once one has arrived; nullopt after
+  /// max_wait_s without one.
+  template <class Pred>
+  std::optional<double> wait_first(Pred pred, double max_wait_s = 10.0) const {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_wait_s);
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& item : items_)
+          if (pred(item.second)) return item.first;
+      }
+      if (std::chrono::steady_clock::now() >= until) return std::nullopt;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
