@@ -34,7 +34,8 @@ void KeepRightParams::validate() const {
   };
   const Range ranges[] = {
       {"bias_speed_mps", bias_speed_mps, 0.0, 2.0, true},   {"engage_time_s", engage_time_s, 0.0, 60.0, true},
-      {"engage_miss", engage_miss, 1.0, 10.0, false},       {"bias_ramp", bias_ramp, 0.0, 5.0, true},
+      {"engage_miss", engage_miss, 1.0, 10.0, false},       {"target_miss", target_miss, 1.0, 10.0, false},
+      {"bias_ramp", bias_ramp, 0.0, 5.0, true},
       {"min_closing_mps", min_closing_mps, 0.0, 10.0, true}, {"clear_side_m", clear_side_m, 0.0, 5.0, false},
       {"clear_side_sigmas", clear_side_sigmas, 0.0, 10.0, false}, {"release_hold_s", release_hold_s, 0.0, 10.0, true},
       {"closing_ref_mps", closing_ref_mps, 0.0, 10.0, false},   {"max_bias_scale", max_bias_scale, 1.0, 5.0, false},
@@ -45,6 +46,9 @@ void KeepRightParams::validate() const {
     rule << "in " << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
     detail::require(ok, "avoidance::KeepRightParams", r.field, rule.str(), r.value);
   }
+  // The bias aims at a pass no wider than the conflict bound that engages it.
+  detail::require(target_miss <= engage_miss, "avoidance::KeepRightParams", "target_miss",
+                  "at most engage_miss", target_miss);
   // The largest bias, bias_speed_mps grown by max_bias_scale, stays within the bias's own range.
   detail::require(bias_speed_mps * max_bias_scale <= 2.0, "avoidance::KeepRightParams", "max_bias_scale",
                   "such that bias_speed_mps * max_bias_scale <= 2 m/s", max_bias_scale);
@@ -81,7 +85,7 @@ double KeepRightRule::weight(const EncounterEstimate& e) const {
   const ClosestApproach ca = closest_approach(e.p_rel_m, e.v_rel_mps);
   if (ca.miss_m.dot(right) > 0.0) return 1.0;  // would pass on my right: veer
   const double n = geometry::normalized_distance(ca.miss_m, bound_);
-  return std::clamp((params_.engage_miss - n) / params_.bias_ramp, 0.0, 1.0);
+  return std::clamp((params_.target_miss - n) / params_.bias_ramp, 0.0, 1.0);
 }
 
 bool KeepRightRule::engages(const EncounterEstimate& e) const {

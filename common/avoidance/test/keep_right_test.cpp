@@ -173,6 +173,25 @@ TEST(KeepRight, GivenTheDanceErrorInClosedLoopWhenBothKeepRightThenEachPassesOnI
   }
 }
 
+TEST(KeepRight, GivenAnEngagedEncounterThenTheBiasSteersForTheTargetMissNotTheConflictBound) {
+  const KeepRightParams kp;
+  ASSERT_LT(kp.target_miss, kp.engage_miss);
+  const double reach = geometry::minkowski_bound(kShape, kShape).radius_xy_m;  // 0.9 m
+  // Closest approach 4 m ahead at 1.4 m/s, the other passing y m to my left (+y: a drone facing
+  // +x has its right at -y): the predicted miss is exactly (0, y, 0), normalised y / 0.9.
+  auto bias_at_miss = [&](double normalised) {
+    RuleProbe probe;
+    const KeepRightOutput out = probe.at(0.0, Vec3(4, normalised * reach, 0), Vec3(-1.4, 0, 0));
+    EXPECT_TRUE(out.engaged.at(0)) << normalised << ": below engage_miss, a conflict";
+    return out.bias_mps.norm();
+  };
+  EXPECT_NEAR(bias_at_miss(kp.target_miss - kp.bias_ramp - 0.05), kp.bias_speed_mps, 1e-12) << "full below the ramp";
+  EXPECT_NEAR(bias_at_miss(kp.target_miss - 0.5 * kp.bias_ramp), 0.5 * kp.bias_speed_mps, 1e-9) << "half way up";
+  EXPECT_EQ(bias_at_miss(kp.target_miss + 0.5 * (kp.engage_miss - kp.target_miss)), 0.0)
+      << "engaged (the side is held) but already as clear as the target: no drift";
+  EXPECT_NEAR(bias_at_miss(-0.3), kp.bias_speed_mps, 1e-12) << "on my right, however close: full";
+}
+
 TEST(KeepRight, GivenAnEngagedEncounterWhenEstimatesAreNoisyAcrossTheBandThenItNeverFlipsOrReleases) {
   RuleProbe engaged;
   ASSERT_TRUE(engaged.at(0.0, Vec3(6, 0, 0), Vec3(-1.4, 0, 0)).engaged.at(0));
@@ -378,6 +397,12 @@ TEST(KeepRight, GivenInvalidParamsThenConstructionThrowsNamingTheField) {
   a = keep_right_params();
   a.keep_right.engage_miss = 0.5;
   expect_throws_naming([&] { AvoidanceCore core(a); }, "engage_miss");
+  a = keep_right_params();
+  a.keep_right.target_miss = 0.9;
+  expect_throws_naming([&] { AvoidanceCore core(a); }, "target_miss");
+  a = keep_right_params();
+  a.keep_right.target_miss = a.keep_right.engage_miss + 0.1;  // aims wider than what engages
+  expect_throws_naming([&] { AvoidanceCore core(a); }, "target_miss");
   a = keep_right_params();
   a.keep_right.closing_ref_mps = -1.0;
   expect_throws_naming([&] { AvoidanceCore core(a); }, "closing_ref_mps");

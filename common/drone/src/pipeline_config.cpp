@@ -43,6 +43,8 @@ void PipelineConfig::validate() const {
   check(in(keep_right_speed_mps, 1e-9, 2.0), "keep_right_speed_mps", "must be in (0, 2]");
   check(in(keep_right_closing_ref_mps, 0.0, 10.0), "keep_right_closing_ref_mps", "must be 0 (off) or in (0, 10]");
   check(in(keep_right_max_bias_scale, 1.0, 5.0), "keep_right_max_bias_scale", "must be in [1, 5]");
+  check(in(keep_right_target_miss, 1.0, avoidance::KeepRightParams{}.engage_miss), "keep_right_target_miss",
+        "must be in [1, 1.5] (at most the rule's engage_miss)");
   check(in(active_yaw_scan_amplitude_rad, 0.0, M_PI), "active_yaw_scan_amplitude_rad", "must be in [0, pi]");
   check(in(active_yaw_scan_period_s, 1e-6, 60.0), "active_yaw_scan_period_s", "must be in (0, 60]");
   check(in(active_yaw_attend_range_m, 0.0, 100.0), "active_yaw_attend_range_m", "must be in [0, 100]");
@@ -83,6 +85,8 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.keep_right_speed_mps = n.number_in("keep_right_speed_mps", c.keep_right_speed_mps, 1e-3, 2.0);
   c.keep_right_closing_ref_mps = n.number_in("keep_right_closing_ref_mps", c.keep_right_closing_ref_mps, 0.0, 10.0);
   c.keep_right_max_bias_scale = n.number_in("keep_right_max_bias_scale", c.keep_right_max_bias_scale, 1.0, 5.0);
+  c.keep_right_target_miss = n.number_in("keep_right_target_miss", c.keep_right_target_miss, 1.0,
+                                         avoidance::KeepRightParams{}.engage_miss);
   c.active_yaw = n.get_or<bool>("active_yaw", c.active_yaw);
   c.active_yaw_scan_amplitude_rad =
       n.number_in("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad, 0.0, M_PI);
@@ -119,6 +123,7 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("keep_right_speed_mps", c.keep_right_speed_mps);
   num("keep_right_closing_ref_mps", c.keep_right_closing_ref_mps);
   num("keep_right_max_bias_scale", c.keep_right_max_bias_scale);
+  num("keep_right_target_miss", c.keep_right_target_miss);
   key("active_yaw", c.active_yaw ? "true" : "false");
   num("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad);
   num("active_yaw_scan_period_s", c.active_yaw_scan_period_s);

@@ -108,6 +108,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   a.keep_right.bias_speed_mps = config.keep_right_speed_mps;
   a.keep_right.closing_ref_mps = config.keep_right_closing_ref_mps;
   a.keep_right.max_bias_scale = config.keep_right_max_bias_scale;
+  a.keep_right.target_miss = config.keep_right_target_miss;
   p.validate();
   return p;
 }

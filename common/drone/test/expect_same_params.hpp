@@ -54,6 +54,7 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(aa.passing_rule, ab.passing_rule);
   EXPECT_EQ(aa.keep_right.bias_speed_mps, ab.keep_right.bias_speed_mps);
   EXPECT_EQ(aa.keep_right.closing_ref_mps, ab.keep_right.closing_ref_mps);
+  EXPECT_EQ(aa.keep_right.target_miss, ab.keep_right.target_miss);
   EXPECT_EQ(aa.keep_right.max_bias_scale, ab.keep_right.max_bias_scale);
   EXPECT_EQ(ea.r_body_camera, eb.r_body_camera);
   ASSERT_EQ(ea.more_cameras.size(), eb.more_cameras.size());

@@ -71,13 +71,16 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
             avoidance::PassingRule::kPlain);
   const PipelineConfig kr =
       pipeline_config_from_yaml(config::Node::parse("passing_rule: keep_right\nkeep_right_speed_mps: 0.4\n"
-                                                    "keep_right_closing_ref_mps: 1.4\nkeep_right_max_bias_scale: 1.8\n"));
+                                                    "keep_right_closing_ref_mps: 1.4\nkeep_right_max_bias_scale: 1.8\n"
+                                                    "keep_right_target_miss: 1.4\n"));
   EXPECT_EQ(kr.passing_rule, avoidance::PassingRule::kKeepRight);
   const avoidance::Params a = make_pipeline_params(world::head_on_scenario(1), 1, kr).avoidance;
   EXPECT_EQ(a.passing_rule, avoidance::PassingRule::kKeepRight);
   EXPECT_EQ(a.keep_right.bias_speed_mps, 0.4);
   EXPECT_EQ(a.keep_right.closing_ref_mps, 1.4);
   EXPECT_EQ(a.keep_right.max_bias_scale, 1.8);
+  EXPECT_EQ(a.keep_right.target_miss, 1.4);
+  EXPECT_EQ(PipelineConfig{}.keep_right_target_miss, avoidance::KeepRightParams{}.target_miss);
   EXPECT_EQ(PipelineConfig{}.keep_right_closing_ref_mps, avoidance::KeepRightParams{}.closing_ref_mps);
   EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("keep_right_closing_ref_mps: 0\n")).keep_right_closing_ref_mps,
             0.0) << "0 turns the growth off";
@@ -85,7 +88,8 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
             avoidance::PassingRule::kPlain);
   for (const char* bad : {"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",
                           "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n",
-                          "keep_right_closing_ref_mps: -0.1\n", "keep_right_max_bias_scale: 0.9\n"}) {
+                          "keep_right_closing_ref_mps: -0.1\n", "keep_right_max_bias_scale: 0.9\n",
+                          "keep_right_target_miss: 0.95\n", "keep_right_target_miss: 1.6\n"}) {
     try {
       pipeline_config_from_yaml(config::Node::parse(bad));
       ADD_FAILURE() << "no throw for " << bad;

@@ -31,9 +31,22 @@
 // The weight w_j in [0, 1] stops the drift once the pass is clear on the convention side: with
 // m the predicted offset at closest approach (below) and n its normalised distance,
 //     w_j = 1                                        when m · r_i > 0 (j would pass on my right),
-//     w_j = clamp((engage_miss - n) / bias_ramp, 0, 1)  otherwise (j passes on my left),
-// so the drones veer only until they are predicted to pass about engage_miss apart, and veer
+//     w_j = clamp((target_miss - n) / bias_ramp, 0, 1)  otherwise (j passes on my left),
+// so the drones veer only until they are predicted to pass about target_miss apart, and veer
 // again if that shrinks. w_j changes the size of the bias, never its side.
+// The target (1.25) is below the conflict bound that engages (engage_miss, 1.5), and the bias is
+// strong (0.45 m/s at Table I's closing speed), so that the side is set early and the drift is
+// over before the pass. Why (issue 15, README "Passing without a dance"; what traces of Table
+// I's keep-right dances showed): at the pass the other drone leaves the forward camera's view,
+// and in the last frames one drone's track is often corrupted (the other's front tag leaves the image first, its side tag stays and is fused as if
+// it marked the centre: a gated jump or a re-initialised, static track) and then coasts. That
+// drone's ORCA brakes against a phantom ahead (its push mostly along its own course, with a
+// small sideways part to either side). If the other drone is then still drifting under the bias,
+// ORCA's reciprocal half-space (through v_i + u/2) holds that drift, its push on the pilot's
+// velocity is sideways, and the two pushes can score as a reciprocal dance.
+// Aimed at 1.5 with 0.3 m/s, the weight settled inside its ramp and the drift lasted up to the
+// closest approach. Measured in process, Table I's 1000 trials (seeds 1-1000): 72 dances (7.2 %)
+// aimed at 1.5 with 0.3 m/s, 37 (3.7 %) aimed at 1.25 with 0.45 m/s; no contact either way.
 // (ORCA's own tie-break for v_ij exactly on the centre line, orca::side_direction, swerves left;
 // it is reached only for an exactly parallel v_ij, which a sensed estimate never is.)
 //
@@ -86,11 +99,12 @@
 // contact. Measured in the 90 deg crossing, where one drone often never sees the other: fewer
 // trials with contact than plain ORCA, but two trials in contact that plain ORCA passed.
 //
-// Cost to the pilot: while engaged the drone drifts sideways at up to bias_speed_mps · G (0.3 m/s
-// up to Table I's closing speed, at most 0.6 m/s with the defaults) until the
-// predicted pass is clear (about half of engage_miss times the ORCA width each, for two drones
-// flying the rule); its pilot's velocity is commanded again after that, so the drone keeps the
-// lateral offset it gained (a scripted straight pilot does not return to its line).
+// Cost to the pilot: while engaged the drone drifts sideways at up to bias_speed_mps · G (0.45 m/s
+// up to Table I's closing speed, 0.77 m/s at the fast head-on's 2.4 m/s, at most 0.9 m/s with the
+// defaults) until the predicted pass is clear (about half of target_miss times the ORCA width
+// each, for two drones flying the rule); its pilot's velocity is commanded again after that, so
+// the drone keeps the lateral offset it gained (a scripted straight pilot does not return to its
+// line).
 //
 // Thread-compatible; one rule per AvoidanceCore, called from update() only.
 
@@ -121,12 +135,13 @@ std::optional<PassingRule> passing_rule_from_string(const std::string& name);
 /// Parameters of the keep-right rule, validated at construction of the rule.
 struct KeepRightParams {
   /// Sideways speed added to the preferred velocity while engaged, m/s, (0, 2], before the growth
-  /// with the closing speed (closing_ref_mps). 0.3: with two drones at Table I's closing speed the
-  /// relative velocity gets up to 0.6 m/s sideways, and a 0.7 m/s pilot is bent by at most 23 deg
-  /// (at twice that closing speed and beyond: 1.2 m/s, 41 deg). A constant 0.5 (README, "Passing
-  /// without a dance") settles the fast head-on better but makes the Table I pass score as a dance
-  /// more often: hence the growth with the closing speed instead.
-  double bias_speed_mps = 0.3;
+  /// with the closing speed (closing_ref_mps). 0.45: with two drones at Table I's closing speed the
+  /// relative velocity gets up to 0.9 m/s sideways, and a 0.7 m/s pilot is bent by at most 33 deg
+  /// (the growth keeps that angle for faster pilots up to the cap: 0.77 m/s for the fast head-on's
+  /// 1.2 m/s pilots). Strong, so that the target offset (target_miss) is reached early and the
+  /// drift is over before the pass (above). Until issue 15 it was 0.3, aimed at engage_miss: the
+  /// drift then lasted to the closest approach and Table I scored 7.2 % dances in 1000 trials.
+  double bias_speed_mps = 0.45;
   /// Engage only for a closest approach at most this far ahead, s, (0, 60]. 6 s: the camera's
   /// range (about 8 m) at the Table I closing speed of 1.4 m/s; twice the ORCA horizon.
   double engage_time_s = 6.0;
@@ -134,8 +149,15 @@ struct KeepRightParams {
   /// (1 = the ORCA ellipsoids touch), [1, 10]. 1.5: a drone that would pass half a width clear is
   /// still treated as a conflict.
   double engage_miss = 1.5;
-  /// Width of the weight's ramp below engage_miss (normalised distance), (0, 5]: full bias up to
-  /// a predicted normalised miss of engage_miss - bias_ramp on the convention side.
+  /// The pass the bias steers for: no bias once the predicted normalised miss on the convention
+  /// side is at least this, [1, engage_miss]. 1.25: a quarter of the ORCA width clear of the
+  /// ORCA ellipsoids touching, so that the pilots' own velocities are outside each other's
+  /// velocity obstacle and the drift ends before the pass (above); below the conflict bound
+  /// engage_miss, so an engaged encounter that is already that clear is held (its side fixed)
+  /// without drifting.
+  double target_miss = 1.25;
+  /// Width of the weight's ramp below target_miss (normalised distance), (0, 5]: full bias up to
+  /// a predicted normalised miss of target_miss - bias_ramp on the convention side.
   double bias_ramp = 0.25;
   /// Engage only when closing at least this fast, m/s, (0, 10].
   double min_closing_mps = 0.2;
@@ -150,10 +172,10 @@ struct KeepRightParams {
   /// at c > closing_ref_mps gets bias_speed_mps · min(c / closing_ref_mps, max_bias_scale), so
   /// the lateral offset the bias builds before the pass (bias × time to closest approach, and
   /// that time shrinks as 1 / c) is kept at faster closing speeds. 1.4: Table I's closing speed
-  /// (two drones at 0.7 m/s), so the Table I encounter keeps about the 0.3 m/s it was tuned with
-  /// (its noisy estimates close a little faster or slower) while
-  /// the fast head-on (2.4 m/s) gets 0.51 (measured: README, "Passing without a dance"). 0: the
-  /// bias is bias_speed_mps at every closing speed (the rule as first measured).
+  /// (two drones at 0.7 m/s), so the Table I encounter keeps about bias_speed_mps (its noisy
+  /// estimates close a little faster or slower) while the fast head-on (2.4 m/s) gets 1.71 times
+  /// that (measured: README, "Passing without a dance"). 0: the bias is bias_speed_mps at every
+  /// closing speed (the rule as first measured).
   double closing_ref_mps = 1.4;
   /// The largest growth of the bias with closing speed, [1, 5].
   double max_bias_scale = 2.0;

@@ -56,6 +56,9 @@ struct PipelineConfig {
   /// max_bias_scale). YAML `keep_right_closing_ref_mps` [0, 10], `keep_right_max_bias_scale` [1, 5].
   double keep_right_closing_ref_mps = avoidance::KeepRightParams{}.closing_ref_mps;
   double keep_right_max_bias_scale = avoidance::KeepRightParams{}.max_bias_scale;
+  /// keep_right: the predicted normalised miss the bias steers for (avoidance::KeepRightParams::
+  /// target_miss), [1, 1.5] (at most the rule's engage_miss). YAML `keep_right_target_miss`.
+  double keep_right_target_miss = avoidance::KeepRightParams{}.target_miss;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
   // and to keep the nearest track (coasting first) in a camera's centre. YAML `active_yaw:
