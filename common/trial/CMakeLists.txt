@@ -42,3 +42,11 @@ endif()
 orcamesh_warnings(orcamesh_experiments)
 target_compile_definitions(orcamesh_experiments PRIVATE
   ORCAMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Diagnostic: an experiment's trials with true relative states (no camera): avoidance and dynamics alone.
+add_executable(orcamesh_truth_avoidance tools/truth_avoidance.cpp)
+target_link_libraries(orcamesh_truth_avoidance PRIVATE orcamesh::trial CLI11::CLI11)
+orcamesh_warnings(orcamesh_truth_avoidance)
+add_executable(orcamesh_trace_contacts tools/trace_contacts.cpp)
+target_link_libraries(orcamesh_trace_contacts PRIVATE orcamesh::trial CLI11::CLI11)
+orcamesh_warnings(orcamesh_trace_contacts)
