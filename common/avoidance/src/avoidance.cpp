@@ -155,6 +155,7 @@ Decision AvoidanceCore::update(double now_s) {
   self.shape = params_.shape;
   self.max_speed_mps = params_.max_speed_mps;
   self.time_horizon_s = params_.time_horizon_s;
+  self.hold_vertical_velocity = params_.avoid_in_plane;
 
   // When this command takes effect at the earliest (see the header): the data's time plus
   // the actuation delay, or now if the decision is later than that.
@@ -196,6 +197,8 @@ Decision AvoidanceCore::update(double now_s) {
   d.orca_preferred_velocity_mps = self.preferred_velocity_mps;
   d.cmd_velocity_mps = outcome_.new_velocity_mps;
   d.feasible = outcome_.feasible;
+  d.vertical_held = outcome_.vertical_held;
+  if (params_.avoid_in_plane && !outcome_.vertical_held && !scratch_.empty()) ++counters_.vertical_released;
   d.largest_violation_mps = outcome_.largest_violation_mps;
   if (!d.feasible) ++counters_.infeasible;
   for (const orca::Constraint& c : outcome_.constraints) {

@@ -266,5 +266,30 @@ TEST(AvoidanceCore, AnActuationDelayOutsideItsRangeIsRefusedByName) {
       std::invalid_argument);
 }
 
+
+// Issue 15: with sideways cameras a drone that climbs or descends to avoid loses the other's
+// tags; avoid_in_plane keeps the pilot's vertical velocity whenever ORCA allows it.
+TEST(AvoidanceCore, GivenADroneAheadAndAboveWhenAvoidingInThePlaneThenTheCommandKeepsThePilotsVerticalVelocity) {
+  const std::vector<RelativeTrack> ahead_above{track("drone2", Vec3(2.0, 0.1, 0.3), Vec3(-2.0, 0, 0))};
+  AvoidanceCore paper = fed_core(ahead_above);
+  const Decision d3 = paper.update(10.0);
+  ASSERT_EQ(d3.mode, Mode::kAvoiding);
+  EXPECT_LT(d3.cmd_velocity_mps.z(), -0.05) << "the paper's ORCA dives under the neighbour";
+  EXPECT_FALSE(d3.vertical_held);
+
+  Params in_plane;
+  in_plane.avoid_in_plane = true;
+  AvoidanceCore core = fed_core(ahead_above, in_plane);
+  const Decision d = core.update(10.0);
+  ASSERT_EQ(d.mode, Mode::kAvoiding);
+  EXPECT_TRUE(d.feasible);
+  EXPECT_TRUE(d.vertical_held);
+  EXPECT_NEAR(d.cmd_velocity_mps.z(), 0.0, 1e-9);
+  EXPECT_GT(std::abs(d.cmd_velocity_mps.y()), 0.05);
+  ASSERT_EQ(d.neighbors.size(), 1u);
+  EXPECT_LE(d.neighbors[0].constraint.violation_mps, 1e-9);
+  EXPECT_EQ(core.counters().vertical_released, 0u);
+}
+
 }  // namespace
 }  // namespace orcamesh::avoidance

@@ -83,6 +83,7 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.keep_right_speed_mps = n.number_in("keep_right_speed_mps", c.keep_right_speed_mps, 1e-3, 2.0);
   c.keep_right_closing_ref_mps = n.number_in("keep_right_closing_ref_mps", c.keep_right_closing_ref_mps, 0.0, 10.0);
   c.keep_right_max_bias_scale = n.number_in("keep_right_max_bias_scale", c.keep_right_max_bias_scale, 1.0, 5.0);
+  c.avoid_in_plane = n.get_or<bool>("avoid_in_plane", c.avoid_in_plane);
   c.active_yaw = n.get_or<bool>("active_yaw", c.active_yaw);
   c.active_yaw_scan_amplitude_rad =
       n.number_in("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad, 0.0, M_PI);
@@ -119,6 +120,7 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("keep_right_speed_mps", c.keep_right_speed_mps);
   num("keep_right_closing_ref_mps", c.keep_right_closing_ref_mps);
   num("keep_right_max_bias_scale", c.keep_right_max_bias_scale);
+  key("avoid_in_plane", c.avoid_in_plane ? "true" : "false");
   key("active_yaw", c.active_yaw ? "true" : "false");
   num("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad);
   num("active_yaw_scan_period_s", c.active_yaw_scan_period_s);

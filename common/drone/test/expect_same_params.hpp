@@ -52,6 +52,7 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(aa.time_step_s, ab.time_step_s);
   EXPECT_EQ(aa.responsibility, ab.responsibility);
   EXPECT_EQ(aa.passing_rule, ab.passing_rule);
+  EXPECT_EQ(aa.avoid_in_plane, ab.avoid_in_plane);
   EXPECT_EQ(aa.keep_right.bias_speed_mps, ab.keep_right.bias_speed_mps);
   EXPECT_EQ(aa.keep_right.closing_ref_mps, ab.keep_right.closing_ref_mps);
   EXPECT_EQ(aa.keep_right.max_bias_scale, ab.keep_right.max_bias_scale);

@@ -125,10 +125,12 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.keep_right_speed_mps = 0.35;
   c.keep_right_closing_ref_mps = 1.25;
   c.keep_right_max_bias_scale = 1.5;
+  c.avoid_in_plane = true;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
   EXPECT_EQ(back.detector_decimate, c.detector_decimate);
+  EXPECT_EQ(back.avoid_in_plane, true);
   EXPECT_EQ(back.detector_quad_sigma, c.detector_quad_sigma);
   EXPECT_EQ(back.detector_min_margin, c.detector_min_margin);
   EXPECT_EQ(back.detector_full_frame_period, c.detector_full_frame_period);

@@ -343,6 +343,7 @@ void solve_min_violation(const HalfSpace* hs, std::size_t count, std::size_t beg
 struct LpScratch {
   std::vector<HalfSpace> hs;
   std::vector<HalfSpace> projected;
+  std::vector<HalfSpace> held;  // hold_vertical_velocity: the two vertical half-spaces, then hs
 };
 
 LpScratch& lp_scratch() {
@@ -445,7 +446,25 @@ void Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors
     s.hs.push_back({c.plane.normal, c.plane.normal.dot(c.plane.point_mps)});
     out.constraints.push_back(c);
   }
-  const LpResult lp = solve_halfspaces(s.hs, self.max_speed_mps, self.preferred_velocity_mps, s.projected);
+  LpResult lp;
+  out.vertical_held = false;
+  if (self.hold_vertical_velocity && !s.hs.empty()) {
+    // The slice v_z = c of the ORCA set first (header); its two half-spaces first in the order.
+    const double c = std::clamp(self.preferred_velocity_mps.z(), -self.max_speed_mps, self.max_speed_mps);
+    s.held.clear();
+    s.held.push_back({Vec3::UnitZ(), c});
+    s.held.push_back({-Vec3::UnitZ(), -c});
+    s.held.insert(s.held.end(), s.hs.begin(), s.hs.end());
+    Vec3 v = Vec3::Zero();
+    const double slack = kSlackPerSpeed * std::max(1.0, self.max_speed_mps);
+    if (solve_3d<Goal::kClosestTo>(s.held.data(), s.held.size(), self.max_speed_mps, slack,
+                                   self.preferred_velocity_mps, v) == s.held.size()) {
+      lp.velocity_mps = v;
+      lp.feasible = true;
+      out.vertical_held = true;
+    }
+  }
+  if (!out.vertical_held) lp = solve_halfspaces(s.hs, self.max_speed_mps, self.preferred_velocity_mps, s.projected);
   out.new_velocity_mps = lp.velocity_mps;
   out.feasible = lp.feasible;
   out.status = lp.feasible ? Status::kFeasible : Status::kInfeasible;

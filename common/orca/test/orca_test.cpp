@@ -579,5 +579,86 @@ TEST(OrcaSphere, GivenSmallSphereScenarioWhenRunThenAllArriveWithAtMostSlightOve
   EXPECT_GE(min_sep, 0.95 * 2.0 * SphereScenario::kRadius);
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Holding the vertical velocity (issue 15: avoid in the plane, climb or descend only if needed)
+
+// Drones of the project's ORCA shape, a neighbour 2 m ahead and 0.3 m above, closing head-on at
+// 1.4 m/s: the 3-D optimum of the tall ellipsoid's half-space dives (the normal has a vertical
+// part), which is what loses the neighbour's tags from a sideways camera.
+AgentState drone_agent() {
+  AgentState a;
+  a.shape = {0.45, 0.9};
+  a.max_speed_mps = 2.0;
+  a.time_horizon_s = 3.0;
+  a.velocity_mps = Vec3(0.7, 0, 0);
+  a.preferred_velocity_mps = Vec3(0.7, 0, 0);
+  return a;
+}
+
+Neighbor drone_ahead_above() {
+  Neighbor n;
+  n.p_rel_m = Vec3(2.0, 0.1, 0.3);
+  n.v_rel_mps = Vec3(-1.4, 0, 0);
+  n.shape = {0.45, 0.9};
+  return n;
+}
+
+TEST(OrcaHoldVertical, GivenADroneAheadAndAboveWhenHoldingVerticalVelocityThenTheAnswerKeepsVzAndMeetsEveryHalfSpace) {
+  const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
+  AgentState self = drone_agent();
+  const std::vector<Neighbor> nbs{drone_ahead_above()};
+  const Outcome plain = solver.compute(self, nbs);
+  ASSERT_EQ(plain.status, Status::kFeasible);
+  EXPECT_FALSE(plain.vertical_held);
+  EXPECT_LT(plain.new_velocity_mps.z(), -0.05) << "the paper's 3-D ORCA dives under the neighbour";
+
+  self.hold_vertical_velocity = true;
+  const Outcome held = solver.compute(self, nbs);
+  ASSERT_EQ(held.status, Status::kFeasible);
+  EXPECT_TRUE(held.vertical_held);
+  EXPECT_NEAR(held.new_velocity_mps.z(), 0.0, 1e-9);
+  // A point of the same ORCA set: every half-space met, inside the speed ball.
+  for (const Constraint& c : held.constraints) EXPECT_LE(c.violation_mps, 1e-9);
+  EXPECT_LE(held.new_velocity_mps.norm(), self.max_speed_mps + 1e-12);
+  // The same half-spaces as plain ORCA's, and no closer to v_pref than its optimum.
+  EXPECT_NEAR((held.constraints[0].plane.normal - plain.constraints[0].plane.normal).norm(), 0.0, 1e-12);
+  EXPECT_GE((held.new_velocity_mps - self.preferred_velocity_mps).norm(),
+            (plain.new_velocity_mps - self.preferred_velocity_mps).norm() - 1e-12);
+  EXPECT_GT(std::abs(held.new_velocity_mps.y()), 0.05) << "it passes sideways instead";
+}
+
+TEST(OrcaHoldVertical, GivenNoVelocityInThePlaneMeetsTheHalfSpacesWhenHoldingThenTheAnswerIsPlainOrcas) {
+  // A neighbour straight below while the agent descends at its full speed: in the plane
+  // v_z = -1.5 m/s the speed ball leaves the one point (0, 0, -1.5), inside the velocity
+  // obstacle, so the slice is empty and the full 3-D program decides (it brakes the descent).
+  const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
+  AgentState self = drone_agent();
+  self.max_speed_mps = 1.5;
+  self.velocity_mps = Vec3(0, 0, -1.5);
+  self.preferred_velocity_mps = Vec3(0, 0, -1.5);
+  Neighbor below;
+  below.p_rel_m = Vec3(0.0, 0.0, -2.5);
+  below.v_rel_mps = Vec3(0, 0, 1.5);
+  below.shape = {0.45, 0.9};
+  const std::vector<Neighbor> nbs{below};
+  const Outcome plain = solver.compute(self, nbs);
+  self.hold_vertical_velocity = true;
+  const Outcome held = solver.compute(self, nbs);
+  EXPECT_FALSE(held.vertical_held);
+  EXPECT_EQ(held.status, plain.status);
+  EXPECT_EQ(held.new_velocity_mps, plain.new_velocity_mps);
+  EXPECT_GT(held.new_velocity_mps.z(), -1.5 + 0.1) << "it has to brake its descent";
+}
+
+TEST(OrcaHoldVertical, GivenNoNeighboursWhenHoldingThenThePreferredVelocityIsTakenAsIs) {
+  const Solver solver;
+  AgentState self = drone_agent();
+  self.preferred_velocity_mps = Vec3(0.5, 0.0, 0.3);
+  self.hold_vertical_velocity = true;
+  const Outcome out = solver.compute(self, {});
+  EXPECT_EQ(out.new_velocity_mps, self.preferred_velocity_mps);
+}
+
 }  // namespace
 }  // namespace orcamesh::orca

@@ -137,6 +137,7 @@ SensingOption load_sensing_file(const std::string& path, const world::CameraPara
   }
   if (const auto r = root.optional_child("rig")) o.rig = world::rig_from_yaml(*r, camera);
   o.active_yaw = root.get_or<bool>("active_yaw", false);
+  if (root.has("avoid_in_plane")) o.avoid_in_plane = root.get<bool>("avoid_in_plane");
   root.reject_unknown_keys();
   return o;
 }
@@ -145,6 +146,7 @@ void apply_sensing(ExperimentSpec& spec, const SensingOption& option) {
   world::validate_rig(option.rig);
   spec.scenario.rig = option.rig;
   spec.pipeline.active_yaw = option.active_yaw;
+  if (option.avoid_in_plane) spec.pipeline.avoid_in_plane = *option.avoid_in_plane;
   spec.sensing = option.name;
   spec.sensing_path = option.path;
   spec.name += "-" + option.name;
@@ -227,6 +229,7 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
     // The file names the sensing it flies: no "-<option>" suffix here (apply_sensing adds one).
     s.scenario.rig = option.rig;
     s.pipeline.active_yaw = option.active_yaw;
+    if (option.avoid_in_plane) s.pipeline.avoid_in_plane = *option.avoid_in_plane;
     s.sensing = option.name;
     s.sensing_path = option.path;
   }

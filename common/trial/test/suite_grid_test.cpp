@@ -36,6 +36,14 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_EQ(sides.rig[1].yaw_deg, 90.0);
   EXPECT_EQ(sides.rig[2].yaw_deg, -90.0);
   EXPECT_FALSE(sides.active_yaw);
+  // Issue 15: the sideways cameras avoid in the plane (the paper's sensing does not).
+  ASSERT_TRUE(sides.avoid_in_plane.has_value());
+  EXPECT_TRUE(*sides.avoid_in_plane);
+  EXPECT_FALSE(sensing("paper.yaml", spec).avoid_in_plane.has_value());
+  ExperimentSpec flown = spec;
+  apply_sensing(flown, sides);
+  EXPECT_TRUE(flown.pipeline.avoid_in_plane);
+  EXPECT_FALSE(spec.pipeline.avoid_in_plane) << "Table I flies the paper's 3-D ORCA";
   const SensingOption ring = sensing("ring4.yaml", spec);
   ASSERT_EQ(ring.rig.size(), 4u);
   // The ring sees all around: every bearing is within some camera's half field of view.
@@ -144,6 +152,7 @@ TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {
   expect_key("name: Sides\n", "name");
   expect_key("name: keep_right\n", "name");  // would share the folder of --passing-rule keep_right
   expect_key("name: x\nactive_yaw: maybe\n", "active_yaw");
+  expect_key("name: x\navoid_in_plane: 3\n", "avoid_in_plane");
   expect_key("name: x\nrig: [{name: a}, {name: a}]\n", "rig");
   expect_key("name: x\nrigs: []\n", "rigs");
   std::filesystem::remove_all(dir);

@@ -28,6 +28,9 @@
 // this cannot cause a collision plain ORCA would have avoided). Decision::preferred_velocity_mps
 // stays the pilot's (what the dance criterion measures the half-spaces' push against);
 // Decision::orca_preferred_velocity_mps is what ORCA was asked.
+// Params::avoid_in_plane: ORCA's answer keeps the preferred vertical velocity whenever some
+// velocity of the ORCA set does (Decision::vertical_held), for sideways-looking cameras that
+// lose drones above and below (issue 15); the half-spaces are the same.
 // Bad input: a sample with a non-finite stamp or vector, or an absurd magnitude
 // (|v| > max_abs_velocity_mps, |p_rel| > max_abs_position_m), a non-finite or negative age or
 // covariance diagonal, is counted and dropped — the whole sample, also for relative states: a
@@ -77,6 +80,10 @@ struct Params {
   /// actuation_delay_s), s, [0, 1].
   double actuation_delay_s = 0.0;
   PassingRule passing_rule = PassingRule::kPlain;  ///< plain ORCA (the paper) or keep right
+  /// Avoid in the horizontal plane whenever the ORCA set allows it, climbing or descending only
+  /// when it does not (orca::AgentState::hold_vertical_velocity; orca.hpp says why this cannot
+  /// cause a collision plain ORCA would have avoided). false: the paper's 3-D ORCA.
+  bool avoid_in_plane = false;
   KeepRightParams keep_right;           ///< used when passing_rule == kKeepRight (validated always)
 
   /// Throws std::invalid_argument naming the field.
@@ -122,6 +129,7 @@ struct Decision {
   /// zero in every hover mode.
   Vec3 orca_preferred_velocity_mps = Vec3::Zero();
   bool feasible = false;                ///< ORCA found a velocity meeting every constraint
+  bool vertical_held = false;           ///< avoid_in_plane: the command kept the preferred v_z
   double largest_violation_mps = 0.0;   ///< when infeasible
   std::vector<NeighborStatus> neighbors;  ///< empty in hover modes
 };
@@ -132,6 +140,8 @@ struct Counters {
   std::uint64_t dropped_bad_tracks = 0;       ///< single tracks dropped from accepted sets
   std::uint64_t dropped_out_of_order = 0;     ///< any kind
   std::uint64_t updates = 0, hovers = 0, infeasible = 0;
+  /// avoid_in_plane: updates with a track whose command had to leave the preferred v_z.
+  std::uint64_t vertical_released = 0;
   std::uint64_t keep_right_engagements = 0;   ///< tracks the keep-right rule engaged for
 };
 

@@ -56,6 +56,10 @@ struct PipelineConfig {
   /// max_bias_scale). YAML `keep_right_closing_ref_mps` [0, 10], `keep_right_max_bias_scale` [1, 5].
   double keep_right_closing_ref_mps = avoidance::KeepRightParams{}.closing_ref_mps;
   double keep_right_max_bias_scale = avoidance::KeepRightParams{}.max_bias_scale;
+  /// Avoid in the horizontal plane whenever ORCA allows it (avoidance::Params::avoid_in_plane).
+  /// YAML `avoid_in_plane: true | false`; false (the paper's 3-D ORCA) by default. A sensing
+  /// option may set it (trial/experiment.hpp): front_sides does (issue 15).
+  bool avoid_in_plane = false;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
   // and to keep the nearest track (coasting first) in a camera's centre. YAML `active_yaw:

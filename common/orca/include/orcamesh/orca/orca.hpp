@@ -67,6 +67,24 @@
 // and all half-spaces (incremental 3-D linear program, order of the neighbours as given).
 // When that is empty, the velocity in the speed ball that minimises the largest violation
 //   max_j (n_j · (point_j - v))        (the "4-D" program over (v, delta)).
+//
+// Holding the vertical velocity (AgentState::hold_vertical_velocity; off by default, the paper's
+// ORCA). The program above is solved first with two more half-spaces, v_z >= c and v_z <= c,
+// c = v_pref_z clamped to the speed ball: the velocity closest to v_pref among those of the ORCA
+// set whose vertical component is the preferred one, i.e. the agent avoids in its horizontal
+// plane. Only when that slice of the ORCA set is empty is the full 3-D program solved (as above),
+// so the agent climbs or descends only when avoiding in the plane is impossible.
+// Why: cameras that look sideways lose a drone that is above or below (in the simulator a drone
+// 0.4 m below another at 1.3 m never decodes its tags, even one facing it), and the tall ORCA
+// ellipsoid makes the 3-D optimum climb and descend in a crowd; the pair then loses sight of
+// each other and drifts into contact (issue 15).
+// Why this cannot cause a collision that plain ORCA would have avoided: the held velocity meets
+// every ORCA half-space and the speed ball, so it is a point of the same ORCA set, and ORCA's
+// reciprocal guarantee (each agent's new velocity in its half-space => no collision within tau)
+// holds for any point of that set, not only for the one closest to v_pref. When the slice is
+// empty the answer is exactly plain ORCA's. Its limit: the held velocity is no closer to v_pref
+// than the 3-D optimum (longer detours in the plane), and when the whole ORCA set is empty the
+// least-violation velocity is plain ORCA's, with plain ORCA's lack of guarantee.
 // ---------------------------------------------------------------------------------------------
 
 #include <cstddef>
@@ -90,6 +108,9 @@ struct AgentState {
   Ellipsoid shape{0.5, 0.5};                   ///< own ellipsoid; sphere: radius_xy == half_height
   double max_speed_mps = 1.0;                  ///< radius of the speed ball, finite, >= 0
   double time_horizon_s = 3.0;                 ///< tau, finite, >= 1e-6 s
+  /// Avoid in the horizontal plane when the ORCA set allows it (header: "Holding the vertical
+  /// velocity"); false: the paper's 3-D ORCA.
+  bool hold_vertical_velocity = false;
 };
 
 /// One neighbour j as agent i sees it.
@@ -145,6 +166,9 @@ struct Outcome {
   bool feasible = false;              ///< status == kFeasible
   double largest_violation_mps = 0.0;  ///< max(0, max over constraints of violation_mps)
   std::vector<Constraint> constraints;  ///< one per neighbour, in input order
+  /// hold_vertical_velocity only: the answer kept the preferred vertical velocity (the plane's
+  /// slice of the ORCA set was not empty). False otherwise.
+  bool vertical_held = false;
 };
 
 /// Solver parameters, validated at construction.

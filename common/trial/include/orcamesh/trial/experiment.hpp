@@ -43,6 +43,9 @@
 //                                 # absent: the paper's forward camera (the `camera:` section)
 //   active_yaw: true              # optional (default false): the gaze turns the heading
 //                                 # (common/avoidance gaze.hpp)
+//   avoid_in_plane: true          # optional: the pipeline's avoid_in_plane (drone/
+//                                 # pipeline_config.hpp), for cameras that lose drones above
+//                                 # and below; absent: the pipeline's own setting stays
 // It replaces the scenario's rig and the pipeline's active_yaw, whatever they were.
 //
 // Seeds: the variation of trial k is drawn from a generator seeded with its own seed only, and
@@ -50,6 +53,7 @@
 // same table whatever the number of threads.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "orcamesh/scoring/scoring.hpp"
@@ -91,6 +95,7 @@ struct SensingOption {
   std::string path;                    ///< the file it came from ("" when built in code)
   std::vector<world::RigCamera> rig;   ///< empty: the paper's forward camera
   bool active_yaw = false;
+  std::optional<bool> avoid_in_plane;  ///< set: replaces the pipeline's avoid_in_plane
 };
 /// Reads a sensing file; rig cameras' unset keys take `camera`'s geometry. Throws
 /// config::ConfigError naming the key.
