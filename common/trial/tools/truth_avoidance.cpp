@@ -6,7 +6,7 @@
 // updates, and for every contact what the two drones' avoidance did in the second before it.
 //
 //   orcamesh_truth_avoidance EXPERIMENT.yaml [--passing-rule keep_right] [--trials N]
-//       [--first K] [--fast-vehicle] [--odometry] [--verbose]
+//       [--first K] [--fast-vehicle] [--odometry] [--in-plane] [--verbose]
 // (Issue 15: swap_8 keep right, seeds 1-30: 0 trials with contact, smallest normalised distance
 // 1.44, against 8 of 30 with the cameras: the contacts come from sensing, not ORCA or the lag.)
 
@@ -40,20 +40,23 @@ int main(int argc, char** argv) {
   app.add_option("--passing-rule", rule_text);
   app.add_option("--trials", trials);
   app.add_option("--first", first, "first trial index (0-based)");
-  app.add_flag("--fast-vehicle", fast, "near-instant velocity tracking (gain 30/s, tilt 0.6, tau 0.01)");
+  app.add_flag("--fast-vehicle", fast, "near-instant velocity tracking (gain 20/s, tilt 0.6, tau 0.01)");
   app.add_flag("--odometry", odometry, "own velocity from odometry instead of truth");
   app.add_flag("--verbose", verbose);
+  bool in_plane = false;
+  app.add_flag("--in-plane", in_plane, "fly with the pipeline's avoid_in_plane");
   CLI11_PARSE(app, argc, argv);
 
   trial::ExperimentSpec spec = trial::load_experiment_file(file);
   trial::apply_passing_rule(spec, *avoidance::passing_rule_from_string(rule_text));
   spec.trials = std::max(spec.trials, first + trials);
+  if (in_plane) spec.pipeline.avoid_in_plane = true;
   std::size_t contact_trials = 0;
   double worst = std::numeric_limits<double>::infinity();
   for (std::size_t k = first; k < first + trials; ++k) {
     world::Scenario sc = trial::trial_scenario(spec, k);
     if (fast) {
-      sc.dynamics.velocity_gain_per_s = 30.0;
+      sc.dynamics.velocity_gain_per_s = 20.0;
       sc.dynamics.tilt_max_rad = 0.6;
       sc.dynamics.attitude_time_constant_s = 0.01;
       sc.dynamics.vertical_time_constant_s = 0.05;
