@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "orcamesh/config/config.hpp"
+#include "orcamesh/drone/pipeline_params.hpp"
 #include "orcamesh/trial/experiment.hpp"
 #include "orcamesh/trial/shard.hpp"
 #include "orcamesh/world/rig.hpp"
@@ -36,13 +37,9 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_EQ(sides.rig[1].yaw_deg, 90.0);
   EXPECT_EQ(sides.rig[2].yaw_deg, -90.0);
   EXPECT_FALSE(sides.active_yaw);
-  // Issue 15: the sideways cameras avoid in the plane (the paper's sensing does not).
-  ASSERT_TRUE(sides.avoid_in_plane.has_value());
-  EXPECT_TRUE(*sides.avoid_in_plane);
+  // No shipped option sets avoid_in_plane: the pipeline's own (the paper's 3-D ORCA) stays.
+  EXPECT_FALSE(sides.avoid_in_plane.has_value());
   EXPECT_FALSE(sensing("paper.yaml", spec).avoid_in_plane.has_value());
-  ExperimentSpec flown = spec;
-  apply_sensing(flown, sides);
-  EXPECT_TRUE(flown.pipeline.avoid_in_plane);
   EXPECT_FALSE(spec.pipeline.avoid_in_plane) << "Table I flies the paper's 3-D ORCA";
   const SensingOption ring = sensing("ring4.yaml", spec);
   ASSERT_EQ(ring.rig.size(), 4u);
@@ -133,6 +130,23 @@ TEST(SuiteGrid, ASensingFileInTheExperimentFileIsFlownUnderTheFilesOwnName) {
   EXPECT_EQ(s.scenario.rig.size(), 4u);
   EXPECT_EQ(sensing_label(s), "ring4");
   EXPECT_FALSE(s.sensing_path.empty());
+}
+
+TEST(SuiteGrid, ASensingFileWithAvoidInPlaneSetsThePipelinesAndOneWithoutLeavesIt) {
+  const ExperimentSpec spec = load_experiment_file(kExperiments + "/ci_head_on_small.yaml");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "orcamesh_suite_grid_in_plane";
+  std::filesystem::create_directories(dir);
+  const std::string on = (dir / "on.yaml").string(), off = (dir / "off.yaml").string();
+  std::ofstream(on) << "name: x\navoid_in_plane: true\n";
+  std::ofstream(off) << "name: y\n";
+  ExperimentSpec a = spec;
+  apply_sensing(a, load_sensing_file(on, spec.scenario.camera));
+  EXPECT_TRUE(a.pipeline.avoid_in_plane);
+  EXPECT_TRUE(drone::make_pipeline_params(trial_scenario(a, 0), 0, a.pipeline).avoidance.avoid_in_plane);
+  ExperimentSpec b = a;
+  apply_sensing(b, load_sensing_file(off, spec.scenario.camera));
+  EXPECT_TRUE(b.pipeline.avoid_in_plane) << "absent: the pipeline's own setting stays";
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {

@@ -58,7 +58,9 @@ struct PipelineConfig {
   double keep_right_max_bias_scale = avoidance::KeepRightParams{}.max_bias_scale;
   /// Avoid in the horizontal plane whenever ORCA allows it (avoidance::Params::avoid_in_plane).
   /// YAML `avoid_in_plane: true | false`; false (the paper's 3-D ORCA) by default. A sensing
-  /// option may set it (trial/experiment.hpp): front_sides does (issue 15).
+  /// option may set it (trial/experiment.hpp). Issue 15, swap_8 with front_sides and keep right,
+  /// seeds 1-30: 4 trials with contact against 8 without it (none of the 8; the crowd still
+  /// leaves the plane when its slice is empty), so no shipped option sets it.
   bool avoid_in_plane = false;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
