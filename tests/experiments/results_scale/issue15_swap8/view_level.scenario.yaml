@@ -1,0 +1,10 @@
+# As view_from_below.scenario.yaml with both drones at the same height.
+seed: 1
+duration_s: 10
+drones:
+  - name: drone1
+    start: {position_m: [0.0, 0.0, 2.0], yaw_deg: 0}
+    pilot: {type: straight, speed_mps: 0.7, direction: [0, 1, 0], start_time_s: 1.0}
+  - name: drone2
+    start: {position_m: [1.3, 0.0, 2.0], yaw_deg: 180}
+    pilot: {type: straight, speed_mps: 0.75, direction: [-0.34, 0.94, 0], start_time_s: 1.0}
