@@ -58,8 +58,8 @@ endif()
 
 add_subdirectory(common)
 if(NOT ORCAMESH_CORES_ONLY)
-  # With ORCAMESH_SANITIZE the DDS layer (common/mesh, idl) and the services build at -O0
-  # (also common/mesh, common/CMakeLists.txt): a third less compile time, and their hot paths run in
+  # With ORCAMESH_SANITIZE the DDS layer and the services build at -O0 (here idl/ and services/,
+  # common/mesh in common/CMakeLists.txt): a third less compile time, and their hot paths run in
   # Fast DDS, OpenCV and the cores, which stay optimised.
   if(ORCAMESH_SANITIZE)
     add_compile_options(-O0)

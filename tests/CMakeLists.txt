@@ -1,7 +1,7 @@
 # Whole-system tests: scenarios through real processes, checked against ground truth.
 # The sanitized build (ORCAMESH_SANITIZE, deploy/run-tests.sh) runs the mesh's and the services'
-# own tests and one whole flight (pipeline/): the rest needs tools it does not build (trial
-# batches, the ROS 2 client, the browser) or judges rates that its slowdown moves.
+# own tests and one whole flight (pipeline/): the rest needs what that build does not make (the
+# ROS 2 client, the corpus replays) or judges rates that the sanitizers' slowdown moves.
 set(orcamesh_system_tests deploy experiments link netns multihost pipeline ros2 slurm liveview)
 if(ORCAMESH_SANITIZE)
   set(orcamesh_system_tests pipeline)

@@ -25,8 +25,8 @@ __attribute__((visibility("default"), used)) const char* __ubsan_default_options
 
 // libcrypto: OpenSSL 3 objects (certificates, EC groups, BIGNUM contexts) that Fast DDS's
 // PKI-DH plugin allocates for a handshake it refuses (an unknown CA, no certificate) and never
-// frees; every frame of those reports is in libcrypto or libfastrtps. orcamesh calls no
-// OpenSSL function itself.
+// frees (their stacks end in libcrypto's allocators, called from the security plugin). orcamesh
+// calls no OpenSSL function itself.
 __attribute__((visibility("default"), used)) const char* __lsan_default_suppressions() {
   return "leak:libcrypto.so\n";
 }
