@@ -3,6 +3,8 @@
 //   orcamesh_trace_contacts EXPERIMENT.yaml --trial K [--sensing FILE] [--passing-rule RULE]
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -14,7 +16,9 @@
 using namespace orcamesh;
 using geometry::Vec3;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"trace contacts"};
   std::string file, sensing, rule = "keep_right";
   std::size_t k = 0;
@@ -22,9 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("experiment", file)->required();
   app.add_option("--trial", k);
   app.add_option("--sensing", sensing);
-  app.add_option("--passing-rule", rule);
-  app.add_option("--window", window);
-  app.add_option("--step", step);
+  app.add_option("--passing-rule", rule)->check(CLI::IsMember({"plain", "keep_right"}));
+  app.add_option("--window", window)->check(CLI::PositiveNumber);
+  app.add_option("--step", step)->check(CLI::PositiveNumber);
   bool glare_only = false;
   app.add_flag("--glare-only", glare_only);
   CLI11_PARSE(app, argc, argv);
@@ -90,4 +94,15 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a bad experiment, sensing or scenario file names its key
+    std::cerr << argv[0] << ": " << e.what() << "\n";
+    return 2;
+  }
 }

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -31,13 +32,15 @@
 using namespace orcamesh;
 using geometry::Vec3;
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Fly an experiment's trials with true relative states (no camera)"};
   std::string file, rule_text = "keep_right";
   std::size_t trials = 10, first = 0;
   bool fast = false, verbose = false, odometry = false;
   app.add_option("experiment", file)->required();
-  app.add_option("--passing-rule", rule_text);
+  app.add_option("--passing-rule", rule_text)->check(CLI::IsMember({"plain", "keep_right"}));
   app.add_option("--trials", trials);
   app.add_option("--first", first, "first trial index (0-based)");
   app.add_flag("--fast-vehicle", fast, "near-instant velocity tracking (gain 20/s, tilt 0.6, tau 0.01)");
@@ -155,4 +158,15 @@ int main(int argc, char** argv) {
   std::printf("SUMMARY: %zu of %zu trials with contact, smallest normalised distance %.3f\n", contact_trials, trials,
               worst);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a bad experiment, sensing or scenario file names its key
+    std::cerr << argv[0] << ": " << e.what() << "\n";
+    return 2;
+  }
 }
