@@ -18,6 +18,7 @@
 #include "orcamesh/drone/node_params.hpp"
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/node/counters.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 #include "src/detector_loop.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   orcamesh::drone::DroneSetupOptions setup_options;
   setup_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   try {
     spdlog::set_default_logger(spdlog::stderr_color_mt("detector"));  // stdout: the counters line only
     auto& stop = mesh::ShutdownSignal::install();

@@ -10,7 +10,7 @@ orcamesh_test(start_gate_test SOURCES test/start_gate_test.cpp DEPS orcamesh::si
 
 # orcamesh_sim: the simulated world on the mesh (a shell over sim::MeshWorld).
 add_executable(orcamesh_sim sim_main.cpp)
-target_link_libraries(orcamesh_sim PRIVATE orcamesh::sim_mesh orcamesh::sim_start_gate orcamesh::world orcamesh::mesh
+target_link_libraries(orcamesh_sim PRIVATE orcamesh::sim_mesh orcamesh::sim_start_gate orcamesh::world orcamesh::vision orcamesh::mesh
                                            CLI11::CLI11 spdlog::spdlog)
 orcamesh_warnings(orcamesh_sim)
 install(TARGETS orcamesh_sim RUNTIME DESTINATION bin)

@@ -23,6 +23,7 @@
 #include "orcamesh/mesh/mesh.hpp"
 #include "orcamesh/sim/mesh_world.hpp"
 #include "orcamesh/sim/start_gate.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 
 namespace mesh = orcamesh::mesh;
 namespace world = orcamesh::world;
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   if (opt.rt_priority > 0 && opt.rate_factor > 1.0) {
     // Faster than real time the world is busy by design: at real-time priority it would take a
     // core from the services it is testing.

@@ -20,6 +20,7 @@
 
 #include "orcamesh/trial/experiment.hpp"
 #include "orcamesh/trial/runner.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 #include "orcamesh/world/rig.hpp"
 
 namespace trial = orcamesh::trial;
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sensing_files;
   app.add_option("--sensing", sensing_files, "sensing option files: run each experiment with each of them");
   CLI11_PARSE(app, argc, argv);
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   try {
     std::printf("%-40s %7s %10s %7s %12s %18s %16s\n", "experiment", "cameras", "active_yaw", "drones",
                 "frames/s/dr", "onboard_cpu_ms/s/dr", "render_ms/s/dr");

@@ -56,6 +56,7 @@
 #include "orcamesh/trial/batch.hpp"
 #include "orcamesh/trial/report.hpp"
 #include "orcamesh/trial/shard.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 #ifdef ORCAMESH_HAVE_MESH_LOGS
 #include "orcamesh/trial/mesh_logs.hpp"
 #endif
@@ -313,6 +314,7 @@ int main(int argc, char** argv) {
                  "fly every experiment with this passing rule instead of its own; the output is OUT/<name>-<rule>/")
       ->check(CLI::IsMember({"plain", "keep_right"}));
   CLI11_PARSE(app, argc, argv);
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   // Every experiment file is read through this: the file, then --trials, --sensing and
   // --passing-rule, in every mode (a batch, its shards and their merge, --write-trial, --from-logs).
   auto load = [&](const std::string& f) {

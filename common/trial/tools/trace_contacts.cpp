@@ -11,6 +11,7 @@
 
 #include "orcamesh/trial/experiment.hpp"
 #include "orcamesh/trial/runner.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 #include "orcamesh/world/world.hpp"
 
 using namespace orcamesh;
@@ -99,6 +100,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {  // a bad experiment, sensing or scenario file names its key

@@ -25,6 +25,7 @@
 #include "orcamesh/drone/pipeline_params.hpp"
 #include "orcamesh/geometry/geometry.hpp"
 #include "orcamesh/trial/experiment.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 #include "orcamesh/world/pilot.hpp"
 #include "orcamesh/world/pilot_node.hpp"
 #include "orcamesh/world/world.hpp"
@@ -163,6 +164,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {  // a bad experiment, sensing or scenario file names its key

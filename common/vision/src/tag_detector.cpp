@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -31,6 +33,46 @@ bool family_ops(const std::string& name, FamilyOps& ops) {
   else if (name == "tagStandard41h12") ops = {tagStandard41h12_create, tagStandard41h12_destroy};
   else return false;
   return true;
+}
+
+// A family with its decode table, built once per process for each family and error budget.
+//
+// AprilTag keeps the table in the family (apriltag_family_t::impl): 36.5 MB for tag36h11 with 2
+// bits corrected, and about 40 ms to fill. Building it for every detector made it the largest
+// single cost of an in-process trial, where every camera of every drone gets a detector (24 in
+// an eight-drone swap with three cameras). apriltag_detector_add_family_bits leaves a family
+// whose table exists as it is, and decoding only reads the table, so detectors on any thread
+// can share one. A detector must then let go of the family before apriltag_detector_destroy,
+// which would free the table (destroy_sharing_detector below). The families live until the process
+// ends, reachable from here.
+apriltag_family_t* shared_family(const std::string& name, int max_hamming) {
+  static std::mutex mutex;
+  static auto* families = new std::map<std::pair<std::string, int>, apriltag_detector_t*>();
+  const std::lock_guard<std::mutex> lock(mutex);
+  apriltag_detector_t*& owner = (*families)[{name, max_hamming}];
+  if (owner == nullptr) {
+    FamilyOps ops{};
+    family_ops(name, ops);
+    apriltag_family_t* family = ops.create();
+    apriltag_detector_t* holder = apriltag_detector_create();
+    if (family == nullptr || holder == nullptr) {
+      if (holder != nullptr) apriltag_detector_destroy(holder);
+      if (family != nullptr) ops.destroy(family);
+      families->erase({name, max_hamming});
+      throw std::runtime_error("TagDetector: AprilTag could not create the family " + name);
+    }
+    apriltag_detector_add_family_bits(holder, family, max_hamming);  // builds the table
+    owner = holder;
+  }
+  apriltag_family_t* family = nullptr;
+  zarray_get(owner->tag_families, 0, &family);
+  return family;
+}
+
+// Destroys a detector that uses a shared family, leaving the family and its table alone.
+void destroy_sharing_detector(apriltag_detector_t* detector) {
+  zarray_clear(detector->tag_families);
+  apriltag_detector_destroy(detector);
 }
 
 // Destroys a zarray of detections and the detections in it.
@@ -94,9 +136,7 @@ double distance_from_tag_size(const CameraModel& camera, const std::array<Eigen:
 }
 
 struct TagDetector::Impl {
-  FamilyOps ops{};
-  apriltag_family_t* family = nullptr;
-  apriltag_detector_t* detector = nullptr;
+  apriltag_detector_t* detector = nullptr;  // with the process's shared family (shared_family)
 
   // Tracking state: the previous frame's reported tags and how many window searches followed
   // the last full-frame search.
@@ -115,20 +155,16 @@ struct TagDetector::Impl {
   }
 
   ~Impl() {
-    if (detector != nullptr) apriltag_detector_destroy(detector);
-    if (family != nullptr) ops.destroy(family);
+    if (detector != nullptr) destroy_sharing_detector(detector);
   }
 };
 
 TagDetector::TagDetector(TagDetectorParams params) : params_(std::move(params)), impl_(std::make_unique<Impl>()) {
   params_.validate();
-  family_ops(params_.family, impl_->ops);
-  impl_->family = impl_->ops.create();
+  apriltag_family_t* family = shared_family(params_.family, params_.max_hamming);
   impl_->detector = apriltag_detector_create();
-  if (impl_->family == nullptr || impl_->detector == nullptr) {
-    throw std::runtime_error("TagDetector: AprilTag could not create the detector or family");
-  }
-  apriltag_detector_add_family_bits(impl_->detector, impl_->family, params_.max_hamming);
+  if (impl_->detector == nullptr) throw std::runtime_error("TagDetector: AprilTag could not create the detector");
+  apriltag_detector_add_family_bits(impl_->detector, family, params_.max_hamming);  // the table exists: only added
   impl_->detector->quad_decimate = static_cast<float>(params_.decimate);
   impl_->detector->quad_sigma = static_cast<float>(params_.quad_sigma);
   impl_->detector->nthreads = params_.threads;

@@ -1,6 +1,7 @@
 #include "orcamesh/vision/tag_detector.hpp"
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -78,6 +79,41 @@ TEST(TagDetector, GivenARenderedTagAtKnownPixelsWhenDetectedThenIdCornersAndCent
   const Eigen::Vector2d t = m.inverse() * (c - a);
   EXPECT_LT((d.centre_px - (a + t.x() * (b - a))).norm(), 0.5);
   EXPECT_GT(d.decision_margin, 20.0);
+}
+
+// Detectors share their family's decode table (one per family and error budget, see
+// tag_detector.cpp): one going away leaves the others' table intact, and detectors with
+// different budgets each decode with their own.
+TEST(TagDetector, GivenDetectorsSharingTheDecodeTableWhenOneIsDestroyedThenTheOthersStillDecodeWithTheirOwnBudget) {
+  const std::array<Eigen::Vector2d, 4> corners{Eigen::Vector2d(100.0, 100.0), Eigen::Vector2d(180.0, 100.0),
+                                               Eigen::Vector2d(180.0, 180.0), Eigen::Vector2d(100.0, 180.0)};
+  cv::Mat clean = grey_background(ardrone_camera());
+  render_tag(clean, "tag36h11", 5, corners);
+  // The same tag with its first data cell (10 x 10 px, inside the one-cell black border) inverted.
+  cv::Mat one_bit_off = clean.clone();
+  cv::Mat cell = one_bit_off(cv::Rect(110, 110, 10, 10));
+  cell = cv::Scalar(255) - cell;
+
+  TagDetectorParams exact = default_params();
+  exact.max_hamming = 0;
+  TagDetectorParams tolerant = default_params();
+  tolerant.max_hamming = 2;
+  auto first = std::make_unique<TagDetector>(tolerant);
+  TagDetector second(tolerant);
+  TagDetector strict(exact);
+  ASSERT_EQ(first->detect(one_bit_off, 0.0).detections.size(), 1u);
+  first.reset();
+
+  const DetectionFrame corrected = second.detect(one_bit_off, 1.0);
+  ASSERT_EQ(corrected.detections.size(), 1u);
+  EXPECT_EQ(corrected.detections[0].tag_id, 5);
+  EXPECT_EQ(corrected.detections[0].hamming, 1);
+  EXPECT_TRUE(strict.detect(one_bit_off, 2.0).detections.empty()) << "a 0-bit budget decoded a flipped bit";
+  const DetectionFrame exact_frame = strict.detect(clean, 3.0);
+  ASSERT_EQ(exact_frame.detections.size(), 1u);
+  EXPECT_EQ(exact_frame.detections[0].hamming, 0);
+  TagDetector later(tolerant);  // after a detector went away, a new one still finds the table
+  EXPECT_EQ(later.detect(one_bit_off, 4.0).detections.size(), 1u);
 }
 
 class TagAtDistance : public ::testing::TestWithParam<double> {};

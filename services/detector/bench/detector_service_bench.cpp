@@ -22,6 +22,7 @@
 #include <apriltag/tag36h11.h>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/vision/frame_memory.hpp"
 
 namespace mesh = orcamesh::mesh;
 
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   mesh::MeshOptions mesh_options;
   mesh_options.add_to(app);
   CLI11_PARSE(app, argc, argv);
+  orcamesh::vision::keep_frame_memory();  // frame loops reuse their buffers (frame_memory.hpp)
   const mesh::MeshConfig cfg = mesh_options.resolve();
   mesh::Participant participant(cfg, "detector_service_bench");
 
