@@ -38,7 +38,7 @@ bool family_ops(const std::string& name, FamilyOps& ops) {
 // A family with its decode table, built once per process for each family and error budget.
 //
 // AprilTag keeps the table in the family (apriltag_family_t::impl): 36.5 MB for tag36h11 with 2
-// bits corrected, and about 40 ms to fill. Building it for every detector made it the largest
+// bits corrected, and about 90 ms to build on this 2-core VM. Building it for every detector made it the largest
 // single cost of an in-process trial, where every camera of every drone gets a detector (24 in
 // an eight-drone swap with three cameras). apriltag_detector_add_family_bits leaves a family
 // whose table exists as it is, and decoding only reads the table, so detectors on any thread

@@ -2,14 +2,14 @@
 // Keeps the memory of a frame loop in the process between frames.
 //
 // AprilTag allocates and frees its working images (decimated copy, threshold, union-find, the
-// clusters) on every detection, a detector's quick-decode table is 19 MB (tag36h11, 2 bits
-// corrected), and a rendered 640x360 frame is 230 KB. glibc serves blocks above its mmap
+// clusters) on every detection, and a rendered 640x360 frame, or its copy on the way to the
+// detector, is 230 KB. glibc serves blocks above its mmap
 // threshold (128 KB at start) with a fresh mapping and returns them to the kernel when freed,
 // and trims a heap whose free top passes 128 KB: every frame then page-faults its buffers
 // back in, zero-filled by the kernel. keep_frame_memory() raises both limits, so freed frame
 // buffers are reused. Measured on 4 in-process trials of crossing_90 with three cameras and
 // the gaze, one thread (results identical): 16.3 -> 8.1 CPU-s, minor page faults 1.04 M ->
-// 0.22 M. The cost is that memory a loop once used stays in the process (no trim below
+// 0.22 M (with the detectors' shared decode table too, tag_detector.cpp: 5.9 CPU-s). The cost is that memory a loop once used stays in the process (no trim below
 // kTrimThresholdBytes of free heap top), which a service's steady frame loop uses again anyway.
 #include <cstddef>
 
