@@ -7,6 +7,16 @@ function(orcamesh_warnings target)
                                            -Wconversion -Wno-sign-conversion)
 endfunction()
 
+# orcamesh_offline_tool(<target> ...): command-line tools that no test of the sanitized build
+# runs (batch runners, diagnostics, converters). With ORCAMESH_SANITIZE they stay out of the
+# default target, so deploy/run-tests.sh's sanitizer stages compile only what they test (a
+# sanitized tree's test that needs one fails on the missing file, it is not skipped).
+function(orcamesh_offline_tool)
+  if(ORCAMESH_SANITIZE)
+    set_target_properties(${ARGN} PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
+endfunction()
+
 # orcamesh_library(<name> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # Creates orcamesh_<name> (alias orcamesh::<name>) with include/ as its public include dir.
 function(orcamesh_library name)

@@ -8,6 +8,7 @@ foreach(tool orca_conformance orca_sphere)
   target_link_libraries(${tool} PRIVATE orcamesh::orca CLI11::CLI11)
   orcamesh_warnings(${tool})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  orcamesh_offline_tool(${tool})
 endforeach()
 
 orcamesh_test(orca_test

@@ -25,6 +25,7 @@ orcamesh_benchmark(world_bench SOURCES bench/world_bench.cpp DEPS orcamesh::worl
 add_executable(world_snapshot tools/world_snapshot.cpp)
 target_link_libraries(world_snapshot PRIVATE orcamesh::world CLI11::CLI11 opencv_imgcodecs)
 orcamesh_warnings(world_snapshot)
+orcamesh_offline_tool(world_snapshot)
 
 # The gamepad pilot: the only SDL2 user, kept out of the world core.
 if(TARGET SDL2::SDL2)

@@ -28,6 +28,7 @@ install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
 add_executable(orcamesh_bag_to_log tools/orcamesh_bag_to_log.cpp)
 target_link_libraries(orcamesh_bag_to_log PRIVATE orcamesh::logger_recording CLI11::CLI11)
 orcamesh_warnings(orcamesh_bag_to_log)
+orcamesh_offline_tool(orcamesh_bag_to_log)
 install(TARGETS orcamesh_bag_to_log RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)
