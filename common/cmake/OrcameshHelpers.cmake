@@ -43,6 +43,12 @@ function(orcamesh_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   orcamesh_warnings(${name})
+  if(ORCAMESH_SANITIZE)
+    # The test code itself at -O0 (after the build type's -O1, so it wins): a quarter less
+    # compile time (common/world/test/world_test.cpp: 7.7 -> 5.7 s); what it tests, the
+    # libraries, stays at -O1.
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   set(props LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
   if(ARG_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
