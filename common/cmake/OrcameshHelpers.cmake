@@ -29,21 +29,23 @@ function(orcamesh_library name)
 endfunction()
 
 # orcamesh_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [ENVIRONMENT VAR=VALUE ...]
-#               [FIXTURES_REQUIRED fixture ...] [TIMEOUT s] [SERIAL])
-# A GoogleTest executable registered with CTest, one CTest entry per test case.
+#               [FIXTURES_REQUIRED fixture ...] [TIMEOUT s] [SERIAL] [OPTIMIZED])
+# A GoogleTest executable registered with CTest, one CTest entry per test case. OPTIMIZED: the
+# test code does heavy work itself (reference solvers, brute force), so the sanitized build
+# keeps it at the build type's -O1 instead of -O0.
 # Label `core` marks DDS-free tests that the sanitizer run repeats.
 function(orcamesh_test name)
   if(NOT ORCAMESH_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS;ENVIRONMENT;FIXTURES_REQUIRED" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;OPTIMIZED" "TIMEOUT" "SOURCES;DEPS;LABELS;ENVIRONMENT;FIXTURES_REQUIRED" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   orcamesh_warnings(${name})
-  if(ORCAMESH_SANITIZE)
+  if(ORCAMESH_SANITIZE AND NOT ARG_OPTIMIZED)
     # The test code itself at -O0 (after the build type's -O1, so it wins): a quarter less
     # compile time (common/world/test/world_test.cpp: 7.7 -> 5.7 s); what it tests, the
     # libraries, stays at -O1.

@@ -13,7 +13,8 @@ endforeach()
 
 orcamesh_test(orca_test
   SOURCES test/orca_test.cpp test/neighbors_test.cpp test/conformance_test.cpp test/lp_optimality_test.cpp
-  DEPS orcamesh::orca LABELS core)
+  DEPS orcamesh::orca LABELS core
+  OPTIMIZED)  # exact reference optima and brute-force neighbours: 2.7 s at -O1, 38 s at -O0 under ASan
 if(TARGET orca_test)
   target_compile_definitions(orca_test PRIVATE
     ORCA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
