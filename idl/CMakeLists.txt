@@ -45,29 +45,42 @@ foreach(idl IN LISTS orcamesh_idl_files)
   list(APPEND all_idl_abs ${CMAKE_CURRENT_SOURCE_DIR}/${idl})
 endforeach()
 
+# One fastddsgen run for every file: a run costs a JVM start and the template engine (about 8 s
+# a run on this 2-core VM, one per file made 28 runs and ~240 CPU-s a build tree; all of them
+# in one run take 11 s). fastddsgen writes every output flat into its -d folder (and regenerates
+# included IDL beside them), so it runs in a scratch folder and each file's four outputs are
+# copied to gen/<package>/msg/ (unchanged ones untouched); hence no two files may share a name.
+set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
 set(generated_sources "")
+set(all_outs "")
+set(copy_commands "")
+set(seen_types "")
 foreach(idl IN LISTS orcamesh_idl_files)
   get_filename_component(rel_dir ${idl} DIRECTORY)
   get_filename_component(type ${idl} NAME_WE)
+  if(type IN_LIST seen_types)
+    message(FATAL_ERROR "idl/CMakeLists.txt: two IDL files define ${type}; fastddsgen's flat output needs unique names")
+  endif()
+  list(APPEND seen_types ${type})
   set(out_dir ${gen_root}/${rel_dir})
-  # fastddsgen also regenerates every included IDL next to its output; it runs in a scratch
-  # folder and only this file's four outputs are copied into place (unchanged ones untouched).
-  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${rel_dir}/${type})
-  set(outs ${out_dir}/${type}.h ${out_dir}/${type}.cxx
-           ${out_dir}/${type}PubSubTypes.h ${out_dir}/${type}PubSubTypes.cxx)
-  add_custom_command(
-    OUTPUT ${outs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${out_dir}
-    COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR}
-            -d ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different
-            ${scratch}/${type}.h ${scratch}/${type}.cxx
-            ${scratch}/${type}PubSubTypes.h ${scratch}/${type}PubSubTypes.cxx ${out_dir}
-    DEPENDS ${all_idl_abs}
-    COMMENT "fastddsgen ${idl}"
-    VERBATIM)
+  list(APPEND all_outs ${out_dir}/${type}.h ${out_dir}/${type}.cxx
+                       ${out_dir}/${type}PubSubTypes.h ${out_dir}/${type}PubSubTypes.cxx)
+  list(APPEND copy_commands
+       COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+       COMMAND ${CMAKE_COMMAND} -E copy_if_different
+               ${scratch}/${type}.h ${scratch}/${type}.cxx
+               ${scratch}/${type}PubSubTypes.h ${scratch}/${type}PubSubTypes.cxx ${out_dir})
   list(APPEND generated_sources ${out_dir}/${type}.cxx ${out_dir}/${type}PubSubTypes.cxx)
 endforeach()
+list(LENGTH orcamesh_idl_files idl_count)
+add_custom_command(
+  OUTPUT ${all_outs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}
+  COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${scratch} ${all_idl_abs}
+  ${copy_commands}
+  DEPENDS ${all_idl_abs}
+  COMMENT "fastddsgen: the ${idl_count} IDL files of idl/"
+  VERBATIM)
 
 add_library(orcamesh_msgs ${generated_sources})
 add_library(orcamesh::msgs ALIAS orcamesh_msgs)
