@@ -64,6 +64,23 @@ else
   bad "Wilson upper bounds wrong"
 fi
 
+# Several result folders: of two batches of the same geometry x sensing x avoidance the table
+# keeps the one with more trials, whichever folder comes first.
+mkdir -p "$tmp/fewer"
+cp -r "$tmp/whole/ci_head_on_small/ci_head_on_small" "$tmp/fewer/"
+awk -F, 'NR == 1 || $1 == first { print } NR == 2 { first = $1 }' "$tmp/whole/ci_head_on_small/ci_head_on_small/outcomes.csv" \
+  >"$tmp/fewer/ci_head_on_small/outcomes.csv"
+for order in "$tmp/whole/ci_head_on_small $tmp/fewer" "$tmp/fewer $tmp/whole/ci_head_on_small"; do
+  # shellcheck disable=SC2086  # two folders, split on purpose
+  /usr/bin/python3 "$table" $order >"$tmp/table_two.md" || bad "suite_table.py failed on two folders"
+  if [ "$(grep -c '^| ci_head_on_small | paper | plain |' "$tmp/table_two.md")" = 1 ] &&
+     grep -q '^| ci_head_on_small | paper | plain | 4 | ' "$tmp/table_two.md"; then
+    ok "suite table over two folders: one row, the 4-trial batch's, not the 1-trial copy's"
+  else
+    bad "suite table over two folders ($order) kept the wrong rows:"; cat "$tmp/table_two.md"
+  fi
+done
+
 # The suite's grid: --sensing and --passing-rule fly the same file with another sensing option
 # and passing rule, into their own folder, sharded and merged alike, labelled in the table.
 S=$src/deploy/scenarios/sensing

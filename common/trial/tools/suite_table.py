@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """The scenario suite's one table, from the batch results that orcamesh_experiments writes.
 
-    suite_table.py OUT_DIR [--readme README.md]
+    suite_table.py OUT_DIR [OUT_DIR ...] [--readme README.md]
 
-For every experiment folder under OUT_DIR (one with outcomes.csv; shard folders are skipped) one
-row, geometry x sensing x avoidance, read from the folder's experiment.csv (what the batch flew:
+For every experiment folder directly under an OUT_DIR (one with outcomes.csv; shard folders are
+skipped) one row, geometry x sensing x avoidance, read from the folder's experiment.csv (what the batch flew:
 the experiment's `geometry:`, its sensing option or rig and active yaw, its passing rule). A
 folder written before experiment.csv existed is labelled from its name: a "_keep_right" suffix is
 the keep-right twin, "_active_yaw" and "_rig" the active-yaw and front_sides twins (the geometry
-is the name without them); otherwise the paper's sensing and plain ORCA. Columns:
+is the name without them); otherwise the paper's sensing and plain ORCA. When several folders
+give the same geometry x sensing x avoidance, the row of the most trials is kept (of equal
+counts, the one from the later OUT_DIR), so a larger batch replaces a smaller one. Columns:
   trials          trials scored (failed ones are counted apart)
   collisions      trials with contact of the true ellipsoids (any pair)
   95 % upper      Wilson score upper bound (z = 1.96) on the per-trial collision rate; for 0 of n
@@ -18,7 +20,7 @@ is the name without them); otherwise the paper's sensing and plain ORCA. Columns
   smallest n      smallest normalised ellipsoid distance over all pairs (1 = contact)
   detour, time lost  the pilot's cost (pilot_cost.csv): median and largest over every deciding
                   drone of every trial
-Writes OUT_DIR/suite_table.md; with --readme, also the README's block between
+Writes suite_table.md in the last OUT_DIR; with --readme, also the README's block between
 <!-- suite-table:begin ... --> and <!-- suite-table:end -->.
 """
 import argparse
@@ -123,18 +125,23 @@ def update_readme(readme, block):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("out_dir")
+    ap.add_argument("out_dir", nargs="+")
     ap.add_argument("--readme")
     a = ap.parse_args()
-    rows = []
-    for name in sorted(os.listdir(a.out_dir)):
-        folder = os.path.join(a.out_dir, name)
-        if os.path.isdir(folder) and not name.endswith(".shards") and os.path.exists(os.path.join(folder, "outcomes.csv")):
-            rows.append(row_of(folder, name))
+    kept = {}
+    for out_dir in a.out_dir:
+        for name in sorted(os.listdir(out_dir)):
+            folder = os.path.join(out_dir, name)
+            if os.path.isdir(folder) and not name.endswith(".shards") and os.path.exists(os.path.join(folder, "outcomes.csv")):
+                r = row_of(folder, name)
+                key = (r["geometry"], r["sensing"], r["avoidance"])
+                if key not in kept or r["trials"] >= kept[key]["trials"]:
+                    kept[key] = r
+    rows = list(kept.values())
     if not rows:
-        sys.exit(f"suite_table.py: no experiment folder with outcomes.csv in {a.out_dir}")
+        sys.exit(f"suite_table.py: no experiment folder with outcomes.csv in {' '.join(a.out_dir)}")
     block = table(rows)
-    with open(os.path.join(a.out_dir, "suite_table.md"), "w") as f:
+    with open(os.path.join(a.out_dir[-1], "suite_table.md"), "w") as f:
         f.write(block)
     if a.readme:
         update_readme(a.readme, block)
