@@ -40,11 +40,14 @@ for exe in detector/orcamesh_detector estimator/orcamesh_estimator avoidance/orc
 done
 MH_BOUND_S=90
 if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
-  # Open problem (issue 14): with DDS Security, in five namespaces on this machine, the world
-  # host's own participants (sim, pilots, logger, monitor) never get each other's key material
-  # (Fast DDS: "No key material yet" on every secured sample, over SHM and UDP alike), so the
-  # pilots never see motion capture. Two-drone flights run secured; these run insecure, and
-  # say so, until that is solved.
+  # Open problem (issue 14): with DDS Security, in five namespaces on this machine, some world
+  # participants do not get each other's key material. Until stop 26 the pilots never saw
+  # motion capture. On 1abb950 (2026-12-24, the machine otherwise idle) the secured flights fly:
+  # every control-path, restart, collision and logger check passes, and crossing_4_frames
+  # passed 2 of 2, but crossing_4 passed 1 of 4: in each failure the monitor's readers of 2-3
+  # pilots' preferred_velocity (created when it discovers the topic, on the pilots' own host)
+  # never matched the pilot's writer (no sample, no writer alive), so its rate check fails.
+  # Two-drone flights run secured; these run insecure, and say so, until that is solved.
   mh_log "four drones: without DDS Security (ORCAMESH_INSECURE=1), see the comment in flight_test.sh"
   export ORCAMESH_INSECURE=1
 fi
