@@ -75,6 +75,7 @@ endforeach()
 list(LENGTH orcamesh_idl_files idl_count)
 add_custom_command(
   OUTPUT ${all_outs}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}  # nothing stale from an earlier run is copied
   COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}
   COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${scratch} ${all_idl_abs}
   ${copy_commands}

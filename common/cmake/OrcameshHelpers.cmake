@@ -32,7 +32,8 @@ endfunction()
 #               [FIXTURES_REQUIRED fixture ...] [TIMEOUT s] [SERIAL] [OPTIMIZED])
 # A GoogleTest executable registered with CTest, one CTest entry per test case. OPTIMIZED: the
 # test code does heavy work itself (reference solvers, brute force), so the sanitized build
-# keeps it at the build type's -O1 instead of -O0.
+# keeps it at the build type's -O1 instead of -O0 (under idl/, services/ and common/mesh every
+# target is at -O0 in that build anyway, CMakeLists.txt).
 # Label `core` marks DDS-free tests that the sanitizer run repeats.
 function(orcamesh_test name)
   if(NOT ORCAMESH_BUILD_TESTS)

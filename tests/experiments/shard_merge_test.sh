@@ -68,8 +68,11 @@ fi
 # keeps the one with more trials, whichever folder comes first.
 mkdir -p "$tmp/fewer"
 cp -r "$tmp/whole/ci_head_on_small/ci_head_on_small" "$tmp/fewer/"
-awk -F, 'NR == 1 || $1 == first { print } NR == 2 { first = $1 }' "$tmp/whole/ci_head_on_small/ci_head_on_small/outcomes.csv" \
+awk -F, 'NR == 2 { first = $1 } NR == 1 || $1 == first { print }' "$tmp/whole/ci_head_on_small/ci_head_on_small/outcomes.csv" \
   >"$tmp/fewer/ci_head_on_small/outcomes.csv"
+/usr/bin/python3 "$table" "$tmp/fewer" >"$tmp/table_fewer.md" || bad "suite_table.py failed on the 1-trial copy"
+grep -q '^| ci_head_on_small | paper | plain | 1 | ' "$tmp/table_fewer.md" ||
+  { bad "the 1-trial copy is not a 1-trial batch:"; cat "$tmp/table_fewer.md"; }
 for order in "$tmp/whole/ci_head_on_small $tmp/fewer" "$tmp/fewer $tmp/whole/ci_head_on_small"; do
   # shellcheck disable=SC2086  # two folders, split on purpose
   /usr/bin/python3 "$table" $order >"$tmp/table_two.md" || bad "suite_table.py failed on two folders"

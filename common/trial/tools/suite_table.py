@@ -10,7 +10,8 @@ folder written before experiment.csv existed is labelled from its name: a "_keep
 the keep-right twin, "_active_yaw" and "_rig" the active-yaw and front_sides twins (the geometry
 is the name without them); otherwise the paper's sensing and plain ORCA. When several folders
 give the same geometry x sensing x avoidance, the row of the most trials is kept (of equal
-counts, the one from the later OUT_DIR), so a larger batch replaces a smaller one. Columns:
+counts, the later one: the later OUT_DIR, or within one the later name), so a larger batch
+replaces a smaller one; each folder left out is named on stderr. Columns:
   trials          trials scored (failed ones are counted apart)
   collisions      trials with contact of the true ellipsoids (any pair)
   95 % upper      Wilson score upper bound (z = 1.96) on the per-trial collision rate; for 0 of n
@@ -136,7 +137,14 @@ def main():
                 r = row_of(folder, name)
                 key = (r["geometry"], r["sensing"], r["avoidance"])
                 if key not in kept or r["trials"] >= kept[key]["trials"]:
+                    if key in kept:
+                        print(f"suite_table.py: {kept[key]['folder']} ({kept[key]['trials']} trials) replaced by "
+                              f"{folder} ({r['trials']})", file=sys.stderr)
+                    r["folder"] = folder
                     kept[key] = r
+                else:
+                    print(f"suite_table.py: {folder} ({r['trials']} trials) left out for {kept[key]['folder']} "
+                          f"({kept[key]['trials']})", file=sys.stderr)
     rows = list(kept.values())
     if not rows:
         sys.exit(f"suite_table.py: no experiment folder with outcomes.csv in {' '.join(a.out_dir)}")

@@ -46,26 +46,25 @@ bool family_ops(const std::string& name, FamilyOps& ops) {
 // which would free the table (destroy_sharing_detector below). The families live until the process
 // ends, reachable from here.
 apriltag_family_t* shared_family(const std::string& name, int max_hamming) {
-  static std::mutex mutex;
+  static auto* mutex = new std::mutex();  // like the map, never destroyed: detectors may outlive statics
   static auto* families = new std::map<std::pair<std::string, int>, apriltag_detector_t*>();
-  const std::lock_guard<std::mutex> lock(mutex);
-  apriltag_detector_t*& owner = (*families)[{name, max_hamming}];
-  if (owner == nullptr) {
+  const std::lock_guard<std::mutex> lock(*mutex);
+  auto it = families->find({name, max_hamming});
+  if (it == families->end()) {
     FamilyOps ops{};
-    family_ops(name, ops);
+    if (!family_ops(name, ops)) throw std::invalid_argument("TagDetector: unknown family " + name);  // validate() refuses it first
     apriltag_family_t* family = ops.create();
     apriltag_detector_t* holder = apriltag_detector_create();
     if (family == nullptr || holder == nullptr) {
       if (holder != nullptr) apriltag_detector_destroy(holder);
       if (family != nullptr) ops.destroy(family);
-      families->erase({name, max_hamming});
       throw std::runtime_error("TagDetector: AprilTag could not create the family " + name);
     }
     apriltag_detector_add_family_bits(holder, family, max_hamming);  // builds the table
-    owner = holder;
+    it = families->emplace(std::make_pair(name, max_hamming), holder).first;
   }
   apriltag_family_t* family = nullptr;
-  zarray_get(owner->tag_families, 0, &family);
+  zarray_get(it->second->tag_families, 0, &family);
   return family;
 }
 

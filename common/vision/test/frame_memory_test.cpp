@@ -15,13 +15,16 @@ namespace {
 void* volatile escaped = nullptr;  // keeps the compiler from eliding the allocation
 
 TEST(FrameMemory, AFrameSizedBlockComesFromTheHeapNotFromAMappingOfItsOwn) {
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GLIBC__) && !defined(ORCAMESH_ASAN)
   ASSERT_TRUE(keep_frame_memory());
   const std::size_t mapped_before = mallinfo2().hblkhd;
-  const std::size_t frame_bytes = 640 * 360 * 4;  // 922 KB, far above glibc's initial 128 KB threshold
+  // 24 MiB: above any threshold glibc's own adjustment can have reached from blocks other tests
+  // of this process freed (it follows freed mappings up to 32 MiB, and the decode table, 36.5 MB,
+  // is larger), so only keep_frame_memory's limit puts it in the heap.
+  const std::size_t frame_bytes = std::size_t{24} << 20;
   void* frame = std::malloc(frame_bytes);
   ASSERT_NE(frame, nullptr);
-  std::memset(frame, 0x5a, frame_bytes);
+  std::memset(frame, 0x5a, 4096);
   escaped = frame;
   EXPECT_EQ(mallinfo2().hblkhd, mapped_before) << "the frame got a mapping of its own";
   std::free(escaped);

@@ -15,14 +15,30 @@
 
 namespace orcamesh::vision {
 
-/// Blocks up to this size come from the heap, not from their own mapping (glibc's maximum).
+/// Blocks up to this size come from the heap, not from their own mapping (glibc's maximum on
+/// 64-bit systems).
 inline constexpr std::size_t kMmapThresholdBytes = std::size_t{32} << 20;
 /// The heap is given back to the kernel only once this much is free at its top.
 inline constexpr std::size_t kTrimThresholdBytes = std::size_t{256} << 20;
 
+}  // namespace orcamesh::vision
+
+// AddressSanitizer in this translation unit: GCC says so with __SANITIZE_ADDRESS__, clang with
+// __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define ORCAMESH_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ORCAMESH_ASAN 1
+#endif
+#endif
+
+namespace orcamesh::vision {
+
 /// Sets the process's allocator limits (mallopt) for frame loops. Call once at start-up, before
-/// threads start. Returns false where the allocator does not take them (a sanitizer's, another
-/// libc's): nothing changes then, which costs only speed.
+/// threads start. Returns whether both were taken; false where the allocator does not take them
+/// (AddressSanitizer's, another libc's, a 32-bit glibc's lower mmap maximum), which costs only
+/// speed.
 bool keep_frame_memory();
 
 }  // namespace orcamesh::vision

@@ -2,9 +2,11 @@
 // AprilTag detector core: grey image in, per-frame detections out (also when none are found).
 // No DDS; the detector service and the in-process trial runner both call this.
 //
-// Wraps the AprilTag 3.3 C library. Ownership: TagDetector owns one apriltag_detector_t and
-// one tag family (created in the constructor, destroyed in the destructor, never shared);
-// detect() borrows the caller's cv::Mat for the duration of the call without copying it.
+// Wraps the AprilTag 3.3 C library. Ownership: TagDetector owns one apriltag_detector_t
+// (created in the constructor, destroyed in the destructor); its tag family, with the family's
+// decode table, is the process's, shared by every detector of the same family and max_hamming
+// and kept until the process ends (tag_detector.cpp: shared_family). detect() borrows the
+// caller's cv::Mat for the duration of the call without copying it.
 //
 // Pixel convention of every output: OpenCV's (centre of pixel (0,0) at (0,0)). AprilTag puts
 // the centre of pixel (0,0) at (0.5, 0.5); the wrapper subtracts 0.5 from its coordinates.
