@@ -25,10 +25,10 @@ orcamesh_warnings(groundtruth_logger)
 install(TARGETS groundtruth_logger RUNTIME DESTINATION bin)
 
 # orcamesh_bag_to_log: the logger's database from its ROS 2 bag (then orcamesh_score_log).
+# Not an offline tool: every flight test, the sanitized one included, replays its bag with it.
 add_executable(orcamesh_bag_to_log tools/orcamesh_bag_to_log.cpp)
 target_link_libraries(orcamesh_bag_to_log PRIVATE orcamesh::logger_recording CLI11::CLI11)
 orcamesh_warnings(orcamesh_bag_to_log)
-orcamesh_offline_tool(orcamesh_bag_to_log)
 install(TARGETS orcamesh_bag_to_log RUNTIME DESTINATION bin)
 
 if(ORCAMESH_BUILD_TESTS AND TARGET orcamesh_sim AND TARGET orcamesh_pilot)

@@ -40,7 +40,9 @@ grep "^bag .*message definitions" "$run/bag_format.out"
 tail -1 "$run/bag_format.out" | sed 's/^/bag format: /'
 
 replayed=$run/from_bag.db
-"$build/services/groundtruth_logger/orcamesh_bag_to_log" "$bag" --db "$replayed" >"$run/bag_to_log.out" 2>&1 ||
+bag_to_log=$build/services/groundtruth_logger/orcamesh_bag_to_log
+[ -x "$bag_to_log" ] || { echo "FAIL: $bag_to_log was not built (this build tree has no such program)"; exit 1; }
+"$bag_to_log" "$bag" --db "$replayed" >"$run/bag_to_log.out" 2>&1 ||
   fail "orcamesh_bag_to_log: $(tail -1 "$run/bag_to_log.out")"
 line=$(grep "^bag_to_log: .* messages=" "$run/bag_to_log.out")
 echo "$line"
@@ -52,6 +54,7 @@ for k in undecodable unknown_topic reencoded_differently refused; do
 done
 
 score=$build/common/scoring/orcamesh_score_log
+[ -x "$score" ] || { echo "FAIL: $score was not built (this build tree has no such program)"; exit 1; }
 # The scoring's report without its first line (the file's name) and the logger's drop table.
 scored() { "$score" "$1" | sed -n '2,/^| table | accepted/p' | grep -v '^| table | accepted'; }
 scored "$db" >"$run/score_db.out" 2>&1 || fail "orcamesh_score_log $db"
