@@ -21,7 +21,15 @@ using namespace orcamesh::bag;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path base = fs::temp_directory_path() / ("orcamesh_bag_test_" + std::to_string(::getpid()));
+  // The process's folder, removed when the test process ends.
+  static const struct Folder {
+    fs::path path;
+    ~Folder() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } folder{fs::temp_directory_path() / ("orcamesh_bag_test_" + std::to_string(::getpid()))};
+  const fs::path& base = folder.path;
   fs::create_directories(base);
   const fs::path d = base / name;
   fs::remove_all(d);

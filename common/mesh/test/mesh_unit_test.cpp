@@ -29,7 +29,15 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
-  auto dir = std::filesystem::temp_directory_path() / ("orcamesh_mesh_unit_" + std::to_string(::getpid()));
+  // The process's folder, removed when the test process ends.
+  static const struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  } folder{std::filesystem::temp_directory_path() / ("orcamesh_mesh_unit_" + std::to_string(::getpid()))};
+  const std::filesystem::path& dir = folder.path;
   std::filesystem::create_directories(dir);
   auto p = dir / name;
   std::ofstream(p) << text;

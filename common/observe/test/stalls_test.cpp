@@ -8,12 +8,21 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace orcamesh::observe {
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
+  // Each file written is removed when the test process ends.
+  static struct Written {
+    std::vector<std::string> paths;
+    ~Written() {
+      for (const std::string& p : paths) std::remove(p.c_str());
+    }
+  } written;
   const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
+  written.paths.push_back(path);
   std::ofstream(path) << text;
   return path;
 }

@@ -29,7 +29,15 @@ namespace logdb = scoring::logdb;
 namespace topics = mesh::topics;
 
 fs::path scratch() {
-  const fs::path d = fs::temp_directory_path() / ("orcamesh_bag_replay_test_" + std::to_string(::getpid()));
+  // Removed when the test process ends (one folder per process, emptied by each test).
+  static const struct Folder {
+    fs::path path;
+    ~Folder() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } folder{fs::temp_directory_path() / ("orcamesh_bag_replay_test_" + std::to_string(::getpid()))};
+  const fs::path& d = folder.path;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -81,7 +81,9 @@ class LoggerOverDds : public ::testing::Test {
   void TearDown() override {
     world_.reset();
     bed_.reset();
-    std::filesystem::remove(db_);
+    // The database with SQLite's side files and the logger's bag beside it.
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(db_ + suffix);
+    std::filesystem::remove_all(db_.substr(0, db_.size() - 3) + "_bag");
   }
 
   /// On the peer's thread, before its next genuine samples: a NaN command, commands with a NaN

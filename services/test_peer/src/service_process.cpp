@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -19,7 +20,9 @@ namespace orcamesh::test_peer {
 ServiceProcess::ServiceProcess(std::vector<std::string> argv) {
   if (argv.empty()) throw std::runtime_error("ServiceProcess: no program");
   static std::atomic<int> counter{0};
-  stdout_path_ = "/tmp/orcamesh_service_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".out";
+  stdout_path_ = (std::filesystem::temp_directory_path() / ("orcamesh_service_test_" + std::to_string(::getpid()) + "_" +
+                                                             std::to_string(counter++) + ".out"))
+                     .string();
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
