@@ -108,7 +108,7 @@ expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry
         --expect preferred_velocity=20)
 monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
 rates_checked && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
-mh_stall_probe $((4 + 10 + 5))  # the monitor's warm-up + window, and its start-up
+mh_stall_probe $((4 + 10 + 10 + 5))  # the monitor's warm-up, its wait for every reader to match (10 s at most), window, start-up
 mh_monitor 1 "${monitor_args[@]}" >"$MH_RUN/monitor.txt" 2>&1
 rc=$?
 grep -v "^      " "$MH_RUN/monitor.txt"

@@ -46,6 +46,8 @@ json topic_entry(const TopicLinks& l, const ReportInputs& in,
     t["writers_alive"] = st->second.writers_alive;
     t["writers_lost"] = st->second.writers_lost;
     if (!st->second.subscribe_error.empty()) t["not_measured"] = st->second.subscribe_error;
+    if (st->second.matched) t["reader_matched"] = *st->second.matched;
+    if (st->second.resubscribed > 0) t["resubscribed"] = st->second.resubscribed;
   }
   if (const auto h = in.health.find(l.topic); h != in.health.end()) {
     t["reader_deadline_misses"] = h->second.reader_deadline_misses;
@@ -193,6 +195,13 @@ void print_report(const json& j, std::ostream& os) {
       links += r.get<std::string>();
     }
     os << links << "\n";
+  }
+  for (const auto& t : j["topics"]) {
+    const bool unmatched = t.contains("reader_matched") && t["reader_matched"].get<int>() == 0 && !t["writers"].empty();
+    if (!unmatched && !t.contains("resubscribed")) continue;
+    os << "  reader of " << t["topic"].get<std::string>() << ":";
+    if (t.contains("resubscribed")) os << " subscribed again " << t["resubscribed"].get<std::uint64_t>() << "x (none matched);";
+    os << (unmatched ? " matches none of its writers" : " matched") << "\n";
   }
   os << "(rate: mean Hz since start; win: last 2 s; sent: Hz the writers' own counters wrote; lat: reception - source stamp, ms; age: reception - header"
         " stamp, ms; gap: longest interval, ms; dlmiss: readers' deadline misses; live: writers alive[!lost])\n";

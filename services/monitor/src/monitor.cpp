@@ -1,11 +1,14 @@
 #include "orcamesh/monitor/monitor.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
+
+#include <spdlog/spdlog.h>
 
 #include "orcamesh/observe/writer_liveness.hpp"
 
@@ -59,6 +62,13 @@ void write_json(const std::string& path, const json& j) {
   if (!path.empty()) std::ofstream(path) << j.dump(2) << "\n";
 }
 
+/// A reader that has matched none of its topic's discovered writers this long is made again
+/// (Monitor::update() says why), then after twice as long each time, up to 48 s.
+constexpr double kResubscribeAfter_s = 3.0;
+constexpr std::uint64_t kResubscribeDoublings = 4;
+/// How much longer than --warmup a window waits for every reader to match its writers.
+constexpr double kSettleMax_s = 10.0;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -74,6 +84,10 @@ struct Monitor::TopicState {
   /// liveliness events); only for topics whose writers offer a lease (kLeasedTopics).
   std::optional<observe::WriterLiveness> liveness;
   std::shared_ptr<void> reader;  // the typed mesh::Reader, kept alive here
+  std::function<int()> matched;  // the reader's matched writers (while `reader` is set)
+  std::function<void()> subscribe;  // makes `reader` (again)
+  double subscribed_at_s = 0.0;     // on steady_epoch_'s clock
+  std::uint64_t resubscribed = 0;
   std::string subscribe_error;
 };
 
@@ -96,35 +110,69 @@ Monitor::~Monitor() {
 
 void Monitor::update() {
   const mesh::DiscoveryGraph g = participant_.discovery().snapshot();
+  const double now = seconds_since(steady_epoch_);
+  std::set<std::string> remotely_written;
   for (const mesh::DiscoveredEndpoint& e : g.endpoints) {
     if (!e.is_writer) continue;
     bool local = false;
     for (const auto& p : g.participants)
       if (p.guid_prefix == e.participant_guid_prefix) local = p.local;
     if (local) continue;
+    remotely_written.insert(e.topic);
     std::string ns, rest;
     if (!observe::split_topic(e.topic, ns, rest)) continue;
     std::lock_guard<std::mutex> lock(topics_mutex_);
     if (topics_.count(e.topic)) continue;
     auto state = std::make_unique<TopicState>(e.type);
+    TopicState* s = state.get();
     if (rest == mesh::topics::mesh_stats) {
-      subscribe_stats(*state, ns, rest);
+      s->subscribe = [this, s, ns, rest] { subscribe_stats(*s, ns, rest); };
     } else if (subscribe_) {
       const auto it = factories_.find(e.type);
       if (!image_payloads_ && e.type == sensor_msgs::msg::ImagePubSubType().getName()) {
-        state->subscribe_error = "image payloads not taken (--no-images): sent_hz and own_counters give its rates";
+        s->subscribe_error = "image payloads not taken (--no-images): sent_hz and own_counters give its rates";
       } else if (it != factories_.end()) {
-        try {
-          it->second(*state, ns, rest);
-        } catch (const std::exception& ex) {
-          state->subscribe_error = ex.what();
-        }
+        s->subscribe = [s, ns, rest, &factory = it->second] { factory(*s, ns, rest); };
       } else {
-        state->subscribe_error = "type not known to the monitor";
+        s->subscribe_error = "type not known to the monitor";
       }
     }
+    if (s->subscribe) {
+      try {
+        s->subscribe();
+      } catch (const std::exception& ex) {
+        s->subscribe_error = ex.what();
+      }
+    }
+    s->subscribed_at_s = now;
     topics_.emplace(e.topic, std::move(state));
   }
+  // A reader that matched none of the writers discovery shows on its topic, for
+  // kResubscribeAfter_s, is made again. With DDS Security, Fast DDS 2.9 can lose the key
+  // material of one reader-writer pair when a participant joins a busy secured mesh (the
+  // four-drone flights: the monitor's readers of some pilots' preferred_velocity never
+  // matched while the logger's did); a new reader is a new pair, its tokens sent again.
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  bool settled = true;
+  for (auto& [name, s] : topics_) {
+    if (!s->reader || !s->matched || !remotely_written.count(name) || s->matched() > 0) continue;
+    settled = false;
+    const double wait_s =
+        kResubscribeAfter_s * static_cast<double>(std::uint64_t{1} << std::min(s->resubscribed, kResubscribeDoublings));
+    if (now - s->subscribed_at_s < wait_s) continue;
+    ++s->resubscribed;
+    spdlog::warn("monitor: the reader of {} matched none of its writers in {:.0f} s; subscribing again ({} time{})", name,
+                 wait_s, s->resubscribed, s->resubscribed == 1 ? "" : "s");
+    s->reader.reset();  // no handler of it runs after this
+    s->matched = nullptr;
+    try {
+      s->subscribe();
+    } catch (const std::exception& ex) {
+      s->subscribe_error = ex.what();
+    }
+    s->subscribed_at_s = now;
+  }
+  settled_ = settled;
 }
 
 void Monitor::reset_meters() {
@@ -172,7 +220,8 @@ observe::ReportInputs Monitor::observed() {
     if (!is_stats_topic(name) && s->reader) in.snapshots.emplace_back(name, s->meter.snapshot(now));
     const double steady_now_s = seconds_since(steady_epoch_);
     const observe::WriterLiveness::Counts live = s->liveness ? s->liveness->counts(steady_now_s) : observe::WriterLiveness::Counts{};
-    in.readers[name] = {live.alive, live.lost, s->subscribe_error};
+    in.readers[name] = {live.alive, live.lost, s->subscribe_error, s->resubscribed,
+                        s->reader && s->matched ? std::optional<int>(s->matched()) : std::nullopt};
   }
   return in;
 }
@@ -198,8 +247,10 @@ void Monitor::register_type() {
       if (s->liveness) s->liveness->on_sample(meta.writer_guid, seconds_since(epoch));
     };
     h.skip_builtin_check = true;  // count everything on the wire, malformed samples too
-    state.reader = std::make_shared<mesh::Reader<PubSub>>(
+    auto reader = std::make_shared<mesh::Reader<PubSub>>(
         participant_.make_reader<PubSub>(rest, mesh::QosKind::sensor, std::move(h), options, ns));
+    state.matched = [r = reader.get()] { return r->stats().matched; };
+    state.reader = std::move(reader);
   };
 }
 
@@ -214,8 +265,10 @@ void Monitor::subscribe_stats(TopicState& state, const std::string& ns, const st
   };
   h.skip_builtin_check = true;
   try {
-    state.reader = std::make_shared<mesh::Reader<PubSub>>(
+    auto reader = std::make_shared<mesh::Reader<PubSub>>(
         participant_.make_reader<PubSub>(rest, mesh::QosKind::status, std::move(h), {}, ns));
+    state.matched = [r = reader.get()] { return r->stats().matched; };
+    state.reader = std::move(reader);
   } catch (const std::exception& ex) {
     state.subscribe_error = ex.what();
   }
@@ -235,14 +288,21 @@ int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe
   if (o.duration_s <= 0.0) o.duration_s = print_report ? 10.0 : 3.0;
   const auto t0 = std::chrono::steady_clock::now();
   bool warm = o.warmup_s <= 0.0;
+  double window_start_s = 0.0;
   for (;;) {
     m.update();
     const double t = seconds_since(t0);
-    if (!warm && t >= o.warmup_s) {
+    // After a warm-up the window waits (at most kSettleMax_s) until every reader has matched
+    // the writers on its topic: a rate over time the monitor was not yet subscribed is no rate.
+    if (!warm && t >= o.warmup_s && (m.settled() || t >= o.warmup_s + kSettleMax_s)) {
+      if (t > o.warmup_s + 0.2)
+        spdlog::info("monitor: the window starts {:.1f} s after the warm-up, once {}", t - o.warmup_s,
+                     m.settled() ? "every reader matched its writers" : "the readers had had 10 s more to match");
       m.reset_meters();
       warm = true;
+      window_start_s = t;
     }
-    if (t >= o.warmup_s + o.duration_s || stop.requested()) break;
+    if ((warm && t >= window_start_s + o.duration_s) || stop.requested()) break;
     stop.wait_for(std::chrono::milliseconds(100));
   }
   if (!o.stalls_path.empty()) checks.stalls = observe::read_stalls(o.stalls_path);

@@ -24,13 +24,15 @@ int main(int argc, char** argv) {
   std::string name = "peer";
   std::vector<std::string> writes, reads;
   std::string read_ns;
-  double rate_hz = 20.0, duration_s = 0.0;
+  double rate_hz = 20.0, duration_s = 0.0, writer_lease_s = 0.0;
   app.add_option("--name", name, "service name (participant <drone>/<name>)");
   app.add_option("--write", writes, "topic to write (own namespace)");
   app.add_option("--read", reads, "topic to read");
   app.add_option("--read-ns", read_ns, "namespace of the --read topics (default: own)");
   app.add_option("--rate", rate_hz, "write rate, Hz")->check(CLI::PositiveNumber);
   app.add_option("--duration", duration_s, "stop after this many seconds (0 = on signal)");
+  app.add_option("--writer-lease", writer_lease_s, "the writers' liveliness lease, s (default: the profile's)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     auto& stop = mesh::ShutdownSignal::install();
@@ -38,7 +40,10 @@ int main(int argc, char** argv) {
     mesh::Participant participant(cfg, name);
     std::vector<mesh::Writer<TwistPubSub>> writers;
     std::vector<mesh::Reader<TwistPubSub>> readers;
-    for (const auto& t : writes) writers.push_back(participant.make_writer<TwistPubSub>(t, mesh::QosKind::control));
+    mesh::EndpointOptions writer_options;
+    if (writer_lease_s > 0.0) writer_options.liveliness_lease_s = writer_lease_s;
+    for (const auto& t : writes)
+      writers.push_back(participant.make_writer<TwistPubSub>(t, mesh::QosKind::control, {}, writer_options));
     for (const auto& t : reads) {
       mesh::ReaderHandlers<Twist> h;
       h.on_sample = [](const Twist&, const mesh::SampleMeta&) {};

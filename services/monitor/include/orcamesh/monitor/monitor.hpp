@@ -13,6 +13,7 @@
 // monitor, time-shared below the control path, falls behind or leaves a topic's payloads out). From its own
 // readers: the number of live writers per topic and how often one was lost.
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -40,8 +41,14 @@ class Monitor {
   Monitor(const Monitor&) = delete;
   Monitor& operator=(const Monitor&) = delete;
 
-  /// Subscribes to topics that appeared since the last call.
+  /// Subscribes to topics that appeared since the last call, and again to a topic whose reader
+  /// has matched none of the writers discovery shows on it for 3 s, then 6, 12, 24 and every
+  /// 48 s (a new reader: with DDS Security a reader-writer pair whose key material was lost
+  /// never matches; a reader of incompatible QoS never will, and is tried again rarely).
   void update();
+  /// At the last update(): every reader has matched at least one writer of its topic (topics
+  /// without a remote writer aside).
+  bool settled() const { return settled_; }
   /// Starts every meter again (the end of a warm-up).
   void reset_meters();
   /// What was observed until now (observe::make_report's inputs).
@@ -58,6 +65,7 @@ class Monitor {
   bool subscribe_;
   bool image_payloads_;
   std::map<std::string, Factory> factories_;
+  std::atomic<bool> settled_{false};
   std::mutex topics_mutex_;
   std::map<std::string, std::unique_ptr<TopicState>> topics_;
   std::mutex stats_mutex_;
@@ -87,7 +95,8 @@ struct RunOptions {
 /// and the isolation check would have nothing to check). Throws what MeshOptions::resolve throws.
 mesh::MeshConfig observer_config(mesh::MeshOptions& options, bool drone_option_given);
 
-/// --once / --check-isolation: observes for warmup + duration, prints the report (when
+/// --once / --check-isolation: observes for warmup + duration (the window starting once every
+/// reader has matched its writers, at most 10 s after the warm-up), prints the report (when
 /// `print_report`), the isolation verdict and the rate checks on `os`. Returns the exit code:
 /// 0, 3 when `check_isolation` and isolation does not hold, 4 when a rate check failed.
 int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe::ReportChecks checks,
