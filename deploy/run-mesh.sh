@@ -64,7 +64,7 @@ world_pid=$!
 
 echo "run-mesh: $scenario with drones: $drones; logs in $run"
 echo "run-mesh: live view at http://$liveview/ (while the flight runs)"
-"$build/services/monitor/orcamesh_monitor" --discovery localhost --domain "${ORCAMESH_DOMAIN:-0}" --once --warmup 4 --duration 8 \
+"$build/services/monitor/orcamesh_monitor" --discovery localhost --domain "${ORCAMESH_DOMAIN:-0}" --once --warmup 4 --settle-max 3 --duration 8 \
   --check-isolation --json "$run/monitor.json" || true
 wait "$world_pid" || true
 stop

@@ -6,8 +6,8 @@
 //   live (default)    a table refreshed every --period s in the terminal (--plain: appended
 //                     text, for logs)
 //   --once            count for --duration s, print the report, write --json FILE, exit
-//                     (after --warmup S the window also waits, 10 s at most, until every
-//                     reader has matched its topic's writers)
+//                     (after --warmup S the window also waits, --settle-max s at most
+//                     (10), until every reader has matched its topic's writers)
 //   --check-isolation after --duration s (default 3), prove from discovery that no
 //                     control-path reader of a drone matches a writer of another drone;
 //                     exit 3 naming every offending pair
@@ -17,9 +17,9 @@
 //   --stalls FILE     with --expect: the machine's own stalls (machine_stall_probe --out, read
 //                     at the report): a topic passes when the range from its mean rate to its
 //                     rate outside them meets the tolerance band (observe::check_rates)
-// Readers: one per topic of a known type; one that matches none of the writers discovery shows
-// on its topic is made again after 3 s, then 6, 12, 24 and every 48 s (logged; the report's
-// resubscribed and reader_matched), since DDS Security can lose a reader-writer pair's keys.
+// Readers: one per topic of a known type; one that has matched fewer writers than discovery
+// shows on its topic is made again after 3 s, then 6, 12, 24 and every 48 s (logged; the
+// report's resubscribed and reader_matched), since DDS Security can lose a pair's keys.
 // Discovery: in server mode the monitor is always a discovery-server SUPER_CLIENT
 // (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // stdout: the report; stderr: spdlog. Exit codes: 0 ok, 1 bad arguments or DDS error,
@@ -60,7 +60,9 @@ int main(int argc, char** argv) {
   app.add_flag("--once", once, "count for --duration s, print one report, exit");
   app.add_option("--duration", ro.duration_s, "seconds to observe (--once: default 10; --check-isolation: default 3)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--warmup", ro.warmup_s, "discard the counts of the first S seconds (start-up); then wait (10 s at most) for every reader to match")->check(CLI::NonNegativeNumber);
+  app.add_option("--warmup", ro.warmup_s, "discard the counts of the first S seconds (start-up); then wait (--settle-max) for every reader to match")->check(CLI::NonNegativeNumber);
+  app.add_option("--settle-max", ro.settle_max_s, "after --warmup, wait at most S more seconds for every reader to match (default 10)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--period", ro.period_s, "live view refresh period, s")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--plain", ro.plain, "live view as appended plain text (no screen control), for logs");
   app.add_option("--json", ro.json_path, "write the report as JSON here (--once: at the end; live: every period)");

@@ -109,7 +109,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     # detections' rates come from the services' own counters (own_counters in its report).
     monitor_images=(--no-images)
     [ "${BENCH_MONITOR_IMAGES:-0}" = 1 ] && monitor_images=()
-    mh_monitor 1 --once --warmup "$warm" --duration 10 --check-isolation "${monitor_images[@]}" --json "$MH_RUN/report.json" >/dev/null 2>&1
+    mh_monitor 1 --once --warmup "$warm" --settle-max 5 --duration 10 --check-isolation "${monitor_images[@]}" --json "$MH_RUN/report.json" >/dev/null 2>&1
     wait "$latency_pid"
     wait "$cpu_pid"
     mh_stall_probe_wait >/dev/null

@@ -48,7 +48,7 @@ if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
   # pilots' preferred_velocity (created when it discovers the topic, on the pilots' own host)
   # never matched the pilot's writer (no sample, no writer alive), so its rate check fails.
   # Since b8e47a1 the monitor makes such a reader again (3 s, then 6, 12...) and its window
-  # waits for every reader to match: on 2b22cdb+ (idle machine) crossing_4 passed 3 of 4 and
+  # waits for every reader to match: on b8e47a1 (idle machine) crossing_4 passed 3 of 4 and
   # crossing_4_frames 2 of 2; of the monitor's ~45 readers 0-24 were remade per run and all
   # but the pilots' then matched. In the failure three pilots' readers stayed unmatched after
   # two remakes (the pair of participants, not the reader, is what fails); with UDP alone
@@ -112,9 +112,9 @@ fi
 rates_checked() { [ "$mode" = head_on ] || [ "$mode" = crossing_4 ] || [ "$mode" = crossing_4_frames ]; }
 expect=(--expect camera/image=30 --expect camera/camera_info=1 --expect odometry=60 --expect rt/world/mocap=100
         --expect preferred_velocity=20)
-monitor_args=(--once --warmup 4 --duration 10 --check-isolation --json "$MH_RUN/report.json")
+monitor_args=(--once --warmup 4 --settle-max 3 --duration 10 --check-isolation --json "$MH_RUN/report.json")
 rates_checked && monitor_args+=("${expect[@]}" --stalls "$MH_RUN/stalls.txt")
-mh_stall_probe $((4 + 10 + 10 + 5))  # the monitor's warm-up, its wait for every reader to match (10 s at most), window, start-up
+mh_stall_probe $((4 + 3 + 10 + 5))  # the monitor's warm-up, its wait for every reader to match (3 s at most), window, start-up
 mh_monitor 1 "${monitor_args[@]}" >"$MH_RUN/monitor.txt" 2>&1
 rc=$?
 grep -v "^      " "$MH_RUN/monitor.txt"

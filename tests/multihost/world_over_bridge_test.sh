@@ -26,7 +26,7 @@ mh_start_world -e ORCAMESH_SIM_START_GATE=none "${services[@]}"
 # Rates are judged outside the machine's own stalls: a VM whose host stops it for a second
 # stops the world's sensors with it (the sim slips), which says nothing of the mesh.
 mh_stall_probe $((4 + 8 + 5))  # the monitor's warm-up + window, and its start-up
-mh_monitor 2 --once --warmup 4 --duration 8 --json "$MH_RUN/report.json" --stalls "$MH_RUN/stalls.txt" \
+mh_monitor 2 --once --warmup 4 --settle-max 3 --duration 8 --json "$MH_RUN/report.json" --stalls "$MH_RUN/stalls.txt" \
   --expect camera/image=30 --expect odometry=60 --expect rt/world/mocap=100 --expect preferred_velocity=20 \
   >"$MH_RUN/monitor.txt" 2>&1
 rc=$?

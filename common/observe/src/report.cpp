@@ -196,12 +196,17 @@ void print_report(const json& j, std::ostream& os) {
     }
     os << links << "\n";
   }
+  // The monitor's readers it had to make again, or that are short of their topic's writers.
   for (const auto& t : j["topics"]) {
-    const bool unmatched = t.contains("reader_matched") && t["reader_matched"].get<int>() == 0 && !t["writers"].empty();
-    if (!unmatched && !t.contains("resubscribed")) continue;
+    const int writers = static_cast<int>(t["writers"].size());
+    const bool short_of_writers = t.contains("reader_matched") && t["reader_matched"].get<int>() < writers;
+    if (!short_of_writers && !t.contains("resubscribed")) continue;
     os << "  reader of " << t["topic"].get<std::string>() << ":";
-    if (t.contains("resubscribed")) os << " subscribed again " << t["resubscribed"].get<std::uint64_t>() << "x (none matched);";
-    os << (unmatched ? " matches none of its writers" : " matched") << "\n";
+    if (t.contains("resubscribed")) os << " made again " << t["resubscribed"].get<std::uint64_t>() << "x;";
+    if (short_of_writers)
+      os << " matches " << t["reader_matched"].get<int>() << " of its " << writers << " writer" << (writers == 1 ? "" : "s") << "\n";
+    else
+      os << " now matches every writer\n";
   }
   os << "(rate: mean Hz since start; win: last 2 s; sent: Hz the writers' own counters wrote; lat: reception - source stamp, ms; age: reception - header"
         " stamp, ms; gap: longest interval, ms; dlmiss: readers' deadline misses; live: writers alive[!lost])\n";

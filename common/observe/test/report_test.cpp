@@ -88,7 +88,7 @@ TEST(Report, GivenReadersMadeAgainOrUnmatchedThenTheReportNamesThem) {
   EXPECT_EQ(j["topics"][0]["reader_matched"], 0);
   std::ostringstream text;
   print_report(j, text);
-  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: subscribed again 2x (none matched); matches none of its writers"),
+  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: made again 2x; matches 0 of its 1 writer"),
             std::string::npos)
       << text.str();
 
@@ -96,7 +96,7 @@ TEST(Report, GivenReadersMadeAgainOrUnmatchedThenTheReportNamesThem) {
   j = make_report(in, {});
   text.str("");
   print_report(j, text);
-  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: subscribed again 1x (none matched); matched"), std::string::npos);
+  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: made again 1x; now matches every writer"), std::string::npos);
 
   in.readers["rt/drone1/camera/image"] = {1, 0, "", 0, 1};
   j = make_report(in, {});

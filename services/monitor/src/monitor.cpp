@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "orcamesh/observe/reader_retry.hpp"
 #include "orcamesh/observe/writer_liveness.hpp"
 
 namespace orcamesh::monitor {
@@ -62,12 +63,8 @@ void write_json(const std::string& path, const json& j) {
   if (!path.empty()) std::ofstream(path) << j.dump(2) << "\n";
 }
 
-/// A reader that has matched none of its topic's discovered writers this long is made again
-/// (Monitor::update() says why), then after twice as long each time, up to 48 s.
-constexpr double kResubscribeAfter_s = 3.0;
-constexpr std::uint64_t kResubscribeDoublings = 4;
-/// How much longer than --warmup a window waits for every reader to match its writers.
-constexpr double kSettleMax_s = 10.0;
+/// Remakes logged as warnings; later ones (every 48 s, a reader that will not match) at debug.
+constexpr std::uint64_t kRemakesWarned = 5;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -86,8 +83,7 @@ struct Monitor::TopicState {
   std::shared_ptr<void> reader;  // the typed mesh::Reader, kept alive here
   std::function<int()> matched;  // the reader's matched writers (while `reader` is set)
   std::function<void()> subscribe;  // makes `reader` (again)
-  double subscribed_at_s = 0.0;     // on steady_epoch_'s clock
-  std::uint64_t resubscribed = 0;
+  observe::ReaderRetry retry;       // when to make `reader` again (reader_retry.hpp)
   std::string subscribe_error;
 };
 
@@ -111,14 +107,14 @@ Monitor::~Monitor() {
 void Monitor::update() {
   const mesh::DiscoveryGraph g = participant_.discovery().snapshot();
   const double now = seconds_since(steady_epoch_);
-  std::set<std::string> remotely_written;
+  std::map<std::string, int> writers_shown;  // per topic, local writers included (a reader matches them too)
   for (const mesh::DiscoveredEndpoint& e : g.endpoints) {
     if (!e.is_writer) continue;
     bool local = false;
     for (const auto& p : g.participants)
       if (p.guid_prefix == e.participant_guid_prefix) local = p.local;
+    ++writers_shown[e.topic];
     if (local) continue;
-    remotely_written.insert(e.topic);
     std::string ns, rest;
     if (!observe::split_topic(e.topic, ns, rest)) continue;
     std::lock_guard<std::mutex> lock(topics_mutex_);
@@ -144,33 +140,36 @@ void Monitor::update() {
         s->subscribe_error = ex.what();
       }
     }
-    s->subscribed_at_s = now;
     topics_.emplace(e.topic, std::move(state));
   }
-  // A reader that matched none of the writers discovery shows on its topic, for
-  // kResubscribeAfter_s, is made again. With DDS Security, Fast DDS 2.9 can lose the key
-  // material of one reader-writer pair when a participant joins a busy secured mesh (the
-  // four-drone flights: the monitor's readers of some pilots' preferred_velocity never
-  // matched while the logger's did); a new reader is a new pair, its tokens sent again.
+  // A reader short of the writers discovery shows on its topic is made again (reader_retry.hpp:
+  // with DDS Security, Fast DDS 2.9 can lose the key material of one reader-writer pair when a
+  // participant joins a busy secured mesh; the four-drone flights' monitor readers of some pilots
+  // never matched while the logger's did). A new reader is a new key exchange with each writer.
   std::lock_guard<std::mutex> lock(topics_mutex_);
   bool settled = true;
   for (auto& [name, s] : topics_) {
-    if (!s->reader || !s->matched || !remotely_written.count(name) || s->matched() > 0) continue;
+    if (!s->reader || !s->matched) continue;
+    const auto shown = writers_shown.find(name);
+    const int writers = shown == writers_shown.end() ? 0 : shown->second;
+    const int matched = s->matched();
+    const double wait_s = s->retry.wait_s();
+    const bool remake = s->retry.update(now, matched, writers);
+    if (s->retry.short_of_writers() && !remake) settled = false;
+    if (!remake) continue;
     settled = false;
-    const double wait_s =
-        kResubscribeAfter_s * static_cast<double>(std::uint64_t{1} << std::min(s->resubscribed, kResubscribeDoublings));
-    if (now - s->subscribed_at_s < wait_s) continue;
-    ++s->resubscribed;
-    spdlog::warn("monitor: the reader of {} matched none of its writers in {:.0f} s; subscribing again ({} time{})", name,
-                 wait_s, s->resubscribed, s->resubscribed == 1 ? "" : "s");
+    const std::uint64_t n = s->retry.remakes();
+    const auto level = n <= kRemakesWarned ? spdlog::level::warn : spdlog::level::debug;
+    spdlog::log(level, "monitor: the reader of {} matched {} of the {} writer{} shown in {:.0f} s; subscribing again ({} time{}{})",
+                name, matched, writers, writers == 1 ? "" : "s", wait_s, n, n == 1 ? "" : "s",
+                n == kRemakesWarned ? "; later times at debug level" : "");
     s->reader.reset();  // no handler of it runs after this
     s->matched = nullptr;
     try {
       s->subscribe();
     } catch (const std::exception& ex) {
-      s->subscribe_error = ex.what();
+      s->subscribe_error = ex.what();  // not measured from now on, and said so in the report
     }
-    s->subscribed_at_s = now;
   }
   settled_ = settled;
 }
@@ -220,7 +219,7 @@ observe::ReportInputs Monitor::observed() {
     if (!is_stats_topic(name) && s->reader) in.snapshots.emplace_back(name, s->meter.snapshot(now));
     const double steady_now_s = seconds_since(steady_epoch_);
     const observe::WriterLiveness::Counts live = s->liveness ? s->liveness->counts(steady_now_s) : observe::WriterLiveness::Counts{};
-    in.readers[name] = {live.alive, live.lost, s->subscribe_error, s->resubscribed,
+    in.readers[name] = {live.alive, live.lost, s->subscribe_error, s->retry.remakes(),
                         s->reader && s->matched ? std::optional<int>(s->matched()) : std::nullopt};
   }
   return in;
@@ -239,7 +238,8 @@ void Monitor::register_type() {
     mesh::EndpointOptions options;
     if (kLeasedTopics.count(rest)) {
       options.liveliness_lease_s = 1.0;
-      state.liveness.emplace(*options.liveliness_lease_s);
+      // Kept when the reader is made again: the writers lost before still count.
+      if (!state.liveness) state.liveness.emplace(*options.liveliness_lease_s);
     }
     const std::chrono::steady_clock::time_point epoch = steady_epoch_;
     h.on_sample = [s, epoch](const Msg& m, const mesh::SampleMeta& meta) {
@@ -292,12 +292,13 @@ int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe
   for (;;) {
     m.update();
     const double t = seconds_since(t0);
-    // After a warm-up the window waits (at most kSettleMax_s) until every reader has matched
+    // After a warm-up the window waits (at most settle_max_s) until every reader has matched
     // the writers on its topic: a rate over time the monitor was not yet subscribed is no rate.
-    if (!warm && t >= o.warmup_s && (m.settled() || t >= o.warmup_s + kSettleMax_s)) {
+    if (!warm && t >= o.warmup_s && (m.settled() || t >= o.warmup_s + o.settle_max_s)) {
       if (t > o.warmup_s + 0.2)
         spdlog::info("monitor: the window starts {:.1f} s after the warm-up, once {}", t - o.warmup_s,
-                     m.settled() ? "every reader matched its writers" : "the readers had had 10 s more to match");
+                     m.settled() ? "every reader matched its writers"
+                                 : fmt::format("the readers had had {:g} s more to match", o.settle_max_s));
       m.reset_meters();
       warm = true;
       window_start_s = t;

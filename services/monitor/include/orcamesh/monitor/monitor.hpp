@@ -42,12 +42,12 @@ class Monitor {
   Monitor& operator=(const Monitor&) = delete;
 
   /// Subscribes to topics that appeared since the last call, and again to a topic whose reader
-  /// has matched none of the writers discovery shows on it for 3 s, then 6, 12, 24 and every
-  /// 48 s (a new reader: with DDS Security a reader-writer pair whose key material was lost
-  /// never matches; a reader of incompatible QoS never will, and is tried again rarely).
+  /// has matched fewer writers than discovery shows on it for 3 s, then 6, 12, 24 and every
+  /// 48 s (observe::ReaderRetry: with DDS Security a reader-writer pair whose key material was
+  /// lost never matches; a reader of incompatible QoS never will, and is tried again rarely).
   void update();
-  /// At the last update(): every reader has matched at least one writer of its topic (topics
-  /// without a remote writer aside).
+  /// At the last update(): every reader has matched every writer discovery showed on its topic.
+  /// Only of the topics discovered so far: before discovery has shown anything it is true.
   bool settled() const { return settled_; }
   /// Starts every meter again (the end of a warm-up).
   void reset_meters();
@@ -81,6 +81,8 @@ class Monitor {
 struct RunOptions {
   double duration_s = 0.0;  ///< to observe, s (once: 0 means 10; check-isolation: 3; live: 0 = until stopped)
   double warmup_s = 0.0;    ///< counts of the first warmup_s are discarded, s
+  /// once, after a warm-up: how much longer the window may wait for every reader to match, s
+  double settle_max_s = 10.0;
   double period_s = 1.0;    ///< live view refresh period, s
   bool plain = false;       ///< live: appended text instead of a refreshed screen
   std::string json_path;    ///< write the report here (once: at the end; live: every period); empty: no
@@ -95,8 +97,8 @@ struct RunOptions {
 /// and the isolation check would have nothing to check). Throws what MeshOptions::resolve throws.
 mesh::MeshConfig observer_config(mesh::MeshOptions& options, bool drone_option_given);
 
-/// --once / --check-isolation: observes for warmup + duration (the window starting once every
-/// reader has matched its writers, at most 10 s after the warm-up), prints the report (when
+/// --once / --check-isolation: observes for warmup + duration (after a warm-up the window starts
+/// once every reader has matched its writers, at most settle_max_s later), prints the report (when
 /// `print_report`), the isolation verdict and the rate checks on `os`. Returns the exit code:
 /// 0, 3 when `check_isolation` and isolation does not hold, 4 when a rate check failed.
 int run_once(Monitor& m, const mesh::ShutdownSignal& stop, RunOptions o, observe::ReportChecks checks,
