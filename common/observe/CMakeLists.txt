@@ -1,10 +1,8 @@
 # What the monitor computes, without DDS: per-topic rate/latency meters, who-reads-whom and the
 # isolation check over a discovery snapshot.
-orcamesh_library(observe SOURCES src/graph.cpp src/meter.cpp src/reader_retry.cpp src/stalls.cpp src/writer_liveness.cpp
-  DEPS Threads::Threads)
+orcamesh_library(observe SOURCES src/graph.cpp src/meter.cpp src/stalls.cpp src/writer_liveness.cpp DEPS Threads::Threads)
 orcamesh_test(observe_graph_test SOURCES test/graph_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_test(observe_meter_test SOURCES test/meter_test.cpp DEPS orcamesh::observe LABELS core)
-orcamesh_test(observe_reader_retry_test SOURCES test/reader_retry_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_test(observe_stalls_test SOURCES test/stalls_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_test(observe_writer_liveness_test SOURCES test/writer_liveness_test.cpp DEPS orcamesh::observe LABELS core)
 orcamesh_benchmark(observe_meter_bench SOURCES bench/meter_bench.cpp DEPS orcamesh::observe)

@@ -15,9 +15,9 @@ if(ORCAMESH_BUILD_TESTS)
   add_executable(monitor_test_peer test/monitor_test_peer.cpp)
   target_link_libraries(monitor_test_peer PRIVATE orcamesh::mesh CLI11::CLI11)
   orcamesh_warnings(monitor_test_peer)
-  add_test(NAME monitor.isolation_check_names_a_cross_drone_pair_rates_hold_an_unmatched_reader_is_made_again
+  add_test(NAME monitor.isolation_check_names_a_cross_drone_pair_rates_hold_an_unmatched_reader_is_named
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/monitor_dds_test.sh
                    $<TARGET_FILE:orcamesh_monitor> $<TARGET_FILE:monitor_test_peer>)
-  set_tests_properties(monitor.isolation_check_names_a_cross_drone_pair_rates_hold_an_unmatched_reader_is_made_again
+  set_tests_properties(monitor.isolation_check_names_a_cross_drone_pair_rates_hold_an_unmatched_reader_is_named
                        PROPERTIES LABELS "mesh" TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

@@ -17,9 +17,8 @@
 //   --stalls FILE     with --expect: the machine's own stalls (machine_stall_probe --out, read
 //                     at the report): a topic passes when the range from its mean rate to its
 //                     rate outside them meets the tolerance band (observe::check_rates)
-// Readers: one per topic of a known type; one that has matched fewer writers than discovery
-// shows on its topic is made again after 3 s, then 6, 12, 24 and every 48 s (logged; the
-// report's resubscribed and reader_matched), since DDS Security can lose a pair's keys.
+// Readers: one per topic of a known type; the report says how many of the writers discovery
+// shows on its topic each matched (reader_matched; a text line for one short of its writers).
 // Discovery: in server mode the monitor is always a discovery-server SUPER_CLIENT
 // (MeshConfig::discovery_super_client), so it learns every endpoint, not only matching ones.
 // stdout: the report; stderr: spdlog. Exit codes: 0 ok, 1 bad arguments or DDS error,

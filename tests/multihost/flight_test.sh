@@ -47,12 +47,13 @@ if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
   # passed 2 of 2, but crossing_4 passed 1 of 4: in each failure the monitor's readers of 2-3
   # pilots' preferred_velocity (created when it discovers the topic, on the pilots' own host)
   # never matched the pilot's writer (no sample, no writer alive), so its rate check fails.
-  # Since b8e47a1 the monitor makes such a reader again (3 s, then 6, 12...) and its window
-  # waits for every reader to match: on b8e47a1 (idle machine) crossing_4 passed 3 of 4 and
-  # crossing_4_frames 2 of 2; of the monitor's ~45 readers 0-24 were remade per run and all
-  # but the pilots' then matched. In the failure three pilots' readers stayed unmatched after
-  # two remakes (the pair of participants, not the reader, is what fails); with UDP alone
-  # instead of shared memory the same (1 of 3 passed). Not yet a test that holds on CI.
+  # b8e47a1 made such a reader again (3 s, then 6, 12...): crossing_4 passed 3 of 4 and
+  # crossing_4_frames 2 of 2 (idle machine); of the monitor's ~45 readers 0-24 were remade per
+  # run and all but the pilots' then matched; in the failure three pilots' readers stayed
+  # unmatched after two remakes (the pair of participants fails, not the reader), and over UDP
+  # alone the same (1 of 3 passed). Withdrawn: deleting a secured reader as one of its matches
+  # completes crashed the monitor (Fast DDS 2.9, see monitor.cpp). The report now names a reader
+  # short of its writers, and the window waits for them (--settle-max).
   # Two-drone flights run secured; these run insecure, and say so, until that is solved.
   mh_log "four drones: without DDS Security (ORCAMESH_INSECURE=1), see the comment in flight_test.sh"
   export ORCAMESH_INSECURE=1

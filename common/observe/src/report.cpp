@@ -47,7 +47,6 @@ json topic_entry(const TopicLinks& l, const ReportInputs& in,
     t["writers_lost"] = st->second.writers_lost;
     if (!st->second.subscribe_error.empty()) t["not_measured"] = st->second.subscribe_error;
     if (st->second.matched) t["reader_matched"] = *st->second.matched;
-    if (st->second.resubscribed > 0) t["resubscribed"] = st->second.resubscribed;
   }
   if (const auto h = in.health.find(l.topic); h != in.health.end()) {
     t["reader_deadline_misses"] = h->second.reader_deadline_misses;
@@ -196,17 +195,12 @@ void print_report(const json& j, std::ostream& os) {
     }
     os << links << "\n";
   }
-  // The monitor's readers it had to make again, or that are short of their topic's writers.
+  // The monitor's readers that are short of their topic's writers (its rates are then short too).
   for (const auto& t : j["topics"]) {
     const int writers = static_cast<int>(t["writers"].size());
-    const bool short_of_writers = t.contains("reader_matched") && t["reader_matched"].get<int>() < writers;
-    if (!short_of_writers && !t.contains("resubscribed")) continue;
-    os << "  reader of " << t["topic"].get<std::string>() << ":";
-    if (t.contains("resubscribed")) os << " made again " << t["resubscribed"].get<std::uint64_t>() << "x;";
-    if (short_of_writers)
-      os << " matches " << t["reader_matched"].get<int>() << " of its " << writers << " writer" << (writers == 1 ? "" : "s") << "\n";
-    else
-      os << " now matches every writer\n";
+    if (!t.contains("reader_matched") || t["reader_matched"].get<int>() >= writers) continue;
+    os << "  reader of " << t["topic"].get<std::string>() << ": matches " << t["reader_matched"].get<int>() << " of its "
+       << writers << " writer" << (writers == 1 ? "" : "s") << "\n";
   }
   os << "(rate: mean Hz since start; win: last 2 s; sent: Hz the writers' own counters wrote; lat: reception - source stamp, ms; age: reception - header"
         " stamp, ms; gap: longest interval, ms; dlmiss: readers' deadline misses; live: writers alive[!lost])\n";

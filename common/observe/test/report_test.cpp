@@ -52,7 +52,7 @@ ReportInputs observed(bool cross) {
   s.window_rate_hz = 29.5;
   s.latency_median_s = 0.0004;
   in.snapshots.emplace_back("rt/drone1/camera/image", s);
-  in.readers["rt/drone1/camera/image"] = {1, 2, "", 0, 1};
+  in.readers["rt/drone1/camera/image"] = {1, 2, "", 1};
   in.health["rt/drone1/camera/image"].reader_deadline_misses = 3;
   return in;
 }
@@ -73,32 +73,22 @@ TEST(Report, GivenAnObservedMeshThenTheDocumentHasItsParticipantsTopicsAndIsolat
   EXPECT_EQ(t["reader_deadline_misses"], 3);
   EXPECT_FALSE(t.contains("not_measured"));
   EXPECT_EQ(t["reader_matched"], 1);
-  EXPECT_FALSE(t.contains("resubscribed"));
   EXPECT_TRUE(j["isolation"]["ok"].get<bool>());
   EXPECT_TRUE(j["rates"]["ok"].get<bool>());
 }
 
-// A reader the monitor made again, and one that matches none of the topic's writers: both in
-// the document and named under the text report's table; a matched, never remade reader is not.
-TEST(Report, GivenReadersMadeAgainOrUnmatchedThenTheReportNamesThem) {
+// A reader short of its topic's writers: its count in the document, and named under the text
+// report's table; a reader that matched every writer is not named.
+TEST(Report, GivenAReaderShortOfItsWritersThenTheReportNamesIt) {
   ReportInputs in = observed(false);
-  in.readers["rt/drone1/camera/image"] = {0, 0, "", 2, 0};
+  in.readers["rt/drone1/camera/image"] = {0, 0, "", 0};
   nlohmann::json j = make_report(in, {});
-  EXPECT_EQ(j["topics"][0]["resubscribed"], 2);
   EXPECT_EQ(j["topics"][0]["reader_matched"], 0);
   std::ostringstream text;
   print_report(j, text);
-  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: made again 2x; matches 0 of its 1 writer"),
-            std::string::npos)
-      << text.str();
+  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: matches 0 of its 1 writer\n"), std::string::npos) << text.str();
 
-  in.readers["rt/drone1/camera/image"] = {1, 0, "", 1, 1};
-  j = make_report(in, {});
-  text.str("");
-  print_report(j, text);
-  EXPECT_NE(text.str().find("reader of rt/drone1/camera/image: made again 1x; now matches every writer"), std::string::npos);
-
-  in.readers["rt/drone1/camera/image"] = {1, 0, "", 0, 1};
+  in.readers["rt/drone1/camera/image"] = {1, 0, "", 1};
   j = make_report(in, {});
   text.str("");
   print_report(j, text);

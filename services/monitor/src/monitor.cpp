@@ -10,7 +10,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include "orcamesh/observe/reader_retry.hpp"
 #include "orcamesh/observe/writer_liveness.hpp"
 
 namespace orcamesh::monitor {
@@ -63,9 +62,6 @@ void write_json(const std::string& path, const json& j) {
   if (!path.empty()) std::ofstream(path) << j.dump(2) << "\n";
 }
 
-/// Remakes logged as warnings; later ones (every 48 s, a reader that will not match) at debug.
-constexpr std::uint64_t kRemakesWarned = 5;
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -82,8 +78,6 @@ struct Monitor::TopicState {
   std::optional<observe::WriterLiveness> liveness;
   std::shared_ptr<void> reader;  // the typed mesh::Reader, kept alive here
   std::function<int()> matched;  // the reader's matched writers (while `reader` is set)
-  std::function<void()> subscribe;  // makes `reader` (again)
-  observe::ReaderRetry retry;       // when to make `reader` again (reader_retry.hpp)
   std::string subscribe_error;
 };
 
@@ -106,7 +100,6 @@ Monitor::~Monitor() {
 
 void Monitor::update() {
   const mesh::DiscoveryGraph g = participant_.discovery().snapshot();
-  const double now = seconds_since(steady_epoch_);
   std::map<std::string, int> writers_shown;  // per topic, local writers included (a reader matches them too)
   for (const mesh::DiscoveredEndpoint& e : g.endpoints) {
     if (!e.is_writer) continue;
@@ -120,56 +113,35 @@ void Monitor::update() {
     std::lock_guard<std::mutex> lock(topics_mutex_);
     if (topics_.count(e.topic)) continue;
     auto state = std::make_unique<TopicState>(e.type);
-    TopicState* s = state.get();
     if (rest == mesh::topics::mesh_stats) {
-      s->subscribe = [this, s, ns, rest] { subscribe_stats(*s, ns, rest); };
+      subscribe_stats(*state, ns, rest);
     } else if (subscribe_) {
       const auto it = factories_.find(e.type);
       if (!image_payloads_ && e.type == sensor_msgs::msg::ImagePubSubType().getName()) {
-        s->subscribe_error = "image payloads not taken (--no-images): sent_hz and own_counters give its rates";
+        state->subscribe_error = "image payloads not taken (--no-images): sent_hz and own_counters give its rates";
       } else if (it != factories_.end()) {
-        s->subscribe = [s, ns, rest, &factory = it->second] { factory(*s, ns, rest); };
+        try {
+          it->second(*state, ns, rest);
+        } catch (const std::exception& ex) {
+          state->subscribe_error = ex.what();
+        }
       } else {
-        s->subscribe_error = "type not known to the monitor";
-      }
-    }
-    if (s->subscribe) {
-      try {
-        s->subscribe();
-      } catch (const std::exception& ex) {
-        s->subscribe_error = ex.what();
+        state->subscribe_error = "type not known to the monitor";
       }
     }
     topics_.emplace(e.topic, std::move(state));
   }
-  // A reader short of the writers discovery shows on its topic is made again (reader_retry.hpp:
-  // with DDS Security, Fast DDS 2.9 can lose the key material of one reader-writer pair when a
-  // participant joins a busy secured mesh; the four-drone flights' monitor readers of some pilots
-  // never matched while the logger's did). A new reader is a new key exchange with each writer.
+  // Settled: every reader has matched every writer discovery shows on its topic (local writers
+  // counted, a reader matches them too). A reader short of its writers is reported
+  // (reader_matched), not made again: deleting a secured reader while one of its matches
+  // completes crashes Fast DDS 2.9 (EDP::pairing_remote_writer_with_local_reader_after_security
+  // calls the reader's listener after the deletion cleared it; a SIGSEGV here, b8e47a1).
   std::lock_guard<std::mutex> lock(topics_mutex_);
   bool settled = true;
   for (auto& [name, s] : topics_) {
     if (!s->reader || !s->matched) continue;
     const auto shown = writers_shown.find(name);
-    const int writers = shown == writers_shown.end() ? 0 : shown->second;
-    const int matched = s->matched();
-    const double wait_s = s->retry.wait_s();
-    const bool remake = s->retry.update(now, matched, writers);
-    if (s->retry.short_of_writers() && !remake) settled = false;
-    if (!remake) continue;
-    settled = false;
-    const std::uint64_t n = s->retry.remakes();
-    const auto level = n <= kRemakesWarned ? spdlog::level::warn : spdlog::level::debug;
-    spdlog::log(level, "monitor: the reader of {} matched {} of the {} writer{} shown in {:.0f} s; subscribing again ({} time{}{})",
-                name, matched, writers, writers == 1 ? "" : "s", wait_s, n, n == 1 ? "" : "s",
-                n == kRemakesWarned ? "; later times at debug level" : "");
-    s->reader.reset();  // no handler of it runs after this
-    s->matched = nullptr;
-    try {
-      s->subscribe();
-    } catch (const std::exception& ex) {
-      s->subscribe_error = ex.what();  // not measured from now on, and said so in the report
-    }
+    if (shown != writers_shown.end() && s->matched() < shown->second) settled = false;
   }
   settled_ = settled;
 }
@@ -219,7 +191,7 @@ observe::ReportInputs Monitor::observed() {
     if (!is_stats_topic(name) && s->reader) in.snapshots.emplace_back(name, s->meter.snapshot(now));
     const double steady_now_s = seconds_since(steady_epoch_);
     const observe::WriterLiveness::Counts live = s->liveness ? s->liveness->counts(steady_now_s) : observe::WriterLiveness::Counts{};
-    in.readers[name] = {live.alive, live.lost, s->subscribe_error, s->retry.remakes(),
+    in.readers[name] = {live.alive, live.lost, s->subscribe_error,
                         s->reader && s->matched ? std::optional<int>(s->matched()) : std::nullopt};
   }
   return in;
@@ -238,8 +210,7 @@ void Monitor::register_type() {
     mesh::EndpointOptions options;
     if (kLeasedTopics.count(rest)) {
       options.liveliness_lease_s = 1.0;
-      // Kept when the reader is made again: the writers lost before still count.
-      if (!state.liveness) state.liveness.emplace(*options.liveliness_lease_s);
+      state.liveness.emplace(*options.liveliness_lease_s);
     }
     const std::chrono::steady_clock::time_point epoch = steady_epoch_;
     h.on_sample = [s, epoch](const Msg& m, const mesh::SampleMeta& meta) {

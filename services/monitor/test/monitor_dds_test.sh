@@ -6,8 +6,8 @@
 #  3. the same rogue reader in discovery-server mode (needs network namespaces; skipped with a
 #     message otherwise): the monitor, a super client, still sees it;
 #  4. a writer no reader of the monitor can match (it offers a 5 s lease, the monitor asks 1 s):
-#     the monitor makes that reader again after 3 s, then 6 s, its window waits --settle-max at
-#     most, the report names it, and the topic beside it is measured as usual.
+#     the window waits --settle-max for it, the report names the reader short of its writer, and
+#     the topic beside it is measured as usual.
 # Usage: monitor_dds_test.sh ORCAMESH_MONITOR MONITOR_TEST_PEER
 set -uo pipefail
 monitor=${1:?}
@@ -101,8 +101,8 @@ else
   echo "SKIPPED (not counted as passed): server-mode part, network namespaces unavailable here"
 fi
 
-# 4. A reader that never matches its writer is made again (with DDS Security a reader-writer pair
-# whose key material was lost never matches; here a lease the monitor's reader cannot accept).
+# 4. A reader that never matches its writer (with DDS Security a reader-writer pair whose key
+# material was lost never matches; here a lease the monitor's reader cannot accept).
 for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
 pids=()
@@ -116,18 +116,17 @@ for _ in $(seq 100); do [ "$(grep -c ' up$' "$tmp/upeers.log" 2>/dev/null)" -ge 
 rc=$?
 cat "$tmp/unmatched.txt" "$tmp/unmatched.err"
 check "unmatchable writer: the measured topic's rate holds (rc $rc)" [ "$rc" -eq 0 ]
-check "... its reader made again, matched none; the other reader matched every writer, never remade" \
+check "... that reader matched none, took nothing; the other reader matched its writer" \
   python3 - "$tmp/unmatched.json" <<'PY'
 import json, sys
 t = {x["topic"]: x for x in json.load(open(sys.argv[1]))["topics"]}
 bad, good = t["rt/drone3/cmd_velocity"], t["rt/drone1/preferred_velocity"]
-assert bad["reader_matched"] == 0 and bad.get("resubscribed", 0) >= 1 and bad.get("samples", 0) == 0, bad
-assert good["reader_matched"] == 1 and "resubscribed" not in good and abs(good["rate_hz"] - 20) <= 2, good
+assert bad["reader_matched"] == 0 and bad.get("samples", 0) == 0, bad
+assert good["reader_matched"] == 1 and abs(good["rate_hz"] - 20) <= 2, good
 PY
-check "... the text report and the log name it (3 s, then twice as long), the window waited its --settle-max 8 s" bash -c "
-  grep -q 'reader of rt/drone3/cmd_velocity: made again [0-9]*x; matches 0 of its 1 writer$' '$tmp/unmatched.txt' &&
-  grep -q 'the reader of rt/drone3/cmd_velocity matched 0 of the 1 writer shown in 3 s; subscribing again (1 time)' '$tmp/unmatched.err' &&
-  ! grep 'subscribing again (2 times)' '$tmp/unmatched.err' | grep -vq 'in 6 s' &&
+check "... the text report names it, the window waited its --settle-max 8 s and said so" bash -c "
+  grep -q 'reader of rt/drone3/cmd_velocity: matches 0 of its 1 writer$' '$tmp/unmatched.txt' &&
+  ! grep -q 'reader of rt/drone1/preferred_velocity' '$tmp/unmatched.txt' &&
   grep -q 'the window starts [89].[0-9] s after the warm-up, once the readers had had 8 s more to match' '$tmp/unmatched.err'"
 
 [ "$fails" -eq 0 ] && echo "monitor dds test: all passed" || echo "monitor dds test: $fails failed"

@@ -39,7 +39,6 @@ struct TopicReaderState {
   int writers_alive = 0;            ///< live writers, from the reader's liveliness
   std::uint64_t writers_lost = 0;   ///< writers lost so far
   std::string subscribe_error;      ///< why the topic is not measured; empty when it is
-  std::uint64_t resubscribed = 0;   ///< times the monitor made its reader again (none matched)
   std::optional<int> matched;       ///< writers the monitor's reader matched (none: no reader)
 };
 

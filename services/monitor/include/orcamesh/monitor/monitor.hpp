@@ -41,10 +41,7 @@ class Monitor {
   Monitor(const Monitor&) = delete;
   Monitor& operator=(const Monitor&) = delete;
 
-  /// Subscribes to topics that appeared since the last call, and again to a topic whose reader
-  /// has matched fewer writers than discovery shows on it for 3 s, then 6, 12, 24 and every
-  /// 48 s (observe::ReaderRetry: with DDS Security a reader-writer pair whose key material was
-  /// lost never matches; a reader of incompatible QoS never will, and is tried again rarely).
+  /// Subscribes to topics that appeared since the last call.
   void update();
   /// At the last update(): every reader has matched every writer discovery showed on its topic.
   /// Only of the topics discovered so far: before discovery has shown anything it is true.
