@@ -1,6 +1,5 @@
 #include "orcamesh/monitor/monitor.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
