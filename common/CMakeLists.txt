@@ -1,4 +1,7 @@
-# DDS-free cores first, in dependency order; the mesh layer (the only Fast DDS user) last.
+# Test helpers, then the DDS-free cores in dependency order; the mesh layer (the only Fast DDS user) last.
+if(ORCAMESH_BUILD_TESTS)
+  add_subdirectory(testing)
+endif()
 set(orcamesh_cores config geometry orca world vision estimation avoidance node drone scoring bag trial launcher observe)
 foreach(core IN LISTS orcamesh_cores)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${core}/CMakeLists.txt)

@@ -44,7 +44,7 @@ function(orcamesh_test name)
     set(ARG_TIMEOUT 120)
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} orcamesh::testing GTest::gtest GTest::gtest_main GTest::gmock)
   orcamesh_warnings(${name})
   if(ORCAMESH_SANITIZE AND NOT ARG_OPTIMIZED)
     # The test code itself at -O0 (after the build type's -O1, so it wins): a quarter less

@@ -17,6 +17,7 @@ build=${2:?usage: flight_bag_check.sh RUN_DIR BUILD_DIR DRONE...}
 shift 2
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+need() { [ -x "$1" ] || { echo "FAIL: $1 was not built (this build tree has no such program)"; exit 1; }; }
 
 db=$(ls "$run"/db/*.db 2>/dev/null | head -1)
 bag=${db%.db}_bag
@@ -41,7 +42,7 @@ tail -1 "$run/bag_format.out" | sed 's/^/bag format: /'
 
 replayed=$run/from_bag.db
 bag_to_log=$build/services/groundtruth_logger/orcamesh_bag_to_log
-[ -x "$bag_to_log" ] || { echo "FAIL: $bag_to_log was not built (this build tree has no such program)"; exit 1; }
+need "$bag_to_log"
 "$bag_to_log" "$bag" --db "$replayed" >"$run/bag_to_log.out" 2>&1 ||
   fail "orcamesh_bag_to_log: $(tail -1 "$run/bag_to_log.out")"
 line=$(grep "^bag_to_log: .* messages=" "$run/bag_to_log.out")
@@ -54,7 +55,7 @@ for k in undecodable unknown_topic reencoded_differently refused; do
 done
 
 score=$build/common/scoring/orcamesh_score_log
-[ -x "$score" ] || { echo "FAIL: $score was not built (this build tree has no such program)"; exit 1; }
+need "$score"
 # The scoring's report without its first line (the file's name) and the logger's drop table.
 scored() { "$score" "$1" | sed -n '2,/^| table | accepted/p' | grep -v '^| table | accepted'; }
 scored "$db" >"$run/score_db.out" 2>&1 || fail "orcamesh_score_log $db"

@@ -3,7 +3,6 @@
 // BagMetadata (version 9) encodes it, and every message back.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -14,6 +13,7 @@
 
 #include "orcamesh/bag/reader.hpp"
 #include "orcamesh/bag/writer.hpp"
+#include "orcamesh/testing/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace orcamesh::bag;
@@ -21,16 +21,8 @@ using namespace orcamesh::bag;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  // The process's folder, removed when the test process ends.
-  static const struct Folder {
-    fs::path path;
-    ~Folder() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } folder{fs::temp_directory_path() / ("orcamesh_bag_test_" + std::to_string(::getpid()))};
-  const fs::path& base = folder.path;
-  fs::create_directories(base);
+  static const orcamesh::testing::ScratchDir scratch("orcamesh_bag_test");  // removed at exit
+  const fs::path& base = scratch.path();
   const fs::path d = base / name;
   fs::remove_all(d);
   return d;

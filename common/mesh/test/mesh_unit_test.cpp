@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/testing/scratch_dir.hpp"
 #include "sample_messages.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -29,16 +30,8 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::filesystem::path temp_file(const std::string& name, const std::string& text) {
-  // The process's folder, removed when the test process ends.
-  static const struct Folder {
-    std::filesystem::path path;
-    ~Folder() {
-      std::error_code ec;
-      std::filesystem::remove_all(path, ec);
-    }
-  } folder{std::filesystem::temp_directory_path() / ("orcamesh_mesh_unit_" + std::to_string(::getpid()))};
-  const std::filesystem::path& dir = folder.path;
-  std::filesystem::create_directories(dir);
+  static const orcamesh::testing::ScratchDir scratch("orcamesh_mesh_unit");  // removed at exit
+  const std::filesystem::path& dir = scratch.path();
   auto p = dir / name;
   std::ofstream(p) << text;
   return p;

@@ -2,27 +2,18 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
-#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <vector>
+
+#include "orcamesh/testing/scratch_dir.hpp"
 
 namespace orcamesh::observe {
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  // Each file written is removed when the test process ends.
-  static struct Written {
-    std::vector<std::string> paths;
-    ~Written() {
-      for (const std::string& p : paths) std::remove(p.c_str());
-    }
-  } written;
-  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
-  written.paths.push_back(path);
+  static const orcamesh::testing::ScratchDir scratch("orcamesh_stalls_test");  // removed at exit
+  const std::string path = (scratch.path() / name).string();
   std::ofstream(path) << text;
   return path;
 }

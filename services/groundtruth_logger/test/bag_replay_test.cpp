@@ -5,7 +5,6 @@
 // again to its bytes; a command's yaw rate in its row, and a bad one refused.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "orcamesh/groundtruth_logger/bag_topics.hpp"
 #include "orcamesh/groundtruth_logger/rows.hpp"
 #include "orcamesh/mesh/topics.hpp"
+#include "orcamesh/testing/scratch_dir.hpp"
 
 namespace orcamesh::groundtruth_logger {
 namespace {
@@ -29,15 +29,9 @@ namespace logdb = scoring::logdb;
 namespace topics = mesh::topics;
 
 fs::path scratch() {
-  // Removed when the test process ends (one folder per process, emptied by each test).
-  static const struct Folder {
-    fs::path path;
-    ~Folder() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } folder{fs::temp_directory_path() / ("orcamesh_bag_replay_test_" + std::to_string(::getpid()))};
-  const fs::path& d = folder.path;
+  // One folder per process, removed at exit, emptied by each test.
+  static const orcamesh::testing::ScratchDir folder("orcamesh_bag_replay_test");
+  const fs::path& d = folder.path();
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
