@@ -20,4 +20,8 @@ if(ORCAMESH_BUILD_TESTS)
                    $<TARGET_FILE:orcamesh_monitor> $<TARGET_FILE:monitor_test_peer>)
   set_tests_properties(monitor.isolation_check_names_a_cross_drone_pair_rates_hold_an_unmatched_reader_is_named
                        PROPERTIES LABELS "mesh" TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "ORCAMESH_INSECURE=1")
+  add_test(NAME mesh.a_peer_silent_past_its_lease_is_dropped_with_a_warning_that_names_it
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/lease_drop_test.sh $<TARGET_FILE:monitor_test_peer>)
+  set_tests_properties(mesh.a_peer_silent_past_its_lease_is_dropped_with_a_warning_that_names_it
+                       PROPERTIES LABELS "mesh" TIMEOUT 90 ENVIRONMENT "ORCAMESH_INSECURE=1")
 endif()

@@ -439,7 +439,15 @@ void ParticipantImpl::on_participant_discovery(fdds::DomainParticipant* dp, frtp
     case S::CHANGED_QOS_PARTICIPANT:
       e.kind = DiscoveryEvent::Kind::participant_added;
       break;
-    default:  // REMOVED_PARTICIPANT, DROPPED_PARTICIPANT, IGNORED_PARTICIPANT
+    case S::DROPPED_PARTICIPANT:
+      // Its lease expired: no announcement reached us in time (it died, or one of the two
+      // processes stalled). Worth a line: with security, Fast DDS 2.9 cannot authenticate
+      // again a participant that one side dropped and the other did not.
+      detail::log().warn("{}: dropped participant '{}' ({}): its lease expired", full_name,
+                         e.participant.name, e.participant.guid_prefix);
+      e.kind = DiscoveryEvent::Kind::participant_removed;
+      break;
+    default:  // REMOVED_PARTICIPANT, IGNORED_PARTICIPANT
       e.kind = DiscoveryEvent::Kind::participant_removed;
       break;
   }

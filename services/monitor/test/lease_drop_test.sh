@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A participant that falls silent for longer than its lease (5 s, mesh/participant.cpp) is
+# dropped by the others, and each says so, naming it: a peer is frozen (SIGSTOP) for 12 s,
+# then thawed. Real DDS on loopback (localhost discovery), without DDS Security.
+# Usage: lease_drop_test.sh MONITOR_TEST_PEER
+set -uo pipefail
+peer=${1:?}
+domain=$((80 + $$ % 60))
+tmp=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -CONT "$p" 2>/dev/null; kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+"$peer" --domain "$domain" --drone drone1 --name frozen --write odometry --rate 10 >"$tmp/frozen.log" 2>&1 &
+frozen=$!
+pids+=($frozen)
+"$peer" --domain "$domain" --drone drone1 --name watcher --read odometry >"$tmp/watcher.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do [ "$(cat "$tmp"/*.log | grep -c ' up$')" -ge 2 ] && break; sleep 0.1; done
+# Both up; the watcher must have discovered the writer before the freeze (it then has a lease to lose).
+sleep 2
+fails=0
+if grep -q "dropped participant" "$tmp/watcher.log"; then
+  echo "FAIL: a participant was dropped before any was frozen"; fails=$((fails + 1))
+fi
+kill -STOP "$frozen"
+# The lease is 5 s: frozen until the watcher says it dropped the peer (30 s at most).
+for _ in $(seq 300); do grep -q "dropped participant" "$tmp/watcher.log" && break; sleep 0.1; done
+kill -CONT "$frozen"
+cat "$tmp/watcher.log"
+if grep -q "\[warning\] drone1/watcher: dropped participant 'drone1/frozen' ([0-9a-f.]*): its lease expired" "$tmp/watcher.log"; then
+  echo "ok: the watcher dropped the frozen peer and named it"
+else
+  echo "FAIL: no warning naming the frozen peer in the watcher's log"; fails=$((fails + 1))
+fi
+[ "$fails" -eq 0 ]
