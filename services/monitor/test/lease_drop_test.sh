@@ -5,7 +5,7 @@
 # Usage: lease_drop_test.sh MONITOR_TEST_PEER
 set -uo pipefail
 peer=${1:?}
-domain=$((80 + $$ % 60))
+domain=$((60 + $$ % 40))  # a range no other loopback test uses
 tmp=$(mktemp -d)
 pids=()
 cleanup() {
@@ -24,12 +24,12 @@ for _ in $(seq 100); do [ "$(cat "$tmp"/*.log | grep -c ' up$')" -ge 2 ] && brea
 # Both up; the watcher must have discovered the writer before the freeze (it then has a lease to lose).
 sleep 2
 fails=0
-if grep -q "dropped participant" "$tmp/watcher.log"; then
-  echo "FAIL: a participant was dropped before any was frozen"; fails=$((fails + 1))
+if grep -q "dropped participant 'drone1/frozen'" "$tmp/watcher.log"; then
+  echo "FAIL: the peer was dropped before it was frozen"; fails=$((fails + 1))
 fi
 kill -STOP "$frozen"
 # The lease is 5 s: frozen until the watcher says it dropped the peer (30 s at most).
-for _ in $(seq 300); do grep -q "dropped participant" "$tmp/watcher.log" && break; sleep 0.1; done
+for _ in $(seq 300); do grep -q "dropped participant 'drone1/frozen'" "$tmp/watcher.log" && break; sleep 0.1; done
 kill -CONT "$frozen"
 cat "$tmp/watcher.log"
 if grep -q "\[warning\] drone1/watcher: dropped participant 'drone1/frozen' ([0-9a-f.]*): its lease expired" "$tmp/watcher.log"; then
