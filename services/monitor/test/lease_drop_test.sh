@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A participant that falls silent for longer than its lease (5 s, mesh/participant.cpp) is
-# dropped by the others, and each says so, naming it: a peer is frozen (SIGSTOP) for 12 s,
-# then thawed. Real DDS on loopback (localhost discovery), without DDS Security.
+# dropped by the others, and each says so, naming it: once the watcher reads the peer's samples,
+# the peer is frozen (SIGSTOP) until the watcher says it dropped it (30 s at most), then thawed.
+# Real DDS on loopback (localhost discovery), without DDS Security.
 # Usage: lease_drop_test.sh MONITOR_TEST_PEER
 set -uo pipefail
 peer=${1:?}
@@ -20,10 +21,12 @@ frozen=$!
 pids+=($frozen)
 "$peer" --domain "$domain" --drone drone1 --name watcher --read odometry >"$tmp/watcher.log" 2>&1 &
 pids+=($!)
-for _ in $(seq 100); do [ "$(cat "$tmp"/*.log | grep -c ' up$')" -ge 2 ] && break; sleep 0.1; done
-# Both up; the watcher must have discovered the writer before the freeze (it then has a lease to lose).
-sleep 2
+# The watcher must know the peer before the freeze (it then has a lease to lose): its first sample.
+for _ in $(seq 300); do grep -q "first sample read" "$tmp/watcher.log" && break; sleep 0.1; done
 fails=0
+if ! grep -q "first sample read" "$tmp/watcher.log"; then
+  echo "FAIL: the watcher read no sample of the peer in 30 s"; fails=$((fails + 1))
+fi
 if grep -q "dropped participant 'drone1/frozen'" "$tmp/watcher.log"; then
   echo "FAIL: the peer was dropped before it was frozen"; fails=$((fails + 1))
 fi

@@ -3,6 +3,7 @@
 //                     --rate 50 [--read-ns drone2] [mesh options]
 // Writers publish at --rate Hz with the header stamp set to the write time; readers only count.
 // Runs until SIGINT/SIGTERM or --duration s.
+#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -38,6 +39,10 @@ int main(int argc, char** argv) {
     auto& stop = mesh::ShutdownSignal::install();
     const mesh::MeshConfig cfg = mesh_options.resolve();
     mesh::Participant participant(cfg, name);
+    // Set on a DDS thread, said once by the loop below; declared before the readers, so it
+    // outlives their callbacks.
+    std::atomic<bool> first_sample{false};
+    bool first_sample_said = false;
     std::vector<mesh::Writer<TwistPubSub>> writers;
     std::vector<mesh::Reader<TwistPubSub>> readers;
     mesh::EndpointOptions writer_options;
@@ -46,7 +51,7 @@ int main(int argc, char** argv) {
       writers.push_back(participant.make_writer<TwistPubSub>(t, mesh::QosKind::control, {}, writer_options));
     for (const auto& t : reads) {
       mesh::ReaderHandlers<Twist> h;
-      h.on_sample = [](const Twist&, const mesh::SampleMeta&) {};
+      h.on_sample = [&first_sample](const Twist&, const mesh::SampleMeta&) { first_sample.store(true); };
       mesh::EndpointOptions deadline_1s;
       deadline_1s.deadline_s = 1.0;
       readers.push_back(participant.make_reader<TwistPubSub>(t, mesh::QosKind::control, std::move(h), deadline_1s,
@@ -61,6 +66,10 @@ int main(int argc, char** argv) {
       msg.header().stamp(mesh::wall_now());
       msg.header().frame_id("world");
       for (auto& w : writers) w.write(msg);
+      if (!first_sample_said && first_sample.load()) {
+        std::cout << "peer " << participant.name() << ": first sample read" << std::endl;
+        first_sample_said = true;
+      }
       next += period;
       std::this_thread::sleep_until(next);
       if (duration_s > 0 && std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(duration_s)) break;
