@@ -1,6 +1,6 @@
 // Diagnostic: one experiment trial flown in process (the real pipeline), and for each contact
 // episode the two drones' estimates of each other against truth in the seconds before it.
-//   orcamesh_trace_contacts EXPERIMENT.yaml --trial K [--sensing FILE] [--passing-rule RULE]
+//   orcamesh_trace_contacts EXPERIMENT.yaml --trial K [--trials N] [--sensing FILE] [--passing-rule RULE]
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -26,6 +26,11 @@ int run(int argc, char** argv) {
   double window = 2.0, step = 0.1;
   app.add_option("experiment", file)->required();
   app.add_option("--trial", k);
+  std::size_t trials_override = 0;
+  app.add_option("--trials", trials_override,
+                 "the batch's N trials instead of the file's count, as orcamesh_experiments --trials (trial K of a "
+                 "Monte Carlo batch)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--sensing", sensing);
   app.add_option("--passing-rule", rule)->check(CLI::IsMember({"plain", "keep_right"}));
   app.add_option("--window", window)->check(CLI::PositiveNumber);
@@ -34,6 +39,7 @@ int run(int argc, char** argv) {
   app.add_flag("--glare-only", glare_only);
   CLI11_PARSE(app, argc, argv);
   trial::ExperimentSpec spec = trial::load_experiment_file(file);
+  if (trials_override > 0) spec.trials = trials_override;
   if (!sensing.empty()) trial::apply_sensing(spec, trial::load_sensing_file(sensing, spec.scenario.camera));
   trial::apply_passing_rule(spec, *avoidance::passing_rule_from_string(rule));
   trial::TrialOptions topt;
