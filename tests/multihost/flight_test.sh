@@ -53,7 +53,8 @@ if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
   # unmatched after two remakes (the pair of participants fails, not the reader), and over UDP
   # alone the same (1 of 3 passed). Withdrawn: deleting a secured reader as one of its matches
   # completes crashed the monitor (Fast DDS 2.9, see monitor.cpp). The report now names a reader
-  # short of its writers, and the window waits for them (--settle-max).
+  # short of its writers, and the window waits for them (--settle-max). What else was ruled out
+  # since, and what is left: deploy/security/README.md ("A second look").
   # Two-drone flights run secured; these run insecure, and say so, until that is solved.
   mh_log "four drones: without DDS Security (ORCAMESH_INSECURE=1), see the comment in flight_test.sh"
   export ORCAMESH_INSECURE=1

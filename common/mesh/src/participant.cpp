@@ -443,8 +443,13 @@ void ParticipantImpl::on_participant_discovery(fdds::DomainParticipant* dp, frtp
       // Its lease expired: no announcement reached us in time (it died, or one of the two
       // processes stalled). Worth a line: with security, Fast DDS 2.9 cannot authenticate
       // again a participant that one side dropped and the other did not.
-      detail::log().warn("{}: dropped participant '{}' ({}): its lease expired", full_name,
-                         e.participant.name, e.participant.guid_prefix);
+      // The name is what the remote announced, so it is printed escaped ({:?} without its
+      // quotes): a crafted name cannot forge lines or terminal codes in this log.
+      {
+        const std::string escaped = fmt::format("{:?}", e.participant.name);
+        detail::log().warn("{}: dropped participant '{}' ({}): its lease expired", full_name,
+                           escaped.substr(1, escaped.size() - 2), e.participant.guid_prefix);
+      }
       e.kind = DiscoveryEvent::Kind::participant_removed;
       break;
     default:  // REMOVED_PARTICIPANT, IGNORED_PARTICIPANT
