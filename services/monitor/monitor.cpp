@@ -79,6 +79,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-images", no_images,
                "do not take camera image payloads (every frame copied to the monitor); their rates come from the "
                "writers' and readers' own counters (the sent column, own_counters in --json)");
+  // A monitor that judges rates must not be starved by what it measures: on a machine whose
+  // control path runs SCHED_FIFO, a time-shared monitor loses best-effort samples (its receive
+  // thread is not scheduled, the transport's queue overflows) and reports the writers too slow.
+  // Below the control path (10 in the compose files), it takes only what time-shared work would.
+  int rt_priority = 0;
+  mesh::add_rt_priority_option(app, rt_priority);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -87,6 +93,7 @@ int main(int argc, char** argv) {
     auto& stop = mesh::ShutdownSignal::install();
     // In the world's namespace; against a discovery server a SUPER_CLIENT (monitor::observer_config).
     const mesh::MeshConfig cfg = monitor::observer_config(mesh_options, app.count("--drone") > 0);
+    mesh::apply_rt_priority(rt_priority, "monitor");  // before any DDS thread exists
     mesh::Participant participant(cfg, "monitor");
     monitor::Monitor m(participant, !no_subscribe, !no_images);
     if (once || check_isolation) {

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Whole flights on a multi-host mesh: the world on host 1, each drone's detector, estimator and
 # avoidance on its own host (network namespaces on a private bridge), every service started from
-# deploy/compose/*.yaml through orcamesh_launch, discovery by unicast peers (no multicast).
+# deploy/compose/*.yaml through orcamesh_launch, discovery by unicast peers (no multicast), with
+# DDS Security as deployed (every participant authenticated, permissions enforced; mh_init).
+# The monitor that judges the rates runs SCHED_FIFO below the control path (mesh_hosts.sh,
+# MH_MONITOR_RT_PRIORITY): time-shared, it was starved by the secured four-drone mesh and lost
+# images, which had kept these flights insecure until 2026-12-25.
 #
 # Usage: flight_test.sh BUILD_DIR MODE
 #   head_on         two drones head-on: no collision in ground truth (the sim's own collision
@@ -39,26 +43,6 @@ for exe in detector/orcamesh_detector estimator/orcamesh_estimator avoidance/orc
   [ -x "$build/services/$exe" ] || { echo "FAIL: $build/services/$exe is not built"; exit 1; }
 done
 MH_BOUND_S=90
-if [ "$drones" -gt 2 ] && [ -z "${ORCAMESH_INSECURE:-}" ]; then
-  # Open problem (issue 14): with DDS Security, in five namespaces on this machine, some world
-  # participants do not get each other's key material. Until stop 26 the pilots never saw
-  # motion capture. On 1abb950 (2026-12-24, the machine otherwise idle) the secured flights fly:
-  # every control-path, restart, collision and logger check passes, and crossing_4_frames
-  # passed 2 of 2, but crossing_4 passed 1 of 4: in each failure the monitor's readers of 2-3
-  # pilots' preferred_velocity (created when it discovers the topic, on the pilots' own host)
-  # never matched the pilot's writer (no sample, no writer alive), so its rate check fails.
-  # b8e47a1 made such a reader again (3 s, then 6, 12...): crossing_4 passed 3 of 4 and
-  # crossing_4_frames 2 of 2 (idle machine); of the monitor's ~45 readers 0-24 were remade per
-  # run and all but the pilots' then matched; in the failure three pilots' readers stayed
-  # unmatched after two remakes (the pair of participants fails, not the reader), and over UDP
-  # alone the same (1 of 3 passed). Withdrawn: deleting a secured reader as one of its matches
-  # completes crashed the monitor (Fast DDS 2.9, see monitor.cpp). The report now names a reader
-  # short of its writers, and the window waits for them (--settle-max). What else was ruled out
-  # since, and what is left: deploy/security/README.md ("A second look").
-  # Two-drone flights run secured; these run insecure, and say so, until that is solved.
-  mh_log "four drones: without DDS Security (ORCAMESH_INSECURE=1), see the comment in flight_test.sh"
-  export ORCAMESH_INSECURE=1
-fi
 mh_init "$build" "$drones"
 
 fails=0

@@ -35,6 +35,12 @@ MH_DISCOVERY=${MH_DISCOVERY:-peers}
 MH_ONE_HOST=${MH_ONE_HOST:-0}
 # Command words put before the monitor (e.g. a wrapper that reports its CPU time); none by default.
 MH_MONITOR_WRAP=()
+# SCHED_FIFO priority of the monitor that judges the rates (orcamesh_monitor --rt-priority; 0 =
+# time-shared): below the control path's 10, above every time-shared process. The drones' services
+# and the simulator run SCHED_FIFO; a time-shared monitor beside them on a loaded machine loses
+# best-effort samples (with DDS Security, 4 drones on 2 cores: the images at 21-27 Hz of 30 in 9
+# of 10 flights, while every detector got every frame) and reports the writers too slow.
+MH_MONITOR_RT_PRIORITY=${MH_MONITOR_RT_PRIORITY:-5}
 declare -A MH_LAUNCHER_PID=()
 
 mh_log() { echo "multihost: $*" >&2; }
@@ -115,7 +121,8 @@ mh_monitor() {
   local host=$1 super=()
   shift
   [ "$MH_DISCOVERY" = server ] && super=(--super-client)
-  netns_exec "$host" "${MH_MONITOR_WRAP[@]}" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
+  netns_exec "$host" "${MH_MONITOR_WRAP[@]}" "$MH_BUILD/services/monitor/orcamesh_monitor" "${super[@]}" \
+    --rt-priority "$MH_MONITOR_RT_PRIORITY" --domain "$MH_DOMAIN" --discovery "$MH_DISCOVERY" \
     --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" --transport "$MH_TRANSPORT" \
     --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" "$@"
 }
