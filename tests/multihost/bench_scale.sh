@@ -96,7 +96,11 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     # When the machine itself stops (a SCHED_FIFO 99 thread's late wake-ups), so the frames
     # those stalls hit can be told apart (tests/pipeline/machine_stall_probe.cpp).
     mh_stall_probe $((warm + 10 + 5))  # the observers' warm-up + window, and their start-up
-    netns_exec 1 "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
+    # Both observers run SCHED_FIFO below the control path, as the flights' monitor does
+    # (MH_MONITOR_RT_PRIORITY, mesh_hosts.sh): time-shared, a secured mesh starves them.
+    observer_rt=()
+    [ "$MH_MONITOR_RT_PRIORITY" -gt 0 ] && observer_rt=(chrt -f "$MH_MONITOR_RT_PRIORITY")
+    netns_exec 1 "${observer_rt[@]}" "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
       --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup "$warm" --duration 10 \
       --stalls "$MH_RUN/stalls.txt" \
