@@ -49,10 +49,11 @@ for n in "${counts[@]}"; do
     MH_BOUND_S=$((warm + 86))
     mh_init "$build" "$n"
     scen="$MH_RUN/circle_$n.yaml"
-    python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" $((warm + 16)) <<'PY'
+    python3 - "$MH_REPO/deploy/scenarios/head_on.yaml" "$n" "$scen" $((warm + 16)) "$warm" <<'PY'
 import math, os, sys, yaml
 base = yaml.safe_load(open(sys.argv[1]))
 n = int(sys.argv[2])
+warm_s = int(sys.argv[5])
 template = base["drones"][0]
 drones = []
 for k in range(n):
@@ -61,7 +62,12 @@ for k in range(n):
     d = dict(template)
     d["name"] = f"drone{k + 1}"
     d["start"] = {"position_m": [round(-x, 3), round(-y, 3), 2.0], "yaw_deg": round(math.degrees(a), 1)}
-    d["pilot"] = dict(template["pilot"], direction=[round(math.cos(a), 4), round(math.sin(a), 4), 0])
+    # The drones set off as long after the observers' default 4 s warm-up as they would after
+    # it: the encounter falls in the measured window whatever BENCH_WARMUP_S is (a longer
+    # warm-up with the same start measured drones that had passed each other and saw no tag).
+    start_s = template["pilot"]["start_time_s"] + max(0, warm_s - 4)
+    d["pilot"] = dict(template["pilot"], direction=[round(math.cos(a), 4), round(math.sin(a), 4), 0],
+                      start_time_s=start_s)
     # Independent drones' cameras are not synchronised: spread their frames over the period.
     d["camera_phase"] = round(k / n, 4)
     d.pop("tags", None)
@@ -102,7 +108,7 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     [ "$MH_MONITOR_RT_PRIORITY" -gt 0 ] && observer_rt=(chrt -f "$MH_MONITOR_RT_PRIORITY")
     netns_exec 1 "${observer_rt[@]}" "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
-      --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup "$warm" --duration 10 \
+      --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup "$warm" --duration $((warm + 10)) \
       --stalls "$MH_RUN/stalls.txt" \
       >"$MH_RUN/latency.txt" 2>&1 &
     latency_pid=$!

@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> drones;
   double duration_s = 12.0, warmup_s = 3.0;
   app.add_option("--observe", drones, "drone to observe (repeat)")->required();
-  app.add_option("--duration", duration_s, "seconds to observe")->check(CLI::Range(0.5, 3600.0));
+  app.add_option("--duration", duration_s, "seconds to observe, the warm-up included")->check(CLI::Range(0.5, 3600.0));
   app.add_option("--warmup", warmup_s, "ignore frames of the first S seconds")->check(CLI::Range(0.0, 3600.0));
   std::string stalls_path;
   app.add_option("--stalls", stalls_path,
