@@ -31,6 +31,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -102,11 +104,14 @@ int main(int argc, char** argv) {
       // The report is out. Fast DDS 2.9 can deadlock in a secured participant's teardown when
       // remote participants leave at the same moment (SecurityManager::remove_participant, taken
       // by the event thread and a receive thread; seen at the end of a 6-host secured bench): a
-      // stalled teardown ends the process with the run's own exit code after 10 s.
-      std::thread([rc] {
+      // stalled teardown ends the process with the run's own exit code after 10 s. The stall
+      // can be in the exit handlers (static objects of libfastrtps), after spdlog's registry is
+      // gone: the watchdog owns its message and writes it with write(2), touching nothing that
+      // static destruction frees (the sanitized secured flight once read a freed logger here).
+      std::thread([rc, message = fmt::format("[monitor] [error] orcamesh_monitor: teardown stalled for 10 s; "
+                                             "exiting with the run's code {}\n", rc)] {
         std::this_thread::sleep_for(std::chrono::seconds(10));
-        spdlog::error("orcamesh_monitor: teardown stalled for 10 s; exiting with the run's code {}", rc);
-        spdlog::default_logger()->flush();
+        [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message.data(), message.size());
         std::_Exit(rc);
       }).detach();
       return rc;
