@@ -1,15 +1,19 @@
 if(ORCAMESH_SANITIZE)
   # The sanitized build's whole flight: the head-on through every service, each built with
   # ASan/UBSan, checked as the Release flight is, and that no process ended badly or reported
-  # (head_on_test.sh, tests/lib/leftovers.sh). Without DDS Security: under the sanitizers'
-  # slowdown the secured world participants often never get each other's key material
-  # (Fast DDS 2.9, "Cannot find remote reader ... encode_writer_submessage"; the logger then
-  # records nothing), the open problem of deploy/security/README.md.
+  # (head_on_test.sh, tests/lib/leftovers.sh). With DDS Security, and every process time-shared
+  # (ORCAMESH_RT_PRIORITY=0, the simulator's too): under the sanitizers' 2-3x slowdown the
+  # SCHED_FIFO control path took the CPU that the time-shared world participants (logger, pilots)
+  # needed for their handshakes, and Fast DDS 2.9.1 left those pairs without key material for
+  # good ("Cannot find remote reader ... encode_writer_submessage"; the logger recorded nothing):
+  # secured with real-time priorities it failed 5 of 5, time-shared it passed 3 of 3
+  # (deploy/security/README.md). What this test is for, memory errors and undefined behaviour
+  # across the whole system, does not depend on the schedule.
   add_test(NAME pipeline.sanitized_two_drones_head_on_every_service_under_asan_ubsan_no_report_no_collision
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/head_on_test.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(pipeline.sanitized_two_drones_head_on_every_service_under_asan_ubsan_no_report_no_collision
                        PROPERTIES LABELS "mesh;sanitized" TIMEOUT 150 RUN_SERIAL TRUE
-                       ENVIRONMENT ORCAMESH_INSECURE=1)
+                       ENVIRONMENT "ORCAMESH_RT_PRIORITY=0;ORCAMESH_SIM_RT_PRIORITY=0;ORCAMESH_SIM_NICE=0")
   return()
 endif()
 
