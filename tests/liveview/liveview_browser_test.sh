@@ -33,9 +33,10 @@ screenshot="$build/Testing/liveview_head_on.png"
 rm -f "$screenshot"
 # A domain, discovery-server port and page port of this run only (other tests: domains 100..199
 # from the pid, ports 20000..39999).
-domain=$((100 + ($$ + 50) % 100))
+source "$root/tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 port=$((40000 + $$ % 20000))
-export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + ($$ + 7) % 20000))
+export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + domain))
 export ORCAMESH_LIVEVIEW_LISTEN=127.0.0.1:$port
 url=http://$ORCAMESH_LIVEVIEW_LISTEN/
 echo "liveview: run folder $run, DDS domain $domain, page $url"

@@ -16,7 +16,8 @@ exp=$(cd "$(dirname "${2:-$root/deploy/scenarios/experiments/ci_head_on_small.ya
 k=${3:-0}
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/pipeline_trial.XXXXXX")
-domain=$((100 + $$ % 100))
+source "$root/tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 scenario=$run/scenario.yaml
 "$build/common/trial/orcamesh_experiments" "$exp" --write-trial "$k" --out "$scenario" --quiet ||
   { echo "compare: cannot write trial $k of $exp"; exit 1; }

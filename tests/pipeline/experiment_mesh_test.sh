@@ -37,7 +37,8 @@ n=${2:-2}
 exp=$root/deploy/scenarios/experiments/ci_head_on_small.yaml
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/experiment_mesh.XXXXXX")
-domain=$((200 + $$ % 30))
+source "$root/tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 echo "experiment-mesh test: $n trials of $exp; run folder $run; DDS domain $domain"
 
 bash "$root/deploy/run-experiment-mesh.sh" --build "$build" --limit "$n" --run "$run" --out "$run/report" \

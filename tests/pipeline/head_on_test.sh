@@ -31,8 +31,9 @@ done
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/pipeline_head_on.XXXXXX")
 # A domain and discovery-server port of this run only (ports of domain d: 7400 + 250 d ...).
-domain=$((100 + $$ % 100))
-export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + $$ % 20000))
+source "$root/tests/lib/dds_domain.sh"
+dds_domain_take 180 214
+export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + domain))
 echo "pipeline: run folder $run, DDS domain $domain"
 
 # Bounded: the scenario is 20 s of simulated time; the mesh is stopped after 75 s whatever happens.

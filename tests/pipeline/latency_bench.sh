@@ -20,8 +20,9 @@ bench="$build/tests/pipeline/control_path_latency"
 [ -x "$bench" ] || { echo "control_path_latency is not built (target control_path_latency)"; exit 1; }
 mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/pipeline_latency.XXXXXX")
-domain=$((100 + $$ % 100))
-export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + $$ % 20000))
+source "$root/tests/lib/dds_domain.sh"
+dds_domain_take 180 214
+export ORCAMESH_MESH_RUN=$run ORCAMESH_DOMAIN=$domain ORCAMESH_DISCOVERY_PORT=$((20000 + domain))
 timeout -s TERM -k 5 75 bash "$root/deploy/run-mesh.sh" "$build" head_on >"$run/run-mesh.out" 2>&1 &
 mesh_pid=$!
 # The pilots start 1 s into the scenario; the drones meet about 7 s in: observe 2..18 s.

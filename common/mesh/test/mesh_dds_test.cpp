@@ -35,7 +35,7 @@ const std::string kPeer = MESH_TEST_PEER;
 // A domain id and drone name of our own for each test (pid-based, varied per test).
 int test_domain() {
   static int counter = 0;
-  return 100 + static_cast<int>((::getpid() * 7 + counter++) % 120);
+  return 100 + static_cast<int>((::getpid() * 7 + counter++) % 80);  // 100..179: the shell tests hold 180..229
 }
 std::string test_drone() { return "mt" + std::to_string(::getpid()); }
 

@@ -501,7 +501,7 @@ TEST(ShutdownSignal, SigtermSetsTheFlagAndWakesTheWaiter) {
 namespace {
 mesh::MeshConfig unit_config() {
   mesh::MeshConfig c;
-  c.domain_id = 100 + ::getpid() % 120;
+  c.domain_id = 100 + ::getpid() % 80;  // 100..179: the shell tests hold 180..229 (tests/lib/dds_domain.sh)
   c.drone = "mu" + std::to_string(::getpid());
   c.stats_period_s = 0;
   return c;

@@ -29,7 +29,7 @@ namespace {
 
 int test_domain() {
   static int counter = 0;
-  return 120 + static_cast<int>((::getpid() * 5 + counter++) % 100);
+  return 100 + static_cast<int>((::getpid() * 5 + counter++) % 80);  // 100..179: the shell tests hold 180..229
 }
 
 // The material make_security_test_pki.sh made (a CTest fixture): genuine/, foreign/, forged/.

@@ -8,7 +8,8 @@ build=$1
 seconds=${2:-10}
 here=$(cd "$(dirname "$0")" && pwd)
 scenario=${3:-$here/../../estimator/test/hover_pair.yaml}
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 # The detector's own time is measured here; what DDS Security adds is bench_scale's figure.
 export ORCAMESH_INSECURE=1
 trap 'kill -9 ${sim_pid:-0} ${det_pid:-0} 2>/dev/null || true' EXIT

@@ -12,7 +12,8 @@ scenario=$3
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$make_video" "$out/tags.avi" 30
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 rc=0
 "$detector" --scenario "$scenario" --drone drone1 --source "file:$out/tags.avi" --domain "$domain" \
   >"$out/det.out" 2>"$out/det.err" || rc=$?

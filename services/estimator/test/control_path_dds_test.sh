@@ -17,7 +17,8 @@ sim=$1
 detector=$2
 estimator=$3
 scenario=$4
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${det_pid:-0} ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 

@@ -15,7 +15,8 @@ estimator=$1
 peer=$2
 scenario=$3
 states_on=${4:-inputs}
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 out=$(mktemp -d)
 trap 'kill -9 ${est_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 

@@ -11,7 +11,8 @@ sim=$2
 pilot=$3
 score=$4
 scenario=$5
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${pilot_pid:-0} ${logger_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 

@@ -6,7 +6,8 @@
 # Usage: lease_drop_test.sh MONITOR_TEST_PEER
 set -uo pipefail
 peer=${1:?}
-domain=$((60 + $$ % 40))  # a range no other loopback test uses
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 tmp=$(mktemp -d)
 pids=()
 cleanup() {

@@ -12,7 +12,10 @@
 set -uo pipefail
 monitor=${1:?}
 peer=${2:?}
-domain=$((150 + $$ % 70))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214  # four domains, each held: the peers, an empty one, the server one, the unmatched one
+main_domain=$domain; dds_domain_take 180 214; empty_domain=$domain; dds_domain_take 180 214; server_domain=$domain
+dds_domain_take 180 214; unmatched_domain=$domain; domain=$main_domain
 tmp=$(mktemp -d)
 pids=()
 cleanup() {
@@ -67,7 +70,7 @@ check "... naming reader, topic and writer" \
   grep -q "drone2/estimator.* reads rt/drone1/cmd_velocity from drone1/avoidance" "$tmp/iso.txt"
 
 # With no control-path participant at all there is nothing to prove: not a pass.
-"$monitor" --domain "$((domain + 1))" --check-isolation --duration 2 --no-subscribe >"$tmp/empty.txt" 2>&1
+"$monitor" --domain "$empty_domain" --check-isolation --duration 2 --no-subscribe >"$tmp/empty.txt" 2>&1
 rc=$?
 check "empty mesh: check exits 3 with 'nothing to check' (rc $rc)" bash -c "[ $rc -eq 3 ] && grep -q 'NOTHING TO CHECK' '$tmp/empty.txt'"
 
@@ -77,7 +80,7 @@ check "empty mesh: check exits 3 with 'nothing to check' (rc $rc)" bash -c "[ $r
 ns="om_mon_$$"
 if ip netns add "$ns" 2>/dev/null && ip -n "$ns" link set lo up 2>/dev/null; then
   port=$((13000 + $$ % 5000))
-  sdomain=$((domain + 2))
+  sdomain=$server_domain
   srv=(--discovery server --discovery-server "127.0.0.1:$port" --transport udp)
   ip netns exec "$ns" fast-discovery-server -i 0 -l 127.0.0.1 -p "$port" >"$tmp/server.log" 2>&1 & spid=$!
   sstart() { ip netns exec "$ns" "$peer" --domain "$sdomain" "${srv[@]}" "$@" >>"$tmp/speers.log" 2>&1 & pids+=($!); }
@@ -106,7 +109,7 @@ fi
 for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
 pids=()
-udomain=$((domain + 3))
+udomain=$unmatched_domain
 ustart() { "$peer" --domain "$udomain" "$@" >>"$tmp/upeers.log" 2>&1 & pids+=($!); }
 ustart --drone drone1 --name pilot --write preferred_velocity --rate 20
 ustart --drone drone3 --name avoidance --write cmd_velocity --rate 20 --writer-lease 5

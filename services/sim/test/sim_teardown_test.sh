@@ -10,7 +10,8 @@ sim=$1
 peer=$2
 scenario=$3
 runs=${4:-12}
-domain=$(( 100 + RANDOM % 100 ))
+source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
+dds_domain_take 180 214
 out=$(mktemp -d)
 trap 'kill -9 ${sim_pid:-0} ${peer_pid:-0} 2>/dev/null || true; rm -rf "$out"' EXIT
 

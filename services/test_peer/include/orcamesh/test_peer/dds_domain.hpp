@@ -6,8 +6,7 @@
 
 namespace orcamesh::test_peer {
 
-/// The range the services' gtest DDS tests share (the shell tests use 60..79, the pid-based
-/// ones 100..229).
+/// The range the services' gtest DDS tests share (who uses the others: tests/lib/dds_domain.sh).
 inline constexpr int kServiceTestFirstDomain = 20;
 inline constexpr int kServiceTestLastDomain = 59;
 
