@@ -11,11 +11,12 @@
 # a test that finds a stranger in its domain fails, e.g. an --expect-alone client):
 #   20..59    the services' gtest DDS tests (test_peer::DomainLock, held the same way)
 #   60..99    shell tests of fixed ranges: sim 60-69, pilot 70-79, pki_group 80-89, side camera 90-99
-#   100..179  the mesh library's own gtests (pid-based, not held; their topics carry the pid)
+#   100..179  the mesh library's own gtests (held: testing::DomainLock)
 #   180..214  every other loopback shell test (held: the flights, the services' DDS tests, monitor)
 #   215..229  the ROS 2 clients' tests (cyclone_pki 215-219, ros2_client 220-229)
-# The multihost tests use 10..209 by pid inside network namespaces of their own, which loopback
-# participants cannot reach.
+# The multihost tests use 10..209 by pid inside network namespaces of their own: loopback
+# participants cannot discover them (their shared-memory segments are the host's, but only
+# discovered peers use them), and they run one at a time (RUN_SERIAL).
 dds_domain_take() {
   local first=$1 last=$2 d lock
   domain=""

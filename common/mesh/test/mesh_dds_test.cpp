@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -20,6 +21,7 @@
 
 #include "child_process.hpp"
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/testing/dds_domain.hpp"
 #include "sample_messages.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -32,10 +34,13 @@ namespace {
 
 const std::string kPeer = MESH_TEST_PEER;
 
-// A domain id and drone name of our own for each test (pid-based, varied per test).
+// A domain of our own for each test, and a drone name of this process.
 int test_domain() {
-  static int counter = 0;
-  return 100 + static_cast<int>((::getpid() * 7 + counter++) % 80);  // 100..179: the shell tests hold 180..229
+  // Each call holds one more domain of the mesh tests' range for the rest of the process (a
+  // test case is a process of its own under gtest_discover_tests): no test running beside it
+  // can take the same one (tests/lib/dds_domain.sh).
+  static std::deque<orcamesh::testing::DomainLock> held;
+  return held.emplace_back(orcamesh::testing::kMeshTestFirstDomain, orcamesh::testing::kMeshTestLastDomain).id();
 }
 std::string test_drone() { return "mt" + std::to_string(::getpid()); }
 

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/testing/dds_domain.hpp"
 #include "orcamesh/testing/scratch_dir.hpp"
 #include "sample_messages.hpp"
 
@@ -501,7 +502,9 @@ TEST(ShutdownSignal, SigtermSetsTheFlagAndWakesTheWaiter) {
 namespace {
 mesh::MeshConfig unit_config() {
   mesh::MeshConfig c;
-  c.domain_id = 100 + ::getpid() % 80;  // 100..179: the shell tests hold 180..229 (tests/lib/dds_domain.sh)
+  static const orcamesh::testing::DomainLock domain(orcamesh::testing::kMeshTestFirstDomain,
+                                                     orcamesh::testing::kMeshTestLastDomain);
+  c.domain_id = domain.id();  // held for the process (tests/lib/dds_domain.sh)
   c.drone = "mu" + std::to_string(::getpid());
   c.stats_period_s = 0;
   return c;

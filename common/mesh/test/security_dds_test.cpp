@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -18,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "orcamesh/mesh/mesh.hpp"
+#include "orcamesh/testing/dds_domain.hpp"
 #include "orcamesh/wire/twist.hpp"
 
 namespace mesh = orcamesh::mesh;
@@ -28,8 +30,11 @@ using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
 namespace {
 
 int test_domain() {
-  static int counter = 0;
-  return 100 + static_cast<int>((::getpid() * 5 + counter++) % 80);  // 100..179: the shell tests hold 180..229
+  // Each call holds one more domain of the mesh tests' range for the rest of the process (a
+  // test case is a process of its own under gtest_discover_tests): no test running beside it
+  // can take the same one (tests/lib/dds_domain.sh).
+  static std::deque<orcamesh::testing::DomainLock> held;
+  return held.emplace_back(orcamesh::testing::kMeshTestFirstDomain, orcamesh::testing::kMeshTestLastDomain).id();
 }
 
 // The material make_security_test_pki.sh made (a CTest fixture): genuine/, foreign/, forged/.

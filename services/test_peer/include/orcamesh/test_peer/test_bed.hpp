@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "orcamesh/mesh/mesh.hpp"
-#include "orcamesh/test_peer/dds_domain.hpp"
+#include "orcamesh/testing/dds_domain.hpp"
 #include "orcamesh/test_peer/service_process.hpp"
 
 namespace orcamesh::test_peer {
@@ -24,7 +24,7 @@ class TestBed {
   mesh::Participant& peer() { return *peer_; }
 
  private:
-  DomainLock domain_;
+  testing::DomainLock domain_;
   std::optional<ServiceProcess> service_;
   std::optional<mesh::Participant> peer_;
 };
