@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   // A monitor that judges rates must not be starved by what it measures: on a machine whose
   // control path runs SCHED_FIFO, a time-shared monitor loses best-effort samples (its receive
   // thread is not scheduled, the transport's queue overflows) and reports the writers too slow.
-  // Below the control path (10 in the compose files), it takes only what time-shared work would.
+  // Below the control path (10 in the compose files) it never delays a detector, estimator or
+  // avoidance; it does preempt every time-shared process (the pilots, the logger).
   int rt_priority = 0;
   mesh::add_rt_priority_option(app, rt_priority);
   CLI11_PARSE(app, argc, argv);

@@ -31,8 +31,8 @@ mkdir -p "$build/Testing"
 run=$(mktemp -d "$build/Testing/liveview_browser.XXXXXX")
 screenshot="$build/Testing/liveview_head_on.png"
 rm -f "$screenshot"
-# A domain, discovery-server port and page port of this run only (other tests: domains 100..199
-# from the pid, ports 20000..39999).
+# A domain of this run only (held, tests/lib/dds_domain.sh), its discovery-server port, and a
+# page port of this run.
 source "$root/tests/lib/dds_domain.sh"
 dds_domain_take 180 214
 port=$((40000 + $$ % 20000))

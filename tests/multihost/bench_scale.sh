@@ -62,9 +62,9 @@ for k in range(n):
     d = dict(template)
     d["name"] = f"drone{k + 1}"
     d["start"] = {"position_m": [round(-x, 3), round(-y, 3), 2.0], "yaw_deg": round(math.degrees(a), 1)}
-    # The drones set off as long after the observers' default 4 s warm-up as they would after
-    # it: the encounter falls in the measured window whatever BENCH_WARMUP_S is (a longer
-    # warm-up with the same start measured drones that had passed each other and saw no tag).
+    # The drones set off as much later as the warm-up is longer than the default 4 s, so the
+    # encounter falls in the observers' window whatever BENCH_WARMUP_S is (with the same start
+    # and a longer warm-up, the window saw drones that had passed each other, and no tag).
     start_s = template["pilot"]["start_time_s"] + max(0, warm_s - 4)
     d["pilot"] = dict(template["pilot"], direction=[round(math.cos(a), 4), round(math.sin(a), 4), 0],
                       start_time_s=start_s)
@@ -105,7 +105,9 @@ sys.exit(rc)' "$MH_RUN/monitor_rusage.txt")
     # Both observers run SCHED_FIFO below the control path, as the flights' monitor does
     # (MH_MONITOR_RT_PRIORITY, mesh_hosts.sh): time-shared, a secured mesh starves them.
     observer_rt=()
-    [ "$MH_MONITOR_RT_PRIORITY" -gt 0 ] && observer_rt=(chrt -f "$MH_MONITOR_RT_PRIORITY")
+    if [ "$MH_MONITOR_RT_PRIORITY" -gt 0 ] && chrt -f "$MH_MONITOR_RT_PRIORITY" true 2>/dev/null; then
+      observer_rt=(chrt -f "$MH_MONITOR_RT_PRIORITY")
+    fi
     netns_exec 1 "${observer_rt[@]}" "$MH_BUILD/tests/pipeline/control_path_latency" "${observe[@]}" --domain "$MH_DOMAIN" \
       --discovery "$MH_DISCOVERY" --discovery-server "$(mh_world_addr):11811" --peers "$(mh_peers)" \
       --transport "$MH_TRANSPORT" --qos-file "$MH_REPO/deploy/qos/orcamesh_qos.xml" --warmup "$warm" --duration $((warm + 10)) \
@@ -158,7 +160,7 @@ m = re.search(r"(SCHED_FIFO|time-shared) .*stalls=(\d+) stalled_ms=(\S+) max_lat
 stall_text = (f"{m.group(2)} machine stalls >= 5 ms ({m.group(3)} ms in all, longest {m.group(4)} ms; "
               f"{m.group(1)} probe)") if m else "machine stalls not measured"
 t = {x["topic"]: x for x in j["topics"]}
-# What the monitor received (time-shared, it may fall behind) and what each drone's own counters
+# What the monitor received (it may fall behind when the mesh takes both cores) and what each drone's own counters
 # say over the same window (mesh/stats): the detector's detections written, its images taken.
 det = [t.get(f"rt/drone{k}/detections", {}).get("rate_hz") for k in range(1, n + 1)]
 def own(topic, participant, writer):

@@ -6,7 +6,7 @@ if(ORCAMESH_SANITIZE)
   # SCHED_FIFO control path took the CPU that the time-shared world participants (logger, pilots)
   # needed for their handshakes, and Fast DDS 2.9.1 left those pairs without key material for
   # good ("Cannot find remote reader ... encode_writer_submessage"; the logger recorded nothing):
-  # secured with real-time priorities it failed 5 of 5, time-shared it passed 3 of 3
+  # secured with real-time priorities it failed 5 of 5, time-shared it passed 6 of 6
   # (deploy/security/README.md). What this test is for, memory errors and undefined behaviour
   # across the whole system, does not depend on the schedule.
   add_test(NAME pipeline.sanitized_two_drones_head_on_every_service_under_asan_ubsan_no_report_no_collision

@@ -2,7 +2,7 @@
 # Detector per-frame time through the service path vs bare AprilTag on the same sim frames:
 #   bash services/detector/bench/run_service_bench.sh BUILD_DIR [SECONDS] [SCENARIO]
 # Starts orcamesh_sim and orcamesh_detector (drone1, parameters from the same SCENARIO) on a
-# random loopback domain, runs detector_service_bench, stops both with SIGINT.
+# loopback domain of its own (tests/lib/dds_domain.sh), runs detector_service_bench, stops both with SIGINT.
 set -euo pipefail
 build=$1
 seconds=${2:-10}

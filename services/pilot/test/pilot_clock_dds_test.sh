@@ -8,7 +8,7 @@ sim=$1
 pilot=$2
 peer=$3
 scenario=$4  # noncooperative.yaml: drone2's pilot is stationary, drone1's straight
-# A fixed DDS domain of this test (70; the pid/RANDOM-based tests use 100..229), reproducible;
+# A fixed DDS domain of this test (70; who uses which: tests/lib/dds_domain.sh), reproducible;
 # a concurrent run of it takes the next free one of 71..79 (flock).
 source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
 dds_domain_take 70 79

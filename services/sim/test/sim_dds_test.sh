@@ -8,7 +8,7 @@ sim=$1
 peer=$2
 scenario=$3
 pilot=$4
-# A fixed DDS domain of this test (60; the pid/RANDOM-based tests use 100..229), so every run
+# A fixed DDS domain of this test (60; who uses which: tests/lib/dds_domain.sh), so every run
 # is reproducible. A concurrent run of this test (another build dir, another user) holds the
 # lock of 60 and takes the next free one of 61..69 instead of talking to it.
 source "$(dirname "$0")/../../../tests/lib/dds_domain.sh"
