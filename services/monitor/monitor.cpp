@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       // stalled teardown ends the process with the run's own exit code after 10 s. The stall
       // can be in the exit handlers (static objects of libfastrtps), after spdlog's registry is
       // gone: the watchdog owns its message and writes it with write(2), touching nothing that
-      // static destruction frees (the sanitized secured flight once read a freed logger here).
+      // static destruction frees (the sanitized secured flight once reported a use-after-free here).
       std::thread([rc, message = fmt::format("[monitor] [error] orcamesh_monitor: teardown stalled for 10 s; "
                                              "exiting with the run's code {}\n", rc)] {
         std::this_thread::sleep_for(std::chrono::seconds(10));

@@ -8,7 +8,6 @@
 
 #include <atomic>
 #include <cmath>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -36,11 +35,7 @@ const std::string kPeer = MESH_TEST_PEER;
 
 // A domain of our own for each test, and a drone name of this process.
 int test_domain() {
-  // Each call holds one more domain of the mesh tests' range for the rest of the process (a
-  // test case is a process of its own under gtest_discover_tests): no test running beside it
-  // can take the same one (tests/lib/dds_domain.sh).
-  static std::deque<orcamesh::testing::DomainLock> held;
-  return held.emplace_back(orcamesh::testing::kMeshTestFirstDomain, orcamesh::testing::kMeshTestLastDomain).id();
+  return orcamesh::testing::hold_domain_for_the_process();  // no test beside it takes it
 }
 std::string test_drone() { return "mt" + std::to_string(::getpid()); }
 

@@ -502,9 +502,8 @@ TEST(ShutdownSignal, SigtermSetsTheFlagAndWakesTheWaiter) {
 namespace {
 mesh::MeshConfig unit_config() {
   mesh::MeshConfig c;
-  static const orcamesh::testing::DomainLock domain(orcamesh::testing::kMeshTestFirstDomain,
-                                                     orcamesh::testing::kMeshTestLastDomain);
-  c.domain_id = domain.id();  // held for the process (tests/lib/dds_domain.sh)
+  static const int domain = orcamesh::testing::hold_domain_for_the_process();
+  c.domain_id = domain;  // held for the process (tests/lib/dds_domain.sh)
   c.drone = "mu" + std::to_string(::getpid());
   c.stats_period_s = 0;
   return c;

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -30,11 +29,7 @@ using TwistT = geometry_msgs::msg::TwistStampedPubSubType;
 namespace {
 
 int test_domain() {
-  // Each call holds one more domain of the mesh tests' range for the rest of the process (a
-  // test case is a process of its own under gtest_discover_tests): no test running beside it
-  // can take the same one (tests/lib/dds_domain.sh).
-  static std::deque<orcamesh::testing::DomainLock> held;
-  return held.emplace_back(orcamesh::testing::kMeshTestFirstDomain, orcamesh::testing::kMeshTestLastDomain).id();
+  return orcamesh::testing::hold_domain_for_the_process();  // no test beside it takes it
 }
 
 // The material make_security_test_pki.sh made (a CTest fixture): genuine/, foreign/, forged/.

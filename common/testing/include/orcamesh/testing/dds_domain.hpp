@@ -8,6 +8,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -50,5 +51,12 @@ class DomainLock {
   int id_ = -1;
   int fd_ = -1;
 };
+
+/// One more domain of [first, last], held until the process ends (a gtest case is a process of
+/// its own under gtest_discover_tests).
+inline int hold_domain_for_the_process(int first = kMeshTestFirstDomain, int last = kMeshTestLastDomain) {
+  static std::deque<DomainLock> held;
+  return held.emplace_back(first, last).id();
+}
 
 }  // namespace orcamesh::testing
