@@ -40,6 +40,13 @@ void GazeParams::validate() const {
   require(in(min_course_speed_mps, 1e-6, 5.0), "min_course_speed_mps", "must be in (0, 5]");
   require(!attend_camera_yaw_rad.empty(), "attend_camera_yaw_rad", "must name at least one camera");
   for (double y : attend_camera_yaw_rad) require(in(y, -M_PI, M_PI), "attend_camera_yaw_rad", "each in [-pi, pi]");
+  require(attend_camera_hfov_rad.size() == attend_camera_yaw_rad.size(), "attend_camera_hfov_rad",
+          "must give one field of view per camera of attend_camera_yaw_rad");
+  for (double f : attend_camera_hfov_rad) {
+    require(in(f, 1e-6, M_PI - 1e-6), "attend_camera_hfov_rad", "each in (0, pi)");
+  }
+  require(in(blind_after_s, 0.0, 60.0), "blind_after_s", "must be in [0, 60]");
+  require(in(blind_view_fraction, 1e-6, 1.0), "blind_view_fraction", "must be in (0, 1]");
 }
 
 double wrap_angle(double a_minus_b_rad) {
@@ -48,7 +55,34 @@ double wrap_angle(double a_minus_b_rad) {
   return d;
 }
 
-Gaze::Gaze(GazeParams params) : params_((params.validate(), std::move(params))) {}
+Gaze::Gaze(GazeParams params)
+    : params_((params.validate(), std::move(params))), blind_s_(params_.attend_camera_yaw_rad.size(), 0.0) {}
+
+bool Gaze::camera_blind(std::size_t c) const {
+  return params_.blind_after_s > 0.0 && c < blind_s_.size() && blind_s_[c] >= params_.blind_after_s;
+}
+
+void Gaze::judge_cameras(double now_s, double yaw_rad, const RelativeStates& states) {
+  const double dt = last_s_ ? std::clamp(now_s - *last_s_, 0.0, 0.2) : 0.0;
+  last_s_ = now_s;
+  for (std::size_t c = 0; c < blind_s_.size(); ++c) {
+    const double axis = yaw_rad + params_.attend_camera_yaw_rad[c];
+    const double inner = params_.blind_view_fraction * 0.5 * params_.attend_camera_hfov_rad[c];
+    bool tracked = false, lost = false;
+    for (const RelativeTrack& t : states.tracks) {
+      if (!t.p_rel_world_m.allFinite()) continue;
+      const double r = std::hypot(t.p_rel_world_m.x(), t.p_rel_world_m.y());
+      if (r > params_.attend_range_m || r < 1e-6) continue;
+      if (std::abs(wrap_angle(std::atan2(t.p_rel_world_m.y(), t.p_rel_world_m.x()) - axis)) > inner) continue;
+      (t.coasting ? lost : tracked) = true;
+    }
+    if (tracked) {
+      blind_s_[c] = 0.0;
+    } else if (lost) {
+      blind_s_[c] += dt;
+    }
+  }
+}
 
 GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps,
                           const RelativeStates& states) {
@@ -61,6 +95,7 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
   }
   if (!course_rad_) course_rad_ = yaw_rad;
   if (!first_s_) first_s_ = now_s;
+  judge_cameras(now_s, yaw_rad, states);
 
   const RelativeTrack* attend = nullptr;
   double best = std::numeric_limits<double>::infinity();
@@ -78,11 +113,15 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
   double feed_forward_radps = 0.0;
   if (attend != nullptr) {
     const double bearing = std::atan2(attend->p_rel_world_m.y(), attend->p_rel_world_m.x());
-    // The camera whose optical axis needs the least turn to centre the track.
+    // The camera whose optical axis needs the least turn to centre the track: of the cameras
+    // that see, or of all when every one is blind.
+    bool any_sees = false;
+    for (std::size_t c = 0; c < blind_s_.size(); ++c) any_sees = any_sees || !camera_blind(c);
     double target = bearing;
     double least = std::numeric_limits<double>::infinity();
-    for (double mount : params_.attend_camera_yaw_rad) {
-      const double candidate = bearing - mount;
+    for (std::size_t c = 0; c < params_.attend_camera_yaw_rad.size(); ++c) {
+      if (any_sees && camera_blind(c)) continue;
+      const double candidate = bearing - params_.attend_camera_yaw_rad[c];
       const double turn = std::abs(wrap_angle(candidate - yaw_rad));
       if (turn < least) {
         least = turn;

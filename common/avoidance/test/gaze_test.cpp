@@ -1,5 +1,6 @@
 // Active perception (gaze.hpp): the scan about the course, attending the nearest track
-// (coasting first) with the camera that needs the least turn, limits and bad input.
+// (coasting first) with the camera that needs the least turn, blind cameras passed over,
+// limits and bad input.
 #include "orcamesh/avoidance/gaze.hpp"
 
 #include <cmath>
@@ -92,12 +93,78 @@ TEST(Gaze, ItAttendsTheNearestCoastingTrackBeforeANearerTrackedOne) {
 TEST(Gaze, ItCentresTheTrackInTheCameraThatNeedsTheLeastTurn) {
   GazeParams p = on();
   p.attend_camera_yaw_rad = {0.0, M_PI / 2.0, -M_PI / 2.0};  // front, left, right
+  p.attend_camera_hfov_rad = {1.6, 1.6, 1.6};
   Gaze g(p);
   RelativeStates s;
   s.tracks.push_back(track("drone2", Vec3(-0.5, 2.0, 0.0), true));  // bearing ~104 deg: left camera
   const GazeDecision d = g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
   EXPECT_NEAR(d.target_yaw_rad, std::atan2(2.0, -0.5) - M_PI / 2.0, 1e-12);
   EXPECT_NEAR(d.yaw_rate_radps, p.gain_per_s * d.target_yaw_rad, 1e-12);
+}
+
+TEST(Gaze, ACameraWithALostTrackInViewAndNoneSeenIsPassedOverAfterBlindAfterS) {
+  GazeParams p = on();
+  p.attend_camera_yaw_rad = {0.0, M_PI / 2.0, -M_PI / 2.0};  // front, left, right
+  p.attend_camera_hfov_rad = {1.6, 1.6, 1.6};
+  p.blind_after_s = 1.0;
+  Gaze g(p);
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(0.0, 2.0, 0.0), true));  // bearing 90 deg: the left camera's centre
+  const double dt = 1.0 / 30.0;
+  // The heading stays 0, so the lost track sits in the left camera's view, decision after decision.
+  int k = 0;
+  for (; k * dt < 0.9; ++k) {
+    EXPECT_NEAR(g.decide(k * dt, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, 0.0, 1e-12) << "left camera, no turn";
+  }
+  EXPECT_FALSE(g.camera_blind(1));
+  for (; k * dt < 1.1; ++k) g.decide(k * dt, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_TRUE(g.camera_blind(1));
+  EXPECT_FALSE(g.camera_blind(0));
+  EXPECT_FALSE(g.camera_blind(2));
+  // Now the track is centred in the camera that sees with the least turn: front (90 deg) or
+  // right (270 deg the other way, -90): the front.
+  const GazeDecision d = g.decide(k * dt, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_EQ(d.mode, GazeMode::kAttend);
+  EXPECT_NEAR(d.target_yaw_rad, M_PI / 2.0, 1e-12);
+  // A drone tracked in the left camera's view clears it.
+  s.tracks.push_back(track("drone3", Vec3(0.3, 3.0, 0.0), false));
+  ++k;
+  g.decide(k * dt, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_FALSE(g.camera_blind(1));
+}
+
+TEST(Gaze, OnlyTheInnerViewJudgesACameraAndAStalledCallerDoesNotBlindItAtOnce) {
+  GazeParams p = on();
+  p.attend_camera_yaw_rad = {0.0, M_PI / 2.0};
+  p.attend_camera_hfov_rad = {1.6, 1.6};
+  Gaze g(p);
+  RelativeStates s;
+  // 0.75 rad off the front axis: inside the half field of view (0.8) but outside its inner 0.8 (0.64).
+  s.tracks.push_back(track("drone2", Vec3(2.0 * std::cos(0.75), 2.0 * std::sin(0.75), 0.0), true));
+  for (int k = 0; k < 90; ++k) g.decide(k / 30.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_FALSE(g.camera_blind(0)) << "edge of the view";
+  EXPECT_FALSE(g.camera_blind(1));
+  Gaze h(p);
+  s.tracks[0].p_rel_world_m = Vec3(2.0, 0.0, 0.0);  // the front's centre
+  h.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  h.decide(5.0, 0.0, Vec3(0.7, 0.0, 0.0), s);  // 5 s later: counts as 0.2 s
+  EXPECT_FALSE(h.camera_blind(0));
+  GazeParams never = p;
+  never.blind_after_s = 0.0;
+  Gaze n(never);
+  for (int k = 0; k < 300; ++k) n.decide(k / 30.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_FALSE(n.camera_blind(0)) << "blind_after_s 0: never";
+}
+
+TEST(Gaze, WhenEveryCameraIsBlindItStillTurnsTheLeastWay) {
+  GazeParams p = on();
+  p.attend_camera_hfov_rad = {1.6};
+  Gaze g(p);
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(2.0, 0.0, 0.0), true));
+  for (int k = 0; k < 60; ++k) g.decide(k / 30.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  ASSERT_TRUE(g.camera_blind(0));
+  EXPECT_NEAR(g.decide(2.0, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, 0.0, 1e-12);
 }
 
 TEST(Gaze, TheHeadingErrorIsWrappedSoItTurnsTheShortWay) {
@@ -123,6 +190,17 @@ TEST(Gaze, NonFiniteInputGivesNoYawRateAndBadParamsNameTheField) {
   RelativeStates s;
   s.tracks.push_back(track("drone2", Vec3(std::nan(""), 0.0, 0.0), true));
   EXPECT_EQ(g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s).mode, GazeMode::kScan);
+  GazeParams two_yaws = on();
+  two_yaws.attend_camera_yaw_rad = {0.0, 1.0};  // one field of view for two cameras
+  try {
+    Gaze bad(two_yaws);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("GazeParams.attend_camera_hfov_rad"), std::string::npos) << e.what();
+  }
+  GazeParams negative = on();
+  negative.blind_after_s = -1.0;
+  EXPECT_THROW(Gaze{negative}, std::invalid_argument);
   GazeParams p = on();
   p.max_rate_radps = 0.0;
   try {

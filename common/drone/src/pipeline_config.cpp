@@ -50,6 +50,7 @@ void PipelineConfig::validate() const {
   check(in(active_yaw_attend_range_m, 0.0, 100.0), "active_yaw_attend_range_m", "must be in [0, 100]");
   check(in(active_yaw_max_rate_radps, 1e-6, avoidance::kMaxYawRateCommand_radps), "active_yaw_max_rate_radps",
         "must be in (0, 6] (avoidance::kMaxYawRateCommand_radps)");
+  check(in(active_yaw_blind_after_s, 0.0, 60.0), "active_yaw_blind_after_s", "must be in [0, 60]");
 }
 
 PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
@@ -95,6 +96,7 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.active_yaw_attend_range_m = n.number_in("active_yaw_attend_range_m", c.active_yaw_attend_range_m, 0.0, 100.0);
   c.active_yaw_max_rate_radps = n.number_in("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps, 1e-3,
                                                avoidance::kMaxYawRateCommand_radps);
+  c.active_yaw_blind_after_s = n.number_in("active_yaw_blind_after_s", c.active_yaw_blind_after_s, 0.0, 60.0);
   return c;
 }
 
@@ -131,6 +133,7 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("active_yaw_scan_period_s", c.active_yaw_scan_period_s);
   num("active_yaw_attend_range_m", c.active_yaw_attend_range_m);
   num("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps);
+  num("active_yaw_blind_after_s", c.active_yaw_blind_after_s);
   out << YAML::EndMap;
   if (!out.good()) throw std::logic_error(std::string("pipeline_config_to_yaml: ") + out.GetLastError());
   return std::string(out.c_str()) + "\n";

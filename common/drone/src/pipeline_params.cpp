@@ -78,8 +78,13 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   p.gaze.scan_period_s = config.active_yaw_scan_period_s;
   p.gaze.attend_range_m = config.active_yaw_attend_range_m;
   p.gaze.max_rate_radps = config.active_yaw_max_rate_radps;
+  p.gaze.blind_after_s = config.active_yaw_blind_after_s;
   p.gaze.attend_camera_yaw_rad.clear();
-  for (const world::RigCamera& c : rig) p.gaze.attend_camera_yaw_rad.push_back(c.yaw_deg * M_PI / 180.0);
+  p.gaze.attend_camera_hfov_rad.clear();
+  for (const world::RigCamera& c : rig) {
+    p.gaze.attend_camera_yaw_rad.push_back(c.yaw_deg * M_PI / 180.0);
+    p.gaze.attend_camera_hfov_rad.push_back(c.hfov_deg * M_PI / 180.0);
+  }
   for (std::size_t c = 1; c < rig.size(); ++c) {
     e.more_cameras.push_back({camera_model(rig[c]), rig[c].position_body_m, rig[c].rotation_body_camera()});
     p.more_detectors.push_back(p.detector);

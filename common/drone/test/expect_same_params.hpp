@@ -72,6 +72,8 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(a.gaze.attend_range_m, b.gaze.attend_range_m);
   EXPECT_EQ(a.gaze.max_rate_radps, b.gaze.max_rate_radps);
   EXPECT_EQ(a.gaze.attend_camera_yaw_rad, b.gaze.attend_camera_yaw_rad);
+  EXPECT_EQ(a.gaze.attend_camera_hfov_rad, b.gaze.attend_camera_hfov_rad);
+  EXPECT_EQ(a.gaze.blind_after_s, b.gaze.blind_after_s);
 }
 
 }  // namespace orcamesh::drone::testing

@@ -24,6 +24,7 @@ world::Scenario with_side_cameras() {
   left.yaw_deg = 90.0;
   left.width_px = 320;
   left.height_px = 180;
+  left.hfov_deg = 80.0;
   left.position_body_m = world::Vec3(0.0, 0.16, 0.0);
   right.name = "right";
   right.yaw_deg = -90.0;
@@ -56,17 +57,27 @@ TEST(RigParams, EveryCameraOfTheRigGetsADetectorAndAMountWithItsIntrinsics) {
   ASSERT_EQ(n.detectors().size(), 3u);
   for (int c = 0; c < 3; ++c) EXPECT_EQ(n.detectors()[static_cast<std::size_t>(c)].camera, c);
   EXPECT_EQ(p.gaze.attend_camera_yaw_rad, (std::vector<double>{0.0, M_PI / 2.0, -M_PI / 2.0}));
+  const double front_hfov_rad = world::head_on_scenario(1).camera.hfov_deg * M_PI / 180.0;
+  EXPECT_EQ(p.gaze.attend_camera_hfov_rad, (std::vector<double>{front_hfov_rad, 80.0 * M_PI / 180.0, front_hfov_rad}));
 }
 
 TEST(RigParams, ActiveYawKeysReachTheGazeAndBadOnesAreNamed) {
   const config::Node n =
-      config::Node::parse("active_yaw: true\nactive_yaw_scan_amplitude_rad: 0.8\nactive_yaw_max_rate_radps: 1.5\n");
+      config::Node::parse("active_yaw: true\nactive_yaw_scan_amplitude_rad: 0.8\nactive_yaw_max_rate_radps: 1.5\n"
+                          "active_yaw_blind_after_s: 2.5\n");
   const PipelineConfig c = pipeline_config_from_yaml(n);
   const NodeParams np = make_node_params(make_pipeline_params(world::head_on_scenario(1), 0, c),
                                          node::StatesOn::kInputs, 30.0);
   EXPECT_TRUE(np.avoidance.gaze.enabled);
   EXPECT_EQ(np.avoidance.gaze.scan_amplitude_rad, 0.8);
   EXPECT_EQ(np.avoidance.gaze.max_rate_radps, 1.5);
+  EXPECT_EQ(np.avoidance.gaze.blind_after_s, 2.5);
+  try {
+    pipeline_config_from_yaml(config::Node::parse("active_yaw_blind_after_s: -1\n"));
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("active_yaw_blind_after_s"), std::string::npos) << e.what();
+  }
   try {
     pipeline_config_from_yaml(config::Node::parse("active_yaw_scan_period_s: 0\n"));
     FAIL();

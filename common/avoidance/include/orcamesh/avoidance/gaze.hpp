@@ -11,13 +11,25 @@
 //      p_rel_x) turned by the camera's mounting yaw that is closest to it (attend_camera_yaw_rad
 //      of the rig: the forward camera, 0, by default), so the track sits in that camera's
 //      centre. Keeping an approaching drone in view keeps its track measured instead of
-//      coasting.
+//      coasting. A camera judged blind (below) is passed over for the next least turn, unless
+//      every camera is.
 //   2. Scan: with no track to attend, sweep around the course: target = course + A tri(t / T),
 //      tri a triangle wave in [-1, 1] with tri(0) = 0, t = now_s minus the first decision's (so a
 //      drone sweeps alike on any clock: wall time in the mesh, world time in process),
 //      A = scan_amplitude_rad, T = scan_period_s.
 //      The course is the heading of the preferred velocity when its horizontal speed is at
 //      least min_course_speed_mps, else the last such course (the start heading at first).
+// Blind cameras: a camera can stay blind for a whole flight (back-lit by the sun, a dirty lens),
+// and a gaze that keeps centring a lost track in it never measures the track again. Each
+// decision looks at every camera's view from the states alone (no camera health crosses the
+// mesh): a track within attend_range_m whose horizontal bearing lies inside the inner
+// blind_view_fraction of the camera's half field of view. If such a track is tracked (not
+// coasting), the camera sees: its blind time is reset to 0. Else, if such a track is coasting,
+// the camera's blind time grows by the time since the previous decision (at most 0.2 s a step, so
+// a stalled caller does not blind a camera at once). At blind_after_s or more the camera is
+// blind, until a tracked track lies in its inner view again. Only the inner part of the view
+// counts, so a track in the small overlap of two cameras, seen by the other, does not clear a
+// blind one. blind_after_s = 0 never judges a camera blind (the gaze before this rule).
 // Yaw-rate command = clamp(r + gain_per_s * wrap(target - yaw), +-max_rate_radps), r the sweep's
 // own rate (+-4 A / T) while scanning, 0 while attending: fed forward, so the heading follows
 // the sweep to its amplitude instead of trailing it by r / gain.
@@ -27,6 +39,8 @@
 // Value type, deterministic; disabled (enabled = false, the default) it always returns 0 and
 // the drone's yaw is never commanded, as in the paper.
 
+#include <cmath>
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -49,6 +63,13 @@ struct GazeParams {
   /// Mounting yaws of the rig's cameras (rad, left positive): an attended track is centred in
   /// the camera that needs the least turn. Default: the forward camera alone.
   std::vector<double> attend_camera_yaw_rad{0.0};
+  /// Horizontal fields of view of those cameras (rad, each in (0, pi)), one per mounting yaw.
+  std::vector<double> attend_camera_hfov_rad{92.0 * M_PI / 180.0};
+  /// A camera with a lost track in view this long and none tracked there is blind (above), s,
+  /// [0, 60]; 0: never.
+  double blind_after_s = 1.0;
+  /// The inner part of a camera's half field of view that judges it (above), (0, 1].
+  double blind_view_fraction = 0.8;
   /// Throws std::invalid_argument naming the field ("GazeParams.<field>").
   void validate() const;
 };
@@ -69,11 +90,16 @@ class Gaze {
   /// One decision (above). Non-finite inputs give a zero yaw rate (mode kOff).
   GazeDecision decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps, const RelativeStates& states);
   const GazeParams& params() const { return params_; }
+  /// Whether camera c (an index of attend_camera_yaw_rad) is judged blind now.
+  bool camera_blind(std::size_t c) const;
 
  private:
   GazeParams params_;
   std::optional<double> course_rad_;
   std::optional<double> first_s_;  // the first decision's now_s: the sweep's phase 0
+  std::optional<double> last_s_;   // the previous decision's now_s
+  std::vector<double> blind_s_;    // per camera: time with a lost track in view, none tracked
+  void judge_cameras(double now_s, double yaw_rad, const RelativeStates& states);
 };
 
 /// a - b wrapped to (-pi, pi].

@@ -61,9 +61,10 @@ struct PipelineConfig {
   double keep_right_target_miss = avoidance::KeepRightParams{}.target_miss;
   /// Avoid in the horizontal plane whenever ORCA allows it (avoidance::Params::avoid_in_plane).
   /// YAML `avoid_in_plane: true | false`; false (the paper's 3-D ORCA) by default. A sensing
-  /// option may set it (trial/experiment.hpp). Issue 15, swap_8 with front_sides and keep right,
-  /// seeds 1-30: 4 trials with contact against 8 without it (none of the 8; the crowd still
-  /// leaves the plane when its slice is empty), so no shipped option sets it.
+  /// option may set it (trial/experiment.hpp): front_sides_active_yaw_level.yaml does. Issue 15,
+  /// swap_8 with front_sides and keep right, seeds 1-30: 4 trials with contact against 8 without
+  /// it (none of the 8; the crowd still leaves the plane when its slice is empty); with the gaze
+  /// too, 2 of the first 400 trials of 1000 against 6 without it.
   bool avoid_in_plane = false;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
@@ -71,12 +72,15 @@ struct PipelineConfig {
   // true | false` (false by default: the paper's drones never yaw) and the gaze's parameters
   // (defaults avoidance::GazeParams'): `active_yaw_scan_amplitude_rad` [0, pi],
   // `active_yaw_scan_period_s` (0, 60], `active_yaw_attend_range_m` [0, 100],
-  // `active_yaw_max_rate_radps` (0, 6]. The cameras to centre a track in are the rig's.
+  // `active_yaw_max_rate_radps` (0, 6], `active_yaw_blind_after_s` [0, 60] (a camera with a lost
+  // track in view this long, none tracked there, is passed over; 0: never). The cameras to
+  // centre a track in, and their fields of view, are the rig's.
   bool active_yaw = false;
   double active_yaw_scan_amplitude_rad = avoidance::GazeParams{}.scan_amplitude_rad;
   double active_yaw_scan_period_s = avoidance::GazeParams{}.scan_period_s;
   double active_yaw_attend_range_m = avoidance::GazeParams{}.attend_range_m;
   double active_yaw_max_rate_radps = avoidance::GazeParams{}.max_rate_radps;
+  double active_yaw_blind_after_s = avoidance::GazeParams{}.blind_after_s;
 
   /// When the estimator publishes relative states (node/estimator_node.hpp): inputs (after
   /// every applied frame and odometry sample: 90 Hz with the paper's sensors) or frames (after
