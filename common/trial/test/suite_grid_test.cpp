@@ -37,7 +37,8 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_EQ(sides.rig[1].yaw_deg, 90.0);
   EXPECT_EQ(sides.rig[2].yaw_deg, -90.0);
   EXPECT_FALSE(sides.active_yaw);
-  // No shipped option sets avoid_in_plane: the pipeline's own (the paper's 3-D ORCA) stays.
+  // Only the level option sets avoid_in_plane: elsewhere the pipeline's own (the paper's 3-D
+  // ORCA) stays.
   EXPECT_FALSE(sides.avoid_in_plane.has_value());
   EXPECT_FALSE(sensing("paper.yaml", spec).avoid_in_plane.has_value());
   EXPECT_FALSE(spec.pipeline.avoid_in_plane) << "Table I flies the paper's 3-D ORCA";
@@ -54,6 +55,20 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   const SensingOption both = sensing("front_sides_active_yaw.yaml", spec);
   EXPECT_EQ(both.rig.size(), 3u);
   EXPECT_TRUE(both.active_yaw);
+  EXPECT_FALSE(both.avoid_in_plane.has_value());
+  const SensingOption level = sensing("front_sides_active_yaw_level.yaml", spec);
+  EXPECT_EQ(level.name, "front_sides_active_yaw_level");
+  ASSERT_EQ(level.rig.size(), 3u);
+  for (std::size_t k = 0; k < level.rig.size(); ++k) {
+    EXPECT_EQ(level.rig[k].yaw_deg, both.rig[k].yaw_deg) << "the same cameras as front_sides_active_yaw";
+  }
+  EXPECT_TRUE(level.active_yaw);
+  ASSERT_TRUE(level.avoid_in_plane.has_value());
+  EXPECT_TRUE(*level.avoid_in_plane);
+  ExperimentSpec flown = spec;
+  apply_sensing(flown, level);
+  EXPECT_TRUE(flown.pipeline.avoid_in_plane) << "the option reaches every drone's avoidance";
+  EXPECT_TRUE(flown.pipeline.active_yaw);
 }
 
 TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {
