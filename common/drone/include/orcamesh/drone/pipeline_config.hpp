@@ -64,7 +64,7 @@ struct PipelineConfig {
   /// option may set it (trial/experiment.hpp): front_sides_active_yaw_level.yaml does. Issue 15,
   /// swap_8 with front_sides and keep right, seeds 1-30: 4 trials with contact against 8 without
   /// it (none of the 8; the crowd still leaves the plane when its slice is empty); with the gaze
-  /// too, 2 of the first 400 trials of 1000 against 6 without it.
+  /// too, 3 of seeds 1-600 against 7 without it (tests/experiments/results_scale/level_1000/).
   bool avoid_in_plane = false;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
