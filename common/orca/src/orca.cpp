@@ -464,7 +464,34 @@ void Solver::compute(const AgentState& self, std::span<const Neighbor> neighbors
       out.vertical_held = true;
     }
   }
-  if (!out.vertical_held) lp = solve_halfspaces(s.hs, self.max_speed_mps, self.preferred_velocity_mps, s.projected);
+  if (!out.vertical_held && self.hold_vertical_velocity && self.hold_vertical_always && !s.hs.empty()) {
+    // The slice is empty: the least violation within it (header). On the plane v_z = c a
+    // half-space n·v >= b is the half-plane n_xy·v_xy >= b - n_z c; lifted to a vertical
+    // half-space of unit normal it is solved as a 3-D program in a ball of radius
+    // sqrt(r² - c²), whose answer's horizontal part is the slice's answer (a vertical
+    // half-space does not depend on v_z). A half-space with n_xy ~ 0 is the same everywhere
+    // on the slice: nothing in the plane changes its violation, so it is left out.
+    const double r = self.max_speed_mps;
+    const double c = std::clamp(self.preferred_velocity_mps.z(), -r, r);
+    s.held.clear();
+    for (const HalfSpace& h : s.hs) {
+      const Vec3 nxy(h.n.x(), h.n.y(), 0.0);
+      const double len = nxy.norm();
+      if (len < 1e-9) continue;
+      s.held.push_back({nxy / len, (h.b - h.n.z() * c) / len});
+    }
+    const double r_xy = std::sqrt(std::max(0.0, r * r - c * c));
+    const double slack = kSlackPerSpeed * std::max(1.0, r);
+    const Vec3 target(self.preferred_velocity_mps.x(), self.preferred_velocity_mps.y(), 0.0);
+    Vec3 v = Vec3::Zero();
+    const std::size_t fail = solve_3d<Goal::kClosestTo>(s.held.data(), s.held.size(), r_xy, slack, target, v);
+    if (fail != s.held.size()) solve_min_violation(s.held.data(), s.held.size(), fail, r_xy, slack, s.projected, v);
+    lp.velocity_mps = Vec3(v.x(), v.y(), c);
+    lp.feasible = false;  // the 3-D ORCA set has no point in the slice
+    out.vertical_held = true;
+  } else if (!out.vertical_held) {
+    lp = solve_halfspaces(s.hs, self.max_speed_mps, self.preferred_velocity_mps, s.projected);
+  }
   out.new_velocity_mps = lp.velocity_mps;
   out.feasible = lp.feasible;
   out.status = lp.feasible ? Status::kFeasible : Status::kInfeasible;

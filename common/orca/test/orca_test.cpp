@@ -660,5 +660,86 @@ TEST(OrcaHoldVertical, GivenNoNeighboursWhenHoldingThenThePreferredVelocityIsTak
   EXPECT_EQ(out.new_velocity_mps, self.preferred_velocity_mps);
 }
 
+TEST(OrcaHoldVertical, GivenAnEmptySliceWhenHoldingAlwaysThenThePilotsVerticalVelocityIsKept) {
+  // The neighbour straight below while descending at full speed (the test above): the 3-D
+  // program brakes the descent; in the plane always nothing of the slice but (0, 0, -1.5) is
+  // left, and that is the answer (the cost the header names: only sideways avoidance remains).
+  const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
+  AgentState self = drone_agent();
+  self.max_speed_mps = 1.5;
+  self.velocity_mps = Vec3(0, 0, -1.5);
+  self.preferred_velocity_mps = Vec3(0, 0, -1.5);
+  Neighbor below;
+  below.p_rel_m = Vec3(0.0, 0.0, -2.5);
+  below.v_rel_mps = Vec3(0, 0, 1.5);
+  below.shape = {0.45, 0.9};
+  self.hold_vertical_velocity = true;
+  self.hold_vertical_always = true;
+  const Outcome out = solver.compute(self, {&below, 1});
+  EXPECT_TRUE(out.vertical_held);
+  EXPECT_EQ(out.status, Status::kInfeasible);
+  EXPECT_FALSE(out.feasible);
+  EXPECT_NEAR((out.new_velocity_mps - Vec3(0, 0, -1.5)).norm(), 0.0, 1e-12);
+  EXPECT_GT(out.largest_violation_mps, 0.0);
+  self.hold_vertical_always = false;
+  EXPECT_FALSE(solver.compute(self, {&below, 1}).vertical_held) << "without it the 3-D program decides";
+}
+
+// The largest in-plane violation of v over the constraints' half-spaces restricted to the slice
+// v_z = v.z (each normalised by |n_xy|), the quantity the slice's answer minimises.
+double in_plane_violation(const Outcome& out, const Vec3& v) {
+  double worst = -1e300;
+  for (const Constraint& c : out.constraints) {
+    const Vec3& n = c.plane.normal;
+    const double len = std::hypot(n.x(), n.y());
+    if (len < 1e-9) continue;
+    worst = std::max(worst, n.dot(c.plane.point_mps - v) / len);
+  }
+  return worst;
+}
+
+TEST(OrcaHoldVertical, GivenACrowdClosingInThePlaneWhenHoldingAlwaysThenTheAnswerIsTheSlicesLeastViolation) {
+  // Three drones closing from 120 degrees apart: no velocity of the plane meets all three
+  // half-spaces, the 3-D program climbs or descends; in the plane always the answer stays in the
+  // plane and no point of the slice's disc violates less (a 201 x 201 grid of it).
+  const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
+  AgentState self = drone_agent();
+  self.velocity_mps = Vec3(0.3, 0.0, 0.0);
+  self.preferred_velocity_mps = Vec3(0.7, 0.0, 0.1);
+  std::vector<Neighbor> nbs;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * M_PI * k / 3.0 + 0.2;
+    Neighbor n;
+    n.p_rel_m = Vec3(1.3 * std::cos(a), 1.3 * std::sin(a), 0.05 * k);
+    n.v_rel_mps = -1.2 * Vec3(std::cos(a), std::sin(a), 0.0);
+    n.shape = {0.45, 0.9};
+    nbs.push_back(n);
+  }
+  self.hold_vertical_velocity = true;
+  const Outcome when_possible = solver.compute(self, nbs);
+  ASSERT_FALSE(when_possible.vertical_held) << "the slice must be empty for this test";
+  EXPECT_GT(std::abs(when_possible.new_velocity_mps.z() - 0.1), 0.05) << "the 3-D program leaves the plane";
+  self.hold_vertical_always = true;
+  const Outcome out = solver.compute(self, nbs);
+  ASSERT_TRUE(out.vertical_held);
+  EXPECT_FALSE(out.feasible);
+  EXPECT_NEAR(out.new_velocity_mps.z(), 0.1, 1e-12);
+  EXPECT_LE(out.new_velocity_mps.norm(), self.max_speed_mps + 1e-9);
+  const double best = in_plane_violation(out, out.new_velocity_mps);
+  EXPECT_GT(best, 0.0);
+  const double r_xy = std::sqrt(self.max_speed_mps * self.max_speed_mps - 0.01);
+  for (int i = 0; i <= 200; ++i) {
+    for (int j = 0; j <= 200; ++j) {
+      const Vec3 v(r_xy * (i / 100.0 - 1.0), r_xy * (j / 100.0 - 1.0), 0.1);
+      if (std::hypot(v.x(), v.y()) > r_xy) continue;
+      ASSERT_GE(in_plane_violation(out, v), best - 1e-9) << "grid point " << v.transpose() << " violates less";
+    }
+  }
+  // The half-spaces are plain ORCA's.
+  for (std::size_t k = 0; k < nbs.size(); ++k) {
+    EXPECT_NEAR((out.constraints[k].plane.normal - when_possible.constraints[k].plane.normal).norm(), 0.0, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace orcamesh::orca

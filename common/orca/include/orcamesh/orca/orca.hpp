@@ -85,6 +85,17 @@
 // empty the answer is exactly plain ORCA's. Its limit: the held velocity is no closer to v_pref
 // than the 3-D optimum (longer detours in the plane), and when the whole ORCA set is empty the
 // least-violation velocity is plain ORCA's, with plain ORCA's lack of guarantee.
+//
+// In the plane always (AgentState::hold_vertical_always, with hold_vertical_velocity): when the
+// slice is empty the answer is the velocity of the slice, within the speed ball, that minimises
+// the largest violation of the half-spaces restricted to it (each measured in the plane,
+// n_xy·v_xy >= b - n_z c normalised by |n_xy|), instead of the 3-D program's: the agent never
+// climbs or descends to avoid. Why: in the eight-drone swap kept level (issue 15) every contact
+// left was a pair that had left the plane this way when the crowd's slice was empty, and then
+// lost each other's tags (0.25-0.6 m apart in height at about 1 m). Its cost: where the 3-D set
+// is not empty but the slice is, it gives up a velocity that meets every half-space (plain
+// ORCA's guarantee) for one that does not; both answers lie outside some neighbour's half-space
+// when the whole set is empty. Outcome::vertical_held is then true and Outcome::feasible false.
 // ---------------------------------------------------------------------------------------------
 
 #include <cstddef>
@@ -111,6 +122,10 @@ struct AgentState {
   /// Avoid in the horizontal plane when the ORCA set allows it (header: "Holding the vertical
   /// velocity"); false: the paper's 3-D ORCA.
   bool hold_vertical_velocity = false;
+  /// With hold_vertical_velocity: also when the slice is empty, the least violation within the
+  /// slice instead of the 3-D program's (header: "In the plane always"); the agent never climbs
+  /// or descends to avoid.
+  bool hold_vertical_always = false;
 };
 
 /// One neighbour j as agent i sees it.
@@ -167,7 +182,7 @@ struct Outcome {
   double largest_violation_mps = 0.0;  ///< max(0, max over constraints of violation_mps)
   std::vector<Constraint> constraints;  ///< one per neighbour, in input order
   /// hold_vertical_velocity only: the answer kept the preferred vertical velocity (the plane's
-  /// slice of the ORCA set was not empty). False otherwise.
+  /// slice of the ORCA set was not empty, or hold_vertical_always). False otherwise.
   bool vertical_held = false;
 };
 
