@@ -37,6 +37,10 @@ void Params::validate() const {
   require(in_range(max_abs_velocity_mps, 0.0, 1e6), "max_abs_velocity_mps", "in (0, 1e6]", max_abs_velocity_mps);
   require(in_range(max_abs_position_m, 0.0, 1e9), "max_abs_position_m", "in (0, 1e9]", max_abs_position_m);
   require(actuation_delay_s >= 0.0 && actuation_delay_s <= 1.0, "actuation_delay_s", "in [0, 1]", actuation_delay_s);
+  require(coasting_margin_sigmas >= 0.0 && coasting_margin_sigmas <= 10.0, "coasting_margin_sigmas", "in [0, 10]",
+          coasting_margin_sigmas);
+  require(coasting_margin_max_m >= 0.0 && coasting_margin_max_m <= 10.0, "coasting_margin_max_m", "in [0, 10]",
+          coasting_margin_max_m);
   if (passing_rule != PassingRule::kPlain && passing_rule != PassingRule::kKeepRight) {
     throw std::invalid_argument("avoidance::Params.passing_rule: must be plain or keep_right");
   }
@@ -73,6 +77,31 @@ bool AvoidanceCore::track_ok(const RelativeTrack& t) const {
   if (!std::isfinite(t.age_s) || t.age_s < 0.0) return false;
   if ((t.covariance.diagonal().array() < 0.0).any()) return false;
   return true;
+}
+
+Ellipsoid AvoidanceCore::neighbor_shape(const RelativeTrack& t, const Vec3& p_rel_m) const {
+  const Ellipsoid& fixed = params_.other_shape;
+  if (!t.coasting || params_.coasting_margin_sigmas <= 0.0 || params_.coasting_margin_max_m <= 0.0) return fixed;
+  // Standard deviations of the predicted position: the larger principal axis of the horizontal
+  // block, and the vertical (the diagonal is >= 0, track_ok).
+  const double a = t.covariance(0, 0), b = t.covariance(1, 1), c = t.covariance(0, 1);
+  const double var_xy = 0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c);
+  const double k = params_.coasting_margin_sigmas, cap = params_.coasting_margin_max_m;
+  const double grow_xy = std::min(cap, k * std::sqrt(std::max(0.0, var_xy)));
+  const double grow_z = std::min(cap, k * std::sqrt(t.covariance(2, 2)));
+  auto grown = [&](double s) { return Ellipsoid{fixed.radius_xy_m + s * grow_xy, fixed.half_height_m + s * grow_z}; };
+  auto outside = [&](double s) {
+    return geometry::normalized_distance(p_rel_m, geometry::minkowski_bound(params_.shape, grown(s))) >= 1.0;
+  };
+  if (outside(1.0)) return grown(1.0);
+  if (!outside(0.0)) return fixed;
+  // The normalised distance falls as the shape grows: the largest s in [0, 1) left outside.
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (outside(mid) ? lo : hi) = mid;
+  }
+  return grown(lo);
 }
 
 bool AvoidanceCore::on_odometry(const VelocitySample& own) {
@@ -155,7 +184,8 @@ Decision AvoidanceCore::update(double now_s) {
   self.shape = params_.shape;
   self.max_speed_mps = params_.max_speed_mps;
   self.time_horizon_s = params_.time_horizon_s;
-  self.hold_vertical_velocity = params_.avoid_in_plane;
+  self.hold_vertical_velocity = params_.avoid_in_plane || params_.avoid_in_plane_always;
+  self.hold_vertical_always = params_.avoid_in_plane_always;
 
   // When this command takes effect at the earliest (see the header): the data's time plus
   // the actuation delay, or now if the decision is later than that.
@@ -167,7 +197,7 @@ Decision AvoidanceCore::update(double now_s) {
     orca::Neighbor nb;
     nb.p_rel_m = t.p_rel_world_m + t.v_rel_world_mps * lead_s;
     nb.v_rel_mps = t.v_rel_world_mps;
-    nb.shape = params_.other_shape;
+    nb.shape = neighbor_shape(t, nb.p_rel_m);
     nb.responsibility = params_.responsibility;
     nb.id = k;
     scratch_.push_back(nb);
@@ -198,12 +228,13 @@ Decision AvoidanceCore::update(double now_s) {
   d.cmd_velocity_mps = outcome_.new_velocity_mps;
   d.feasible = outcome_.feasible;
   d.vertical_held = outcome_.vertical_held;
-  if (params_.avoid_in_plane && !outcome_.vertical_held && !scratch_.empty()) ++counters_.vertical_released;
+  if (self.hold_vertical_velocity && !outcome_.vertical_held && !scratch_.empty()) ++counters_.vertical_released;
   d.largest_violation_mps = outcome_.largest_violation_mps;
   if (!d.feasible) ++counters_.infeasible;
   for (const orca::Constraint& c : outcome_.constraints) {
     const RelativeTrack& t = relative_->tracks[c.id];
-    d.neighbors.push_back({t.drone, t.coasting, c, !keep_right_engaged.empty() && keep_right_engaged[c.id]});
+    d.neighbors.push_back({t.drone, t.coasting, c, !keep_right_engaged.empty() && keep_right_engaged[c.id],
+                           scratch_[c.id].shape.radius_xy_m - params_.other_shape.radius_xy_m});
   }
   return d;
 }

@@ -1,6 +1,9 @@
 // The avoidance core: failsafes driven by sample stamps, bad input, and the ORCA command.
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -289,6 +292,109 @@ TEST(AvoidanceCore, GivenADroneAheadAndAboveWhenAvoidingInThePlaneThenTheCommand
   ASSERT_EQ(d.neighbors.size(), 1u);
   EXPECT_LE(d.neighbors[0].constraint.violation_mps, 1e-9);
   EXPECT_EQ(core.counters().vertical_released, 0u);
+}
+
+// With avoid_in_plane alone a crowd whose plane has no velocity of the ORCA set sends the drone
+// up or down; avoid_in_plane_always keeps the pilot's vertical velocity then too.
+TEST(AvoidanceCore, GivenACrowdClosingInThePlaneWhenAvoidingInThePlaneAlwaysThenTheCommandNeverClimbsOrDescends) {
+  std::vector<RelativeTrack> crowd;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * M_PI * k / 3.0 + 0.2;
+    crowd.push_back(track("drone" + std::to_string(k + 2), Vec3(1.3 * std::cos(a), 1.3 * std::sin(a), 0.05 * k),
+                          -1.2 * Vec3(std::cos(a), std::sin(a), 0.0)));
+  }
+  Params in_plane;
+  in_plane.avoid_in_plane = true;
+  AvoidanceCore when_possible = fed_core(crowd, in_plane);
+  const Decision d1 = when_possible.update(10.0);
+  ASSERT_EQ(d1.mode, Mode::kAvoiding);
+  EXPECT_FALSE(d1.vertical_held);
+  EXPECT_GT(std::abs(d1.cmd_velocity_mps.z()), 0.05);
+  EXPECT_EQ(when_possible.counters().vertical_released, 1u);
+  Params always;
+  always.avoid_in_plane_always = true;  // implies avoid_in_plane
+  AvoidanceCore core = fed_core(crowd, always);
+  const Decision d = core.update(10.0);
+  ASSERT_EQ(d.mode, Mode::kAvoiding);
+  EXPECT_TRUE(d.vertical_held);
+  EXPECT_FALSE(d.feasible);
+  EXPECT_NEAR(d.cmd_velocity_mps.z(), 0.0, 1e-12) << "the pilot's vertical velocity";
+  EXPECT_TRUE(d.cmd_velocity_mps.allFinite());
+  EXPECT_EQ(core.counters().vertical_released, 0u);
+  EXPECT_EQ(core.counters().infeasible, 1u);
+}
+
+// Issue 15: a coasted track drifts as its covariance grows; coasting_margin_sigmas avoids it
+// as a larger drone, never so large that the track would already be in contact.
+TEST(AvoidanceCore, GivenACoastingTrackWhenTheMarginIsOnThenItIsAvoidedAsALargerDroneUpToTheCap) {
+  const Vec3 ahead(3.0, 0.4, 0.0), closing(-2.0, 0.0, 0.0);
+  Params margin;
+  margin.coasting_margin_sigmas = 1.0;  // the default covariance is I: sigma 1 m, capped
+  margin.coasting_margin_max_m = 0.3;
+  AvoidanceCore fixed_core = fed_core({track("drone2", ahead, closing, true)});
+  AvoidanceCore grown_core = fed_core({track("drone2", ahead, closing, true)}, margin);
+  AvoidanceCore tracked_core = fed_core({track("drone2", ahead, closing, false)}, margin);
+  const Decision fixed = fixed_core.update(10.0), grown = grown_core.update(10.0), tracked = tracked_core.update(10.0);
+  ASSERT_EQ(grown.mode, Mode::kAvoiding);
+  ASSERT_EQ(grown.neighbors.size(), 1u);
+  EXPECT_DOUBLE_EQ(grown.neighbors[0].margin_m, 0.3);
+  EXPECT_EQ(fixed.neighbors[0].margin_m, 0.0) << "off by default: the paper's shape";
+  EXPECT_EQ(tracked.neighbors[0].margin_m, 0.0) << "a measured drone keeps the fixed shape";
+  EXPECT_EQ(tracked.cmd_velocity_mps, fixed_core.update(10.0).cmd_velocity_mps);
+  // The larger drone asks for the larger correction, away from it (it is to the left).
+  EXPECT_GT(grown.neighbors[0].constraint.u_mps.norm(), fixed.neighbors[0].constraint.u_mps.norm() + 0.01);
+  EXPECT_LT(grown.cmd_velocity_mps.y(), fixed.cmd_velocity_mps.y() - 0.01);
+}
+
+TEST(AvoidanceCore, GivenACoastingTrackNearTheBoundThenTheMarginStopsAtContactAndInsideItIsNone) {
+  Params margin;
+  margin.coasting_margin_sigmas = 2.0;
+  margin.coasting_margin_max_m = 0.5;
+  RelativeTrack near = track("drone2", Vec3(1.0, 0.0, 0.0), Vec3(-0.5, 0.0, 0.0), true);
+  near.covariance = Mat6::Zero();
+  near.covariance(0, 0) = 0.01;  // sigma_x 0.1 m
+  near.covariance(1, 1) = 0.04;  // sigma_y 0.2 m: the larger horizontal axis, 2 sigma = 0.4 m
+  near.covariance(0, 1) = near.covariance(1, 0) = 0.0;
+  // Far enough: the whole 2-sigma growth, below the cap; no vertical variance, no vertical growth.
+  RelativeTrack far = near;
+  far.p_rel_world_m = Vec3(3.0, 0.0, 0.0);
+  AvoidanceCore far_core = fed_core({far}, margin);
+  EXPECT_NEAR(far_core.update(10.0).neighbors.at(0).margin_m, 0.4, 1e-12);
+  // 1.0 m away, the fixed bound is 0.9 m: the growth stops where the offset touches the grown bound.
+  AvoidanceCore near_core = fed_core({near}, margin);
+  const Decision d = near_core.update(10.0);
+  ASSERT_EQ(d.mode, Mode::kAvoiding);
+  const double m = d.neighbors.at(0).margin_m;
+  EXPECT_GT(m, 0.05);
+  EXPECT_LT(m, 0.4);
+  const Ellipsoid grown{margin.other_shape.radius_xy_m + m, margin.other_shape.half_height_m};
+  const double n = geometry::normalized_distance(near.p_rel_world_m, geometry::minkowski_bound(margin.shape, grown));
+  EXPECT_GE(n, 1.0);
+  EXPECT_NEAR(n, 1.0, 1e-6);
+  EXPECT_NE(d.neighbors[0].constraint.branch, orca::Branch::kColliding)
+      << "the growth never makes a contact for ORCA to escape within one step";
+  // Already inside the fixed bound: the fixed shape.
+  RelativeTrack inside = near;
+  inside.p_rel_world_m = Vec3(0.5, 0.0, 0.0);
+  AvoidanceCore inside_core = fed_core({inside}, margin);
+  EXPECT_EQ(inside_core.update(10.0).neighbors.at(0).margin_m, 0.0);
+}
+
+TEST(AvoidanceCore, GivenABadCoastingMarginThenParamsThrowNamingIt) {
+  for (const auto& [field, set] : std::vector<std::pair<std::string, void (*)(Params&)>>{
+           {"coasting_margin_sigmas", [](Params& p) { p.coasting_margin_sigmas = -0.5; }},
+           {"coasting_margin_sigmas", [](Params& p) { p.coasting_margin_sigmas = std::nan(""); }},
+           {"coasting_margin_max_m", [](Params& p) { p.coasting_margin_max_m = 11.0; }},
+           {"coasting_margin_max_m", [](Params& p) { p.coasting_margin_max_m = std::nan(""); }}}) {
+    Params p;
+    set(p);
+    try {
+      p.validate();
+      ADD_FAILURE() << "no throw for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -45,6 +45,8 @@ void PipelineConfig::validate() const {
   check(in(keep_right_max_bias_scale, 1.0, 5.0), "keep_right_max_bias_scale", "must be in [1, 5]");
   check(in(keep_right_target_miss, 1.0, avoidance::KeepRightParams{}.engage_miss), "keep_right_target_miss",
         "must be in [1, 1.5] (at most the rule's engage_miss)");
+  check(in(coasting_margin_sigmas, 0.0, 10.0), "coasting_margin_sigmas", "must be in [0, 10]");
+  check(in(coasting_margin_max_m, 0.0, 10.0), "coasting_margin_max_m", "must be in [0, 10]");
   check(in(active_yaw_scan_amplitude_rad, 0.0, M_PI), "active_yaw_scan_amplitude_rad", "must be in [0, pi]");
   check(in(active_yaw_scan_period_s, 1e-6, 60.0), "active_yaw_scan_period_s", "must be in (0, 60]");
   check(in(active_yaw_attend_range_m, 0.0, 100.0), "active_yaw_attend_range_m", "must be in [0, 100]");
@@ -89,6 +91,9 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.keep_right_target_miss = n.number_in("keep_right_target_miss", c.keep_right_target_miss, 1.0,
                                          avoidance::KeepRightParams{}.engage_miss);
   c.avoid_in_plane = n.get_or<bool>("avoid_in_plane", c.avoid_in_plane);
+  c.avoid_in_plane_always = n.get_or<bool>("avoid_in_plane_always", c.avoid_in_plane_always);
+  c.coasting_margin_sigmas = n.number_in("coasting_margin_sigmas", c.coasting_margin_sigmas, 0.0, 10.0);
+  c.coasting_margin_max_m = n.number_in("coasting_margin_max_m", c.coasting_margin_max_m, 0.0, 10.0);
   c.active_yaw = n.get_or<bool>("active_yaw", c.active_yaw);
   c.active_yaw_scan_amplitude_rad =
       n.number_in("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad, 0.0, M_PI);
@@ -128,6 +133,9 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("keep_right_max_bias_scale", c.keep_right_max_bias_scale);
   num("keep_right_target_miss", c.keep_right_target_miss);
   key("avoid_in_plane", c.avoid_in_plane ? "true" : "false");
+  key("avoid_in_plane_always", c.avoid_in_plane_always ? "true" : "false");
+  num("coasting_margin_sigmas", c.coasting_margin_sigmas);
+  num("coasting_margin_max_m", c.coasting_margin_max_m);
   key("active_yaw", c.active_yaw ? "true" : "false");
   num("active_yaw_scan_amplitude_rad", c.active_yaw_scan_amplitude_rad);
   num("active_yaw_scan_period_s", c.active_yaw_scan_period_s);

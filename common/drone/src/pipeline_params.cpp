@@ -111,6 +111,9 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   a.responsibility = config.responsibility;
   a.passing_rule = config.passing_rule;
   a.avoid_in_plane = config.avoid_in_plane;
+  a.avoid_in_plane_always = config.avoid_in_plane_always;
+  a.coasting_margin_sigmas = config.coasting_margin_sigmas;
+  a.coasting_margin_max_m = config.coasting_margin_max_m;
   a.keep_right.bias_speed_mps = config.keep_right_speed_mps;
   a.keep_right.closing_ref_mps = config.keep_right_closing_ref_mps;
   a.keep_right.max_bias_scale = config.keep_right_max_bias_scale;

@@ -53,6 +53,9 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(aa.responsibility, ab.responsibility);
   EXPECT_EQ(aa.passing_rule, ab.passing_rule);
   EXPECT_EQ(aa.avoid_in_plane, ab.avoid_in_plane);
+  EXPECT_EQ(aa.avoid_in_plane_always, ab.avoid_in_plane_always);
+  EXPECT_EQ(aa.coasting_margin_sigmas, ab.coasting_margin_sigmas);
+  EXPECT_EQ(aa.coasting_margin_max_m, ab.coasting_margin_max_m);
   EXPECT_EQ(aa.keep_right.bias_speed_mps, ab.keep_right.bias_speed_mps);
   EXPECT_EQ(aa.keep_right.closing_ref_mps, ab.keep_right.closing_ref_mps);
   EXPECT_EQ(aa.keep_right.target_miss, ab.keep_right.target_miss);

@@ -108,6 +108,45 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
   }
 }
 
+TEST(PipelineConfig, CoastingMarginIsOffByDefaultReachesTheAvoidanceAndABadValueFailsNamingTheKey) {
+  EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, PipelineConfig{}).avoidance.coasting_margin_sigmas,
+            0.0) << "the paper's fixed ellipsoid";
+  const PipelineConfig m =
+      pipeline_config_from_yaml(config::Node::parse("coasting_margin_sigmas: 1.5\ncoasting_margin_max_m: 0.25\n"));
+  const avoidance::Params a = make_pipeline_params(world::head_on_scenario(1), 1, m).avoidance;
+  EXPECT_EQ(a.coasting_margin_sigmas, 1.5);
+  EXPECT_EQ(a.coasting_margin_max_m, 0.25);
+  for (const char* bad : {"coasting_margin_sigmas: -1\n", "coasting_margin_sigmas: 11\n",
+                          "coasting_margin_sigmas: .nan\n", "coasting_margin_max_m: -0.1\n",
+                          "coasting_margin_max_m: 12\n"}) {
+    try {
+      pipeline_config_from_yaml(config::Node::parse(bad));
+      ADD_FAILURE() << "no throw for " << bad;
+    } catch (const config::ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(PipelineConfig{}.avoid_in_plane_always);
+  EXPECT_TRUE(make_pipeline_params(world::head_on_scenario(1), 0,
+                                   pipeline_config_from_yaml(config::Node::parse("avoid_in_plane_always: true\n")))
+                  .avoidance.avoid_in_plane_always);
+  try {
+    pipeline_config_from_yaml(config::Node::parse("avoid_in_plane_always: 3\n"));
+    ADD_FAILURE() << "no throw";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("avoid_in_plane_always"), std::string::npos) << e.what();
+  }
+  PipelineConfig c;
+  c.coasting_margin_max_m = -1.0;
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("coasting_margin_max_m"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   PipelineConfig c;
   c.detector_decimate = 2.0;
@@ -130,11 +169,17 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.keep_right_closing_ref_mps = 1.25;
   c.keep_right_max_bias_scale = 1.5;
   c.avoid_in_plane = true;
+  c.coasting_margin_sigmas = 1.5;
+  c.coasting_margin_max_m = 0.35;
+  c.avoid_in_plane_always = true;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
   EXPECT_EQ(back.detector_decimate, c.detector_decimate);
   EXPECT_EQ(back.avoid_in_plane, true);
+  EXPECT_EQ(back.coasting_margin_sigmas, c.coasting_margin_sigmas);
+  EXPECT_EQ(back.avoid_in_plane_always, true);
+  EXPECT_EQ(back.coasting_margin_max_m, c.coasting_margin_max_m);
   EXPECT_EQ(back.detector_quad_sigma, c.detector_quad_sigma);
   EXPECT_EQ(back.detector_min_margin, c.detector_min_margin);
   EXPECT_EQ(back.detector_full_frame_period, c.detector_full_frame_period);

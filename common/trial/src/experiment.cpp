@@ -138,15 +138,27 @@ SensingOption load_sensing_file(const std::string& path, const world::CameraPara
   if (const auto r = root.optional_child("rig")) o.rig = world::rig_from_yaml(*r, camera);
   o.active_yaw = root.get_or<bool>("active_yaw", false);
   if (root.has("avoid_in_plane")) o.avoid_in_plane = root.get<bool>("avoid_in_plane");
+  if (root.has("avoid_in_plane_always")) o.avoid_in_plane_always = root.get<bool>("avoid_in_plane_always");
+  for (const auto& [key, field] : {std::pair{"coasting_margin_sigmas", &o.coasting_margin_sigmas},
+                                    std::pair{"coasting_margin_max_m", &o.coasting_margin_max_m}}) {
+    if (root.has(key)) *field = root.number_in(key, 0.0, 10.0);
+  }
   root.reject_unknown_keys();
   return o;
+}
+
+void SensingOption::apply_to(drone::PipelineConfig& pipeline) const {
+  pipeline.active_yaw = active_yaw;
+  if (avoid_in_plane) pipeline.avoid_in_plane = *avoid_in_plane;
+  if (avoid_in_plane_always) pipeline.avoid_in_plane_always = *avoid_in_plane_always;
+  if (coasting_margin_sigmas) pipeline.coasting_margin_sigmas = *coasting_margin_sigmas;
+  if (coasting_margin_max_m) pipeline.coasting_margin_max_m = *coasting_margin_max_m;
 }
 
 void apply_sensing(ExperimentSpec& spec, const SensingOption& option) {
   world::validate_rig(option.rig);
   spec.scenario.rig = option.rig;
-  spec.pipeline.active_yaw = option.active_yaw;
-  if (option.avoid_in_plane) spec.pipeline.avoid_in_plane = *option.avoid_in_plane;
+  option.apply_to(spec.pipeline);
   spec.sensing = option.name;
   spec.sensing_path = option.path;
   spec.name += "-" + option.name;
@@ -228,8 +240,7 @@ ExperimentSpec experiment_from_yaml(const config::Node& root, const std::string&
     }
     // The file names the sensing it flies: no "-<option>" suffix here (apply_sensing adds one).
     s.scenario.rig = option.rig;
-    s.pipeline.active_yaw = option.active_yaw;
-    if (option.avoid_in_plane) s.pipeline.avoid_in_plane = *option.avoid_in_plane;
+    option.apply_to(s.pipeline);
     s.sensing = option.name;
     s.sensing_path = option.path;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -69,6 +70,35 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   apply_sensing(flown, level);
   EXPECT_TRUE(flown.pipeline.avoid_in_plane) << "the option reaches every drone's avoidance";
   EXPECT_TRUE(flown.pipeline.active_yaw);
+  EXPECT_EQ(flown.pipeline.coasting_margin_sigmas, 0.0) << "only the margin option grows coasting tracks";
+  EXPECT_FALSE(level.coasting_margin_sigmas.has_value());
+  const SensingOption margin = sensing("front_sides_yaw_level_margin.yaml", spec);
+  EXPECT_EQ(margin.name, "front_sides_yaw_level_margin");
+  ASSERT_EQ(margin.rig.size(), 3u);
+  for (std::size_t k = 0; k < margin.rig.size(); ++k) EXPECT_EQ(margin.rig[k].yaw_deg, level.rig[k].yaw_deg);
+  EXPECT_TRUE(margin.active_yaw);
+  EXPECT_EQ(margin.avoid_in_plane, std::optional<bool>(true));
+  ExperimentSpec grown = spec;
+  apply_sensing(grown, margin);
+  EXPECT_TRUE(grown.pipeline.avoid_in_plane);
+  const avoidance::Params a = drone::make_pipeline_params(trial_scenario(grown, 0), 1, grown.pipeline).avoidance;
+  EXPECT_EQ(a.coasting_margin_sigmas, 2.0) << "the option reaches every drone's avoidance";
+  EXPECT_EQ(a.coasting_margin_max_m, 0.45);
+  EXPECT_EQ(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).avoidance.coasting_margin_sigmas,
+            0.0) << "Table I flies the paper's fixed ellipsoid";
+  EXPECT_FALSE(grown.pipeline.avoid_in_plane_always);
+  const SensingOption planar = sensing("front_sides_active_yaw_planar.yaml", spec);
+  EXPECT_EQ(planar.name, "front_sides_active_yaw_planar");
+  ASSERT_EQ(planar.rig.size(), 3u);
+  for (std::size_t k = 0; k < planar.rig.size(); ++k) EXPECT_EQ(planar.rig[k].yaw_deg, level.rig[k].yaw_deg);
+  EXPECT_TRUE(planar.active_yaw);
+  EXPECT_FALSE(planar.coasting_margin_sigmas.has_value());
+  ExperimentSpec flat = spec;
+  apply_sensing(flat, planar);
+  const avoidance::Params p = drone::make_pipeline_params(trial_scenario(flat, 0), 1, flat.pipeline).avoidance;
+  EXPECT_TRUE(p.avoid_in_plane);
+  EXPECT_TRUE(p.avoid_in_plane_always) << "the option reaches every drone's avoidance";
+  EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).avoidance.avoid_in_plane_always);
 }
 
 TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {
@@ -182,6 +212,10 @@ TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {
   expect_key("name: keep_right\n", "name");  // would share the folder of --passing-rule keep_right
   expect_key("name: x\nactive_yaw: maybe\n", "active_yaw");
   expect_key("name: x\navoid_in_plane: 3\n", "avoid_in_plane");
+  expect_key("name: x\ncoasting_margin_sigmas: -1\n", "coasting_margin_sigmas");
+  expect_key("name: x\ncoasting_margin_sigmas: wide\n", "coasting_margin_sigmas");
+  expect_key("name: x\ncoasting_margin_max_m: 20\n", "coasting_margin_max_m");
+  expect_key("name: x\navoid_in_plane_always: often\n", "avoid_in_plane_always");
   expect_key("name: x\nrig: [{name: a}, {name: a}]\n", "rig");
   expect_key("name: x\nrigs: []\n", "rigs");
   std::filesystem::remove_all(dir);

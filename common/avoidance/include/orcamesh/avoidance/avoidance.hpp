@@ -30,7 +30,20 @@
 // Decision::orca_preferred_velocity_mps is what ORCA was asked.
 // Params::avoid_in_plane: ORCA's answer keeps the preferred vertical velocity whenever some
 // velocity of the ORCA set does (Decision::vertical_held), for sideways-looking cameras that
-// lose drones above and below (issue 15); the half-spaces are the same.
+// lose drones above and below (issue 15); the half-spaces are the same. With
+// Params::avoid_in_plane_always the command keeps it always (Decision::feasible is then false
+// whenever no velocity of the ORCA set has it).
+// Params::coasting_margin_sigmas: a camera loses a drone that comes close above or below it
+// (issue 15), and the coasted track drifts (its covariance grows). ORCA then avoids that track
+// with other_shape grown by k = coasting_margin_sigmas standard deviations of the track's
+// predicted position: radius_xy by k·σ_xy (σ_xy² the larger eigenvalue of the horizontal 2x2
+// block), half_height by k·σ_z, each growth at most coasting_margin_max_m. The growth is then
+// scaled down, both semi-axes alike, until the predicted offset lies on or outside the grown
+// Minkowski bound: an uncertain track is given a wider berth, but is never turned into a
+// contact that ORCA would resolve within one time step (an escape at up to max speed). A
+// track already inside the fixed bound keeps the fixed shape. Tracked (measured) drones keep
+// other_shape: their uncertainty is the camera's, which Table I's figures already include.
+// NeighborStatus::margin_m reports the growth applied to radius_xy.
 // Bad input: a sample with a non-finite stamp or vector, or an absurd magnitude
 // (|v| > max_abs_velocity_mps, |p_rel| > max_abs_position_m), a non-finite or negative age or
 // covariance diagonal, is counted and dropped — the whole sample, also for relative states: a
@@ -84,6 +97,14 @@ struct Params {
   /// when it does not (orca::AgentState::hold_vertical_velocity; orca.hpp says why this cannot
   /// cause a collision plain ORCA would have avoided). false: the paper's 3-D ORCA.
   bool avoid_in_plane = false;
+  /// Never leave the plane: also when the ORCA set has no velocity with the preferred v_z, the
+  /// least violation within that plane (orca::AgentState::hold_vertical_always; orca.hpp gives
+  /// its cost). Implies avoid_in_plane.
+  bool avoid_in_plane_always = false;
+  /// A coasting track's ellipsoid grows by its position uncertainty (see the header):
+  /// coasting_margin_sigmas standard deviations, [0, 10]; 0 (default): the paper's fixed shape.
+  double coasting_margin_sigmas = 0.0;
+  double coasting_margin_max_m = 0.3;   ///< largest growth of each semi-axis, m, [0, 10]
   KeepRightParams keep_right;           ///< used when passing_rule == kKeepRight (validated always)
 
   /// Throws std::invalid_argument naming the field.
@@ -117,6 +138,7 @@ struct NeighborStatus {
   bool coasting = false;
   orca::Constraint constraint;  ///< plane, u (correction of v_i - v_j), active, violation
   bool keep_right = false;      ///< the keep-right rule is engaged for this drone
+  double margin_m = 0.0;        ///< coasting_margin_sigmas: growth of radius_xy, m (0: none)
 };
 
 struct Decision {
@@ -163,6 +185,8 @@ class AvoidanceCore {
  private:
   bool velocity_ok(const VelocitySample& s) const;
   bool track_ok(const RelativeTrack& t) const;
+  /// other_shape, grown for a coasting track (Params::coasting_margin_sigmas).
+  Ellipsoid neighbor_shape(const RelativeTrack& t, const Vec3& p_rel_m) const;
 
   Params params_;
   orca::Solver solver_;

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "orcamesh/avoidance/avoidance.hpp"
 #include "orcamesh/avoidance/gaze.hpp"
 #include "orcamesh/avoidance/keep_right.hpp"
 #include "orcamesh/geometry/geometry.hpp"
@@ -66,6 +67,16 @@ struct PipelineConfig {
   /// it (none of the 8; the crowd still leaves the plane when its slice is empty); with the gaze
   /// too, 3 of seeds 1-600 against 7 without it (tests/experiments/results_scale/level_1000/).
   bool avoid_in_plane = false;
+  /// Never leave the plane (avoidance::Params::avoid_in_plane_always): YAML
+  /// `avoid_in_plane_always: true | false`, false by default; true implies avoid_in_plane.
+  bool avoid_in_plane_always = false;
+  /// A coasting track is avoided as a larger drone: other_shape grown by this many standard
+  /// deviations of its predicted position, each semi-axis by at most coasting_margin_max_m
+  /// (avoidance::Params::coasting_margin_sigmas, _max_m). YAML `coasting_margin_sigmas` [0, 10]
+  /// (0, the paper's fixed shape, by default), `coasting_margin_max_m` [0, 10]. A sensing option
+  /// may set both (trial/experiment.hpp).
+  double coasting_margin_sigmas = avoidance::Params{}.coasting_margin_sigmas;
+  double coasting_margin_max_m = avoidance::Params{}.coasting_margin_max_m;
 
   // Active perception (avoidance/gaze.hpp): the drone turns its yaw to scan about its course
   // and to keep the nearest track (coasting first) in a camera's centre. YAML `active_yaw:

@@ -96,6 +96,13 @@ struct SensingOption {
   std::vector<world::RigCamera> rig;   ///< empty: the paper's forward camera
   bool active_yaw = false;
   std::optional<bool> avoid_in_plane;  ///< set: replaces the pipeline's avoid_in_plane
+  std::optional<bool> avoid_in_plane_always;  ///< set: replaces the pipeline's avoid_in_plane_always
+  /// Set: replace the pipeline's coasting_margin_sigmas / coasting_margin_max_m (the
+  /// avoidance's growth of a coasting track, drone/pipeline_config.hpp), same ranges.
+  std::optional<double> coasting_margin_sigmas;
+  std::optional<double> coasting_margin_max_m;
+  /// What the option sets in every drone's pipeline: active_yaw, and the keys above when set.
+  void apply_to(drone::PipelineConfig& pipeline) const;
 };
 /// Reads a sensing file; rig cameras' unset keys take `camera`'s geometry. Throws
 /// config::ConfigError naming the key.

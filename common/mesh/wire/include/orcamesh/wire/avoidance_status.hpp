@@ -7,7 +7,7 @@
 // mode_reason is avoidance::to_string(mode) ("avoiding", "hover_no_odometry", ...).
 // On the wire per neighbour: other_drone, other_tag_id (-1: not known to the avoidance), u,
 // the plane (point, unit normal), active, violation_mps. Not on the wire, so default after
-// decode: NeighborStatus::coasting and keep_right, Constraint::id, branch, side_rule_used,
+// decode: NeighborStatus::coasting, keep_right and margin_m, Constraint::id, branch, side_rule_used,
 // in_velocity_obstacle, and Decision::orca_preferred_velocity_mps (v_pref_world is the pilot's).
 
 #include <string_view>
