@@ -5,6 +5,9 @@
 # (avoidance.hpp, coasting_margin_sigmas). In the eight-drone swap kept level, every contact left
 # was a pair 0.2-0.5 m apart in height that lost each other near, whose coasted tracks drifted
 # 0.5 m or more before they touched (issue 15, tests/experiments/results_scale/level_1000/).
+# Measured worse: on seeds 1-200 of that swap 4 trials with contact (59, 70, 150, 179), against 1
+# kept level without the margin (level_1000/margin/); a traced trial's coasted track was 1-3.6 m
+# off, beyond any margin that leaves the crowd room. Kept as an option, not recommended.
 name: front_sides_yaw_level_margin
 rig:
   - {name: front}

@@ -74,7 +74,8 @@ struct PipelineConfig {
   /// deviations of its predicted position, each semi-axis by at most coasting_margin_max_m
   /// (avoidance::Params::coasting_margin_sigmas, _max_m). YAML `coasting_margin_sigmas` [0, 10]
   /// (0, the paper's fixed shape, by default), `coasting_margin_max_m` [0, 10]. A sensing option
-  /// may set both (trial/experiment.hpp).
+  /// may set both (trial/experiment.hpp). Issue 15, swap_8 kept level: worse with it (4 trials
+  /// with contact in seeds 1-200 against 1; tests/experiments/results_scale/level_1000/margin/).
   double coasting_margin_sigmas = avoidance::Params{}.coasting_margin_sigmas;
   double coasting_margin_max_m = avoidance::Params{}.coasting_margin_max_m;
 
