@@ -37,6 +37,10 @@ int run(int argc, char** argv) {
   app.add_option("--step", step)->check(CLI::PositiveNumber);
   bool glare_only = false;
   app.add_flag("--glare-only", glare_only);
+  bool all_targets = false;
+  app.add_flag("--all-targets", all_targets,
+               "also print, at each step, the velocity error of the observer's every other fresh track "
+               "(tells a track's error from the observer's own velocity)");
   CLI11_PARSE(app, argc, argv);
   trial::ExperimentSpec spec = trial::load_experiment_file(file);
   if (trials_override > 0) spec.trials = trials_override;
@@ -93,6 +97,18 @@ int run(int argc, char** argv) {
           continue;
         }
         const Vec3 ep = last->p_rel_m - p, ev = last->v_rel_mps - v;
+        if (all_targets) {
+          for (const auto& U : r.record.drones) {
+            if (U.name == O.name) continue;
+            const scoring::RelativeEstimate* lu = nullptr;
+            for (const auto& e : O.estimates) { if (e.stamp_s > t) break; if (e.target == U.name) lu = &e; }
+            const auto tu = U.truth.at(t);
+            if (!lu || !tu || t - lu->stamp_s > 0.2) continue;
+            const Vec3 evu = lu->v_rel_mps - (tu->v_world_mps - to->v_world_mps);
+            std::printf("     [%s ev (%.2f %.2f %.2f)]", U.name.c_str(), evu.x(), evu.y(), evu.z());
+          }
+          std::printf("\n");
+        }
         std::printf("  t %.2f |p| %.2f pz %.2f  est_err p (%.2f %.2f %.2f) v (%.2f %.2f %.2f) |v_true| %.2f age_meas %.2f  vown (%.2f %.2f %.2f) cmd (%.2f %.2f %.2f)\n",
                     t, p.norm(), p.z(), ep.x(), ep.y(), ep.z(), ev.x(), ev.y(), ev.z(), v.norm(),
                     last_meas < 0 ? 99.0 : t - last_meas, to->v_world_mps.x(), to->v_world_mps.y(), to->v_world_mps.z(),
