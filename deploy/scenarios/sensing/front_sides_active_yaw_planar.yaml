@@ -5,6 +5,11 @@
 # eight-drone swap kept level every contact left was a pair that had left the plane that way and
 # then lost each other's tags, 0.25-0.6 m apart in height at about 1 m (issue 15,
 # tests/experiments/results_scale/level_1000/).
+# Measured worse: on seeds 1-800 of that swap 7 trials with contact (157, 313, 315, 320, 451,
+# 681, 686) against 3 kept level (level_1000/planar/). In the crowd's centre the plane alone
+# has no room: in 313 two drones that tracked each other to within 0.15 m, level, closed at
+# 1.7 m/s and touched. The 3-D escape the level option keeps is needed there. Kept as an
+# option, not recommended.
 name: front_sides_active_yaw_planar
 rig:
   - {name: front}

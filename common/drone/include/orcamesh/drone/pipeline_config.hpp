@@ -69,6 +69,8 @@ struct PipelineConfig {
   bool avoid_in_plane = false;
   /// Never leave the plane (avoidance::Params::avoid_in_plane_always): YAML
   /// `avoid_in_plane_always: true | false`, false by default; true implies avoid_in_plane.
+  /// Issue 15, swap_8: worse than avoid_in_plane alone (7 trials with contact in seeds 1-800
+  /// against 3; tests/experiments/results_scale/level_1000/planar/).
   bool avoid_in_plane_always = false;
   /// A coasting track is avoided as a larger drone: other_shape grown by this many standard
   /// deviations of its predicted position, each semi-axis by at most coasting_margin_max_m

@@ -96,6 +96,9 @@
 // is not empty but the slice is, it gives up a velocity that meets every half-space (plain
 // ORCA's guarantee) for one that does not; both answers lie outside some neighbour's half-space
 // when the whole set is empty. Outcome::vertical_held is then true and Outcome::feasible false.
+// Measured: in that swap it gave more contacts, not fewer (7 trials in 800 against 3; issue 15,
+// tests/experiments/results_scale/level_1000/planar/): in the crowd's centre the plane alone has
+// no room, and pairs that tracked each other well touched. Off by default; not recommended.
 // ---------------------------------------------------------------------------------------------
 
 #include <cstddef>
