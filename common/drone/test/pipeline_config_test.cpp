@@ -1,5 +1,6 @@
 // The pipeline section: defaults, range checks naming the field, its reader and writer side by
 // side, and what make_pipeline_params passes on to the cores.
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,19 @@
 
 namespace orcamesh::drone {
 namespace {
+
+// Each one-key YAML section fails to read with a ConfigError naming that key.
+void expect_each_fails_naming_its_key(std::initializer_list<const char*> sections) {
+  for (const char* bad : sections) {
+    try {
+      pipeline_config_from_yaml(config::Node::parse(bad));
+      ADD_FAILURE() << "no throw for " << bad;
+    } catch (const config::ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
 
 TEST(PipelineConfig, DefaultsAreValidAndBadFieldsThrowNamingThem) {
   EXPECT_NO_THROW(PipelineConfig{}.validate());
@@ -86,18 +100,10 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
             0.0) << "0 turns the growth off";
   EXPECT_EQ(pipeline_config_from_yaml(config::Node::parse("passing_rule: plain\n")).passing_rule,
             avoidance::PassingRule::kPlain);
-  for (const char* bad : {"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",
-                          "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n",
-                          "keep_right_closing_ref_mps: -0.1\n", "keep_right_max_bias_scale: 0.9\n",
-                          "keep_right_target_miss: 0.95\n", "keep_right_target_miss: 1.6\n"}) {
-    try {
-      pipeline_config_from_yaml(config::Node::parse(bad));
-      ADD_FAILURE() << "no throw for " << bad;
-    } catch (const config::ConfigError& e) {
-      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_fails_naming_its_key({"passing_rule: keep_left\n", "passing_rule: 1\n", "passing_rule: [plain]\n",
+                                    "keep_right_speed_mps: 0\n", "keep_right_speed_mps: 2.5\n",
+                                    "keep_right_closing_ref_mps: -0.1\n", "keep_right_max_bias_scale: 0.9\n",
+                                    "keep_right_target_miss: 0.95\n", "keep_right_target_miss: 1.6\n"});
   PipelineConfig c;
   c.passing_rule = static_cast<avoidance::PassingRule>(7);
   try {
@@ -116,17 +122,9 @@ TEST(PipelineConfig, CoastingMarginIsOffByDefaultReachesTheAvoidanceAndABadValue
   const avoidance::Params a = make_pipeline_params(world::head_on_scenario(1), 1, m).avoidance;
   EXPECT_EQ(a.coasting_margin_sigmas, 1.5);
   EXPECT_EQ(a.coasting_margin_max_m, 0.25);
-  for (const char* bad : {"coasting_margin_sigmas: -1\n", "coasting_margin_sigmas: 11\n",
-                          "coasting_margin_sigmas: .nan\n", "coasting_margin_max_m: -0.1\n",
-                          "coasting_margin_max_m: 12\n"}) {
-    try {
-      pipeline_config_from_yaml(config::Node::parse(bad));
-      ADD_FAILURE() << "no throw for " << bad;
-    } catch (const config::ConfigError& e) {
-      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_fails_naming_its_key({"coasting_margin_sigmas: -1\n", "coasting_margin_sigmas: 11\n",
+                                    "coasting_margin_sigmas: .nan\n", "coasting_margin_max_m: -0.1\n",
+                                    "coasting_margin_max_m: 12\n"});
   EXPECT_FALSE(PipelineConfig{}.avoid_in_plane_always);
   EXPECT_TRUE(make_pipeline_params(world::head_on_scenario(1), 0,
                                    pipeline_config_from_yaml(config::Node::parse("avoid_in_plane_always: true\n")))

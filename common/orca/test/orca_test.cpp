@@ -628,19 +628,30 @@ TEST(OrcaHoldVertical, GivenADroneAheadAndAboveWhenHoldingVerticalVelocityThenTh
   EXPECT_GT(std::abs(held.new_velocity_mps.y()), 0.05) << "it passes sideways instead";
 }
 
+// An agent descending at its full speed (1.5 m/s), and a drone straight below it.
+AgentState descending_at_full_speed() {
+  AgentState a = drone_agent();
+  a.max_speed_mps = 1.5;
+  a.velocity_mps = Vec3(0, 0, -1.5);
+  a.preferred_velocity_mps = Vec3(0, 0, -1.5);
+  return a;
+}
+
+Neighbor drone_straight_below() {
+  Neighbor n;
+  n.p_rel_m = Vec3(0.0, 0.0, -2.5);
+  n.v_rel_mps = Vec3(0, 0, 1.5);
+  n.shape = {0.45, 0.9};
+  return n;
+}
+
 TEST(OrcaHoldVertical, GivenNoVelocityInThePlaneMeetsTheHalfSpacesWhenHoldingThenTheAnswerIsPlainOrcas) {
   // A neighbour straight below while the agent descends at its full speed: in the plane
   // v_z = -1.5 m/s the speed ball leaves the one point (0, 0, -1.5), inside the velocity
   // obstacle, so the slice is empty and the full 3-D program decides (it brakes the descent).
   const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
-  AgentState self = drone_agent();
-  self.max_speed_mps = 1.5;
-  self.velocity_mps = Vec3(0, 0, -1.5);
-  self.preferred_velocity_mps = Vec3(0, 0, -1.5);
-  Neighbor below;
-  below.p_rel_m = Vec3(0.0, 0.0, -2.5);
-  below.v_rel_mps = Vec3(0, 0, 1.5);
-  below.shape = {0.45, 0.9};
+  AgentState self = descending_at_full_speed();
+  const Neighbor below = drone_straight_below();
   const std::vector<Neighbor> nbs{below};
   const Outcome plain = solver.compute(self, nbs);
   self.hold_vertical_velocity = true;
@@ -665,14 +676,8 @@ TEST(OrcaHoldVertical, GivenAnEmptySliceWhenHoldingAlwaysThenThePilotsVerticalVe
   // program brakes the descent; in the plane always nothing of the slice but (0, 0, -1.5) is
   // left, and that is the answer (the cost the header names: only sideways avoidance remains).
   const Solver solver(SolverParams{1.0 / 30.0, 1e-9});
-  AgentState self = drone_agent();
-  self.max_speed_mps = 1.5;
-  self.velocity_mps = Vec3(0, 0, -1.5);
-  self.preferred_velocity_mps = Vec3(0, 0, -1.5);
-  Neighbor below;
-  below.p_rel_m = Vec3(0.0, 0.0, -2.5);
-  below.v_rel_mps = Vec3(0, 0, 1.5);
-  below.shape = {0.45, 0.9};
+  AgentState self = descending_at_full_speed();
+  const Neighbor below = drone_straight_below();
   self.hold_vertical_velocity = true;
   self.hold_vertical_always = true;
   const Outcome out = solver.compute(self, {&below, 1});
