@@ -1,7 +1,7 @@
 orcamesh_library(vision
   SOURCES src/camera.cpp src/tag_detector.cpp src/tag_render.cpp src/frame_source.cpp src/frame_memory.cpp
   DEPS Eigen3::Eigen opencv_core
-  PRIVATE_DEPS apriltag::apriltag opencv_imgproc opencv_videoio)
+  PRIVATE_DEPS apriltag::apriltag opencv_imgproc opencv_videoio opencv_calib3d)
 orcamesh_test(vision_test SOURCES test/camera_test.cpp test/tag_detector_test.cpp
   test/frame_source_test.cpp test/frame_memory_test.cpp
   DEPS orcamesh::vision opencv_imgproc opencv_videoio LABELS core)

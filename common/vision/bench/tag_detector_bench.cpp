@@ -114,5 +114,20 @@ void BM_TagDetectorCore(benchmark::State& state) {
 
 }  // namespace
 
+// The face normal of one detected tag (tag_normal_camera, IPPE): what the estimator pays per
+// detection with tag_normal_placement on. A tag 1.2 m ahead turned 40 degrees.
+void BM_TagNormal(benchmark::State& state) {
+  const orcamesh::vision::CameraModel cam =
+      orcamesh::vision::CameraModel::from_horizontal_fov(640, 360, 92.0 * M_PI / 180.0);
+  const double yaw = 40.0 * M_PI / 180.0, h = 0.1;
+  const Eigen::Vector3d centre(0.1, 0.05, 1.2), right(std::cos(yaw), 0.0, std::sin(yaw)), down(0.0, 1.0, 0.0);
+  std::array<Eigen::Vector2d, 4> corners;
+  const Eigen::Vector3d offsets[4] = {-h * right + h * down, h * right + h * down, h * right - h * down,
+                                      -h * right - h * down};
+  for (int k = 0; k < 4; ++k) cam.project(centre + offsets[k], corners[k]);
+  for (auto _ : state) benchmark::DoNotOptimize(orcamesh::vision::tag_normal_camera(cam, corners));
+}
+
 BENCHMARK(BM_BareApriltag)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TagNormal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TagDetectorCore)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

@@ -13,6 +13,7 @@
 #include <apriltag/tag25h9.h>
 #include <apriltag/tag36h11.h>
 #include <apriltag/tagStandard41h12.h>
+#include <opencv2/calib3d.hpp>
 
 namespace orcamesh::vision {
 namespace {
@@ -118,6 +119,42 @@ void TagDetectorParams::validate() const {
     if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
     throw std::invalid_argument("TagDetectorParams.camera." + what);
   }
+}
+
+std::optional<Eigen::Vector3d> tag_normal_camera(const CameraModel& camera,
+                                                 const std::array<Eigen::Vector2d, 4>& corners_px) {
+  for (const Eigen::Vector2d& c : corners_px)
+    if (!c.allFinite()) return std::nullopt;
+  // SOLVEPNP_IPPE_SQUARE's object points, in its order. AprilTag's p[0..3] of a tag seen
+  // upright are bottom-left, bottom-right, top-right, top-left: with the tag frame's x to the
+  // right, y down and z away from the camera (OpenCV's camera axes for a tag seen face-on) they
+  // are exactly these, so the face's outward normal is the tag frame's -z.
+  const double h = 0.5;  // any size: the rotation is the same
+  const std::vector<cv::Point3d> object{{-h, h, 0.0}, {h, h, 0.0}, {h, -h, 0.0}, {-h, -h, 0.0}};
+  std::vector<cv::Point2d> image;
+  for (const Eigen::Vector2d& c : corners_px) image.emplace_back(c.x(), c.y());
+  const cv::Matx33d k(camera.fx_px, 0.0, camera.cx_px, 0.0, camera.fy_px, camera.cy_px, 0.0, 0.0, 1.0);
+  std::vector<cv::Mat> rvecs, tvecs;
+  std::vector<double> errors;
+  try {
+    const int n = cv::solvePnPGeneric(object, image, k, cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE,
+                                      cv::noArray(), cv::noArray(), errors);
+    if (n < 1) return std::nullopt;
+  } catch (const cv::Exception&) {
+    return std::nullopt;
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < rvecs.size() && i < errors.size(); ++i)
+    if (errors[i] < errors[best]) best = i;
+  cv::Matx33d r;
+  cv::Rodrigues(rvecs[best], r);
+  const cv::Vec3d t(tvecs[best]);
+  const Eigen::Vector3d normal(-r(0, 2), -r(1, 2), -r(2, 2));
+  const Eigen::Vector3d to_camera = -Eigen::Vector3d(t[0], t[1], t[2]);
+  if (!normal.allFinite() || !(to_camera.norm() > 0.0)) return std::nullopt;
+  // Edge-on (or, by a wrong solution, facing away): no normal worth using.
+  if (!(normal.normalized().dot(to_camera.normalized()) > std::sin(5.0 * M_PI / 180.0))) return std::nullopt;
+  return normal.normalized();
 }
 
 double distance_from_tag_size(const CameraModel& camera, const std::array<Eigen::Vector2d, 4>& corners_px,

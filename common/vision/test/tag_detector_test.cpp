@@ -1,11 +1,15 @@
 #include "orcamesh/vision/tag_detector.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 
@@ -270,6 +274,104 @@ TEST(TagRender, UnknownFamilyOrIdOutOfRangeThrows) {
   EXPECT_THROW(render_tag(image, "tag36h11", tag_layout("tag36h11").code_count, c), std::invalid_argument);
   EXPECT_EQ(tag_layout("tag36h11").total_width_cells, 10);
   EXPECT_EQ(tag_layout("tag36h11").border_width_cells, 8);
+}
+
+// A tag of edge `size_m` centred at `centre_cam` (camera frame) on a vertical face whose outward
+// normal, turned `yaw` about the camera's vertical axis from facing it, is also returned; corners
+// in AprilTag's detected order (bottom-left, bottom-right, top-right, top-left of the upright tag).
+struct TurnedTag {
+  Eigen::Vector3d normal_cam;
+  std::array<Eigen::Vector2d, 4> corners_px;  // AprilTag's order
+};
+TurnedTag turned_tag(const CameraModel& cam, const Eigen::Vector3d& centre_cam, double yaw, double pitch,
+                     double size_m) {
+  // Facing the camera the normal is -z; turned about the vertical (-y) by yaw, then tilted.
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix();
+  const Eigen::Vector3d normal = r * Eigen::Vector3d(0.0, 0.0, -1.0);
+  const Eigen::Vector3d right = r * Eigen::Vector3d::UnitX(), down = r * Eigen::Vector3d::UnitY();
+  const double h = 0.5 * size_m;
+  const Eigen::Vector3d offsets[4] = {-h * right + h * down, h * right + h * down, h * right - h * down,
+                                      -h * right - h * down};
+  TurnedTag t{normal, {}};
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(cam.project(centre_cam + offsets[k], t.corners_px[k]));
+  return t;
+}
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+}
+
+TEST(TagNormal, GivenExactCornersOfTurnedAndTiltedTagsThenTheOutwardNormalIsRecovered) {
+  const CameraModel cam = ardrone_camera();
+  for (const double yaw_deg : {-70.0, -45.0, -20.0, 0.0, 10.0, 45.0, 70.0}) {
+    for (const double pitch_deg : {-15.0, 0.0, 15.0}) {
+      const TurnedTag t = turned_tag(cam, Eigen::Vector3d(0.3, -0.1, 1.4), yaw_deg * M_PI / 180.0,
+                                     pitch_deg * M_PI / 180.0, 0.2);
+      const std::optional<Eigen::Vector3d> n = tag_normal_camera(cam, t.corners_px);
+      ASSERT_TRUE(n.has_value()) << yaw_deg << " " << pitch_deg;
+      EXPECT_NEAR(n->norm(), 1.0, 1e-12);
+      EXPECT_LT(angle_between(*n, t.normal_cam), 1e-6) << yaw_deg << " " << pitch_deg;
+    }
+  }
+}
+
+TEST(TagNormal, GivenNonFiniteOrEdgeOnCornersThenThereIsNoNormal) {
+  const CameraModel cam = ardrone_camera();
+  TurnedTag t = turned_tag(cam, Eigen::Vector3d(0.0, 0.0, 1.5), 0.3, 0.0, 0.2);
+  t.corners_px[2].x() = std::nan("");
+  EXPECT_FALSE(tag_normal_camera(cam, t.corners_px).has_value());
+  t.corners_px[2].x() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(tag_normal_camera(cam, t.corners_px).has_value());
+  // Seen 88 degrees off its normal: the square is a sliver, its normal worth nothing.
+  const TurnedTag edge_on = turned_tag(cam, Eigen::Vector3d(0.0, 0.0, 1.5), 88.0 * M_PI / 180.0, 0.0, 0.2);
+  EXPECT_FALSE(tag_normal_camera(cam, edge_on.corners_px).has_value());
+  // Four corners on one point.
+  const std::array<Eigen::Vector2d, 4> point{Eigen::Vector2d(300, 200), Eigen::Vector2d(300, 200),
+                                             Eigen::Vector2d(300, 200), Eigen::Vector2d(300, 200)};
+  EXPECT_FALSE(tag_normal_camera(cam, point).has_value());
+}
+
+TEST(TagNormal, GivenArbitraryCornersFromTheWireThenTheAnswerIsNoneOrAFiniteUnitNormal) {
+  // Corners cross process boundaries (orcamesh_msgs TagDetection): any finite values may come.
+  const CameraModel cam = ardrone_camera();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> exponent(-3.0, 12.0), sign(-1.0, 1.0);
+  int normals = 0;
+  for (int k = 0; k < 2000; ++k) {
+    std::array<Eigen::Vector2d, 4> c;
+    for (auto& p : c) {
+      p = Eigen::Vector2d(std::copysign(std::pow(10.0, exponent(rng)), sign(rng)),
+                          std::copysign(std::pow(10.0, exponent(rng)), sign(rng)));
+      if (k % 2 == 0) p = Eigen::Vector2d(320.0 + 100.0 * sign(rng), 180.0 + 100.0 * sign(rng));
+    }
+    const std::optional<Eigen::Vector3d> n = tag_normal_camera(cam, c);
+    if (!n) continue;
+    ++normals;
+    ASSERT_TRUE(n->allFinite());
+    EXPECT_NEAR(n->norm(), 1.0, 1e-9);
+  }
+  EXPECT_GT(normals, 0) << "some random quadrilaterals are squares in perspective";
+}
+
+TEST(TagNormal, GivenARenderedTagTurnedAboutItsVerticalAxisWhenDetectedThenItsNormalIsWithinThreeDegrees) {
+  TagDetector detector(default_params());
+  const CameraModel& cam = detector.params().camera;
+  for (const double yaw_deg : {-50.0, -30.0, 30.0, 50.0}) {
+    const TurnedTag t = turned_tag(cam, Eigen::Vector3d(0.1, 0.05, 1.2), yaw_deg * M_PI / 180.0, 0.0, 0.2);
+    // render_tag takes the printed order (top-left, top-right, bottom-right, bottom-left).
+    cv::Mat image = grey_background(cam);
+    render_tag(image, "tag36h11", 5, {t.corners_px[3], t.corners_px[2], t.corners_px[1], t.corners_px[0]});
+    const DetectionFrame f = detector.detect(image, 0.0);
+    ASSERT_EQ(f.detections.size(), 1u) << yaw_deg;
+    const std::optional<Eigen::Vector3d> n = tag_normal_camera(cam, f.detections[0].corners_px);
+    ASSERT_TRUE(n.has_value()) << yaw_deg;
+    EXPECT_LT(angle_between(*n, t.normal_cam), 3.0 * M_PI / 180.0) << yaw_deg;
+    // The mirror solution would be about 2 yaw away.
+    EXPECT_GT(angle_between(*n, Eigen::Vector3d(-t.normal_cam.x(), t.normal_cam.y(), t.normal_cam.z())),
+              std::abs(yaw_deg) * M_PI / 180.0);
+  }
 }
 
 }  // namespace

@@ -65,6 +65,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -169,6 +170,18 @@ struct DetectionFrame {
 /// Returns the kept edge length in normalised units via edge_norm when non-null.
 double distance_from_tag_size(const CameraModel& camera, const std::array<Eigen::Vector2d, 4>& corners_px,
                               const Eigen::Vector2d& centre_px, double tag_size_m, double* edge_norm = nullptr);
+
+/// The outward normal of a tag's face (unit, camera optical frame, pointing to the camera's
+/// side of the tag) from its four corners (AprilTag's order above, OpenCV pixels): the planar
+/// pose of the square by OpenCV's IPPE (cv::solvePnPGeneric, SOLVEPNP_IPPE_SQUARE), the
+/// better-reprojecting of its two solutions. The rotation of a square's pose does not depend on
+/// its size, so none is needed. nullopt when a corner is not finite, the solver fails, or the
+/// tag is seen edge-on (its normal within 5 degrees of perpendicular to the line of sight). A
+/// square's pose has a mirror ambiguity about the line of sight that noise can flip when the
+/// tag is small in the image or seen nearly face-on (where the two normals are close); the
+/// estimator weighs the normal with that in mind (EstimatorParams::tag_normal_placement).
+std::optional<Eigen::Vector3d> tag_normal_camera(const CameraModel& camera,
+                                                 const std::array<Eigen::Vector2d, 4>& corners_px);
 
 class TagDetector {
  public:
