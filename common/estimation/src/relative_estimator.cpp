@@ -60,6 +60,7 @@ void EstimatorParams::validate() const {
   require(distance_sigma_abs_m + distance_sigma_rel > 0.0, "distance_sigma_abs_m",
           "distance_sigma_abs_m + distance_sigma_rel must be > 0");
   require(in(hull_offset_m, 0.0, 2.0), "hull_offset_m", "must be in [0, 2]");
+  require(pos(tag_normal_sigma_rad, 1.0), "tag_normal_sigma_rad", "must be in (0, 1]");
   require(pos(initial_own_velocity_sigma_mps, 100.0), "initial_own_velocity_sigma_mps", "must be in (0, 100]");
   require(pos(initial_other_velocity_sigma_mps, 100.0), "initial_other_velocity_sigma_mps", "must be in (0, 100]");
   require(pos(gate_chi2_detection, 1e9), "gate_chi2_detection", "must be > 0");
@@ -86,16 +87,17 @@ OdometrySample OdometrySample::from_body_velocity(double stamp_s, const Vec3& v_
 
 bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, const Vec3& p_rel, const Vec3& w_other,
                        const Vec3& v_own, double lag_s, Eigen::Vector3d& uvd, Eigen::Matrix<double, 3, 9>* jacobian,
-                       std::size_t camera) {
+                       std::size_t camera, const std::optional<Vec3>& tag_offset_world) {
   const CameraMount m = params.mount(camera);
   const Mat3 r_cam_world = m.r_body_camera.transpose() * r_world_body.transpose();
-  const Vec3 r = p_rel - lag_s * (w_other - v_own) - r_world_body * m.t_body_camera_m;
+  const Vec3 r = p_rel + tag_offset_world.value_or(Vec3::Zero()) - lag_s * (w_other - v_own) -
+                 r_world_body * m.t_body_camera_m;
   const Vec3 q = r_cam_world * r;
   const double range = r.norm();
   if (!(q.z() > 1e-6) || !(range > 1e-9)) return false;
   const auto& cam = m.camera;
   uvd = Eigen::Vector3d(cam.fx_px * q.x() / q.z() + cam.cx_px, cam.fy_px * q.y() / q.z() + cam.cy_px,
-                        range - params.hull_offset_m);
+                        range - (tag_offset_world ? 0.0 : params.hull_offset_m));
   if (jacobian != nullptr) {
     Eigen::Matrix3d d_dr;
     d_dr.row(0) = cam.fx_px / q.z() * (Eigen::RowVector3d(1, 0, 0) - q.x() / q.z() * Eigen::RowVector3d(0, 0, 1)) *
@@ -111,15 +113,15 @@ bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, 
 }
 
 Vec3 invert_detection(const EstimatorParams& params, const Mat3& r_world_body, const Eigen::Vector3d& uvd,
-                      Mat3* jacobian, std::size_t camera) {
+                      Mat3* jacobian, std::size_t camera, const std::optional<Vec3>& tag_offset_world) {
   const CameraMount m = params.mount(camera);
   const auto& cam = m.camera;
   const Mat3 r_world_cam = r_world_body * m.r_body_camera;
   const Vec3 n = cam.ray(Eigen::Vector2d(uvd.x(), uvd.y()));
   const double n_norm = n.norm();
   const Vec3 n_hat = n / n_norm;
-  const double range = uvd.z() + params.hull_offset_m;
-  const Vec3 p = r_world_cam * n_hat * range + r_world_body * m.t_body_camera_m;
+  const double range = uvd.z() + (tag_offset_world ? 0.0 : params.hull_offset_m);
+  const Vec3 p = r_world_cam * n_hat * range + r_world_body * m.t_body_camera_m - tag_offset_world.value_or(Vec3::Zero());
   if (jacobian != nullptr) {
     const Mat3 d_nhat_dn = (Mat3::Identity() - n_hat * n_hat.transpose()) / n_norm;
     jacobian->col(0) = range * r_world_cam * d_nhat_dn * Vec3(1.0 / cam.fx_px, 0.0, 0.0);
@@ -127,6 +129,19 @@ Vec3 invert_detection(const EstimatorParams& params, const Mat3& r_world_body, c
     jacobian->col(2) = r_world_cam * n_hat;
   }
   return p;
+}
+
+std::optional<Vec3> tag_offset_world(const EstimatorParams& params, const Mat3& r_world_body,
+                                     const vision::TagDetection& det, std::size_t camera) {
+  if (!params.tag_normal_placement || !(params.hull_offset_m > 0.0)) return std::nullopt;
+  const CameraMount m = params.mount(camera);
+  const std::optional<Vec3> n_cam = vision::tag_normal_camera(m.camera, det.corners_px);
+  if (!n_cam) return std::nullopt;
+  Vec3 n = r_world_body * m.r_body_camera * *n_cam;
+  n.z() = 0.0;
+  // Levelled, a normal within 30 degrees of vertical says more about the solver than the face.
+  if (!(n.norm() > 0.5)) return std::nullopt;
+  return params.hull_offset_m * n.normalized();
 }
 
 RelativeEstimator::RelativeEstimator(EstimatorParams params) : params_(std::move(params)) {
@@ -243,10 +258,20 @@ void RelativeEstimator::remove_track(std::size_t k) {
   tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(k));
 }
 
-Eigen::Matrix3d RelativeEstimator::detection_noise(double predicted_range_m) const {
+Eigen::Matrix3d RelativeEstimator::detection_noise(double predicted_range_m, std::size_t camera,
+                                                   bool by_normal) const {
   const double sd = params_.distance_sigma_abs_m + params_.distance_sigma_rel * std::max(0.0, predicted_range_m);
   const double sp = params_.pixel_sigma_px;
-  return Eigen::Vector3d(sp * sp, sp * sp, sd * sd).asDiagonal();
+  Eigen::Vector3d var(sp * sp, sp * sp, sd * sd);
+  if (by_normal) {
+    // The point's error from the normal's, hull_offset_m sigma across the line of sight.
+    const vision::CameraModel& cam = params_.mount(camera).camera;
+    const double lateral_m = params_.hull_offset_m * params_.tag_normal_sigma_rad;
+    const double range = std::max(predicted_range_m, 0.05);
+    var.x() += std::pow(cam.fx_px * lateral_m / range, 2);
+    var.y() += std::pow(cam.fy_px * lateral_m / range, 2);
+  }
+  return var.asDiagonal();
 }
 
 bool RelativeEstimator::kalman_update(const Eigen::Vector3d& innovation, const Eigen::MatrixXd& h,
@@ -416,13 +441,14 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
 Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body,
                                             std::size_t camera) {
   const Eigen::Vector3d z(det.centre_px.x(), det.centre_px.y(), det.distance_m);
+  const std::optional<Vec3> offset = tag_offset_world(params_, r_world_body, det, camera);
   const auto it = std::find_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.drone == det.drone; });
   if (it == tracks_.end()) {
     if (static_cast<int>(tracks_.size()) >= params_.max_tracks) {
       ++counters_.refused_track_limit;
       return Outcome::kRefusedTrackLimit;
     }
-    birth(det.drone, z, lag_s, r_world_body, camera);
+    birth(det.drone, z, lag_s, r_world_body, camera, offset);
     ++counters_.tracks_born;
     ++counters_.detections_applied;
     return Outcome::kApplied;
@@ -435,19 +461,19 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
   bool accepted = false;
   double nis = 0.0;
   if (predict_detection(params_, r_world_body, x_.segment<3>(o), x_.segment<3>(o + 3), x_.segment<3>(kOwn), lag_s,
-                        predicted, &j, camera)) {
+                        predicted, &j, camera, offset)) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(3, x_.size());
     h.block<3, 3>(0, o) = j.block<3, 3>(0, 0);
     h.block<3, 3>(0, o + 3) = j.block<3, 3>(0, 3);
     h.block<3, 3>(0, kOwn) = j.block<3, 3>(0, 6);
-    accepted = kalman_update(z - predicted, h, detection_noise(predicted.z()), params_.gate_chi2_detection,
-                             nis);
+    accepted = kalman_update(z - predicted, h, detection_noise(predicted.z(), camera, offset.has_value()),
+                             params_.gate_chi2_detection, nis);
     if (accepted) counters_.detection_nis_sum += nis;
   }
   if (!accepted) {
     ++counters_.rejected_gate_detection;
     if (++track.consecutive_rejections < params_.reinit_after_rejections) return Outcome::kRejectedGate;
-    init_track_block(k, z, lag_s, r_world_body, camera);
+    init_track_block(k, z, lag_s, r_world_body, camera, offset);
     ++counters_.tracks_reinitialised;
   }
   track.consecutive_rejections = 0;
@@ -458,7 +484,7 @@ Outcome RelativeEstimator::update_detection(const vision::TagDetection& det, dou
 }
 
 void RelativeEstimator::birth(const std::string& drone, const Eigen::Vector3d& uvd, double lag_s,
-                              const Mat3& r_world_body, std::size_t camera) {
+                              const Mat3& r_world_body, std::size_t camera, const std::optional<Vec3>& offset) {
   const int n = static_cast<int>(x_.size());
   x_.conservativeResize(n + 6);
   x_.tail<6>().setZero();
@@ -466,11 +492,12 @@ void RelativeEstimator::birth(const std::string& drone, const Eigen::Vector3d& u
   p_.rightCols<6>().setZero();
   p_.bottomRows<6>().setZero();
   tracks_.push_back(Track{drone, t_s_ - lag_s, t_s_ - lag_s, 1, 0});
-  init_track_block(tracks_.size() - 1, uvd, lag_s, r_world_body, camera);
+  init_track_block(tracks_.size() - 1, uvd, lag_s, r_world_body, camera, offset);
 }
 
 void RelativeEstimator::init_track_block(std::size_t k, const Eigen::Vector3d& uvd, double lag_s,
-                                         const Mat3& r_world_body, std::size_t camera) {
+                                         const Mat3& r_world_body, std::size_t camera,
+                                         const std::optional<Vec3>& offset) {
   const int n = static_cast<int>(x_.size());
   const int o = track_offset(k);
   // w_k: prior N(0, sigma^2 I), independent of everything.
@@ -481,13 +508,13 @@ void RelativeEstimator::init_track_block(std::size_t k, const Eigen::Vector3d& u
   p_.block<3, 3>(o + 3, o + 3) = Mat3::Identity() * sw * sw;
   // p_k at the filter time: p_det + tau (w_k - v_i), with p_det from the inverse model.
   Mat3 j;
-  const Vec3 p_det = invert_detection(params_, r_world_body, uvd, &j, camera);
+  const Vec3 p_det = invert_detection(params_, r_world_body, uvd, &j, camera, offset);
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, n);
   a.block<3, 3>(0, o + 3) = lag_s * Mat3::Identity();
   a.block<3, 3>(0, kOwn) = -lag_s * Mat3::Identity();
   x_.segment<3>(o) = p_det + a * x_;
   const Eigen::MatrixXd ap = a * p_;
-  const Mat3 r = detection_noise(uvd.z());
+  const Mat3 r = detection_noise(uvd.z(), camera, offset.has_value());
   p_.block(o, 0, 3, n) = ap;
   p_.block(0, o, n, 3) = ap.transpose();
   p_.block<3, 3>(o, o) = ap * a.transpose() + j * r * j.transpose();

@@ -57,6 +57,24 @@
 //   dv/dr = fy / q_z (e_y^T - (q_y / q_z) e_z^T) R_cam_world
 //   dd/dr = r^T / |r|
 //   dr/dp_k = I,   dr/dw_k = -tau I,   dr/dv_i = +tau I
+// ### Tags by their normals (tag_normal_placement; off by default, the paper's model above)
+// A drone's tags sit on the vertical faces of a cube, hull_offset_m from its centre along each
+// face's outward normal. Seen obliquely, a tag's centre is beside the line of sight to the
+// drone's centre by hull_offset_m sin(theta) (theta: between the face normal and the line of
+// sight; 9 cm at 45 degrees on the AR.Drone's 0.125 m), and two tags of one drone seen in the
+// same frame place it 2 hull_offset_m sin(theta) apart: the filter, told each to within a few
+// pixels, gates one, takes the other, and explains the jump between them as velocity (issue 15,
+// swap_8: a track 5 m/s off for 1.8 s while measured every frame). With tag_normal_placement the
+// normal of each tag's face is estimated from its corners (vision::tag_normal_camera), taken to
+// world axes with the camera's mount, and levelled (the faces are vertical on the body, the
+// other drone's tilt is not known and small); the tag's centre is then p_k + o, with
+// o = hull_offset_m n_level, and the model above becomes
+//   r = p_k + o - tau (w_k - v_i) - c,   d = |r|,   Jacobians unchanged (o is an input).
+// The normal's error (and a flip of the square's mirror ambiguity when the tag is nearly
+// face-on, where the two normals are close) moves the point by up to hull_offset_m times it:
+// its variance (f hull_offset_m tag_normal_sigma_rad / d)^2 is added to each pixel's. A tag
+// with no usable normal (seen edge-on, or within 30 degrees of vertical once levelled) falls
+// back to the line-of-sight model.
 // Noise: pixel sigma pixel_sigma_px on u and v; range sigma distance_sigma_abs_m +
 // distance_sigma_rel * d_predicted.
 // Each detection is gated: innovation y, S = H P H^T + R, rejected (and counted) when
@@ -137,6 +155,12 @@ struct EstimatorParams {
   double distance_sigma_abs_m = 0.05;        ///< m, in [0, 10]
   double distance_sigma_rel = 0.05;          ///< fraction of range, in [0, 1]; abs + rel > 0
   double hull_offset_m = 0.0;                ///< centre -> tag face along the sight line, m, [0, 2]
+  /// Place the drone's centre behind each tag along the tag's own face normal (estimated from
+  /// its corners, "Tags by their normals" above) instead of along the line of sight.
+  bool tag_normal_placement = false;
+  /// Uncertainty of that normal, rad, in (0, 1]: adds (f hull_offset_m sigma / d)^2 to the
+  /// pixel variance of a detection placed by it.
+  double tag_normal_sigma_rad = 0.1;
 
   double initial_own_velocity_sigma_mps = 1.0;    ///< prior of v_i, m/s, in (0, 100]
   double initial_other_velocity_sigma_mps = 1.5;  ///< prior of w_k at birth, m/s, in (0, 100]
@@ -220,16 +244,25 @@ struct Counters {
 
 /// Expected (u, v, d) of a detection by camera `camera` of the rig and, when `jacobian` is
 /// non-null, its derivative with respect to (p_k, w_k, v_i) (3 x 9), per the model above.
+/// With `tag_offset_world` (o of "Tags by their normals") the tag's centre is p_rel + o and d is
+/// the range to it; without, the line-of-sight model with hull_offset_m.
 /// Returns false (outputs untouched) when the drone is not in front of the camera
 /// (q_z <= 1e-6) or r = 0. Throws std::out_of_range for a camera not in the rig.
 bool predict_detection(const EstimatorParams& params, const Mat3& r_world_body, const Vec3& p_rel, const Vec3& w_other,
                        const Vec3& v_own, double lag_s, Eigen::Vector3d& uvd,
-                       Eigen::Matrix<double, 3, 9>* jacobian = nullptr, std::size_t camera = 0);
+                       Eigen::Matrix<double, 3, 9>* jacobian = nullptr, std::size_t camera = 0,
+                       const std::optional<Vec3>& tag_offset_world = std::nullopt);
 
 /// Inverse of predict_detection at lag 0 with w_k = v_i: p_rel from (u, v, d), and
 /// d p_rel / d (u, v, d) when `jacobian` is non-null.
 Vec3 invert_detection(const EstimatorParams& params, const Mat3& r_world_body, const Eigen::Vector3d& uvd,
-                      Mat3* jacobian = nullptr, std::size_t camera = 0);
+                      Mat3* jacobian = nullptr, std::size_t camera = 0,
+                      const std::optional<Vec3>& tag_offset_world = std::nullopt);
+
+/// o of "Tags by their normals" for a detection by camera `camera` of the rig: nullopt when
+/// tag_normal_placement is off or the tag's normal is not usable (the line-of-sight model then).
+std::optional<Vec3> tag_offset_world(const EstimatorParams& params, const Mat3& r_world_body,
+                                     const vision::TagDetection& det, std::size_t camera = 0);
 
 class RelativeEstimator {
  public:
@@ -275,11 +308,11 @@ class RelativeEstimator {
   std::optional<Mat3> attitude_at(double stamp_s) const;
   Outcome update_detection(const vision::TagDetection& det, double lag_s, const Mat3& r_world_body, std::size_t camera);
   void birth(const std::string& drone, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body,
-             std::size_t camera);
+             std::size_t camera, const std::optional<Vec3>& offset);
   void init_track_block(std::size_t k, const Eigen::Vector3d& uvd, double lag_s, const Mat3& r_world_body,
-                        std::size_t camera);
+                        std::size_t camera, const std::optional<Vec3>& offset);
   void remove_track(std::size_t k);
-  Eigen::Matrix3d detection_noise(double predicted_range_m) const;
+  Eigen::Matrix3d detection_noise(double predicted_range_m, std::size_t camera, bool by_normal) const;
   // Joseph-form update of the joint state with a 3-d measurement; returns false when gated.
   bool kalman_update(const Eigen::Vector3d& innovation, const Eigen::MatrixXd& h, const Eigen::Matrix3d& r,
                      double gate_chi2, double& nis);
