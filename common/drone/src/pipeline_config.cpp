@@ -29,6 +29,7 @@ void PipelineConfig::validate() const {
   check(in(distance_sigma_abs_m, 0.0, 10.0), "distance_sigma_abs_m", "must be in [0, 10]");
   check(in(distance_sigma_rel, 0.0, 1.0), "distance_sigma_rel", "must be in [0, 1]");
   check(in(other_accel_psd, 1e-9, 100.0), "other_accel_psd", "must be in (0, 100]");
+  check(in(tag_normal_sigma_rad, 1e-9, 1.0), "tag_normal_sigma_rad", "must be in (0, 1]");
   check(in(coast_after_s, 1e-9, 1e4), "coast_after_s", "must be > 0");
   check(in(drop_after_s, 1e-9, 1e4) && drop_after_s > coast_after_s, "drop_after_s", "must be > coast_after_s");
   check(in(orca_shape.radius_xy_m, 1e-9, 5.0), "orca_shape.radius_xy_m", "must be in (0, 5]");
@@ -66,6 +67,8 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.distance_sigma_abs_m = n.number_in("distance_sigma_abs_m", c.distance_sigma_abs_m, 0.0, 10.0);
   c.distance_sigma_rel = n.number_in("distance_sigma_rel", c.distance_sigma_rel, 0.0, 1.0);
   c.other_accel_psd = n.number_in("other_accel_psd", c.other_accel_psd, 1e-6, 100.0);
+  c.tag_normal_placement = n.get_or<bool>("tag_normal_placement", c.tag_normal_placement);
+  c.tag_normal_sigma_rad = n.number_in("tag_normal_sigma_rad", c.tag_normal_sigma_rad, 1e-6, 1.0);
   c.coast_after_s = n.number_in("coast_after_s", c.coast_after_s, 1e-3, 1e4);
   c.drop_after_s = n.number_in("drop_after_s", c.drop_after_s, 1e-3, 1e4);
   if (c.drop_after_s <= c.coast_after_s) n.fail("drop_after_s", "must be > coast_after_s");
@@ -119,6 +122,8 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("distance_sigma_abs_m", c.distance_sigma_abs_m);
   num("distance_sigma_rel", c.distance_sigma_rel);
   num("other_accel_psd", c.other_accel_psd);
+  key("tag_normal_placement", c.tag_normal_placement ? "true" : "false");
+  num("tag_normal_sigma_rad", c.tag_normal_sigma_rad);
   num("coast_after_s", c.coast_after_s);
   num("drop_after_s", c.drop_after_s);
   num("orca_radius_m", c.orca_shape.radius_xy_m);

@@ -98,6 +98,8 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   e.distance_sigma_rel = config.distance_sigma_rel;
   e.other_accel_psd = config.other_accel_psd;
   e.hull_offset_m = hull_offset_m;
+  e.tag_normal_placement = config.tag_normal_placement;
+  e.tag_normal_sigma_rad = config.tag_normal_sigma_rad;
   e.coast_after_s = config.coast_after_s;
   e.drop_after_s = config.drop_after_s;
 

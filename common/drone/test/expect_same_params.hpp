@@ -40,6 +40,8 @@ inline void expect_same_params(const PipelineParams& a, const PipelineParams& b)
   EXPECT_EQ(ea.distance_sigma_rel, eb.distance_sigma_rel);
   EXPECT_EQ(ea.other_accel_psd, eb.other_accel_psd);
   EXPECT_EQ(ea.hull_offset_m, eb.hull_offset_m);
+  EXPECT_EQ(ea.tag_normal_placement, eb.tag_normal_placement);
+  EXPECT_EQ(ea.tag_normal_sigma_rad, eb.tag_normal_sigma_rad);
   EXPECT_EQ(ea.coast_after_s, eb.coast_after_s);
   EXPECT_EQ(ea.drop_after_s, eb.drop_after_s);
   const avoidance::Params &aa = a.avoidance, &ab = b.avoidance;

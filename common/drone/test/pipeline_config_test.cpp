@@ -145,6 +145,30 @@ TEST(PipelineConfig, CoastingMarginIsOffByDefaultReachesTheAvoidanceAndABadValue
   }
 }
 
+TEST(PipelineConfig, TagNormalPlacementIsOffByDefaultReachesTheEstimatorAndABadValueFailsNamingTheKey) {
+  const estimation::EstimatorParams off = make_pipeline_params(world::head_on_scenario(1), 0, PipelineConfig{}).estimator;
+  EXPECT_FALSE(off.tag_normal_placement) << "the paper's line-of-sight model";
+  const estimation::EstimatorParams on =
+      make_pipeline_params(world::head_on_scenario(1), 1,
+                           pipeline_config_from_yaml(config::Node::parse(
+                               "tag_normal_placement: true\ntag_normal_sigma_rad: 0.05\n")))
+          .estimator;
+  EXPECT_TRUE(on.tag_normal_placement);
+  EXPECT_EQ(on.tag_normal_sigma_rad, 0.05);
+  EXPECT_GT(on.hull_offset_m, 0.0) << "the normal moves the point by hull_offset_m";
+  expect_each_fails_naming_its_key({"tag_normal_placement: 3\n", "tag_normal_placement: [true]\n",
+                                    "tag_normal_sigma_rad: 0\n", "tag_normal_sigma_rad: 1.5\n",
+                                    "tag_normal_sigma_rad: .nan\n"});
+  PipelineConfig c;
+  c.tag_normal_sigma_rad = -0.1;
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tag_normal_sigma_rad"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   PipelineConfig c;
   c.detector_decimate = 2.0;
@@ -170,6 +194,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.coasting_margin_sigmas = 1.5;
   c.coasting_margin_max_m = 0.35;
   c.avoid_in_plane_always = true;
+  c.tag_normal_placement = true;
+  c.tag_normal_sigma_rad = 0.07;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
@@ -177,6 +203,8 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   EXPECT_EQ(back.avoid_in_plane, true);
   EXPECT_EQ(back.coasting_margin_sigmas, c.coasting_margin_sigmas);
   EXPECT_EQ(back.avoid_in_plane_always, true);
+  EXPECT_EQ(back.tag_normal_placement, true);
+  EXPECT_EQ(back.tag_normal_sigma_rad, c.tag_normal_sigma_rad);
   EXPECT_EQ(back.coasting_margin_max_m, c.coasting_margin_max_m);
   EXPECT_EQ(back.detector_quad_sigma, c.detector_quad_sigma);
   EXPECT_EQ(back.detector_min_margin, c.detector_min_margin);

@@ -99,6 +99,20 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_TRUE(p.avoid_in_plane);
   EXPECT_TRUE(p.avoid_in_plane_always) << "the option reaches every drone's avoidance";
   EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).avoidance.avoid_in_plane_always);
+  const SensingOption normals = sensing("front_sides_yaw_level_normals.yaml", spec);
+  EXPECT_EQ(normals.name, "front_sides_yaw_level_normals");
+  ASSERT_EQ(normals.rig.size(), 3u);
+  for (std::size_t k = 0; k < normals.rig.size(); ++k) EXPECT_EQ(normals.rig[k].yaw_deg, level.rig[k].yaw_deg);
+  EXPECT_TRUE(normals.active_yaw);
+  EXPECT_EQ(normals.avoid_in_plane, std::optional<bool>(true));
+  EXPECT_FALSE(level.tag_normal_placement.has_value());
+  ExperimentSpec placed = spec;
+  apply_sensing(placed, normals);
+  const estimation::EstimatorParams e =
+      drone::make_pipeline_params(trial_scenario(placed, 0), 1, placed.pipeline).estimator;
+  EXPECT_TRUE(e.tag_normal_placement) << "the option reaches every drone's estimator";
+  EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).estimator.tag_normal_placement)
+      << "Table I flies the paper's line-of-sight model";
 }
 
 TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {
@@ -216,6 +230,7 @@ TEST(SuiteGrid, BadSensingFilesFailNamingTheKey) {
   expect_key("name: x\ncoasting_margin_sigmas: wide\n", "coasting_margin_sigmas");
   expect_key("name: x\ncoasting_margin_max_m: 20\n", "coasting_margin_max_m");
   expect_key("name: x\navoid_in_plane_always: often\n", "avoid_in_plane_always");
+  expect_key("name: x\ntag_normal_placement: sometimes\n", "tag_normal_placement");
   expect_key("name: x\nrig: [{name: a}, {name: a}]\n", "rig");
   expect_key("name: x\nrigs: []\n", "rigs");
   std::filesystem::remove_all(dir);

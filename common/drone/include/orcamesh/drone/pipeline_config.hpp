@@ -36,6 +36,13 @@ struct PipelineConfig {
   double other_accel_psd = 1.0;          ///< (0, 100], the paper's M
   double coast_after_s = 0.2;            ///< > 0
   double drop_after_s = 3.0;             ///< > coast_after_s
+  /// Place a seen drone behind each tag along the tag's own normal, estimated from its corners
+  /// (estimation::EstimatorParams::tag_normal_placement, "Tags by their normals"), instead of
+  /// along the line of sight. YAML `tag_normal_placement: true | false`; false (the paper's
+  /// model) by default. A sensing option may set it (trial/experiment.hpp).
+  bool tag_normal_placement = false;
+  /// That normal's uncertainty, rad (EstimatorParams::tag_normal_sigma_rad), (0, 1].
+  double tag_normal_sigma_rad = 0.1;
 
   // Avoidance (avoidance::Params; the defaults are that core's)
   /// ORCA ellipsoid of each drone, larger than the contact ellipsoid: the paper's "slightly
