@@ -27,6 +27,16 @@ void expect_each_fails_naming_its_key(std::initializer_list<const char*> section
   }
 }
 
+// validate() of `c` throws std::invalid_argument naming `key`.
+void expect_validate_names(const PipelineConfig& c, const std::string& key) {
+  try {
+    c.validate();
+    ADD_FAILURE() << "no throw for " << key;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineConfig, DefaultsAreValidAndBadFieldsThrowNamingThem) {
   EXPECT_NO_THROW(PipelineConfig{}.validate());
   PipelineConfig c;
@@ -67,12 +77,7 @@ TEST(PipelineConfig, DetectorFullFramePeriodIsReadValidatedAndPassedToTheDetecto
   }
   PipelineConfig c;
   c.detector_full_frame_period = 0;
-  try {
-    c.validate();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("detector_full_frame_period"), std::string::npos) << e.what();
-  }
+  expect_validate_names(c, "detector_full_frame_period");
   c.detector_full_frame_period = 7;
   EXPECT_EQ(make_pipeline_params(world::head_on_scenario(1), 0, c).detector.full_frame_period, 7);
   c.detector_full_frame_period = 1;
@@ -106,12 +111,7 @@ TEST(PipelineConfig, PassingRuleIsPlainByDefaultAndABadValueFailsNamingTheKey) {
                                     "keep_right_target_miss: 0.95\n", "keep_right_target_miss: 1.6\n"});
   PipelineConfig c;
   c.passing_rule = static_cast<avoidance::PassingRule>(7);
-  try {
-    c.validate();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("passing_rule"), std::string::npos) << e.what();
-  }
+  expect_validate_names(c, "passing_rule");
 }
 
 TEST(PipelineConfig, CoastingMarginIsOffByDefaultReachesTheAvoidanceAndABadValueFailsNamingTheKey) {
@@ -137,12 +137,7 @@ TEST(PipelineConfig, CoastingMarginIsOffByDefaultReachesTheAvoidanceAndABadValue
   }
   PipelineConfig c;
   c.coasting_margin_max_m = -1.0;
-  try {
-    c.validate();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("coasting_margin_max_m"), std::string::npos) << e.what();
-  }
+  expect_validate_names(c, "coasting_margin_max_m");
 }
 
 TEST(PipelineConfig, TagNormalPlacementIsOffByDefaultReachesTheEstimatorAndABadValueFailsNamingTheKey) {
@@ -161,12 +156,7 @@ TEST(PipelineConfig, TagNormalPlacementIsOffByDefaultReachesTheEstimatorAndABadV
                                     "tag_normal_sigma_rad: .nan\n"});
   PipelineConfig c;
   c.tag_normal_sigma_rad = -0.1;
-  try {
-    c.validate();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("tag_normal_sigma_rad"), std::string::npos) << e.what();
-  }
+  expect_validate_names(c, "tag_normal_sigma_rad");
 }
 
 TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {

@@ -27,6 +27,18 @@ SensingOption sensing(const std::string& file, const ExperimentSpec& spec) {
   return load_sensing_file(kSensing + "/" + file, spec.scenario.camera);
 }
 
+// A variant of the level option: its name, the level option's three cameras and the gaze.
+SensingOption level_variant(const std::string& name, const ExperimentSpec& spec, const SensingOption& level) {
+  const SensingOption o = sensing(name + ".yaml", spec);
+  EXPECT_EQ(o.name, name);
+  EXPECT_EQ(o.rig.size(), level.rig.size());
+  for (std::size_t k = 0; k < std::min(o.rig.size(), level.rig.size()); ++k) {
+    EXPECT_EQ(o.rig[k].yaw_deg, level.rig[k].yaw_deg) << name;
+  }
+  EXPECT_TRUE(o.active_yaw) << name;
+  return o;
+}
+
 TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   const ExperimentSpec spec = load_experiment_file(kExperiments + "/table1_head_on.yaml");
   EXPECT_TRUE(sensing("paper.yaml", spec).rig.empty());
@@ -72,11 +84,7 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_TRUE(flown.pipeline.active_yaw);
   EXPECT_EQ(flown.pipeline.coasting_margin_sigmas, 0.0) << "only the margin option grows coasting tracks";
   EXPECT_FALSE(level.coasting_margin_sigmas.has_value());
-  const SensingOption margin = sensing("front_sides_yaw_level_margin.yaml", spec);
-  EXPECT_EQ(margin.name, "front_sides_yaw_level_margin");
-  ASSERT_EQ(margin.rig.size(), 3u);
-  for (std::size_t k = 0; k < margin.rig.size(); ++k) EXPECT_EQ(margin.rig[k].yaw_deg, level.rig[k].yaw_deg);
-  EXPECT_TRUE(margin.active_yaw);
+  const SensingOption margin = level_variant("front_sides_yaw_level_margin", spec, level);
   EXPECT_EQ(margin.avoid_in_plane, std::optional<bool>(true));
   ExperimentSpec grown = spec;
   apply_sensing(grown, margin);
@@ -87,11 +95,7 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_EQ(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).avoidance.coasting_margin_sigmas,
             0.0) << "Table I flies the paper's fixed ellipsoid";
   EXPECT_FALSE(grown.pipeline.avoid_in_plane_always);
-  const SensingOption planar = sensing("front_sides_active_yaw_planar.yaml", spec);
-  EXPECT_EQ(planar.name, "front_sides_active_yaw_planar");
-  ASSERT_EQ(planar.rig.size(), 3u);
-  for (std::size_t k = 0; k < planar.rig.size(); ++k) EXPECT_EQ(planar.rig[k].yaw_deg, level.rig[k].yaw_deg);
-  EXPECT_TRUE(planar.active_yaw);
+  const SensingOption planar = level_variant("front_sides_active_yaw_planar", spec, level);
   EXPECT_FALSE(planar.coasting_margin_sigmas.has_value());
   ExperimentSpec flat = spec;
   apply_sensing(flat, planar);
@@ -99,11 +103,7 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_TRUE(p.avoid_in_plane);
   EXPECT_TRUE(p.avoid_in_plane_always) << "the option reaches every drone's avoidance";
   EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).avoidance.avoid_in_plane_always);
-  const SensingOption normals = sensing("front_sides_yaw_level_normals.yaml", spec);
-  EXPECT_EQ(normals.name, "front_sides_yaw_level_normals");
-  ASSERT_EQ(normals.rig.size(), 3u);
-  for (std::size_t k = 0; k < normals.rig.size(); ++k) EXPECT_EQ(normals.rig[k].yaw_deg, level.rig[k].yaw_deg);
-  EXPECT_TRUE(normals.active_yaw);
+  const SensingOption normals = level_variant("front_sides_yaw_level_normals", spec, level);
   EXPECT_EQ(normals.avoid_in_plane, std::optional<bool>(true));
   EXPECT_FALSE(level.tag_normal_placement.has_value());
   ExperimentSpec placed = spec;
