@@ -4,6 +4,10 @@
 # obliquely, two tags of one drone placed along the line of sight are 2 h sin(theta) apart (18 cm
 # at 45 degrees); in the eight-drone swap the filter took that jump for a velocity 5 m/s off
 # (issue 15, trial 320 of the planar batch), and lost the drone it was measuring.
+# Measured: the tracks' mean position error at 0.5-1.5 m a third to a half lower, but no fewer
+# contacts: 6 trials in 1000 of that swap (5 on seeds 1-800 against 3 kept level), none of them
+# this flaw; most had a back-lit camera (tests/experiments/results_scale/level_1000/normals/).
+# Kept as an option, not recommended.
 name: front_sides_yaw_level_normals
 rig:
   - {name: front}

@@ -39,7 +39,9 @@ struct PipelineConfig {
   /// Place a seen drone behind each tag along the tag's own normal, estimated from its corners
   /// (estimation::EstimatorParams::tag_normal_placement, "Tags by their normals"), instead of
   /// along the line of sight. YAML `tag_normal_placement: true | false`; false (the paper's
-  /// model) by default. A sensing option may set it (trial/experiment.hpp).
+  /// model) by default. A sensing option may set it (trial/experiment.hpp). Issue 15, swap_8
+  /// kept level: the tracks' position error at 0.5-1.5 m a third to a half lower, the contacts
+  /// not fewer (6 in 1000; tests/experiments/results_scale/level_1000/normals/).
   bool tag_normal_placement = false;
   /// That normal's uncertainty, rad (EstimatorParams::tag_normal_sigma_rad), (0, 1].
   double tag_normal_sigma_rad = 0.1;
