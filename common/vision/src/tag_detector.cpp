@@ -95,6 +95,8 @@ void TagDetectorParams::validate() const {
   require(std::isfinite(min_decision_margin) && min_decision_margin >= 0.0 && min_decision_margin <= 255.0,
           "min_decision_margin", "must be in [0, 255]");
   require(full_frame_period >= 1 && full_frame_period <= 30, "full_frame_period", "must be in [1, 30]");
+  require(std::isfinite(blind_contrast_levels) && blind_contrast_levels >= 0.0 && blind_contrast_levels <= 255.0,
+          "blind_contrast_levels", "must be in [0, 255]");
   require(std::isfinite(roi_margin_fraction) && roi_margin_fraction >= 0.0 && roi_margin_fraction <= 4.0,
           "roi_margin_fraction", "must be in [0, 4]");
   require(std::isfinite(roi_margin_min_px) && roi_margin_min_px >= 0.0 && roi_margin_min_px <= 1000.0,
@@ -155,6 +157,28 @@ std::optional<Eigen::Vector3d> tag_normal_camera(const CameraModel& camera,
   // Edge-on (or, by a wrong solution, facing away): no normal worth using.
   if (!(normal.normalized().dot(to_camera.normalized()) > std::sin(5.0 * M_PI / 180.0))) return std::nullopt;
   return normal.normalized();
+}
+
+double image_contrast(const cv::Mat& grey) {
+  if (grey.empty() || grey.type() != CV_8UC1 || grey.dims != 2) return 0.0;
+  std::array<std::int64_t, 256> histogram{};
+  std::int64_t n = 0;
+  for (int y = 0; y < grey.rows; y += 2) {
+    const std::uint8_t* row = grey.ptr<std::uint8_t>(y);
+    for (int x = 0; x < grey.cols; x += 2) ++histogram[row[x]];
+    n += (grey.cols + 1) / 2;
+  }
+  // The grey levels below which lie at least 1 % and 99 % of the samples.
+  const auto level_at = [&](double fraction) {
+    const auto rank = static_cast<std::int64_t>(std::ceil(fraction * static_cast<double>(n)));
+    std::int64_t seen = 0;
+    for (int g = 0; g < 256; ++g) {
+      seen += histogram[static_cast<std::size_t>(g)];
+      if (seen >= std::max<std::int64_t>(rank, 1)) return g;
+    }
+    return 255;
+  };
+  return static_cast<double>(level_at(0.99) - level_at(0.01));
 }
 
 double distance_from_tag_size(const CameraModel& camera, const std::array<Eigen::Vector2d, 4>& corners_px,
@@ -381,6 +405,8 @@ DetectionFrame TagDetector::detect(const cv::Mat& grey, double stamp_s) {
       st.tracked.push_back(t);
     }
   }
+  out.image_contrast = image_contrast(grey);
+  out.camera_blind = out.detections.empty() && out.image_contrast < params_.blind_contrast_levels;
   return out;
 }
 

@@ -227,6 +227,82 @@ TEST(TagDetector, GivenAnImpossibleMarginThresholdWhenATagIsSeenThenItIsDroppedA
   EXPECT_EQ(frame.dropped_low_margin, 1);
 }
 
+// The simulator's sky-to-floor background: 165 at the top row to 120 at the bottom.
+cv::Mat gradient_background(const CameraModel& cam) {
+  cv::Mat image(cam.height_px, cam.width_px, CV_8UC1);
+  for (int r = 0; r < image.rows; ++r) image.row(r).setTo(cv::Scalar(165.0 - 45.0 * r / (image.rows - 1)));
+  return image;
+}
+
+// Veiling glare g (world.cpp's back-lit camera): (1 - g) I + 255 g.
+cv::Mat glared(const cv::Mat& image, double g) {
+  cv::Mat out;
+  image.convertTo(out, CV_8UC1, 1.0 - g, 255.0 * g);
+  return out;
+}
+
+TEST(ImageContrast, IsTheSpreadBetweenThe1stAnd99thPercentileOfTheGreyLevels) {
+  EXPECT_EQ(image_contrast(cv::Mat(100, 100, CV_8UC1, cv::Scalar(77))), 0.0);
+  cv::Mat halves(100, 100, CV_8UC1, cv::Scalar(100));
+  halves.colRange(50, 100).setTo(cv::Scalar(200));
+  EXPECT_EQ(image_contrast(halves), 100.0);
+  // Under 1 % of the pixels at 0 and 255 (a hot pixel, a speck) do not count.
+  cv::Mat specks = halves.clone();
+  for (int k = 0; k < 20; ++k) {
+    specks.at<std::uint8_t>(2 * k, 0) = 0;
+    specks.at<std::uint8_t>(2 * k, 98) = 255;
+  }
+  EXPECT_EQ(image_contrast(specks), 100.0);
+  // A region of interest with its parent's stride reads its own pixels.
+  cv::Mat wide(100, 300, CV_8UC1, cv::Scalar(0));
+  wide.colRange(100, 200).setTo(cv::Scalar(40));
+  wide.colRange(150, 200).setTo(cv::Scalar(90));
+  EXPECT_EQ(image_contrast(wide.colRange(100, 200)), 50.0);
+  EXPECT_EQ(image_contrast(cv::Mat()), 0.0);
+  EXPECT_EQ(image_contrast(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(9))), 0.0);
+}
+
+TEST(TagDetector, GivenABackLitSceneThenItsContrastIsLowAndAFrameWithNoTagIsJudgedBlind) {
+  TagDetector detector(default_params());
+  const CameraModel& cam = detector.params().camera;
+  cv::Mat empty = gradient_background(cam);
+  const DetectionFrame lit_empty = detector.detect(empty, 1.0);
+  EXPECT_TRUE(lit_empty.detections.empty());
+  EXPECT_GT(lit_empty.image_contrast, 40.0) << "the lit background alone";
+  EXPECT_FALSE(lit_empty.camera_blind) << "nobody in view, but it could have seen one";
+
+  cv::Mat scene = empty.clone();
+  render_tag(scene, "tag36h11", 7, fronto_parallel_corners(cam, Eigen::Vector3d(0.1, 0.0, 1.5), 0.2));
+  const DetectionFrame lit = detector.detect(scene, 2.0);
+  ASSERT_EQ(lit.detections.size(), 1u);
+  EXPECT_FALSE(lit.camera_blind);
+  for (double g : {0.85, 0.9, 0.97}) {
+    // The contrast is low at every glare; a tag this near (41 px, pure black on white) can still
+    // be decoded through the lighter ones, and a frame that holds it is not blind.
+    const DetectionFrame backlit = detector.detect(glared(scene, g), 3.0 + g);
+    EXPECT_LT(backlit.image_contrast, 20.0) << "glare " << g;
+    EXPECT_EQ(backlit.camera_blind, backlit.detections.empty()) << "glare " << g;
+  }
+  // At 0.97 the tag's black and white are 8 levels apart: nothing is decoded, the frame is blind.
+  const DetectionFrame backlit = detector.detect(glared(scene, 0.97), 4.5);
+  EXPECT_TRUE(backlit.detections.empty());
+  EXPECT_TRUE(backlit.camera_blind);
+  EXPECT_TRUE(detector.detect(glared(empty, 0.85), 4.6).camera_blind) << "nobody in view, and it could not see one";
+  // The judgement can be turned off.
+  TagDetectorParams never = default_params();
+  never.blind_contrast_levels = 0.0;
+  TagDetector off(never);
+  EXPECT_FALSE(off.detect(glared(scene, 0.97), 5.0).camera_blind);
+  // A frame with a detection is never blind, however low its contrast.
+  TagDetectorParams high = default_params();
+  high.blind_contrast_levels = 255.0;
+  TagDetector strict(high);
+  const DetectionFrame seen = strict.detect(scene, 6.0);
+  ASSERT_EQ(seen.detections.size(), 1u);
+  EXPECT_FALSE(seen.camera_blind);
+  EXPECT_TRUE(strict.detect(empty, 7.0).camera_blind);
+}
+
 TEST(TagDetectorParams, BadParametersThrowNamingTheField) {
   auto expect_throw_naming = [](TagDetectorParams p, const std::string& field) {
     try {
@@ -242,6 +318,11 @@ TEST(TagDetectorParams, BadParametersThrowNamingTheField) {
   p = default_params();
   p.decimate = 0.5;
   expect_throw_naming(p, "decimate");
+  p = default_params();
+  p.blind_contrast_levels = -1.0;
+  expect_throw_naming(p, "blind_contrast_levels");
+  p.blind_contrast_levels = std::nan("");
+  expect_throw_naming(p, "blind_contrast_levels");
   p = default_params();
   p.threads = 0;
   expect_throw_naming(p, "threads");

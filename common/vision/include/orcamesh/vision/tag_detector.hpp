@@ -60,6 +60,23 @@
 //   - With full_frame_period = 1 every frame is a full-frame search and the output is bit for
 //     bit the same as without tracking. New tags appear in the output at the latest
 //     full_frame_period - 1 frames after they enter the view (66 ms at 30 Hz for 3).
+//
+// Camera health (blind_contrast_levels): a camera that faces the sun, or whose lens is fogged,
+// still delivers frames at its rate, but stray light lifts every pixel towards white and the
+// exposure control scales the scene down, so a tag's black and white come within a few grey
+// levels of each other and nothing is ever decoded. "No tag in view" and "cannot see a tag"
+// then look the same downstream, and a drone would trust a camera that cannot see. So every
+// frame measures its contrast (image_contrast below: the spread between the 1st and 99th
+// percentile of its grey levels) and is judged blind when it holds no detection and its
+// contrast is below blind_contrast_levels. AprilTag decodes a bit by the side of a threshold
+// halfway between the tag's black and white, and the detector keeps a tag only when its
+// decision margin reaches min_decision_margin, so a tag needs its black and white about twice
+// that margin apart; a frame whose grey levels lie within 20 of each other (the default) holds
+// no tag the detector could keep, unless the tag fills under 1 % of the image (then it is too
+// small to decode at that contrast anyway). A lit scene spreads wider: the simulator's sky to
+// floor gradient alone spans 45 levels, and a back-lit one (veiling glare g of 0.85-0.97,
+// scenario camera.backlit_*) 1-7. The judgement is per frame; the estimator asks it to hold
+// for a while before it reports a camera blind (EstimatorParams::camera_blind_after_s).
 
 #include <array>
 #include <cstdint>
@@ -116,6 +133,10 @@ struct TagDetectorParams {
   /// Smallest window margin, pixels, in [0, 1000] (default 24: the observer's own rotation up
   /// to ~2.3 rad/s at 30 Hz, and AprilTag's threshold tiles and white ring around small tags).
   double roi_margin_min_px = 24.0;
+  /// A frame with no detection whose contrast (image_contrast) is below this many grey levels is
+  /// judged blind (DetectionFrame::camera_blind; "Camera health" above), in [0, 255]; 0 never
+  /// judges a frame blind.
+  double blind_contrast_levels = 20.0;
   /// Intrinsics of the images passed to detect().
   CameraModel camera;
 
@@ -164,7 +185,18 @@ struct DetectionFrame {
   std::vector<TagDetection> detections;
   int dropped_low_margin = 0;  ///< candidates below min_decision_margin
   int dropped_unmapped = 0;    ///< ids absent from tag_to_drone (when drop_unmapped_tags)
+  /// The image's contrast, grey levels in [0, 255] (image_contrast); 0 for a bad image.
+  double image_contrast = 0.0;
+  /// No detection and image_contrast below TagDetectorParams::blind_contrast_levels: this
+  /// camera could not have seen a tag in this frame ("Camera health" above).
+  bool camera_blind = false;
 };
+
+/// The contrast of a grey image (CV_8UC1, any size and stride): the 99th minus the 1st
+/// percentile of its grey levels, sampled on every second pixel of every second row (a frame's
+/// histogram at a quarter of the cost; a pattern finer than 2 px is not a tag's anyway), grey
+/// levels in [0, 255]. 0 for an empty image or another type.
+double image_contrast(const cv::Mat& grey);
 
 /// Applies the distance model above to four OpenCV-pixel corners and a centre.
 /// Returns the kept edge length in normalised units via edge_norm when non-null.
