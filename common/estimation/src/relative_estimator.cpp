@@ -73,6 +73,7 @@ void EstimatorParams::validate() const {
   require(std::isfinite(attitude_buffer_s) && attitude_buffer_s >= max_sample_lag_s, "attitude_buffer_s",
           "must be >= max_sample_lag_s");
   require(max_tracks >= 1 && max_tracks <= 64, "max_tracks", "must be in [1, 64]");
+  require(in(camera_blind_after_s, 0.0, 60.0), "camera_blind_after_s", "must be in [0, 60]");
 }
 
 CameraMount EstimatorParams::mount(std::size_t c) const {
@@ -146,6 +147,7 @@ std::optional<Vec3> tag_offset_world(const EstimatorParams& params, const Mat3& 
 
 RelativeEstimator::RelativeEstimator(EstimatorParams params) : params_(std::move(params)) {
   params_.validate();
+  blind_runs_.resize(params_.camera_count());
   x_ = Eigen::VectorXd::Zero(3);
   const double s = params_.initial_own_velocity_sigma_mps;
   p_ = Eigen::MatrixXd::Identity(3, 3) * s * s;
@@ -417,6 +419,14 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
     return out;
   }
   ++counters_.frames_applied;
+  std::optional<BlindRun>& run = blind_runs_[camera];
+  if (!frame.camera_blind) {
+    run.reset();
+  } else if (!run) {
+    run = BlindRun{frame.stamp_s, frame.stamp_s};
+  } else {
+    run->last_s = std::max(run->last_s, frame.stamp_s);
+  }
   const double lag = t_s_ - frame.stamp_s;
   const std::optional<Mat3> r_world_body = attitude_at(frame.stamp_s);
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
@@ -523,6 +533,12 @@ void RelativeEstimator::init_track_block(std::size_t k, const Eigen::Vector3d& u
 Snapshot RelativeEstimator::snapshot() const {
   Snapshot s;
   s.stamp_s = t_s_;
+  for (std::size_t c = 0; c < blind_runs_.size(); ++c) {
+    const std::optional<BlindRun>& run = blind_runs_[c];
+    if (params_.camera_blind_after_s > 0.0 && run && run->last_s - run->first_s >= params_.camera_blind_after_s) {
+      s.blind_cameras |= std::uint32_t{1} << c;
+    }
+  }
   s.v_own_world_mps = x_.segment<3>(kOwn);
   s.v_own_covariance = p_.block<3, 3>(kOwn, kOwn);
   const int n = static_cast<int>(x_.size());

@@ -100,6 +100,58 @@ TEST(RigEstimator, AFrameFromACameraTheRigDoesNotHaveIsCountedAndDropped) {
   EXPECT_EQ(est.counters().rejected_camera, 2u);
 }
 
+// Frames of one camera, 30 Hz from `from_s` for `seconds`, judged blind or not.
+void feed_frames(RelativeEstimator& est, int camera, double from_s, double seconds, bool blind) {
+  for (int k = 0; k * (1.0 / 30.0) < seconds - 1e-9; ++k) {
+    vision::DetectionFrame f;
+    f.stamp_s = from_s + k / 30.0;
+    f.camera = camera;
+    f.camera_blind = blind;
+    f.image_contrast = blind ? 3.0 : 45.0;
+    ASSERT_EQ(est.add_detections(f).frame, Outcome::kApplied);
+  }
+}
+
+TEST(RigEstimator, ACameraWhoseFramesAreBlindForCameraBlindAfterSIsReportedUntilOneFrameSees) {
+  EstimatorParams p = rig_params();
+  p.camera_blind_after_s = 0.5;
+  RelativeEstimator est(p);
+  est.add_odometry({0.0, Vec3::Zero(), Quat::Identity()});
+  // The left camera blind, the front seeing, interleaved as a rig's frames come.
+  for (int k = 0; k < 15; ++k) {  // 0 .. 0.467 s: under 0.5 s of blind frames
+    feed_frames(est, 0, k / 30.0, 1.0 / 30.0, false);
+    feed_frames(est, 1, k / 30.0 + 0.001, 1.0 / 30.0, true);
+  }
+  EXPECT_EQ(est.snapshot().blind_cameras, 0u) << "not yet: 0.467 s of blind frames";
+  feed_frames(est, 1, 0.52, 1.0 / 30.0, true);  // the run now spans 0.52 s
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b10u);
+  feed_frames(est, 0, 0.53, 1.0 / 30.0, true);  // one blind front frame is no run yet
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b10u);
+  feed_frames(est, 1, 0.54, 1.0 / 30.0, false);  // one frame that could see clears it
+  EXPECT_EQ(est.snapshot().blind_cameras, 0u);
+  // A frame refused for its camera index says nothing about any camera.
+  vision::DetectionFrame other;
+  other.stamp_s = 0.55;
+  other.camera = 5;
+  other.camera_blind = true;
+  EXPECT_EQ(est.add_detections(other).frame, Outcome::kRejectedCamera);
+  feed_frames(est, 0, 0.56, 0.6, true);
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b01u) << "the front's own run";
+
+  p.camera_blind_after_s = 0.0;  // never reported
+  RelativeEstimator never(p);
+  never.add_odometry({0.0, Vec3::Zero(), Quat::Identity()});
+  feed_frames(never, 0, 0.0, 2.0, true);
+  EXPECT_EQ(never.snapshot().blind_cameras, 0u);
+  p.camera_blind_after_s = -1.0;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_blind_after_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RigEstimator, AMountThatIsNoRotationFailsValidationNamingTheField) {
   EstimatorParams p = rig_params();
   p.more_cameras[0].r_body_camera(0, 0) = 2.0;

@@ -103,6 +103,15 @@
 // restarted): the filter moves there, which drops every track older than drop_after_s.
 // Non-finite values,
 // non-unit quaternions, ranges <= 0 and negative or non-finite stamps are rejected (counted).
+//
+// ## Blind cameras
+// Each applied frame says whether its camera could have seen a tag (vision::DetectionFrame::
+// camera_blind: no detection and a contrast too low for one, "Camera health" of the detector).
+// A camera is reported blind (Snapshot::blind_cameras) once its applied frames have been judged
+// blind for camera_blind_after_s in a row (the stamp of the newest minus that of the first of
+// the run), so a frame or two of glare as the drone turns does not count; one frame that could
+// see clears it. The filter itself does not use it (a blind frame is an empty frame, as the
+// paper's): it is for the avoidance's gaze, which then looks with a camera that sees.
 
 #include <cstdint>
 #include <deque>
@@ -175,6 +184,9 @@ struct EstimatorParams {
   double max_time_jump_s = 10.0;  ///< larger forward stamp jumps are refused (above), s, > 0
   double attitude_buffer_s = 1.0; ///< attitude history kept, s, >= max_sample_lag_s
   int max_tracks = 16;            ///< births beyond this are refused (counted), in [1, 64]
+  /// A camera whose frames were judged blind this long in a row is reported blind ("Blind
+  /// cameras" above), s, [0, 60]; 0: never reported.
+  double camera_blind_after_s = 0.5;
 
   /// Throws std::invalid_argument naming the first invalid field.
   void validate() const;
@@ -229,6 +241,9 @@ struct Snapshot {
   Vec3 v_own_world_mps = Vec3::Zero();
   Mat3 v_own_covariance = Mat3::Zero();
   std::vector<RelativeState> tracks;  ///< sorted by drone name
+  /// Bit c set: camera c of the rig is blind ("Blind cameras" above). Bits at and above the
+  /// rig's camera count are 0.
+  std::uint32_t blind_cameras = 0;
 };
 
 struct Counters {
@@ -325,6 +340,10 @@ class RelativeEstimator {
   std::vector<Track> tracks_;
   std::deque<Attitude> attitudes_;
   std::optional<CommandSample> command_;
+  struct BlindRun {
+    double first_s = 0.0, last_s = 0.0;  // stamps of the run's first and newest blind frame
+  };
+  std::vector<std::optional<BlindRun>> blind_runs_;  // per rig camera: its blind run, if in one
   int odometry_rejections_ = 0;
   int time_jump_rejections_ = 0;
   Counters counters_;
