@@ -59,12 +59,15 @@ Gaze::Gaze(GazeParams params)
     : params_((params.validate(), std::move(params))), blind_s_(params_.attend_camera_yaw_rad.size(), 0.0) {}
 
 bool Gaze::camera_blind(std::size_t c) const {
-  return params_.blind_after_s > 0.0 && c < blind_s_.size() && blind_s_[c] >= params_.blind_after_s;
+  if (c >= blind_s_.size()) return false;
+  if (params_.image_blindness && c < 32 && (image_blind_ >> c & 1U) != 0) return true;
+  return params_.blind_after_s > 0.0 && blind_s_[c] >= params_.blind_after_s;
 }
 
 void Gaze::judge_cameras(double now_s, double yaw_rad, const RelativeStates& states) {
   const double dt = last_s_ ? std::clamp(now_s - *last_s_, 0.0, 0.2) : 0.0;
   last_s_ = now_s;
+  image_blind_ = states.blind_cameras;
   for (std::size_t c = 0; c < blind_s_.size(); ++c) {
     const double axis = yaw_rad + params_.attend_camera_yaw_rad[c];
     const double inner = params_.blind_view_fraction * 0.5 * params_.attend_camera_hfov_rad[c];
@@ -82,6 +85,23 @@ void Gaze::judge_cameras(double now_s, double yaw_rad, const RelativeStates& sta
       blind_s_[c] += dt;
     }
   }
+}
+
+double Gaze::sweep_camera_yaw() const {
+  if (!params_.image_blindness) return 0.0;
+  std::size_t seeing = 0;
+  double yaw = 0.0, least = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < blind_s_.size(); ++c) {
+    if (camera_blind(c)) continue;
+    ++seeing;
+    const double m = params_.attend_camera_yaw_rad[c];
+    if (std::abs(m) < least) {
+      least = std::abs(m);
+      yaw = m;
+    }
+  }
+  // Every camera sees, or none does: the course's own sweep.
+  return seeing == 0 || seeing == blind_s_.size() ? 0.0 : yaw;
 }
 
 GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps,
@@ -133,7 +153,7 @@ GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_
   } else {
     d.mode = GazeMode::kScan;
     const double phase = (now_s - *first_s_) / params_.scan_period_s;
-    d.target_yaw_rad = wrap_angle(*course_rad_ + params_.scan_amplitude_rad * triangle(phase));
+    d.target_yaw_rad = wrap_angle(*course_rad_ - sweep_camera_yaw() + params_.scan_amplitude_rad * triangle(phase));
     // The sweep's own rate, fed forward: a proportional loop alone trails a ramp by rate / gain
     // (0.5 rad of a 1 rad sweep at the defaults), and the sweep would never reach its amplitude.
     feed_forward_radps = params_.scan_amplitude_rad * triangle_slope(phase) / params_.scan_period_s;

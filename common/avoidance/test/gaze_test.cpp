@@ -1,9 +1,12 @@
 // Active perception (gaze.hpp): the scan about the course, attending the nearest track
-// (coasting first) with the camera that needs the least turn, blind cameras passed over,
+// (coasting first) with the camera that needs the least turn, blind cameras passed over (by
+// lost tracks, or by their images),
 // limits and bad input.
 #include "orcamesh/avoidance/gaze.hpp"
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -165,6 +168,87 @@ TEST(Gaze, WhenEveryCameraIsBlindItStillTurnsTheLeastWay) {
   for (int k = 0; k < 60; ++k) g.decide(k / 30.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
   ASSERT_TRUE(g.camera_blind(0));
   EXPECT_NEAR(g.decide(2.0, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, 0.0, 1e-12);
+}
+
+GazeParams three_cameras_with_image_blindness() {
+  GazeParams p = on();
+  p.attend_camera_yaw_rad = {0.0, M_PI / 2.0, -M_PI / 2.0};  // front, left, right
+  p.attend_camera_hfov_rad = {1.6, 1.6, 1.6};
+  p.image_blindness = true;
+  return p;
+}
+
+// Where the sweep lies over one period (course +x, heading 0): its lowest and highest target.
+std::pair<double, double> sweep_range(Gaze& g, const RelativeStates& s, double from_s) {
+  double lo = 10.0, hi = -10.0;
+  for (int k = 0; k <= 400; ++k) {
+    const GazeDecision d = g.decide(from_s + k * g.params().scan_period_s / 400.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+    EXPECT_EQ(d.mode, GazeMode::kScan);
+    lo = std::min(lo, d.target_yaw_rad);
+    hi = std::max(hi, d.target_yaw_rad);
+  }
+  return {lo, hi};
+}
+
+TEST(Gaze, WithTheFrontBlindByItsImagesItSweepsTheCourseWithTheSeeingCameraNearestTheFront) {
+  Gaze g(three_cameras_with_image_blindness());
+  const double a = g.params().scan_amplitude_rad;
+  RelativeStates s;  // nobody tracked: the sweep
+  s.blind_cameras = 0b001;  // the front camera
+  auto [lo, hi] = sweep_range(g, s, 0.0);
+  EXPECT_TRUE(g.camera_blind(0));
+  EXPECT_FALSE(g.camera_blind(1));
+  // The left camera (mounted at +90 deg, listed before the right) looks along the course: the
+  // heading sweeps about -90 deg.
+  EXPECT_NEAR(lo, -M_PI / 2.0 - a, 1e-9);
+  EXPECT_NEAR(hi, -M_PI / 2.0 + a, 1e-9);
+  // The left one blind too: the right camera leads, the heading about +90 deg.
+  s.blind_cameras = 0b011;
+  std::tie(lo, hi) = sweep_range(g, s, 10.0);
+  EXPECT_NEAR(lo, M_PI / 2.0 - a, 1e-9);
+  EXPECT_NEAR(hi, M_PI / 2.0 + a, 1e-9);
+  // The front sees again (its frames have contrast): the course's own sweep, at once.
+  s.blind_cameras = 0b010;
+  std::tie(lo, hi) = sweep_range(g, s, 20.0);
+  EXPECT_FALSE(g.camera_blind(0));
+  EXPECT_NEAR(lo, -a, 1e-9);
+  EXPECT_NEAR(hi, a, 1e-9);
+  // Every camera blind: nothing better to look with, the course's sweep.
+  s.blind_cameras = 0b111;
+  std::tie(lo, hi) = sweep_range(g, s, 30.0);
+  EXPECT_NEAR(lo, -a, 1e-9);
+  EXPECT_NEAR(hi, a, 1e-9);
+}
+
+TEST(Gaze, ATrackIsCentredInACameraThatSeesWhenTheNearestOneIsBlindByItsImages) {
+  Gaze g(three_cameras_with_image_blindness());
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(2.0, 0.3, 0.0), false));  // ahead, tracked
+  s.blind_cameras = 0b001;
+  // The front would need the least turn; blind, the left (turn -81 deg) or the right (+99): left.
+  const GazeDecision d = g.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_EQ(d.mode, GazeMode::kAttend);
+  EXPECT_NEAR(d.target_yaw_rad, std::atan2(0.3, 2.0) - M_PI / 2.0, 1e-12);
+}
+
+TEST(Gaze, WithoutImageBlindnessTheStatesBlindCamerasAreIgnored) {
+  GazeParams p = three_cameras_with_image_blindness();
+  p.image_blindness = false;
+  Gaze g(p);
+  RelativeStates s;
+  s.blind_cameras = 0b001;
+  const auto [lo, hi] = sweep_range(g, s, 0.0);
+  EXPECT_FALSE(g.camera_blind(0));
+  EXPECT_NEAR(lo, -p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi, p.scan_amplitude_rad, 1e-9);
+  s.tracks.push_back(track("drone2", Vec3(2.0, 0.3, 0.0), false));
+  EXPECT_NEAR(g.decide(5.0, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, std::atan2(0.3, 2.0), 1e-12);
+  // Bits beyond the rig's cameras name no camera.
+  Gaze h(three_cameras_with_image_blindness());
+  s.blind_cameras = 0b1000;
+  h.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  EXPECT_FALSE(h.camera_blind(0));
+  EXPECT_FALSE(h.camera_blind(3));
 }
 
 TEST(Gaze, TheHeadingErrorIsWrappedSoItTurnsTheShortWay) {

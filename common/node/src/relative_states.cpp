@@ -7,6 +7,7 @@ namespace orcamesh::node {
 avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate) {
   avoidance::RelativeStates r;
   r.stamp_s = estimate.stamp_s;
+  r.blind_cameras = estimate.blind_cameras;
   r.tracks.reserve(estimate.tracks.size());
   for (const estimation::RelativeState& t : estimate.tracks) {
     avoidance::RelativeTrack a;

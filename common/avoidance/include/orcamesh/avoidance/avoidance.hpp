@@ -128,6 +128,9 @@ struct RelativeTrack {
 struct RelativeStates {
   double stamp_s = 0.0;  ///< time the states refer to
   std::vector<RelativeTrack> tracks;
+  /// Bit c set: camera c of the rig cannot see, by its own images (estimation::Snapshot::
+  /// blind_cameras). Read only by the gaze (gaze.hpp, GazeParams::image_blindness).
+  std::uint32_t blind_cameras = 0;
 };
 
 enum class Mode { kAvoiding, kHoverNoPreferred, kHoverNoOdometry, kHoverStaleRelative, kHoverSolverRefused };

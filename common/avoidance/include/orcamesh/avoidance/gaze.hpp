@@ -30,6 +30,16 @@
 // blind, until a tracked track lies in its inner view again. Only the inner part of the view
 // counts, so a track in the small overlap of two cameras, seen by the other, does not clear a
 // blind one. blind_after_s = 0 never judges a camera blind (the gaze before this rule).
+// Cameras blind by their images (image_blindness; off by default, the gaze before it): a
+// camera that never had a drone in view is never judged blind by the rule above, yet a
+// back-lit one cannot see the drone that comes (issue 15, swap_8: 17 of 28 pairs in contact
+// had a back-lit camera). With image_blindness a camera is also blind while the states say so
+// (RelativeStates::blind_cameras: its frames held no tag and too little contrast for one, for
+// the estimator's camera_blind_after_s), and the sweep of step 2 is centred so that the seeing
+// camera mounted nearest the front looks along the course: target = course - its mounting yaw
+// + A tri(t / T). A drone whose forward camera is back-lit thus flies with a side camera
+// ahead, and still watches where the others come from. With every camera seeing (or every one
+// blind) the sweep is the course's, as before. The velocity is untouched, as always.
 // Yaw-rate command = clamp(r + gain_per_s * wrap(target - yaw), +-max_rate_radps), r the sweep's
 // own rate (+-4 A / T) while scanning, 0 while attending: fed forward, so the heading follows
 // the sweep to its amplitude instead of trailing it by r / gain.
@@ -41,6 +51,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -70,6 +81,9 @@ struct GazeParams {
   double blind_after_s = 1.0;
   /// The inner part of a camera's half field of view that judges it (above), (0, 1].
   double blind_view_fraction = 0.8;
+  /// Also take the states' image-judged blind cameras, and sweep with the seeing camera nearest
+  /// the front (above). false: the gaze without it.
+  bool image_blindness = false;
   /// Throws std::invalid_argument naming the field ("GazeParams.<field>").
   void validate() const;
 };
@@ -90,7 +104,8 @@ class Gaze {
   /// One decision (above). Non-finite inputs give a zero yaw rate (mode kOff).
   GazeDecision decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps, const RelativeStates& states);
   const GazeParams& params() const { return params_; }
-  /// Whether camera c (an index of attend_camera_yaw_rad) is judged blind now.
+  /// Whether camera c (an index of attend_camera_yaw_rad) is judged blind now: by the rule of
+  /// lost tracks, or (image_blindness) by the last decision's states.
   bool camera_blind(std::size_t c) const;
 
  private:
@@ -99,7 +114,10 @@ class Gaze {
   std::optional<double> first_s_;  // the first decision's now_s: the sweep's phase 0
   std::optional<double> last_s_;   // the previous decision's now_s
   std::vector<double> blind_s_;    // per camera: time with a lost track in view, none tracked
+  std::uint32_t image_blind_ = 0;  // the last decision's states' blind_cameras (image_blindness)
   void judge_cameras(double now_s, double yaw_rad, const RelativeStates& states);
+  // Mounting yaw of the camera the sweep centres on the course (image_blindness; 0 otherwise).
+  double sweep_camera_yaw() const;
 };
 
 /// a - b wrapped to (-pi, pi].

@@ -10,7 +10,7 @@
 namespace orcamesh::node {
 
 /// Per track: drone, p_rel, v_rel, covariance, coasting (status kCoasting), age; the
-/// snapshot's stamp.
+/// snapshot's stamp and blind cameras.
 avoidance::RelativeStates to_relative_states(const estimation::Snapshot& estimate);
 
 }  // namespace orcamesh::node
