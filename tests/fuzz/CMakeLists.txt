@@ -46,14 +46,15 @@ target_compile_definitions(fuzz_compose PRIVATE ORCAMESH_COMPOSE_DIR="${PROJECT_
 orcamesh_fuzzer(fuzz_interpolate DEPS orcamesh::launcher)
 orcamesh_fuzzer(fuzz_env_file DEPS orcamesh::launcher)
 
-if(NOT ORCAMESH_FUZZ)
-  return()
-endif()
-
-# The message seeds' writer (tests/fuzz/make-seeds.sh; not a fuzzer).
+# The message seeds' writer (tests/fuzz/make-seeds.sh; not a fuzzer), in every build, so the
+# seeds can be rewritten from a plain one when a message changes.
 add_executable(fuzz_make_wire_seeds make_wire_seeds.cpp ${PROJECT_SOURCE_DIR}/common/mesh/test/sample_messages.cpp)
 target_include_directories(fuzz_make_wire_seeds PRIVATE ${PROJECT_SOURCE_DIR}/common/mesh/test)
 target_link_libraries(fuzz_make_wire_seeds PRIVATE orcamesh::mesh orcamesh::wire orcamesh::wire_world)
 orcamesh_warnings(fuzz_make_wire_seeds)
+
+if(NOT ORCAMESH_FUZZ)
+  return()
+endif()
 
 add_custom_target(orcamesh_fuzzers DEPENDS ${orcamesh_fuzzers} fuzz_make_wire_seeds)

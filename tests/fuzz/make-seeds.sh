@@ -4,7 +4,7 @@
 #   YAML and compose: the project's own scenario, experiment, mesh and compose files
 #   env files and compose values: small hand-written examples of what compose documents
 #
-#   tests/fuzz/make-seeds.sh BUILD_DIR      (a build with the target fuzz_make_wire_seeds)
+#   tests/fuzz/make-seeds.sh BUILD_DIR      (any build: it has the target fuzz_make_wire_seeds)
 #
 # Only seed_* files and the *.cdr message seeds are rewritten; crash reproducers committed
 # next to them (crash-*, named after the bug) are kept.
@@ -19,7 +19,7 @@ messages=(fuzz_image fuzz_camera_info fuzz_odometry fuzz_twist_stamped fuzz_dete
           fuzz_avoidance_status fuzz_mocap_frame fuzz_mesh_stats)
 for h in "${messages[@]}"; do
   mkdir -p "$corpus/$h"
-  rm -f "$corpus/$h"/*.cdr
+  find "$corpus/$h" -maxdepth 1 -name '*.cdr' ! -name 'crash-*' -delete
 done
 "$build/tests/fuzz/fuzz_make_wire_seeds" "$corpus"
 

@@ -77,6 +77,13 @@ int main(int argc, char** argv) {
     for (int n : {0, 1, 3}) {
       write<DetectionsPubSubType>("fuzz_detections", "sample_" + std::to_string(n) + "_tags", t::detections(d, 1, n));
     }
+    vision::DetectionFrame backlit;  // a back-lit camera's frame: nothing seen, too little contrast
+    backlit.stamp_s = now_s;
+    backlit.camera = 1;
+    backlit.image_contrast = 4.0;
+    backlit.camera_blind = true;
+    write<DetectionsPubSubType>("fuzz_detections", "encoded_blind_camera",
+                                wire::encode_detections(backlit, {d, "tag36h11", 640, 360}));
     write<RelativeStatesPubSubType>("fuzz_relative_states", "sample", t::relative_states(d, 1));
     avoidance::RelativeStates rs;
     rs.stamp_s = now_s;
@@ -87,6 +94,8 @@ int main(int argc, char** argv) {
     head_on.covariance = avoidance::Mat6::Identity() * 0.01;
     rs.tracks.push_back(head_on);
     write<RelativeStatesPubSubType>("fuzz_relative_states", "encoded_head_on", wire::encode_relative_states(rs, d));
+    rs.blind_cameras = 0b001;  // the forward camera back-lit
+    write<RelativeStatesPubSubType>("fuzz_relative_states", "encoded_front_blind", wire::encode_relative_states(rs, d));
 
     write<AvoidanceStatusPubSubType>("fuzz_avoidance_status", "sample", t::avoidance_status(d, 1));
     write<MocapFramePubSubType>("fuzz_mocap_frame", "sample", t::mocap(1));

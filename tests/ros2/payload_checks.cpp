@@ -113,6 +113,8 @@ std::string check_detections(const orcamesh_msgs_msg_dds__Detections_& m, const 
   if (auto d = check_own_drone(m.drone, ns); !d.empty()) return d;
   if (m.image_width_px != e.image_width_px || m.image_height_px != e.image_height_px) return "image size differs from the camera";
   if (m.camera != 0) return "camera " + std::to_string(m.camera) + " (the flight's drones carry the forward camera alone)";
+  if (!(m.image_contrast >= 0.0F && m.image_contrast <= 255.0F)) return "image_contrast " + num(m.image_contrast);
+  if (m.camera_blind && m.detections._length > 0) return "a camera judged blind in a frame with detections";
   for (std::uint32_t i = 0; i < m.detections._length; ++i) {
     const auto& t = m.detections._buffer[i];
     if (t.tag_id < 0) return "tag_id < 0";
@@ -130,6 +132,7 @@ std::string check_relative_states(const orcamesh_msgs_msg_dds__RelativeStates_& 
                                   const Expect&) {
   if (auto h = check_header(m.header); !h.empty()) return h;
   if (auto d = check_own_drone(m.drone, ns); !d.empty()) return d;
+  if (m.blind_cameras != 0) return "blind cameras " + std::to_string(m.blind_cameras) + " (the flight's camera is lit)";
   for (std::uint32_t i = 0; i < m.states._length; ++i) {
     const auto& s = m.states._buffer[i];
     if (!finite(s.p_rel_world) || !finite(s.v_rel_world) || !all_finite(s.covariance, 36)) return "state not finite";

@@ -46,6 +46,10 @@ orcamesh_msgs::msg::Detections encode_detections(const vision::DetectionFrame& f
   m.image_height_px(static_cast<std::uint32_t>(source.image_height_px));
   require(frame.camera >= 0 && frame.camera <= kMaxRigCamera, "camera index outside [0, kMaxRigCamera]");
   m.camera(static_cast<std::uint32_t>(frame.camera));
+  require(std::isfinite(frame.image_contrast) && frame.image_contrast >= 0.0 && frame.image_contrast <= 255.0,
+          "image_contrast outside [0, 255]");
+  m.image_contrast(static_cast<float>(frame.image_contrast));
+  m.camera_blind(frame.camera_blind);
   const std::vector<std::size_t> idx = kept(frame.detections);
   m.detections().reserve(idx.size());
   for (std::size_t i : idx) {
@@ -80,8 +84,11 @@ Decoded<DetectionsSample> decode_detections(const orcamesh_msgs::msg::Detections
   }
   if (!image_size_ok(m.image_width_px(), m.image_height_px())) return D::refused("image size outside the camera image bound");
   if (m.camera() > static_cast<std::uint32_t>(kMaxRigCamera)) return D::refused("camera index above kMaxRigCamera");
+  if (!(m.image_contrast() >= 0.0F && m.image_contrast() <= 255.0F)) return D::refused("image_contrast outside [0, 255]");
   DetectionsSample out;
   out.frame.camera = static_cast<int>(m.camera());
+  out.frame.image_contrast = static_cast<double>(m.image_contrast());
+  out.frame.camera_blind = m.camera_blind();
   out.source.observer = m.drone();
   out.source.image_width_px = static_cast<int>(m.image_width_px());
   out.source.image_height_px = static_cast<int>(m.image_height_px());

@@ -26,14 +26,17 @@ void set(geometry_msgs::msg::Vector3& out, const geometry::Vec3& v) {
 }
 geometry::Vec3 vec(const geometry_msgs::msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
-orcamesh_msgs::msg::RelativeStates header(double stamp_s, std::string_view observer, std::size_t n) {
+orcamesh_msgs::msg::RelativeStates header(double stamp_s, std::string_view observer, std::size_t n,
+                                          std::uint32_t blind_cameras) {
   require(is_valid_drone_name(observer), "observer '" + std::string(observer) + "' is not a valid drone name");
   require(n <= kMaxStates, std::to_string(n) + " tracks, more than " + std::to_string(kMaxStates));
+  require((blind_cameras >> vision::kMaxRigCameras) == 0U, "blind_cameras names a camera above the rig's at most 8");
   orcamesh_msgs::msg::RelativeStates m;
   m.header().stamp(from_seconds(stamp_s));
   m.header().frame_id(std::string(kWorldFrame));
   m.drone(std::string(observer));
   m.states().reserve(n);
+  m.blind_cameras(blind_cameras);
   return m;
 }
 
@@ -63,6 +66,10 @@ Decoded<double> check(const orcamesh_msgs::msg::RelativeStates& m) {
   if (m.states().size() > kMaxStates) {
     return Decoded<double>::refused(std::to_string(m.states().size()) + " states, more than " + std::to_string(kMaxStates));
   }
+  if ((m.blind_cameras() >> vision::kMaxRigCameras) != 0U) {
+    return Decoded<double>::refused("blind_cameras names a camera above the rig's at most " +
+                                    std::to_string(vision::kMaxRigCameras));
+  }
   for (std::size_t i = 0; i < m.states().size(); ++i) {
     if (!other_ok(m.states()[i].other_drone(), m.drone())) {
       return Decoded<double>::refused("states[" + std::to_string(i) +
@@ -76,7 +83,7 @@ Decoded<double> check(const orcamesh_msgs::msg::RelativeStates& m) {
 
 orcamesh_msgs::msg::RelativeStates encode_relative_states(const estimation::Snapshot& s, std::string_view observer,
                                                           const std::map<std::string, int>& tag_of) {
-  orcamesh_msgs::msg::RelativeStates m = header(s.stamp_s, observer, s.tracks.size());
+  orcamesh_msgs::msg::RelativeStates m = header(s.stamp_s, observer, s.tracks.size(), s.blind_cameras);
   for (const estimation::RelativeState& t : s.tracks) {
     orcamesh_msgs::msg::RelativeState r = state(t.drone, observer, t.p_rel_world_m, t.v_rel_world_mps, t.covariance);
     if (const auto it = tag_of.find(t.drone); it != tag_of.end()) r.other_tag_id(it->second);
@@ -89,7 +96,7 @@ orcamesh_msgs::msg::RelativeStates encode_relative_states(const estimation::Snap
 }
 
 orcamesh_msgs::msg::RelativeStates encode_relative_states(const avoidance::RelativeStates& s, std::string_view observer) {
-  orcamesh_msgs::msg::RelativeStates m = header(s.stamp_s, observer, s.tracks.size());
+  orcamesh_msgs::msg::RelativeStates m = header(s.stamp_s, observer, s.tracks.size(), s.blind_cameras);
   for (const avoidance::RelativeTrack& t : s.tracks) {
     orcamesh_msgs::msg::RelativeState r = state(t.drone, observer, t.p_rel_world_m, t.v_rel_world_mps, t.covariance);
     r.tracked(!t.coasting);
@@ -105,6 +112,7 @@ Decoded<avoidance::RelativeStates> decode_relative_states(const orcamesh_msgs::m
   if (!stamp) return Decoded<avoidance::RelativeStates>::refused(stamp.reason());
   avoidance::RelativeStates out;
   out.stamp_s = *stamp;
+  out.blind_cameras = m.blind_cameras();
   out.tracks.reserve(m.states().size());
   for (const auto& s : m.states()) {
     avoidance::RelativeTrack t;
@@ -124,6 +132,7 @@ Decoded<estimation::Snapshot> decode_snapshot(const orcamesh_msgs::msg::Relative
   if (!stamp) return Decoded<estimation::Snapshot>::refused(stamp.reason());
   estimation::Snapshot out;
   out.stamp_s = *stamp;
+  out.blind_cameras = m.blind_cameras();
   out.tracks.reserve(m.states().size());
   for (const auto& s : m.states()) {
     estimation::RelativeState t;

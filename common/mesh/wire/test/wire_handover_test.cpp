@@ -25,10 +25,13 @@ TEST(WireHandover, TheDecodedRelativeStatesEqualTheRunnersHandOver) {
     t.born_s = s.stamp_s - 2.0;
     s.tracks.push_back(t);
   }
+  s.blind_cameras = 0b100;  // a back-lit right camera
   const avoidance::RelativeStates direct = node::to_relative_states(s);
   const Decoded<avoidance::RelativeStates> wire = decode_relative_states(encode_relative_states(s, "drone1"));
   ASSERT_TRUE(wire) << wire.reason();
   EXPECT_NEAR(wire->stamp_s, direct.stamp_s, 2e-7);  // nanosecond stamps through a double
+  EXPECT_EQ(direct.blind_cameras, 0b100u);
+  EXPECT_EQ(wire->blind_cameras, direct.blind_cameras);
   ASSERT_EQ(wire->tracks.size(), direct.tracks.size());
   for (std::size_t k = 0; k < direct.tracks.size(); ++k) {
     const avoidance::RelativeTrack& a = wire->tracks[k];

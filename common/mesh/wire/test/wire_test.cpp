@@ -449,6 +449,8 @@ void expect_same(const vision::DetectionFrame& a, const vision::DetectionFrame& 
   EXPECT_EQ(a.dropped_low_margin, b.dropped_low_margin);
   EXPECT_EQ(a.dropped_unmapped, b.dropped_unmapped);
   EXPECT_EQ(a.camera, b.camera);
+  EXPECT_EQ(a.image_contrast, b.image_contrast);
+  EXPECT_EQ(a.camera_blind, b.camera_blind);
   ASSERT_EQ(a.detections.size(), b.detections.size());
   for (std::size_t i = 0; i < a.detections.size(); ++i) {
     const auto& x = a.detections[i];
@@ -504,6 +506,31 @@ TEST(WireDetections, TheRigCameraThatTookTheFrame_RoundTripsAndABadOneIsRefused)
   EXPECT_FALSE(wire::decode_detections(m));
   f.camera = -1;
   EXPECT_THROW(wire::encode_detections(f, kSource), std::invalid_argument);
+}
+
+TEST(WireDetections, TheCamerasHealth_RoundTripsAndAContrastOutsideItsRangeIsRefused) {
+  vision::DetectionFrame f;
+  f.stamp_s = kStamp_s;
+  f.camera = 1;
+  f.image_contrast = 6.5;  // a float holds it exactly
+  f.camera_blind = true;
+  auto m = wire::encode_detections(f, kSource);
+  EXPECT_EQ(mesh::check(m, kCtx), std::nullopt);
+  EXPECT_EQ(m.image_contrast(), 6.5F);
+  EXPECT_TRUE(m.camera_blind());
+  const auto d = wire::decode_detections(m);
+  ASSERT_TRUE(d) << d.reason();
+  expect_same(d->frame, f);
+  for (const float bad : {-1.0F, 255.5F, std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity()}) {
+    m.image_contrast(bad);
+    EXPECT_NE(mesh::check(m, kCtx), std::nullopt) << bad;
+    EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_detections(m)) << bad);
+  }
+  for (const double bad : {-0.5, 256.0, kNaN}) {
+    f.image_contrast = bad;
+    EXPECT_THROW(wire::encode_detections(f, kSource), std::invalid_argument) << bad;
+  }
 }
 
 TEST(WireDetections, TagOfTheObserversOwnDrone_IsSentWithoutIdentity) {
@@ -601,14 +628,17 @@ TEST(WireRelativeStates, EstimatorsSnapshot_RoundTripsAndTheAvoidanceReadsTheSam
   s.stamp_s = kStamp_s;
   s.tracks = {track("drone2", 4.0, est::TrackStatus::kTracked, kStamp_s - 3.5),
               track("drone3", -2.0, est::TrackStatus::kCoasting, kStamp_s - 0.75)};
+  s.blind_cameras = 0b101;
   const auto m = wire::encode_relative_states(s, "drone1", {{"drone2", 7}});
   EXPECT_EQ(mesh::check(m, kCtx), std::nullopt);
+  EXPECT_EQ(m.blind_cameras(), 0b101u);
   EXPECT_EQ(m.states()[0].other_tag_id(), 7);
   EXPECT_EQ(m.states()[1].other_tag_id(), -1);
   EXPECT_NEAR(m.states()[0].track_duration_s(), 3.5, 1e-6);
   const auto d = wire::decode_snapshot(m);
   ASSERT_TRUE(d) << d.reason();
   EXPECT_NEAR(d->stamp_s, s.stamp_s, kStampTol_s);
+  EXPECT_EQ(d->blind_cameras, 0b101u);
   ASSERT_EQ(d->tracks.size(), s.tracks.size());
   for (std::size_t i = 0; i < s.tracks.size(); ++i) {
     EXPECT_EQ(d->tracks[i].drone, s.tracks[i].drone);
@@ -621,6 +651,7 @@ TEST(WireRelativeStates, EstimatorsSnapshot_RoundTripsAndTheAvoidanceReadsTheSam
   }
   const auto a = wire::decode_relative_states(m);
   ASSERT_TRUE(a) << a.reason();
+  EXPECT_EQ(a->blind_cameras, 0b101u);
   ASSERT_EQ(a->tracks.size(), 2u);
   EXPECT_FALSE(a->tracks[0].coasting);
   EXPECT_TRUE(a->tracks[1].coasting);
@@ -641,11 +672,13 @@ TEST(WireRelativeStates, AvoidancesType_RoundTrips) {
   s.tracks = {t, t};
   s.tracks[1].drone = "";  // only the tag known
   s.tracks[1].coasting = false;
+  s.blind_cameras = 0b10000000;  // camera 7, the last a rig may have
   const auto m = wire::encode_relative_states(s, "drone1");
   EXPECT_EQ(mesh::check(m, kCtx), std::nullopt);
   const auto d = wire::decode_relative_states(m);
   ASSERT_TRUE(d) << d.reason();
   EXPECT_NEAR(d->stamp_s, s.stamp_s, kStampTol_s);
+  EXPECT_EQ(d->blind_cameras, s.blind_cameras);
   ASSERT_EQ(d->tracks.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(d->tracks[i].drone, s.tracks[i].drone);
@@ -668,7 +701,11 @@ TEST(WireRelativeStates, OversizedSelfNamedOrNaNStates_Refused_AndEncodeThrowsOn
   nan.states()[0].v_rel_world().x(kNaN);
   auto tag = good;
   tag.states()[0].other_tag_id(-2);
-  for (const auto* b : {&self, &many, &nan, &tag}) EXPECT_NE(mesh::check(*b, kCtx), std::nullopt);
+  auto ninth = good;
+  ninth.blind_cameras(1U << 8);  // a camera no rig has
+  for (const auto* b : {&self, &many, &nan, &tag, &ninth}) EXPECT_NE(mesh::check(*b, kCtx), std::nullopt);
+  EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_relative_states(ninth)));
+  EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_snapshot(ninth)));
   EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_relative_states(self)));
   EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_snapshot(many)));
   est::Snapshot s;
@@ -676,6 +713,9 @@ TEST(WireRelativeStates, OversizedSelfNamedOrNaNStates_Refused_AndEncodeThrowsOn
   s.tracks = {track("drone1", 1.0, est::TrackStatus::kTracked, kStamp_s)};
   EXPECT_THROW(wire::encode_relative_states(s, "drone1"), std::invalid_argument);
   s.tracks.assign(wire::kMaxStates + 1, track("drone2", 1.0, est::TrackStatus::kTracked, kStamp_s));
+  EXPECT_THROW(wire::encode_relative_states(s, "drone1"), std::invalid_argument);
+  s.tracks.clear();
+  s.blind_cameras = 1U << 8;
   EXPECT_THROW(wire::encode_relative_states(s, "drone1"), std::invalid_argument);
 }
 

@@ -56,11 +56,12 @@ Rejection check(const geometry_msgs::msg::TwistStamped& m, const ValidationConte
 /// at most wire::kMaxDetections detections; every detection: tag_id >= 0, hamming >= 0, family
 /// a valid family name (<= 32 chars) and the same for every detection, other_drone "" or a
 /// valid drone name (<= 32 chars) other than the observer, finite centre/corners/margin,
-/// distance_m finite and > 0.
+/// distance_m finite and > 0; image_contrast in [0, 255].
 Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext& ctx);
 /// RelativeStates: frame_id "world"; drone == ctx.drone; at most wire::kMaxStates states;
 /// every state: other_drone "" or a valid drone name other than the observer, other_tag_id
-/// >= -1, finite, covariance diagonal >= 0, age_s >= 0, track_duration_s >= 0.
+/// >= -1, finite, covariance diagonal >= 0, age_s >= 0, track_duration_s >= 0; blind_cameras
+/// no bit above 7.
 Rejection check(const orcamesh_msgs::msg::RelativeStates& m, const ValidationContext& ctx);
 /// AvoidanceStatus: frame_id "world"; drone == ctx.drone; mode a known MODE_* value;
 /// mode_reason at most 128 chars; all finite; largest_violation_mps >= 0; at most

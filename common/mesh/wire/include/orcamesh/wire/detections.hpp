@@ -6,7 +6,8 @@
 // On the wire per detection: tag_id, other_drone (vision::TagDetection::drone), family, centre
 // and corners (OpenCV pixels), decision margin, hamming, distance_m; per frame: the stamp
 // (DetectionFrame::stamp_s), the observer, the image size and the rig camera that took it
-// (DetectionFrame::camera, [0, kMaxRigCamera]). Not on the wire, so default
+// (DetectionFrame::camera, [0, kMaxRigCamera]) and its health in it (image_contrast, [0, 255],
+// as a float; camera_blind). Not on the wire, so default
 // after decode: TagDetection::tag_size_m and edge_px, DetectionFrame::search,
 // windows_searched, pixels_searched and the dropped_* counts; status is always kOk (only
 // processed frames are published).
