@@ -102,7 +102,7 @@ std::vector<BagTopic> select_bag_topics(const std::vector<std::string>& names, c
     for (const Known& k : known()) found = found || k.relative == n;
     if (!found) {
       std::string list;
-      for (const Known& k : known()) list += " " + std::string(k.relative);
+      for (const Known& k : known()) list.append(" ").append(k.relative);  // not " " + ...: GCC 12's -Wrestrict
       throw std::invalid_argument("--bag-topics: '" + n + "' is not one of all" + list);
     }
     wanted.insert(n);
@@ -137,7 +137,9 @@ std::map<std::string, std::string> bag_custom_data(const Recording& r) {
   for (const auto& [name, shape] : r.meta.drones) {
     drones += (drones.empty() ? "" : " ") + name + " " + exact(shape.radius_xy_m) + " " + exact(shape.half_height_m);
   }
-  for (const auto& [id, drone] : r.tag_to_drone) tags += (tags.empty() ? "" : " ") + std::to_string(id) + " " + drone;
+  for (const auto& [id, drone] : r.tag_to_drone) {
+    tags.append(tags.empty() ? "" : " ").append(std::to_string(id)).append(" ").append(drone);
+  }
   c["orcamesh.drones"] = drones;
   c["orcamesh.tags"] = tags;
   if (!r.rig_cameras.empty()) {
