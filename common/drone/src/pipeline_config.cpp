@@ -25,11 +25,13 @@ void PipelineConfig::validate() const {
   check(in(detector_min_margin, 0.0, 255.0), "detector_min_margin", "must be in [0, 255]");
   check(detector_full_frame_period >= 1 && detector_full_frame_period <= 30, "detector_full_frame_period",
         "must be an integer in [1, 30]");
+  check(in(detector_blind_contrast_levels, 0.0, 255.0), "detector_blind_contrast_levels", "must be in [0, 255]");
   check(in(pixel_sigma_px, 1e-9, 100.0), "pixel_sigma_px", "must be in (0, 100]");
   check(in(distance_sigma_abs_m, 0.0, 10.0), "distance_sigma_abs_m", "must be in [0, 10]");
   check(in(distance_sigma_rel, 0.0, 1.0), "distance_sigma_rel", "must be in [0, 1]");
   check(in(other_accel_psd, 1e-9, 100.0), "other_accel_psd", "must be in (0, 100]");
   check(in(tag_normal_sigma_rad, 1e-9, 1.0), "tag_normal_sigma_rad", "must be in (0, 1]");
+  check(in(camera_blind_after_s, 0.0, 60.0), "camera_blind_after_s", "must be in [0, 60]");
   check(in(coast_after_s, 1e-9, 1e4), "coast_after_s", "must be > 0");
   check(in(drop_after_s, 1e-9, 1e4) && drop_after_s > coast_after_s, "drop_after_s", "must be > coast_after_s");
   check(in(orca_shape.radius_xy_m, 1e-9, 5.0), "orca_shape.radius_xy_m", "must be in (0, 5]");
@@ -63,12 +65,15 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.detector_min_margin = n.number_in("detector_min_margin", c.detector_min_margin, 0.0, 255.0);
   c.detector_full_frame_period =
       static_cast<int>(n.integer_in("detector_full_frame_period", c.detector_full_frame_period, 1, 30));
+  c.detector_blind_contrast_levels =
+      n.number_in("detector_blind_contrast_levels", c.detector_blind_contrast_levels, 0.0, 255.0);
   c.pixel_sigma_px = n.number_in("pixel_sigma_px", c.pixel_sigma_px, 1e-6, 100.0);
   c.distance_sigma_abs_m = n.number_in("distance_sigma_abs_m", c.distance_sigma_abs_m, 0.0, 10.0);
   c.distance_sigma_rel = n.number_in("distance_sigma_rel", c.distance_sigma_rel, 0.0, 1.0);
   c.other_accel_psd = n.number_in("other_accel_psd", c.other_accel_psd, 1e-6, 100.0);
   c.tag_normal_placement = n.get_or<bool>("tag_normal_placement", c.tag_normal_placement);
   c.tag_normal_sigma_rad = n.number_in("tag_normal_sigma_rad", c.tag_normal_sigma_rad, 1e-6, 1.0);
+  c.camera_blind_after_s = n.number_in("camera_blind_after_s", c.camera_blind_after_s, 0.0, 60.0);
   c.coast_after_s = n.number_in("coast_after_s", c.coast_after_s, 1e-3, 1e4);
   c.drop_after_s = n.number_in("drop_after_s", c.drop_after_s, 1e-3, 1e4);
   if (c.drop_after_s <= c.coast_after_s) n.fail("drop_after_s", "must be > coast_after_s");
@@ -105,6 +110,7 @@ PipelineConfig pipeline_config_from_yaml(const config::Node& n) {
   c.active_yaw_max_rate_radps = n.number_in("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps, 1e-3,
                                                avoidance::kMaxYawRateCommand_radps);
   c.active_yaw_blind_after_s = n.number_in("active_yaw_blind_after_s", c.active_yaw_blind_after_s, 0.0, 60.0);
+  c.active_yaw_image_blindness = n.get_or<bool>("active_yaw_image_blindness", c.active_yaw_image_blindness);
   return c;
 }
 
@@ -118,12 +124,14 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("detector_quad_sigma", c.detector_quad_sigma);
   num("detector_min_margin", c.detector_min_margin);
   key("detector_full_frame_period", std::to_string(c.detector_full_frame_period));
+  num("detector_blind_contrast_levels", c.detector_blind_contrast_levels);
   num("pixel_sigma_px", c.pixel_sigma_px);
   num("distance_sigma_abs_m", c.distance_sigma_abs_m);
   num("distance_sigma_rel", c.distance_sigma_rel);
   num("other_accel_psd", c.other_accel_psd);
   key("tag_normal_placement", c.tag_normal_placement ? "true" : "false");
   num("tag_normal_sigma_rad", c.tag_normal_sigma_rad);
+  num("camera_blind_after_s", c.camera_blind_after_s);
   num("coast_after_s", c.coast_after_s);
   num("drop_after_s", c.drop_after_s);
   num("orca_radius_m", c.orca_shape.radius_xy_m);
@@ -147,6 +155,7 @@ std::string pipeline_config_to_yaml(const PipelineConfig& c) {
   num("active_yaw_attend_range_m", c.active_yaw_attend_range_m);
   num("active_yaw_max_rate_radps", c.active_yaw_max_rate_radps);
   num("active_yaw_blind_after_s", c.active_yaw_blind_after_s);
+  key("active_yaw_image_blindness", c.active_yaw_image_blindness ? "true" : "false");
   out << YAML::EndMap;
   if (!out.good()) throw std::logic_error(std::string("pipeline_config_to_yaml: ") + out.GetLastError());
   return std::string(out.c_str()) + "\n";

@@ -50,6 +50,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   p.detector.quad_sigma = config.detector_quad_sigma;
   p.detector.min_decision_margin = config.detector_min_margin;
   p.detector.full_frame_period = config.detector_full_frame_period;
+  p.detector.blind_contrast_levels = config.detector_blind_contrast_levels;
   p.detector.camera = cam;
   p.detector.drop_unmapped_tags = true;
   double hull_offset_m = 0.0;
@@ -79,6 +80,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   p.gaze.attend_range_m = config.active_yaw_attend_range_m;
   p.gaze.max_rate_radps = config.active_yaw_max_rate_radps;
   p.gaze.blind_after_s = config.active_yaw_blind_after_s;
+  p.gaze.image_blindness = config.active_yaw_image_blindness;
   p.gaze.attend_camera_yaw_rad.clear();
   p.gaze.attend_camera_hfov_rad.clear();
   for (const world::RigCamera& c : rig) {
@@ -100,6 +102,7 @@ PipelineParams make_pipeline_params(const world::Scenario& scenario, std::size_t
   e.hull_offset_m = hull_offset_m;
   e.tag_normal_placement = config.tag_normal_placement;
   e.tag_normal_sigma_rad = config.tag_normal_sigma_rad;
+  e.camera_blind_after_s = config.camera_blind_after_s;
   e.coast_after_s = config.coast_after_s;
   e.drop_after_s = config.drop_after_s;
 

@@ -1,5 +1,6 @@
 // The pipeline section: defaults, range checks naming the field, its reader and writer side by
 // side, and what make_pipeline_params passes on to the cores.
+#include <cmath>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -159,6 +160,29 @@ TEST(PipelineConfig, TagNormalPlacementIsOffByDefaultReachesTheEstimatorAndABadV
   expect_validate_names(c, "tag_normal_sigma_rad");
 }
 
+TEST(PipelineConfig, CameraBlindnessKeysReachTheDetectorEstimatorAndGazeAndBadValuesFailNamingTheKey) {
+  const PipelineParams defaults = make_pipeline_params(world::head_on_scenario(1), 0, PipelineConfig{});
+  EXPECT_EQ(defaults.detector.blind_contrast_levels, 20.0);
+  EXPECT_EQ(defaults.estimator.camera_blind_after_s, 0.5);
+  EXPECT_FALSE(defaults.gaze.image_blindness) << "the gaze before it, so shipped results stand";
+  const PipelineParams set = make_pipeline_params(
+      world::head_on_scenario(1), 1,
+      pipeline_config_from_yaml(config::Node::parse(
+          "detector_blind_contrast_levels: 12\ncamera_blind_after_s: 0.25\nactive_yaw_image_blindness: true\n")));
+  EXPECT_EQ(set.detector.blind_contrast_levels, 12.0);
+  EXPECT_EQ(set.estimator.camera_blind_after_s, 0.25);
+  EXPECT_TRUE(set.gaze.image_blindness);
+  expect_each_fails_naming_its_key({"detector_blind_contrast_levels: -1\n", "detector_blind_contrast_levels: 256\n",
+                                    "detector_blind_contrast_levels: .nan\n", "camera_blind_after_s: -0.1\n",
+                                    "camera_blind_after_s: 61\n", "active_yaw_image_blindness: 2\n"});
+  PipelineConfig c;
+  c.detector_blind_contrast_levels = 300.0;
+  expect_validate_names(c, "detector_blind_contrast_levels");
+  c = PipelineConfig{};
+  c.camera_blind_after_s = std::nan("");
+  expect_validate_names(c, "camera_blind_after_s");
+}
+
 TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   PipelineConfig c;
   c.detector_decimate = 2.0;
@@ -186,6 +210,9 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   c.avoid_in_plane_always = true;
   c.tag_normal_placement = true;
   c.tag_normal_sigma_rad = 0.07;
+  c.detector_blind_contrast_levels = 17.5;
+  c.camera_blind_after_s = 0.75;
+  c.active_yaw_image_blindness = true;
   const config::Node n = config::Node::parse(pipeline_config_to_yaml(c), "written");
   const PipelineConfig back = pipeline_config_from_yaml(n);
   EXPECT_NO_THROW(n.reject_unknown_keys());
@@ -195,6 +222,9 @@ TEST(PipelineConfig, WrittenSectionReadsBackToTheSameConfig) {
   EXPECT_EQ(back.avoid_in_plane_always, true);
   EXPECT_EQ(back.tag_normal_placement, true);
   EXPECT_EQ(back.tag_normal_sigma_rad, c.tag_normal_sigma_rad);
+  EXPECT_EQ(back.detector_blind_contrast_levels, c.detector_blind_contrast_levels);
+  EXPECT_EQ(back.camera_blind_after_s, c.camera_blind_after_s);
+  EXPECT_TRUE(back.active_yaw_image_blindness);
   EXPECT_EQ(back.coasting_margin_max_m, c.coasting_margin_max_m);
   EXPECT_EQ(back.detector_quad_sigma, c.detector_quad_sigma);
   EXPECT_EQ(back.detector_min_margin, c.detector_min_margin);

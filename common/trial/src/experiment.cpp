@@ -140,6 +140,9 @@ SensingOption load_sensing_file(const std::string& path, const world::CameraPara
   if (root.has("avoid_in_plane")) o.avoid_in_plane = root.get<bool>("avoid_in_plane");
   if (root.has("avoid_in_plane_always")) o.avoid_in_plane_always = root.get<bool>("avoid_in_plane_always");
   if (root.has("tag_normal_placement")) o.tag_normal_placement = root.get<bool>("tag_normal_placement");
+  if (root.has("active_yaw_image_blindness")) {
+    o.active_yaw_image_blindness = root.get<bool>("active_yaw_image_blindness");
+  }
   for (const auto& [key, field] : {std::pair{"coasting_margin_sigmas", &o.coasting_margin_sigmas},
                                     std::pair{"coasting_margin_max_m", &o.coasting_margin_max_m}}) {
     if (root.has(key)) *field = root.number_in(key, 0.0, 10.0);
@@ -153,6 +156,7 @@ void SensingOption::apply_to(drone::PipelineConfig& pipeline) const {
   if (avoid_in_plane) pipeline.avoid_in_plane = *avoid_in_plane;
   if (avoid_in_plane_always) pipeline.avoid_in_plane_always = *avoid_in_plane_always;
   if (tag_normal_placement) pipeline.tag_normal_placement = *tag_normal_placement;
+  if (active_yaw_image_blindness) pipeline.active_yaw_image_blindness = *active_yaw_image_blindness;
   if (coasting_margin_sigmas) pipeline.coasting_margin_sigmas = *coasting_margin_sigmas;
   if (coasting_margin_max_m) pipeline.coasting_margin_max_m = *coasting_margin_max_m;
 }

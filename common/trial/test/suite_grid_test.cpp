@@ -113,6 +113,18 @@ TEST(SuiteGrid, ShippedSensingOptionsLoadWithTheirRigsAndGaze) {
   EXPECT_TRUE(e.tag_normal_placement) << "the option reaches every drone's estimator";
   EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(spec, 0), 1, spec.pipeline).estimator.tag_normal_placement)
       << "Table I flies the paper's line-of-sight model";
+  const SensingOption images = level_variant("front_sides_yaw_level_images", spec, level);
+  EXPECT_EQ(images.avoid_in_plane, std::optional<bool>(true));
+  EXPECT_FALSE(images.tag_normal_placement.has_value());
+  EXPECT_FALSE(level.active_yaw_image_blindness.has_value());
+  ExperimentSpec told = spec;
+  apply_sensing(told, images);
+  EXPECT_TRUE(drone::make_pipeline_params(trial_scenario(told, 0), 1, told.pipeline).gaze.image_blindness)
+      << "the option reaches every drone's gaze";
+  ExperimentSpec level_flown = spec;
+  apply_sensing(level_flown, level);
+  EXPECT_FALSE(drone::make_pipeline_params(trial_scenario(level_flown, 0), 1, level_flown.pipeline).gaze.image_blindness)
+      << "the level option's gaze is the one its results were flown with";
 }
 
 TEST(SuiteGrid, ApplyingASensingOptionChangesOnlyTheRigTheGazeAndTheName) {

@@ -28,6 +28,9 @@ struct PipelineConfig {
   /// 3: a drone entering the view is reported within 2 frames (67 ms at 30 Hz); 1 = the whole
   /// image every frame.
   int detector_full_frame_period = 3;
+  /// A frame with no tag and a contrast below this many grey levels is judged blind
+  /// (vision::TagDetectorParams::blind_contrast_levels, "Camera health"), [0, 255]; 0: never.
+  double detector_blind_contrast_levels = 20.0;
 
   // Estimator (estimation::EstimatorParams; defaults there unless set here)
   double pixel_sigma_px = 2.0;           ///< (0, 100]
@@ -45,6 +48,9 @@ struct PipelineConfig {
   bool tag_normal_placement = false;
   /// That normal's uncertainty, rad (EstimatorParams::tag_normal_sigma_rad), (0, 1].
   double tag_normal_sigma_rad = 0.1;
+  /// A camera judged blind by its frames this long in a row is reported blind on relative_states
+  /// (estimation::EstimatorParams::camera_blind_after_s), s, [0, 60]; 0: never.
+  double camera_blind_after_s = 0.5;
 
   // Avoidance (avoidance::Params; the defaults are that core's)
   /// ORCA ellipsoid of each drone, larger than the contact ellipsoid: the paper's "slightly
@@ -97,13 +103,17 @@ struct PipelineConfig {
   // `active_yaw_scan_period_s` (0, 60], `active_yaw_attend_range_m` [0, 100],
   // `active_yaw_max_rate_radps` (0, 6], `active_yaw_blind_after_s` [0, 60] (a camera with a lost
   // track in view this long, none tracked there, is passed over; 0: never). The cameras to
-  // centre a track in, and their fields of view, are the rig's.
+  // centre a track in, and their fields of view, are the rig's. `active_yaw_image_blindness:
+  // true | false` (false by default): cameras the states report blind by their images are passed
+  // over too, and the sweep looks along the course with the seeing camera nearest the front
+  // (avoidance::GazeParams::image_blindness). A sensing option may set it (trial/experiment.hpp).
   bool active_yaw = false;
   double active_yaw_scan_amplitude_rad = avoidance::GazeParams{}.scan_amplitude_rad;
   double active_yaw_scan_period_s = avoidance::GazeParams{}.scan_period_s;
   double active_yaw_attend_range_m = avoidance::GazeParams{}.attend_range_m;
   double active_yaw_max_rate_radps = avoidance::GazeParams{}.max_rate_radps;
   double active_yaw_blind_after_s = avoidance::GazeParams{}.blind_after_s;
+  bool active_yaw_image_blindness = avoidance::GazeParams{}.image_blindness;
 
   /// When the estimator publishes relative states (node/estimator_node.hpp): inputs (after
   /// every applied frame and odometry sample: 90 Hz with the paper's sensors) or frames (after

@@ -48,6 +48,8 @@
 //                                 # and below; absent: the pipeline's own setting stays
 //   tag_normal_placement: true    # optional: the pipeline's tag_normal_placement (a seen drone
 //                                 # placed behind each tag along the tag's normal); likewise
+//   active_yaw_image_blindness: true  # optional: the pipeline's active_yaw_image_blindness (the
+//                                 # gaze passes over cameras blind by their images); likewise
 // It replaces the scenario's rig and the pipeline's active_yaw, whatever they were.
 //
 // Seeds: the variation of trial k is drawn from a generator seeded with its own seed only, and
@@ -100,6 +102,7 @@ struct SensingOption {
   std::optional<bool> avoid_in_plane;  ///< set: replaces the pipeline's avoid_in_plane
   std::optional<bool> avoid_in_plane_always;  ///< set: replaces the pipeline's avoid_in_plane_always
   std::optional<bool> tag_normal_placement;   ///< set: replaces the pipeline's tag_normal_placement
+  std::optional<bool> active_yaw_image_blindness;  ///< set: replaces the pipeline's active_yaw_image_blindness
   /// Set: replace the pipeline's coasting_margin_sigmas / coasting_margin_max_m (the
   /// avoidance's growth of a coasting track, drone/pipeline_config.hpp), same ranges.
   std::optional<double> coasting_margin_sigmas;
