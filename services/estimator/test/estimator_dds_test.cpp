@@ -2,8 +2,12 @@
 // flight controller (hovering odometry at 60 Hz), its detector (drone2's tag 4 straight ahead
 // at 3 m, 30 Hz) and its avoidance (commands at rest), and reads the relative states. Hostile
 // stamps on every input are counted and dropped; states resume from genuine input, judged from
-// the states' own stamps (their data time), never from the wall clock.
+// the states' own stamps (their data time), never from the wall clock. A camera whose frames turn
+// blind (no tag, no contrast: back-lit) is reported on the states after camera_blind_after_s of
+// its frames' stamps, never earlier, and cleared when it sees again.
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <thread>
@@ -32,6 +36,7 @@ constexpr int kBurst = 20;
 struct State {
   bool drone2_tracked = false;
   double p_x_m = 0.0;
+  std::uint32_t blind_cameras = 0;
 };
 
 class EstimatorOverDds : public ::testing::Test {
@@ -49,6 +54,7 @@ class EstimatorOverDds : public ::testing::Test {
       for (const auto& x : r.states()) {
         if (x.other_drone() == "drone2") s = {x.tracked(), x.p_rel_world().x()};
       }
+      s.blind_cameras = r.blind_cameras();
       states_.add(mesh::to_seconds(r.header().stamp()), s);
     };
     rel_ = bed_->peer().make_reader<RelT>(mesh::topics::relative_states, mesh::QosKind::control, std::move(h));
@@ -58,7 +64,16 @@ class EstimatorOverDds : public ::testing::Test {
       const double now = mesh::wall_now_s();
       odom_.write(peer::hover_odometry("drone1", now));
       if (tick_++ % 2 == 0) {
-        det_.write(peer::tag_detections("drone1", now));
+        auto d = peer::tag_detections("drone1", now);
+        d.image_contrast(180.0F);
+        if (blind_.load()) {  // a back-lit frame: nothing seen, too little contrast for a tag
+          d.detections().clear();
+          d.image_contrast(4.0F);
+          d.camera_blind(true);
+          double unset = -1.0;
+          first_blind_s_.compare_exchange_strong(unset, now);
+        }
+        det_.write(d);
         cmd_.write(peer::velocity(now, 0.0, 0.0, 0.0));
       }
     });
@@ -90,6 +105,8 @@ class EstimatorOverDds : public ::testing::Test {
   mesh::Reader<RelT> rel_;
   peer::Received<State> states_;
   peer::OneShot hostile_;
+  std::atomic<bool> blind_{false};
+  std::atomic<double> first_blind_s_{-1.0};  // stamp of the first blind frame written
   long tick_ = 0;
   std::optional<peer::Ticker> inputs_;
 };
@@ -99,6 +116,30 @@ TEST_F(EstimatorOverDds, GivenDetectionsAndOdometryThenDrone2IsTrackedAboutThree
   ASSERT_GE(states.size(), 10u) << "no relative states from the service";
   EXPECT_TRUE(states.back().second.drone2_tracked);
   EXPECT_NEAR(states.back().second.p_x_m, 3.0, 0.5);
+}
+
+TEST_F(EstimatorOverDds, GivenBlindFramesThenTheCameraIsReportedBlindAfterHalfASecondOfThemAndClearedWhenItSees) {
+  ASSERT_GE(states_.wait_since(mesh::wall_now_s() + 0.5, 5).size(), 5u) << "no states before the test";
+  for (const auto& [stamp, s] : states_.since(0.0)) EXPECT_EQ(s.blind_cameras, 0u) << "lit frames, stamp " << stamp;
+  blind_ = true;
+  const auto reported = states_.wait_first([](const State& s) { return s.blind_cameras == 1u; });
+  ASSERT_TRUE(reported.has_value()) << "the forward camera was never reported blind";
+  const double t0 = first_blind_s_.load();
+  ASSERT_GT(t0, 0.0);
+  // Judged from the frames' stamps: no state stamped before t0 + camera_blind_after_s has it.
+  for (const auto& [stamp, s] : states_.since(0.0)) {
+    if (s.blind_cameras != 0u) {
+      EXPECT_GE(stamp, t0 + 0.5 - 1e-6) << "reported blind before 0.5 s of blind frames";
+    }
+  }
+  blind_ = false;
+  const double lit_again = mesh::wall_now_s();
+  bool seen_clear = false;
+  for (int k = 0; k < 500 && !seen_clear; ++k) {
+    for (const auto& [stamp, s] : states_.since(lit_again)) seen_clear = seen_clear || s.blind_cameras == 0u;
+    if (!seen_clear) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(seen_clear) << "a frame that sees must clear it";
 }
 
 TEST_F(EstimatorOverDds, GivenFarFutureStampsThenItStaysUpCountsThemAndEstimatesFromGenuineInput) {
