@@ -128,6 +128,16 @@ void BM_TagNormal(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(orcamesh::vision::tag_normal_camera(cam, corners));
 }
 
+// A frame's contrast (image_contrast): what every detect() pays to judge its camera's health.
+// The paper's 640 x 360 frame (arg 0) and a 1280 x 720 one (arg 1), a noisy gradient.
+void BM_ImageContrast(benchmark::State& state) {
+  const int w = state.range(0) == 0 ? 640 : 1280, h = state.range(0) == 0 ? 360 : 720;
+  cv::Mat image(h, w, CV_8UC1);
+  cv::randu(image, cv::Scalar(120), cv::Scalar(166));
+  for (auto _ : state) benchmark::DoNotOptimize(orcamesh::vision::image_contrast(image));
+}
+
 BENCHMARK(BM_BareApriltag)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImageContrast)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TagNormal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TagDetectorCore)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
