@@ -89,19 +89,20 @@ void Gaze::judge_cameras(double now_s, double yaw_rad, const RelativeStates& sta
 
 double Gaze::sweep_camera_yaw() const {
   if (!params_.image_blindness) return 0.0;
-  std::size_t seeing = 0;
-  double yaw = 0.0, least = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < blind_s_.size(); ++c) {
-    if (camera_blind(c)) continue;
-    ++seeing;
-    const double m = params_.attend_camera_yaw_rad[c];
-    if (std::abs(m) < least) {
-      least = std::abs(m);
-      yaw = m;
+  // The camera mounted nearest the front, of all and of those that see (the first on a tie).
+  const auto nearest_front = [this](bool seeing_only) -> std::optional<double> {
+    std::optional<double> yaw;
+    for (std::size_t c = 0; c < blind_s_.size(); ++c) {
+      if (seeing_only && camera_blind(c)) continue;
+      const double m = params_.attend_camera_yaw_rad[c];
+      if (!yaw || std::abs(m) < std::abs(*yaw)) yaw = m;
     }
-  }
-  // Every camera sees, or none does: the course's own sweep.
-  return seeing == 0 || seeing == blind_s_.size() ? 0.0 : yaw;
+    return yaw;
+  };
+  const std::optional<double> seeing = nearest_front(true);
+  // None sees: the course's own sweep. Else the seeing one takes the place of the one that
+  // leads when every camera sees (0 when the leader sees).
+  return seeing ? *seeing - *nearest_front(false) : 0.0;
 }
 
 GazeDecision Gaze::decide(double now_s, double yaw_rad, const Vec3& v_preferred_world_mps,

@@ -243,12 +243,46 @@ TEST(Gaze, WithoutImageBlindnessTheStatesBlindCamerasAreIgnored) {
   EXPECT_NEAR(hi, p.scan_amplitude_rad, 1e-9);
   s.tracks.push_back(track("drone2", Vec3(2.0, 0.3, 0.0), false));
   EXPECT_NEAR(g.decide(5.0, 0.0, Vec3(0.7, 0.0, 0.0), s).target_yaw_rad, std::atan2(0.3, 2.0), 1e-12);
-  // Bits beyond the rig's cameras name no camera.
+  // Bits beyond the rig's cameras name no camera: the course's own sweep.
   Gaze h(three_cameras_with_image_blindness());
-  s.blind_cameras = 0b1000;
-  h.decide(0.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
-  EXPECT_FALSE(h.camera_blind(0));
-  EXPECT_FALSE(h.camera_blind(3));
+  RelativeStates beyond;
+  beyond.blind_cameras = 0b1000;
+  const auto [lo3, hi3] = sweep_range(h, beyond, 0.0);
+  EXPECT_NEAR(lo3, -p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi3, p.scan_amplitude_rad, 1e-9);
+}
+
+TEST(Gaze, WithImageBlindnessAFrontBlindByTheLostTrackRuleMovesTheSweepToo) {
+  GazeParams p = three_cameras_with_image_blindness();
+  p.attend_range_m = 3.0;
+  Gaze g(p);
+  RelativeStates s;
+  s.tracks.push_back(track("drone2", Vec3(2.0, 0.0, 0.0), true));  // lost, in the front's centre
+  for (int k = 0; k < 40; ++k) g.decide(k / 30.0, 0.0, Vec3(0.7, 0.0, 0.0), s);
+  ASSERT_TRUE(g.camera_blind(0)) << "1.3 s of a lost track in view and none tracked";
+  // It drifts out of attend range; the sweep still passes over the blind front camera.
+  s.tracks[0].p_rel_world_m = Vec3(4.0, 0.0, 0.0);
+  const auto [lo, hi] = sweep_range(g, s, 2.0);
+  EXPECT_NEAR(lo, -M_PI / 2.0 - p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi, -M_PI / 2.0 + p.scan_amplitude_rad, 1e-9);
+}
+
+TEST(Gaze, WithoutAForwardCameraTheSeeingCameraTakesTheLeadingOnesPlace) {
+  GazeParams p = on();
+  p.attend_camera_yaw_rad = {M_PI / 4.0, -M_PI / 4.0, M_PI};  // front-left, front-right, back
+  p.attend_camera_hfov_rad = {1.6, 1.6, 1.6};
+  p.image_blindness = true;
+  Gaze g(p);
+  RelativeStates s;
+  s.blind_cameras = 0b100;  // the back camera: the leading one (front-left) sees, no turn
+  auto [lo, hi] = sweep_range(g, s, 0.0);
+  EXPECT_NEAR(lo, -p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi, p.scan_amplitude_rad, 1e-9);
+  // The front-left one blind: the front-right turns to look where it looked, course + 45 deg.
+  s.blind_cameras = 0b001;
+  std::tie(lo, hi) = sweep_range(g, s, 10.0);
+  EXPECT_NEAR(lo, M_PI / 2.0 - p.scan_amplitude_rad, 1e-9);
+  EXPECT_NEAR(hi, M_PI / 2.0 + p.scan_amplitude_rad, 1e-9);
 }
 
 TEST(Gaze, TheHeadingErrorIsWrappedSoItTurnsTheShortWay) {

@@ -74,6 +74,8 @@ void EstimatorParams::validate() const {
           "must be >= max_sample_lag_s");
   require(max_tracks >= 1 && max_tracks <= 64, "max_tracks", "must be in [1, 64]");
   require(in(camera_blind_after_s, 0.0, 60.0), "camera_blind_after_s", "must be in [0, 60]");
+  require(camera_count() <= static_cast<std::size_t>(vision::kMaxRigCameras), "more_cameras",
+          "a rig has at most vision::kMaxRigCameras (8) cameras");
 }
 
 CameraMount EstimatorParams::mount(std::size_t c) const {
@@ -422,8 +424,8 @@ FrameOutcome RelativeEstimator::add_detections(const vision::DetectionFrame& fra
   std::optional<BlindRun>& run = blind_runs_[camera];
   if (!frame.camera_blind) {
     run.reset();
-  } else if (!run) {
-    run = BlindRun{frame.stamp_s, frame.stamp_s};
+  } else if (!run || frame.stamp_s - run->last_s > params_.camera_blind_after_s) {
+    run = BlindRun{frame.stamp_s, frame.stamp_s};  // a first blind frame, or one after a gap
   } else {
     run->last_s = std::max(run->last_s, frame.stamp_s);
   }
@@ -535,7 +537,8 @@ Snapshot RelativeEstimator::snapshot() const {
   s.stamp_s = t_s_;
   for (std::size_t c = 0; c < blind_runs_.size(); ++c) {
     const std::optional<BlindRun>& run = blind_runs_[c];
-    if (params_.camera_blind_after_s > 0.0 && run && run->last_s - run->first_s >= params_.camera_blind_after_s) {
+    if (params_.camera_blind_after_s > 0.0 && run && run->last_s - run->first_s >= params_.camera_blind_after_s &&
+        t_s_ - run->last_s <= params_.camera_blind_after_s) {
       s.blind_cameras |= std::uint32_t{1} << c;
     }
   }

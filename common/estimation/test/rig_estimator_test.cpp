@@ -135,8 +135,21 @@ TEST(RigEstimator, ACameraWhoseFramesAreBlindForCameraBlindAfterSIsReportedUntil
   other.camera = 5;
   other.camera_blind = true;
   EXPECT_EQ(est.add_detections(other).frame, Outcome::kRejectedCamera);
+  EXPECT_EQ(est.snapshot().blind_cameras, 0u) << "the refused frame is no camera's";
   feed_frames(est, 0, 0.56, 0.6, true);
-  EXPECT_EQ(est.snapshot().blind_cameras, 0b01u) << "the front's own run";
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b01u) << "the front's run since 0.53 s";
+  // Its frames stop, the left camera's go on: after camera_blind_after_s the front is no longer
+  // known to be blind.
+  feed_frames(est, 1, 1.17, 0.4, false);
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b01u) << "0.4 s after its last frame";
+  feed_frames(est, 1, 1.57, 0.2, false);
+  EXPECT_EQ(est.snapshot().blind_cameras, 0u) << "0.6 s after its last frame";
+  // Blind frames with a gap longer than camera_blind_after_s are two runs, each too short.
+  feed_frames(est, 0, 1.8, 0.3, true);
+  feed_frames(est, 0, 2.7, 0.3, true);
+  EXPECT_EQ(est.snapshot().blind_cameras, 0u);
+  feed_frames(est, 0, 3.0, 0.3, true);  // the second run now spans 0.57 s
+  EXPECT_EQ(est.snapshot().blind_cameras, 0b01u);
 
   p.camera_blind_after_s = 0.0;  // never reported
   RelativeEstimator never(p);

@@ -114,8 +114,12 @@ void AvoidanceNode::track_lost(double now_s) {
     if (lost != lost_[k]) {
       lost_[k] = lost;
       if (lost) ++counters_.lost_episodes;
-      // Stale states must not steer the gaze: with none for a deadline it scans again.
-      if (lost && input == AvoidanceInput::kRelativeStates) states_.tracks.clear();
+      // Stale states must not steer the gaze: with none for a deadline it scans again, about the
+      // course, every camera taken as seeing.
+      if (lost && input == AvoidanceInput::kRelativeStates) {
+        states_.tracks.clear();
+        states_.blind_cameras = 0;
+      }
       changes_.push_back({input, lost});
     }
   }

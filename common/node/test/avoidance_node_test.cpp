@@ -3,6 +3,7 @@
 #include "orcamesh/node/avoidance_node.hpp"
 
 #include <climits>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -195,6 +196,30 @@ TEST(AvoidanceNode, GivenActiveYawWhenTheStatesStopThenTheGazeLeavesTheStaleTrac
   ASSERT_TRUE(last.has_value());
   EXPECT_EQ(last->decision.mode, avoidance::Mode::kHoverStaleRelative);
   EXPECT_EQ(last->gaze, avoidance::GazeMode::kScan);
+}
+
+TEST(AvoidanceNode, GivenImageBlindnessWhenTheStatesStopThenTheirBlindCamerasAreForgottenToo) {
+  AvoidanceNodeParams p;
+  p.gaze.enabled = true;
+  p.gaze.image_blindness = true;
+  p.gaze.attend_camera_yaw_rad = {0.0, M_PI / 2.0};
+  p.gaze.attend_camera_hfov_rad = {1.6, 1.6};
+  AvoidanceNode node(p);
+  node.on_odometry({kT0, Vec3(1.0, 0.0, 0.0)}, kT0, 0.0);
+  node.on_preferred({kT0, Vec3(1.0, 0.0, 0.0)}, kT0);
+  avoidance::RelativeStates s;
+  s.stamp_s = kT0;
+  s.blind_cameras = 0b01;  // the forward camera back-lit, nobody tracked
+  ASSERT_TRUE(node.on_relative_states(s, kT0).has_value());
+  EXPECT_TRUE(node.gaze().camera_blind(0));
+  EXPECT_FALSE(node.gaze().camera_blind(1));
+  for (int ms = 1; ms <= 1000; ++ms) {
+    const double t = kT0 + ms * 1e-3;
+    if (ms % 17 == 0) node.on_odometry({t, Vec3(1.0, 0.0, 0.0)}, t, 0.0);
+    if (ms % 50 == 0) node.on_preferred({t, Vec3(1.0, 0.0, 0.0)}, t);
+    (void)node.poll(t);
+  }
+  EXPECT_FALSE(node.gaze().camera_blind(0)) << "a stale report must not steer the gaze";
 }
 
 }  // namespace

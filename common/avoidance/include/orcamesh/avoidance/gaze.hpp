@@ -35,11 +35,13 @@
 // back-lit one cannot see the drone that comes (issue 15, swap_8: 17 of 28 pairs in contact
 // had a back-lit camera). With image_blindness a camera is also blind while the states say so
 // (RelativeStates::blind_cameras: its frames held no tag and too little contrast for one, for
-// the estimator's camera_blind_after_s), and the sweep of step 2 is centred so that the seeing
-// camera mounted nearest the front looks along the course: target = course - its mounting yaw
-// + A tri(t / T). A drone whose forward camera is back-lit thus flies with a side camera
-// ahead, and still watches where the others come from. With every camera seeing (or every one
-// blind) the sweep is the course's, as before. The velocity is untouched, as always.
+// the estimator's camera_blind_after_s), and the sweep of step 2 is turned so that the seeing
+// camera mounted nearest the front looks where the camera mounted nearest the front of all
+// would: target = course - (y_seeing - y_lead) + A tri(t / T). A camera blind by either rule
+// (its images, or a lost track in its view) moves the sweep so. A drone whose forward camera is
+// back-lit thus flies with a side camera ahead, and still watches where the others come from.
+// With the leading camera seeing (or every one blind) the sweep is the course's, as before. The
+// velocity is untouched, as always.
 // Yaw-rate command = clamp(r + gain_per_s * wrap(target - yaw), +-max_rate_radps), r the sweep's
 // own rate (+-4 A / T) while scanning, 0 while attending: fed forward, so the heading follows
 // the sweep to its amplitude instead of trailing it by r / gain.
@@ -82,7 +84,7 @@ struct GazeParams {
   /// The inner part of a camera's half field of view that judges it (above), (0, 1].
   double blind_view_fraction = 0.8;
   /// Also take the states' image-judged blind cameras, and sweep with the seeing camera nearest
-  /// the front (above). false: the gaze without it.
+  /// the front when the leading one is blind by either rule (above). false: the gaze without it.
   bool image_blindness = false;
   /// Throws std::invalid_argument naming the field ("GazeParams.<field>").
   void validate() const;
@@ -116,7 +118,7 @@ class Gaze {
   std::vector<double> blind_s_;    // per camera: time with a lost track in view, none tracked
   std::uint32_t image_blind_ = 0;  // the last decision's states' blind_cameras (image_blindness)
   void judge_cameras(double now_s, double yaw_rad, const RelativeStates& states);
-  // Mounting yaw of the camera the sweep centres on the course (image_blindness; 0 otherwise).
+  // How far the sweep turns for blind cameras (image_blindness; 0 otherwise), rad.
   double sweep_camera_yaw() const;
 };
 

@@ -110,7 +110,10 @@
 // A camera is reported blind (Snapshot::blind_cameras) once its applied frames have been judged
 // blind for camera_blind_after_s in a row (the stamp of the newest minus that of the first of
 // the run), so a frame or two of glare as the drone turns does not count; one frame that could
-// see clears it. The filter itself does not use it (a blind frame is an empty frame, as the
+// see clears it (no hold: a camera that turns out of the sun sees at once). A gap of more than
+// camera_blind_after_s between two of its blind frames starts a new run, and a run whose newest
+// frame is more than camera_blind_after_s behind the filter time is not reported: a camera whose
+// frames stopped is not known to be blind (the detections' own deadline covers a silent one). The filter itself does not use it (a blind frame is an empty frame, as the
 // paper's): it is for the avoidance's gaze, which then looks with a camera that sees.
 
 #include <cstdint>

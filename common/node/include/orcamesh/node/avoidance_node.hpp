@@ -113,6 +113,8 @@ class AvoidanceNode {
   std::vector<InputChange> take_input_changes();
 
   const AvoidanceNodeParams& params() const { return params_; }
+  /// The gaze as of the last decision (for logs and tests: which cameras it takes as blind).
+  const avoidance::Gaze& gaze() const { return gaze_; }
   AvoidanceNodeCounters counters() const;
 
  private:
