@@ -129,6 +129,7 @@ Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext
   }
   if (auto r = bounded(m.detections().size(), wire::kMaxDetections, "detections")) return r;
   if (!(m.image_contrast() >= 0.0F && m.image_contrast() <= 255.0F)) return "image_contrast must be in [0, 255]";
+  if (m.camera_blind() && !m.detections().empty()) return "camera_blind with detections (a blind frame saw nothing)";
   for (std::size_t i = 0; i < m.detections().size(); ++i) {
     const auto& d = m.detections()[i];
     const std::string at = "detections[" + std::to_string(i) + "]: ";

@@ -56,7 +56,7 @@ Rejection check(const geometry_msgs::msg::TwistStamped& m, const ValidationConte
 /// at most wire::kMaxDetections detections; every detection: tag_id >= 0, hamming >= 0, family
 /// a valid family name (<= 32 chars) and the same for every detection, other_drone "" or a
 /// valid drone name (<= 32 chars) other than the observer, finite centre/corners/margin,
-/// distance_m finite and > 0; image_contrast in [0, 255].
+/// distance_m finite and > 0; image_contrast in [0, 255]; camera_blind only with no detection.
 Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext& ctx);
 /// RelativeStates: frame_id "world"; drone == ctx.drone; at most wire::kMaxStates states;
 /// every state: other_drone "" or a valid drone name other than the observer, other_tag_id

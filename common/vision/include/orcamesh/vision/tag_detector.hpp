@@ -72,11 +72,13 @@
 // halfway between the tag's black and white, and the detector keeps a tag only when its
 // decision margin reaches min_decision_margin, so a tag needs its black and white about twice
 // that margin apart; a frame whose grey levels lie within 20 of each other (the default) holds
-// no tag the detector could keep, unless the tag fills under 1 % of the image (then it is too
-// small to decode at that contrast anyway). A lit scene spreads wider: the simulator's sky to
-// floor gradient alone spans 45 levels, and a back-lit one (veiling glare g of 0.85-0.97,
-// scenario camera.backlit_*) 1-7. The judgement is per frame; the estimator asks it to hold
-// for a while before it reports a camera blind (EstimatorParams::camera_blind_after_s).
+// no tag the detector could keep, unless the tag fills under 1 % of the image, where the
+// percentiles do not see it (a 41 px tag through glare 0.85 is still decoded, tested): a frame
+// with a detection is never judged blind, so such a frame counts as seeing. A lit scene spreads
+// wider: the simulator's sky to floor gradient alone spans 45 levels, and a back-lit one
+// (veiling glare g of 0.85-0.97, scenario camera.backlit_*) 1-8. The judgement is per frame;
+// the estimator asks it to hold for a while before it reports a camera blind
+// (EstimatorParams::camera_blind_after_s).
 
 #include <array>
 #include <cstdint>

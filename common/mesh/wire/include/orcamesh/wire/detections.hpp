@@ -43,13 +43,13 @@ struct DetectionsSample {
 /// other_drone "" (the estimator ignores both). With more than kMaxDetections detections, the
 /// kMaxDetections of highest decision margin are sent, in their order. Throws
 /// std::invalid_argument (a sender's bug) for a frame whose status is not kOk, a bad stamp, an
-/// invalid observer, family or image size, or a detection whose drone is neither "" nor a
-/// valid drone name.
+/// invalid observer, family or image size, an image_contrast outside [0, 255], camera_blind
+/// with detections, or a detection whose drone is neither "" nor a valid drone name.
 orcamesh_msgs::msg::Detections encode_detections(const vision::DetectionFrame& frame, const DetectionSource& source);
 
 /// The frame and its source. Refused (never throws) for a malformed stamp, more than
-/// kMaxDetections detections, detections of different families, a negative tag id, or an
-/// other_drone that is neither "" nor a valid drone name other than the observer. Finite
+/// kMaxDetections detections, an image_contrast outside [0, 255] (or NaN), camera_blind with
+/// detections, detections of different families, a negative tag id, or an other_drone that is neither "" nor a valid drone name other than the observer. Finite
 /// pixels and ranges are the validator's and the estimator's to check.
 Decoded<DetectionsSample> decode_detections(const orcamesh_msgs::msg::Detections& m);
 
