@@ -531,6 +531,19 @@ TEST(WireDetections, TheCamerasHealth_RoundTripsAndAContrastOutsideItsRangeIsRef
     f.image_contrast = bad;
     EXPECT_THROW(wire::encode_detections(f, kSource), std::invalid_argument) << bad;
   }
+  // A blind frame saw nothing: one with detections is refused, and a sender's bug.
+  m.image_contrast(6.5F);
+  {
+    vision::DetectionFrame seen;
+    seen.stamp_s = kStamp_s;
+    seen.detections = {tag(2, "drone2", 300.5, 60.0)};
+    m.detections().push_back(wire::encode_detections(seen, kSource).detections()[0]);
+  }
+  EXPECT_NE(mesh::check(m, kCtx), std::nullopt);
+  EXPECT_NO_THROW(EXPECT_FALSE(wire::decode_detections(m)));
+  f.image_contrast = 6.5;
+  f.detections = {tag(2, "drone2", 300.5, 60.0)};
+  EXPECT_THROW(wire::encode_detections(f, kSource), std::invalid_argument);
 }
 
 TEST(WireDetections, TagOfTheObserversOwnDrone_IsSentWithoutIdentity) {
