@@ -7,7 +7,6 @@
 
 #include "orcamesh/mesh/topics.hpp"
 #include "orcamesh/wire/bounds.hpp"
-#include "orcamesh/wire/detections.hpp"
 #include "orcamesh/wire/image.hpp"
 #include "orcamesh/wire/time.hpp"
 
@@ -128,7 +127,7 @@ Rejection check(const orcamesh_msgs::msg::Detections& m, const ValidationContext
            " outside [1, 4096]";
   }
   if (auto r = bounded(m.detections().size(), wire::kMaxDetections, "detections")) return r;
-  if (!(m.image_contrast() >= 0.0F && m.image_contrast() <= 255.0F)) return "image_contrast must be in [0, 255]";
+  if (!wire::image_contrast_ok(m.image_contrast())) return "image_contrast must be in [0, 255]";
   if (m.camera_blind() && !m.detections().empty()) return "camera_blind with detections (a blind frame saw nothing)";
   for (std::size_t i = 0; i < m.detections().size(); ++i) {
     const auto& d = m.detections()[i];
@@ -150,7 +149,7 @@ Rejection check(const orcamesh_msgs::msg::RelativeStates& m, const ValidationCon
   if (auto r = header(m.header(), "world")) return r;
   if (auto r = drone_field(m.drone(), ctx)) return r;
   if (auto r = bounded(m.states().size(), wire::kMaxStates, "states")) return r;
-  if ((m.blind_cameras() >> (wire::kMaxRigCamera + 1)) != 0U) return "blind_cameras names a camera above bit 7";
+  if (!wire::blind_cameras_ok(m.blind_cameras())) return "blind_cameras names a camera above bit 7";
   for (std::size_t i = 0; i < m.states().size(); ++i) {
     const auto& s = m.states()[i];
     const std::string at = "states[" + std::to_string(i) + "]: ";

@@ -9,6 +9,8 @@
 #include "orcamesh/wire/time.hpp"
 
 namespace orcamesh::wire {
+
+static_assert(kRigCameraBits == vision::kMaxRigCameras, "blind_cameras has a bit per rig camera");
 namespace {
 
 void require(bool ok, const std::string& what) {
@@ -46,8 +48,7 @@ orcamesh_msgs::msg::Detections encode_detections(const vision::DetectionFrame& f
   m.image_height_px(static_cast<std::uint32_t>(source.image_height_px));
   require(frame.camera >= 0 && frame.camera <= kMaxRigCamera, "camera index outside [0, kMaxRigCamera]");
   m.camera(static_cast<std::uint32_t>(frame.camera));
-  require(std::isfinite(frame.image_contrast) && frame.image_contrast >= 0.0 && frame.image_contrast <= 255.0,
-          "image_contrast outside [0, 255]");
+  require(image_contrast_ok(frame.image_contrast), "image_contrast outside [0, 255]");
   m.image_contrast(static_cast<float>(frame.image_contrast));
   require(!frame.camera_blind || frame.detections.empty(), "camera_blind with detections");
   m.camera_blind(frame.camera_blind);
@@ -85,7 +86,7 @@ Decoded<DetectionsSample> decode_detections(const orcamesh_msgs::msg::Detections
   }
   if (!image_size_ok(m.image_width_px(), m.image_height_px())) return D::refused("image size outside the camera image bound");
   if (m.camera() > static_cast<std::uint32_t>(kMaxRigCamera)) return D::refused("camera index above kMaxRigCamera");
-  if (!(m.image_contrast() >= 0.0F && m.image_contrast() <= 255.0F)) return D::refused("image_contrast outside [0, 255]");
+  if (!image_contrast_ok(m.image_contrast())) return D::refused("image_contrast outside [0, 255]");
   if (m.camera_blind() && !m.detections().empty()) return D::refused("camera_blind with detections");
   DetectionsSample out;
   out.frame.camera = static_cast<int>(m.camera());

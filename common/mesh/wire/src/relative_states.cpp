@@ -30,7 +30,7 @@ orcamesh_msgs::msg::RelativeStates header(double stamp_s, std::string_view obser
                                           std::uint32_t blind_cameras) {
   require(is_valid_drone_name(observer), "observer '" + std::string(observer) + "' is not a valid drone name");
   require(n <= kMaxStates, std::to_string(n) + " tracks, more than " + std::to_string(kMaxStates));
-  require((blind_cameras >> vision::kMaxRigCameras) == 0U, "blind_cameras names a camera above the rig's at most 8");
+  require(blind_cameras_ok(blind_cameras), "blind_cameras names a camera above the rig's at most 8");
   orcamesh_msgs::msg::RelativeStates m;
   m.header().stamp(from_seconds(stamp_s));
   m.header().frame_id(std::string(kWorldFrame));
@@ -66,9 +66,8 @@ Decoded<double> check(const orcamesh_msgs::msg::RelativeStates& m) {
   if (m.states().size() > kMaxStates) {
     return Decoded<double>::refused(std::to_string(m.states().size()) + " states, more than " + std::to_string(kMaxStates));
   }
-  if ((m.blind_cameras() >> vision::kMaxRigCameras) != 0U) {
-    return Decoded<double>::refused("blind_cameras names a camera above the rig's at most " +
-                                    std::to_string(vision::kMaxRigCameras));
+  if (!blind_cameras_ok(m.blind_cameras())) {
+    return Decoded<double>::refused("blind_cameras names a camera above the rig's at most 8");
   }
   for (std::size_t i = 0; i < m.states().size(); ++i) {
     if (!other_ok(m.states()[i].other_drone(), m.drone())) {

@@ -61,6 +61,14 @@ struct ImageBounds {
 };
 inline constexpr ImageBounds kCameraImageBounds{};
 
+// ---- camera health (Detections.image_contrast, RelativeStates.blind_cameras) ------------------
+/// A frame's contrast, grey levels: in [0, 255]; false for NaN and infinities.
+inline constexpr bool image_contrast_ok(double grey_levels) { return grey_levels >= 0.0 && grey_levels <= 255.0; }
+/// Cameras a rig may have (vision::kMaxRigCameras, checked in detections.cpp): blind_cameras has
+/// a bit per camera and none above.
+inline constexpr int kRigCameraBits = 8;
+inline constexpr bool blind_cameras_ok(std::uint32_t bits) { return (bits >> kRigCameraBits) == 0U; }
+
 // ---- frames (idl/std_msgs/msg/Header.idl) --------------------------------------------------------
 inline constexpr std::string_view kWorldFrame = "world";
 /// "<drone>/camera_optical": camera optical frame (z forward, x right, y down).
